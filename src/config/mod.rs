@@ -1,1 +1,10 @@
-//! (being written)
+//! Configuration files: schema, loading and validation.
+
+pub mod load;
+pub mod schema;
+
+pub use load::{key_line, load_config, parse_config, validate};
+pub use schema::{
+    Config, ControllerConfig, ControllerKind, HarmonicPhase, ModelConfig, RoadConfig,
+    SimulationConfig, TrackRelation,
+};

@@ -1,1 +1,12 @@
-//! (being written)
+//! The vehicle–occupant model: its data description, right-hand side, controller and
+//! linearisation.
+
+pub mod controller;
+pub mod description;
+pub mod linearise;
+pub mod rhs;
+
+pub use controller::ControlParams;
+pub use description::{ModelDescription, Point, DOF_NAMES, N_CTRL, N_DOF, N_STATE};
+pub use linearise::{linearise, LinearModel};
+pub use rhs::{rhs, RhsExtras};

@@ -1,3 +1,11 @@
-//! Road profiles: the counter-based generator, the spectrum and the sampled profile.
+//! Road profiles: the counter-based generator, the spectrum, the exact profile and its
+//! sampled grid.
 
+pub mod grid;
+pub mod profile;
 pub mod rng;
+pub mod spectrum;
+
+pub use grid::{corner_inputs, RoadGrid, CORNER_TRACK};
+pub use profile::{PhaseTable, RoadModel};
+pub use spectrum::RoadSpectrum;

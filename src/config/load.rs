@@ -1,0 +1,239 @@
+//! Reading and validating a configuration file. Every error names the file, the dotted
+//! key and, where it can be found, the line.
+
+use std::path::Path;
+
+use super::schema::{Config, ControllerKind, HarmonicPhase};
+use crate::error::{Error, Result};
+
+/// 1-based line of byte offset `pos` in `text`.
+fn line_of(text: &str, pos: usize) -> usize {
+    text[..pos.min(text.len())].matches('\n').count() + 1
+}
+
+/// The `[section]` (dotted) in force at byte offset `pos`.
+fn section_at(text: &str, pos: usize) -> String {
+    let mut section = String::new();
+    for line in text[..pos.min(text.len())].lines() {
+        let t = line.trim();
+        if t.starts_with('[') && t.ends_with(']') {
+            section = t.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+        }
+    }
+    section
+}
+
+/// Line of `key` inside `[section]` (dotted key `section.key`), if the file spells it out.
+pub fn key_line(text: &str, dotted: &str) -> Option<usize> {
+    let (section, key) = match dotted.rfind('.') {
+        Some(i) => (&dotted[..i], &dotted[i + 1..]),
+        None => ("", dotted),
+    };
+    let key = key.split('[').next().unwrap_or(key);
+    let mut current = String::new();
+    for (i, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if t.starts_with('[') && t.ends_with(']') {
+            current = t.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+        } else if current == section {
+            if let Some((k, _)) = t.split_once('=') {
+                if k.trim() == key {
+                    return Some(i + 1);
+                }
+            }
+        }
+    }
+    None
+}
+
+/// Parses TOML text into a [`Config`] and validates it. `file` names the source in errors.
+pub fn parse_config(text: &str, file: &Path) -> Result<Config> {
+    let cfg: Config = toml::from_str(text).map_err(|e| {
+        let (line, key) = match e.span() {
+            Some(span) => {
+                let section = section_at(text, span.start);
+                let token = text[span.clone()].trim().trim_matches('"').to_string();
+                let token = token.split(['=', '\n']).next().unwrap_or("").trim().to_string();
+                let key = if section.is_empty() {
+                    token
+                } else if token.is_empty() || token.starts_with('[') {
+                    section
+                } else {
+                    format!("{section}.{token}")
+                };
+                (Some(line_of(text, span.start)), key)
+            }
+            None => (None, String::new()),
+        };
+        Error::Config {
+            file: file.to_path_buf(),
+            key,
+            line,
+            message: e.message().trim().to_string(),
+        }
+    })?;
+    validate(&cfg).map_err(|e| match e {
+        Error::InvalidParameter { key, message } => Error::Config {
+            file: file.to_path_buf(),
+            line: key_line(text, &key),
+            key,
+            message,
+        },
+        other => other,
+    })?;
+    Ok(cfg)
+}
+
+/// Reads and validates a configuration file.
+pub fn load_config(path: &Path) -> Result<Config> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse_config(&text, path)
+}
+
+fn finite(key: &str, v: f64) -> Result<()> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::param(key, format!("{v} is not a finite number")))
+    }
+}
+
+fn positive(key: &str, v: f64) -> Result<()> {
+    finite(key, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::param(key, format!("must be > 0, got {v}")))
+    }
+}
+
+fn non_negative(key: &str, v: f64) -> Result<()> {
+    finite(key, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(Error::param(key, format!("must be ≥ 0, got {v}")))
+    }
+}
+
+fn each(key: &str, vs: &[f64], check: fn(&str, f64) -> Result<()>) -> Result<()> {
+    for (i, &v) in vs.iter().enumerate() {
+        check(&format!("{key}[{i}]"), v)?;
+    }
+    Ok(())
+}
+
+/// Checks every value for range and finiteness. Errors carry the dotted key.
+pub fn validate(cfg: &Config) -> Result<()> {
+    let m = &cfg.model;
+    for (k, v) in [
+        ("model.m5", m.m5),
+        ("model.i_theta", m.i_theta),
+        ("model.i_alpha", m.i_alpha),
+        ("model.m_seat", m.m_seat),
+        ("model.k_seat", m.k_seat),
+        ("model.k159", m.k159),
+        ("model.a", m.a),
+        ("model.b", m.b),
+        ("model.c", m.c),
+        ("model.d", m.d),
+    ] {
+        positive(k, v)?;
+    }
+    for (k, v) in [("model.b_seat", m.b_seat), ("model.b159", m.b159)] {
+        non_negative(k, v)?;
+    }
+    finite("model.s_y", m.s_y)?;
+    finite("model.s_a", m.s_a)?;
+    each("model.m_wheel", &m.m_wheel, positive)?;
+    each("model.k_susp", &m.k_susp, positive)?;
+    each("model.k_tyre", &m.k_tyre, positive)?;
+    each("model.b_susp", &m.b_susp, non_negative)?;
+    each("model.b_tyre", &m.b_tyre, non_negative)?;
+    each("model.m_body", &m.m_body, positive)?;
+    each("model.k_body", &m.k_body, positive)?;
+    each("model.b_body", &m.b_body, non_negative)?;
+
+    let r = &cfg.road;
+    match (r.c, &r.class) {
+        (Some(_), Some(_)) => {
+            return Err(Error::param("road.c", "give either `c` or `class`, not both"))
+        }
+        (None, None) => {
+            return Err(Error::param(
+                "road.c",
+                "missing: give `c` (m³) or an ISO 8608 `class`",
+            ))
+        }
+        (Some(c), None) => non_negative("road.c", c)?,
+        (None, Some(class)) => {
+            crate::road::spectrum::c_of_class(class, r.w)?;
+        }
+    }
+    positive("road.w", r.w)?;
+    finite("road.q", r.q)?;
+    if !(0.0..1.0).contains(&r.q) {
+        return Err(Error::param("road.q", format!("must lie in [0, 1), got {}", r.q)));
+    }
+    positive("road.l_min", r.l_min)?;
+    positive("road.l_max", r.l_max)?;
+    if r.l_min >= r.l_max {
+        return Err(Error::param(
+            "road.l_min",
+            format!("must be below road.l_max ({} ≥ {})", r.l_min, r.l_max),
+        ));
+    }
+    positive("road.l1", r.l1)?;
+    if r.harmonics == 0 || r.harmonics > 4096 {
+        return Err(Error::param(
+            "road.harmonics",
+            format!(
+                "must lie in 1..=4096, got {} (the GPU synthesis loops over them)",
+                r.harmonics
+            ),
+        ));
+    }
+    if r.samples_per_min_wavelength < 4 {
+        return Err(Error::param(
+            "road.samples_per_min_wavelength",
+            format!(
+                "must be ≥ 4 for the cubic interpolation to resolve L_m, got {}",
+                r.samples_per_min_wavelength
+            ),
+        ));
+    }
+    if let HarmonicPhase::Fixed(p) = r.harmonic_phase {
+        finite("road.harmonic_phase", p)?;
+    }
+
+    let c = &cfg.controller;
+    each("controller.gamma", &c.gamma, non_negative)?;
+    each("controller.alpha", &c.alpha, non_negative)?;
+    each("controller.x_ref", &c.x_ref, finite)?;
+    each("controller.v_ref", &c.v_ref, finite)?;
+    if c.kind == ControllerKind::SlidingMode || c.tau != 0.0 {
+        positive("controller.tau", c.tau)?;
+    }
+    if let Some(f) = c.force_limit {
+        positive("controller.force_limit", f)?;
+    }
+
+    let s = &cfg.simulation;
+    positive("simulation.duration_s", s.duration_s)?;
+    positive("simulation.dt_s", s.dt_s)?;
+    positive("simulation.speed_mps", s.speed_mps)?;
+    non_negative("simulation.ramp_s", s.ramp_s)?;
+    if let Some(t0) = s.metrics_start_s {
+        non_negative("simulation.metrics_start_s", t0)?;
+        if t0 >= s.duration_s {
+            return Err(Error::param(
+                "simulation.metrics_start_s",
+                format!("{t0} s leaves no time before the end at {} s", s.duration_s),
+            ));
+        }
+    }
+    if s.duration_s / s.dt_s > 1e9 {
+        return Err(Error::param("simulation.dt_s", "more than 1e9 steps: refused"));
+    }
+    Ok(())
+}

@@ -1,0 +1,137 @@
+//! The sampled road: heights of both tracks on the uniform grid l_j = j·dx, ramp-in
+//! applied, read back with cubic Catmull–Rom interpolation. Both integrators drive the
+//! tyres from such a grid (the GPU synthesises its own, in f32, from the same phase table),
+//! so a road is synthesised once per instance instead of once per RK4 stage.
+//!
+//! Catmull–Rom reproduces cubics exactly and is C¹; at 8 samples per shortest wavelength
+//! its amplitude error is under 1 % at L_m and falls as (dx/λ)² for longer waves
+//! (`tests/road.rs` measures it).
+
+use super::profile::{ramp_window, PhaseTable, RoadModel};
+
+/// Road heights of the left (0) and right (1) tracks on l_j = j·dx, j = 0..len.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoadGrid {
+    /// Grid spacing, m.
+    pub dx: f64,
+    /// Heights, m, per track.
+    pub tracks: [Vec<f64>; 2],
+}
+
+/// Catmull–Rom interpolation of four samples at fraction t ∈ [0, 1) between p1 and p2.
+#[inline]
+pub fn catmull_rom(p0: f64, p1: f64, p2: f64, p3: f64, t: f64) -> f64 {
+    let a = -p0 + 3.0 * p1 - 3.0 * p2 + p3;
+    let b = 2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3;
+    let c = -p0 + p2;
+    0.5 * (((a * t + b) * t + c) * t + 2.0 * p1)
+}
+
+/// Derivative d/dt of [`catmull_rom`].
+#[inline]
+pub fn catmull_rom_slope(p0: f64, p1: f64, p2: f64, p3: f64, t: f64) -> f64 {
+    let a = -p0 + 3.0 * p1 - 3.0 * p2 + p3;
+    let b = 2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3;
+    let c = -p0 + p2;
+    0.5 * ((3.0 * a * t + 2.0 * b) * t + c)
+}
+
+/// Number of grid samples needed to cover distances [0, length] with the interpolation stencil.
+pub fn grid_len(length: f64, dx: f64) -> usize {
+    (length / dx).ceil() as usize + 3
+}
+
+impl RoadGrid {
+    /// Samples both tracks of the road `table` at unevenness `c` over [0, length] m, with a
+    /// ramp-in over the first `ramp_length` m.
+    pub fn synthesize(
+        model: &RoadModel,
+        table: &PhaseTable,
+        c: f64,
+        ramp_length: f64,
+        length: f64,
+    ) -> Self {
+        let n = grid_len(length, model.dx);
+        let track = |t: usize| -> Vec<f64> {
+            (0..n)
+                .map(|j| {
+                    let l = j as f64 * model.dx;
+                    let w = ramp_window(l, ramp_length);
+                    if w == 0.0 {
+                        0.0
+                    } else {
+                        w * model.height_at_index(table, c, t, j as i64)
+                    }
+                })
+                .collect()
+        };
+        let left = track(0);
+        let right = if table.phi0_left == table.phi0_right {
+            left.clone()
+        } else {
+            track(1)
+        };
+        RoadGrid {
+            dx: model.dx,
+            tracks: [left, right],
+        }
+    }
+
+    #[inline]
+    fn sample(&self, track: usize, j: i64) -> f64 {
+        let v = &self.tracks[track];
+        if j < 0 {
+            0.0
+        } else {
+            // Past the end the road stays at its last value; callers size the grid so this
+            // never happens inside a simulation (asserted in debug builds).
+            debug_assert!((j as usize) < v.len(), "road grid too short");
+            v[(j as usize).min(v.len() - 1)]
+        }
+    }
+
+    /// Height (m) and slope dz/dl (m/m) of `track` at distance l (m); flat for l ≤ 0.
+    #[inline]
+    pub fn height_and_slope(&self, track: usize, l: f64) -> (f64, f64) {
+        if l <= 0.0 {
+            return (0.0, 0.0);
+        }
+        let s = l / self.dx;
+        let j = s.floor();
+        let t = s - j;
+        let j = j as i64;
+        let (p0, p1, p2, p3) = (
+            self.sample(track, j - 1),
+            self.sample(track, j),
+            self.sample(track, j + 1),
+            self.sample(track, j + 2),
+        );
+        (
+            catmull_rom(p0, p1, p2, p3, t),
+            catmull_rom_slope(p0, p1, p2, p3, t) / self.dx,
+        )
+    }
+
+    /// Covered length, m.
+    pub fn length(&self) -> f64 {
+        (self.tracks[0].len().saturating_sub(3)) as f64 * self.dx
+    }
+}
+
+/// Track of each corner: corners 1 and 3 (driver side, lateral −c) run on the left track.
+pub const CORNER_TRACK: [usize; 4] = [0, 1, 0, 1];
+
+/// Road inputs of the four corners at time t for speed V (m/s): front wheels at V·t,
+/// rear wheels `wheelbase` metres behind, i.e. delayed by (a+b)/V.
+/// Returns heights (m) and vertical velocities (m/s).
+pub fn corner_inputs(grid: &RoadGrid, speed: f64, wheelbase: f64, t: f64) -> ([f64; 4], [f64; 4]) {
+    let mut z = [0.0; 4];
+    let mut zd = [0.0; 4];
+    for corner in 0..4 {
+        let l = speed * t - if corner >= 2 { wheelbase } else { 0.0 };
+        let (h, s) = grid.height_and_slope(CORNER_TRACK[corner], l);
+        z[corner] = h;
+        zd[corner] = s * speed;
+    }
+    (z, zd)
+}

@@ -1,0 +1,190 @@
+//! A validated configuration compiled into the objects the integrators use, and the
+//! per-instance parameters that a sweep varies.
+
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+
+use crate::config::{Config, ControllerKind};
+use crate::error::{Error, Result};
+use crate::integrate::rk4_step_limit;
+use crate::model::{linearise, ControlParams, ModelDescription};
+use crate::road::spectrum::c_of_class;
+use crate::road::RoadModel;
+
+/// The parameters one instance of a sweep varies; everything else comes from the config.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InstanceParams {
+    /// Road seed (rs-hash32 seed of the road's phases).
+    pub road_seed: u32,
+    /// Unevenness index C, m³.
+    pub c: f64,
+    /// Forward speed, m/s.
+    pub speed: f64,
+    /// Controller setting.
+    #[serde(with = "control_serde")]
+    pub control: ControlParams,
+}
+
+mod control_serde {
+    use super::ControlParams;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    #[derive(Serialize, Deserialize)]
+    struct Flat {
+        active: bool,
+        gamma: [f64; 3],
+        alpha: [f64; 3],
+        tau: f64,
+        x_ref: [f64; 3],
+        v_ref: [f64; 3],
+        force_limit: Option<f64>,
+    }
+
+    pub fn serialize<S: Serializer>(c: &ControlParams, s: S) -> Result<S::Ok, S::Error> {
+        Flat {
+            active: c.active,
+            gamma: c.gamma,
+            alpha: c.alpha,
+            tau: c.tau,
+            x_ref: c.x_ref,
+            v_ref: c.v_ref,
+            force_limit: c.force_limit.is_finite().then_some(c.force_limit),
+        }
+        .serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<ControlParams, D::Error> {
+        let f = Flat::deserialize(d)?;
+        Ok(ControlParams {
+            active: f.active,
+            gamma: f.gamma,
+            alpha: f.alpha,
+            tau: f.tau,
+            x_ref: f.x_ref,
+            v_ref: f.v_ref,
+            force_limit: f.force_limit.unwrap_or(f64::INFINITY),
+        })
+    }
+}
+
+/// A configuration compiled for integration.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// The config it came from (kept for manifests).
+    pub config: Config,
+    /// The model as data.
+    pub model: ModelDescription,
+    /// The road family.
+    pub road: RoadModel,
+    /// Fixed step, s.
+    pub dt: f64,
+    /// Number of steps.
+    pub steps: u64,
+    /// Ramp-in duration, s.
+    pub ramp_s: f64,
+    /// Explicit metrics start, s (None: ramp end + axle delay of each instance's speed).
+    pub metrics_start_s: Option<f64>,
+}
+
+impl Scenario {
+    /// Compiles a validated config (see [`crate::config::validate`]).
+    pub fn new(config: Config) -> Result<Self> {
+        crate::config::validate(&config)?;
+        let model = ModelDescription::from_config(&config.model);
+        let road = RoadModel::from_config(&config.road)?;
+        let s = &config.simulation;
+        let steps = (s.duration_s / s.dt_s).round() as u64;
+        Ok(Scenario {
+            model,
+            road,
+            dt: s.dt_s,
+            steps,
+            ramp_s: s.ramp_s,
+            metrics_start_s: s.metrics_start_s,
+            config,
+        })
+    }
+
+    /// The config's unevenness C (given directly or from the class), m³.
+    pub fn base_c(&self) -> Result<f64> {
+        match (&self.config.road.c, &self.config.road.class) {
+            (Some(c), _) => Ok(*c),
+            (None, Some(class)) => c_of_class(class, self.config.road.w),
+            (None, None) => Err(Error::param("road.c", "missing")),
+        }
+    }
+
+    /// The config's controller as instance parameters.
+    pub fn base_control(&self) -> ControlParams {
+        let c = &self.config.controller;
+        ControlParams {
+            active: c.kind == ControllerKind::SlidingMode,
+            gamma: c.gamma,
+            alpha: c.alpha,
+            tau: c.tau,
+            x_ref: c.x_ref,
+            v_ref: c.v_ref,
+            force_limit: c.force_limit.unwrap_or(f64::INFINITY),
+        }
+    }
+
+    /// The instance the config itself describes, with road seed `seed`.
+    pub fn base_instance(&self, seed: u32) -> Result<InstanceParams> {
+        Ok(InstanceParams {
+            road_seed: seed,
+            c: self.base_c()?,
+            speed: self.config.simulation.speed_mps,
+            control: self.base_control(),
+        })
+    }
+
+    /// Start of the metrics window for speed V, s.
+    pub fn metrics_start(&self, speed: f64) -> f64 {
+        self.metrics_start_s
+            .unwrap_or(self.ramp_s + self.model.wheelbase / speed)
+            .min(self.config.simulation.duration_s)
+    }
+
+    /// Road length an instance at speed V needs, m (front wheel's travel plus margin).
+    pub fn road_length(&self, speed: f64) -> f64 {
+        speed * (self.steps as f64 + 1.0) * self.dt + 4.0 * self.road.dx
+    }
+
+    /// Eigenvalues of the linearised model with controller `ctrl`.
+    pub fn eigenvalues(&self, ctrl: &ControlParams) -> Vec<Complex64> {
+        linearise(&self.model, ctrl)
+            .a
+            .complex_eigenvalues()
+            .iter()
+            .copied()
+            .collect()
+    }
+
+    /// The RK4 step limit (s) for controller `ctrl`, from the linearised model's eigenvalues.
+    pub fn step_limit(&self, ctrl: &ControlParams) -> f64 {
+        rk4_step_limit(&self.eigenvalues(ctrl))
+    }
+
+    /// Refuses a step beyond the RK4 stability limit of the linearised model, stating it.
+    pub fn check_step(&self, ctrl: &ControlParams) -> Result<()> {
+        let limit = self.step_limit(ctrl);
+        if self.dt > limit {
+            let which = if ctrl.active { "sliding-mode" } else { "passive" };
+            return Err(Error::param(
+                "simulation.dt_s",
+                format!(
+                    "{} s exceeds the RK4 stability limit {:.4e} s of the linearised {which} model \
+                     (fastest eigenvalue {:.4e} 1/s); choose dt_s ≤ {:.4e}",
+                    self.dt,
+                    limit,
+                    self.eigenvalues(ctrl)
+                        .iter()
+                        .map(|l| l.norm())
+                        .fold(0.0, f64::max),
+                    0.9 * limit
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
