@@ -60,3 +60,51 @@ impl CornerAccumulators {
         }
     }
 }
+
+/// Nominal labels of the 1/3-octave bands reported per channel (1 to 80 Hz).
+pub const BAND_LABELS: [&str; 20] = [
+    "1", "1.25", "1.6", "2", "2.5", "3.15", "4", "5", "6.3", "8", "10", "12.5", "16", "20", "25",
+    "31.5", "40", "50", "63", "80",
+];
+
+/// Per-channel scalar metrics, in column order (before the bands).
+pub const CHANNEL_SCALARS: [&str; 8] = [
+    "rms",          // unweighted rms, m/s²
+    "a_w",          // Wk-weighted rms, m/s²
+    "vdv",          // vibration dose value (Wk), m/s^1.75
+    "mtvv",         // maximum transient vibration value (τ = 1 s running rms, Wk), m/s²
+    "msdv",         // motion sickness dose value (Wf), m/s^1.5
+    "peak",         // peak |a_w|, m/s²
+    "crest_factor", // peak / a_w
+    "fdp_hours",    // allowed exposure, h, by the fatigue-decreased-proficiency boundary
+];
+
+/// Seat-only assessment columns.
+pub const SEAT_ASSESSMENTS: [&str; 3] = [
+    "seat.health_zone",       // 0 below, 1 inside, 2 above the ISO 2631-1 caution zone
+    "seat.comfort_index",     // 0 not uncomfortable … 5 extremely uncomfortable
+    "seat.motion_sickness_pct", // K_m · MSDV_z, % who may vomit
+];
+
+/// Every metric column of an instance, in the order backends return them:
+/// per channel `{channel}.{scalar}` then `{channel}.band_{label}`; the seat assessments;
+/// per corner `{quantity}_{corner}.rms` and `.peak`.
+pub fn metric_names() -> Vec<String> {
+    let mut names = Vec::new();
+    for (ch, _) in CHANNELS {
+        for s in CHANNEL_SCALARS {
+            names.push(format!("{ch}.{s}"));
+        }
+        for b in BAND_LABELS {
+            names.push(format!("{ch}.band_{b}"));
+        }
+    }
+    names.extend(SEAT_ASSESSMENTS.iter().map(|s| s.to_string()));
+    for q in CORNER_QUANTITIES {
+        for c in 1..=4 {
+            names.push(format!("{q}_{c}.rms"));
+            names.push(format!("{q}_{c}.peak"));
+        }
+    }
+    names
+}
