@@ -1,0 +1,118 @@
+//! The Saltelli design for first-order and total Sobol' indices (Saltelli et al. 2010,
+//! "Variance based sensitivity analysis of model output", Comput. Phys. Commun. 181).
+//!
+//! Two base matrices A and B (n × d) are the two halves of one 2d-dimensional
+//! scrambled Sobol' sequence, as that paper recommends (A and B must be independent; a
+//! single 2d sequence makes them so while keeping both low-discrepancy). For each input
+//! i, AB_i is A with its column i taken from B. The model is run on all n·(d + 2) rows.
+
+use serde::Serialize;
+
+use super::error::{StatsError, StatsResult};
+use super::sampling::Design;
+use super::sobol_seq::{sobol_scrambled, MAX_SOBOL_DIM};
+
+/// Most inputs of a Saltelli design: its base sequence has 2d dimensions.
+pub const MAX_SALTELLI_DIM: usize = MAX_SOBOL_DIM / 2;
+
+/// The matrices of a Saltelli design, all in unit coordinates.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SaltelliDesign {
+    /// Base sample size (rows of each matrix).
+    pub n: usize,
+    /// Number of inputs.
+    pub d: usize,
+    /// A: columns 0..d of the base sequence.
+    pub a: Design,
+    /// B: columns d..2d of the base sequence.
+    pub b: Design,
+    /// ab[i] = A with column i from B, i = 0..d.
+    pub ab: Vec<Design>,
+}
+
+/// Model outputs on a Saltelli design, split by matrix (what [`super::sobol_indices`]
+/// takes).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SaltelliOutputs {
+    /// f(A), n values.
+    pub fa: Vec<f64>,
+    /// f(B), n values.
+    pub fb: Vec<f64>,
+    /// f(AB_i) for i = 0..d, n values each.
+    pub fab: Vec<Vec<f64>>,
+}
+
+/// Saltelli design of base size `n` for `d` inputs (d ≤ [`MAX_SALTELLI_DIM`]) from the
+/// first n points of the 2d-dimensional Sobol' sequence Owen-scrambled with `seed`
+/// (scrambled, the first point is kept: dropping it would unbalance the net).
+/// Choose n a power of two: the estimates converge fastest there. n ≥ 2.
+pub fn saltelli(n: usize, d: usize, seed: u32) -> StatsResult<SaltelliDesign> {
+    if d > MAX_SALTELLI_DIM {
+        return Err(StatsError::Dimensions {
+            what: "saltelli",
+            d,
+            max: MAX_SALTELLI_DIM,
+        });
+    }
+    if n < 2 {
+        return Err(StatsError::TooFew {
+            what: "saltelli",
+            needed: 2,
+            found: n,
+        });
+    }
+    let base = sobol_scrambled(n, 2 * d, 0, seed)?;
+    let a: Design = base.iter().map(|p| p[..d].to_vec()).collect();
+    let b: Design = base.iter().map(|p| p[d..].to_vec()).collect();
+    let ab = (0..d)
+        .map(|i| {
+            a.iter()
+                .zip(&b)
+                .map(|(ra, rb)| {
+                    let mut r = ra.clone();
+                    r[i] = rb[i];
+                    r
+                })
+                .collect()
+        })
+        .collect();
+    Ok(SaltelliDesign { n, d, a, b, ab })
+}
+
+impl SaltelliDesign {
+    /// Number of model runs, n·(d + 2).
+    pub fn runs(&self) -> usize {
+        self.n * (self.d + 2)
+    }
+
+    /// All rows to evaluate, in blocks of n: A, then B, then AB_0, AB_1, … AB_{d−1}.
+    /// Row r is row r mod n of block r div n. [`Self::split_outputs`] undoes this order.
+    pub fn points(&self) -> Design {
+        let mut out = Vec::with_capacity(self.runs());
+        out.extend(self.a.iter().cloned());
+        out.extend(self.b.iter().cloned());
+        for m in &self.ab {
+            out.extend(m.iter().cloned());
+        }
+        out
+    }
+
+    /// Splits outputs given in the order of [`Self::points`]; errors on a wrong length.
+    pub fn split_outputs(&self, y: &[f64]) -> StatsResult<SaltelliOutputs> {
+        if y.len() != self.runs() {
+            return Err(StatsError::LengthMismatch {
+                what: "saltelli outputs",
+                expected: self.runs(),
+                found: y.len(),
+            });
+        }
+        let mut blocks = y.chunks(self.n).map(<[f64]>::to_vec);
+        let fa = blocks.next().expect("runs() ≥ 2n");
+        let fb = blocks.next().expect("runs() ≥ 2n");
+        Ok(SaltelliOutputs {
+            fa,
+            fb,
+            fab: blocks.collect(),
+        })
+    }
+}
