@@ -104,3 +104,15 @@ fn degenerate_inputs_are_errors() {
     ));
     assert!(src(&x[..3], &y[..3]).is_err());
 }
+
+#[test]
+fn small_spread_far_from_zero_is_not_constant() {
+    // Values 1e9 + i: a variance threshold relative to Σx² would call this constant.
+    let x: Vec<Vec<f64>> = (0..10).map(|i| vec![1e9 + i as f64]).collect();
+    let y: Vec<f64> = (0..10)
+        .map(|i| 2.0 * i as f64 + ((i * 7) % 3) as f64)
+        .collect();
+    let r = src(&x, &y).unwrap();
+    assert!(r.coefficients[0] > 0.9, "{:?}", r.coefficients);
+    assert!(pearson(&[1e9, 1e9 + 1.0, 1e9 + 2.0], &[1.0, 2.0, 3.0]).unwrap() > 0.999_999);
+}

@@ -50,14 +50,14 @@ pub fn ranks(xs: &[f64]) -> StatsResult<Vec<f64>> {
 /// Pearson correlation of two finite samples of equal length ≥ 2, neither constant.
 pub fn pearson(x: &[f64], y: &[f64]) -> StatsResult<f64> {
     check_pair(x, y)?;
-    let (mx, my) = (mean_unchecked(x), mean_unchecked(y));
-    let (sx, sy) = (sum_sq_dev(x, mx), sum_sq_dev(y, my));
-    if sx <= 0.0 {
+    if is_constant(x) {
         return Err(StatsError::ZeroVariance { what: "x".into() });
     }
-    if sy <= 0.0 {
+    if is_constant(y) {
         return Err(StatsError::ZeroVariance { what: "y".into() });
     }
+    let (mx, my) = (mean_unchecked(x), mean_unchecked(y));
+    let (sx, sy) = (sum_sq_dev(x, mx), sum_sq_dev(y, my));
     let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
     Ok((sxy / (sx * sy).sqrt()).clamp(-1.0, 1.0))
 }
@@ -130,14 +130,20 @@ pub fn src(inputs: &[Vec<f64>], y: &[f64]) -> StatsResult<Src> {
 
 /// (x − mean)/std (divisor n − 1), or `None` for a constant sample.
 fn standardise(x: &[f64]) -> Option<Vec<f64>> {
-    let m = mean_unchecked(x);
-    let ss = sum_sq_dev(x, m);
-    // A relative floor: rounding can leave a tiny positive ss for a constant column.
-    if ss <= f64::EPSILON * x.iter().map(|v| v * v).sum::<f64>() || ss <= 0.0 {
+    if is_constant(x) {
         return None;
     }
+    let m = mean_unchecked(x);
+    let ss = sum_sq_dev(x, m);
     let s = (ss / (x.len() - 1) as f64).sqrt();
     Some(x.iter().map(|v| (v - m) / s).collect())
+}
+
+/// Exactly equal values. Tested exactly rather than by a variance threshold: rounding
+/// can leave a constant's computed variance a hair above 0, and any real spread, however
+/// small next to the values' magnitude, is data to keep.
+fn is_constant(x: &[f64]) -> bool {
+    x.iter().all(|&v| v == x[0])
 }
 
 /// Columns of the row-major inputs, checking shape and finiteness.

@@ -3,8 +3,8 @@
 //!
 //! With y_A = f(A), y_B = f(B), y_i = f(AB_i) over the n rows and V the variance of
 //! the 2n values of y_A and y_B (divisor 2n):
-//! - first order, Saltelli et al. (2010) Table 2 (b): S_i = mean(y_B·(y_i − y_A)) / V;
-//! - total, Jansen (1999), ibid. Table 2 (f): ST_i = mean((y_A − y_i)²) / 2 / V.
+//! - first order, Saltelli et al. (2010, Table 2): S_i = mean(y_B·(y_i − y_A)) / V;
+//! - total, Jansen (1999), also in Saltelli et al. (2010, Table 2): ST_i = mean((y_A − y_i)²) / 2 / V.
 //!
 //! The outputs are centred on the mean of y_A and y_B first. This leaves both
 //! estimators consistent (mean(y_i − y_A) → 0) but removes the term mean·mean(y_i − y_A)
