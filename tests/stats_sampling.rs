@@ -145,9 +145,9 @@ fn saltelli_layout() {
     assert_eq!(s, saltelli(16, 3, 9).unwrap());
     // A and B are the two halves of one 6-dimensional scrambled Sobol' sequence.
     let base = sobol_scrambled(16, 6, 0, 9).unwrap();
-    for r in 0..16 {
-        assert_eq!(s.a[r], base[r][..3]);
-        assert_eq!(s.b[r], base[r][3..]);
+    for (r, row) in base.iter().enumerate() {
+        assert_eq!(s.a[r], row[..3]);
+        assert_eq!(s.b[r], row[3..]);
         for i in 0..3 {
             for j in 0..3 {
                 let want = if i == j { s.b[r][j] } else { s.a[r][j] };

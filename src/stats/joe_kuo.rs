@@ -1,6 +1,6 @@
 //! Sobol direction numbers of Joe & Kuo (2008), file `new-joe-kuo-6.21201`, dimensions
 //! 2 to 64 (dimension 1 is the van der Corput sequence and needs no entry). Data only,
-//! transcribed from https://web.maths.unsw.edu.au/~fkuo/sobol/new-joe-kuo-6.21201 :
+//! transcribed from <https://web.maths.unsw.edu.au/~fkuo/sobol/new-joe-kuo-6.21201>:
 //! S. Joe and F. Y. Kuo, "Constructing Sobol sequences with better two-dimensional
 //! projections", SIAM J. Sci. Comput. 30 (2008) 2635–2654.
 //!

@@ -26,11 +26,11 @@ pub struct SaltelliDesign {
     pub a: Design,
     /// B: columns d..2d of the base sequence.
     pub b: Design,
-    /// ab[i] = A with column i from B, i = 0..d.
+    /// `ab[i]` = A with column i from B, i = 0..d.
     pub ab: Vec<Design>,
 }
 
-/// Model outputs on a Saltelli design, split by matrix (what [`super::sobol_indices`]
+/// Model outputs on a Saltelli design, split by matrix (what [`super::sobol_indices()`]
 /// takes).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SaltelliOutputs {

@@ -1,5 +1,5 @@
 //! Designs in the unit hypercube [0, 1)^d: plain random, Latin hypercube, full factorial
-//! grid (this file), Sobol' ([`super::sobol_seq`]) and Saltelli ([`super::saltelli`]).
+//! grid (this file), Sobol' ([`super::sobol_seq`]) and Saltelli ([`super::saltelli()`]).
 //!
 //! A design is a `Vec` of points, each a `Vec<f64>` of `d` unit coordinates: `x[i][j]`
 //! is coordinate `j` of point `i`. Map coordinates to parameter values with
@@ -63,11 +63,11 @@ pub fn latin_hypercube(n: usize, d: usize, seed: u32) -> StatsResult<Design> {
             let r = (uniform_f64_hi(key, SAMPLING, k as u64) * (k + 1) as f64) as usize;
             strata.swap(k, r.min(k));
         }
-        for (i, &s) in strata.iter().enumerate() {
+        for (i, (row, &s)) in x.iter_mut().zip(&strata).enumerate() {
             let v = (s as f64 + coordinate_draw(seed, i, j)) / nf;
             // A jitter within 2^-48 of 1 can round onto the next stratum's edge.
             let top = (s + 1) as f64 / nf;
-            x[i][j] = if v >= top { top.next_down() } else { v }.min(BELOW_ONE);
+            row[j] = if v >= top { top.next_down() } else { v }.min(BELOW_ONE);
         }
     }
     Ok(x)

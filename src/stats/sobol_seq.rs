@@ -148,6 +148,31 @@ mod tests {
     }
 
     #[test]
+    fn table_polynomials_are_primitive() {
+        // x^s + (bits of a) + 1 must be primitive over GF(2): x has order 2^s − 1 modulo
+        // it. Catches a mistyped `a` that would still give a valid-looking sequence.
+        for (i, &(s, a, _)) in JOE_KUO.iter().enumerate() {
+            let mut poly = (1u32 << s) | 1;
+            for k in 1..s {
+                if (a >> (s - 1 - k)) & 1 == 1 {
+                    poly |= 1 << (s - k);
+                }
+            }
+            let (mut x, full) = (1u32, (1u32 << s) - 1);
+            let order = (1..=full)
+                .find(|_| {
+                    x <<= 1;
+                    if x >> s & 1 == 1 {
+                        x ^= poly;
+                    }
+                    x == 1
+                })
+                .unwrap();
+            assert_eq!(order, full, "dimension {}", i + 2);
+        }
+    }
+
+    #[test]
     fn skip_continues_the_sequence() {
         let all = sobol(40, 7, 0).unwrap();
         assert_eq!(sobol(13, 7, 27).unwrap(), all[27..].to_vec());
