@@ -141,3 +141,22 @@ fn coverage_is_near_nominal() {
         assert!(cp >= w - 0.002, "CP is never less conservative than Wilson");
     }
 }
+
+#[test]
+fn proportion_serialises_with_its_method() {
+    let p = wilson(81, 263, DEFAULT_LEVEL).unwrap();
+    let json = serde_json::to_string(&p).unwrap();
+    for key in [
+        "\"successes\":81",
+        "\"trials\":263",
+        "\"method\":\"wilson\"",
+        "\"level\":0.95",
+        "\"lower\":0.2552",
+    ] {
+        assert!(json.contains(key), "{key} in {json}");
+    }
+    let cp = proportion(1, 10, IntervalMethod::ClopperPearson, DEFAULT_LEVEL).unwrap();
+    assert!(serde_json::to_string(&cp)
+        .unwrap()
+        .contains("\"method\":\"clopper_pearson\""));
+}
