@@ -1,1 +1,4 @@
 //! (being written)
+
+pub mod merge_cmd;
+pub mod run_cmd;

@@ -17,6 +17,9 @@ pub struct Config {
     pub controller: ControllerConfig,
     /// Time integration and scenario.
     pub simulation: SimulationConfig,
+    /// Monte Carlo sweep (`ridesweep run`); absent for single-instance commands.
+    #[serde(default)]
+    pub sweep: Option<crate::sweep::SweepConfig>,
 }
 
 /// Vehicle body, wheels, seat and the 11-segment occupant (paper Appendix A; the

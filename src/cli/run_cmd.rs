@@ -1,0 +1,101 @@
+//! `ridesweep run CONFIG`: a Monte Carlo sweep (or one shard of it) into a results folder.
+
+use std::path::PathBuf;
+
+use crate::sim::Backend;
+use crate::sweep::{self, RunOptions, Shard};
+
+/// Which backend integrates the instances.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum BackendArg {
+    /// The GPU if an adapter is found, else the CPU.
+    Auto,
+    /// The GPU (an error if none is found).
+    Gpu,
+    /// The f64 CPU reference path.
+    Cpu,
+}
+
+/// Options of `ridesweep run`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct RunArgs {
+    /// Configuration file with a [sweep] section.
+    pub config: PathBuf,
+    /// Output folder (created; refused if it holds another run). Default: results/<config stem>.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Integration backend.
+    #[arg(long, value_enum, default_value_t = BackendArg::Auto)]
+    pub backend: BackendArg,
+    /// Override sweep.instances (sample points; each runs once per scenario).
+    #[arg(long)]
+    pub instances: Option<u64>,
+    /// Run only shard K of N: the instances i with i mod N = K − 1 (merge with `ridesweep merge`).
+    #[arg(long, default_value = "1/1")]
+    pub shard: Shard,
+    /// Continue an interrupted run in --out (finished batches are kept), or re-derive the
+    /// reports of a finished one.
+    #[arg(long)]
+    pub resume: bool,
+    /// No progress bar (it is hidden anyway when stderr is not a terminal).
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl RunArgs {
+    /// The output folder: --out, or results/<config file stem>.
+    pub fn out_dir(&self) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| {
+            let stem = self
+                .config
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "sweep".into());
+            PathBuf::from("results").join(stem)
+        })
+    }
+}
+
+/// Runs the sweep with `backend` (the CLI picks it from `--backend`; tests pass a fake).
+pub fn run_with_backend(args: &RunArgs, backend: &dyn Backend) -> anyhow::Result<()> {
+    let (cfg, sw) = sweep::load(&args.config, args.instances)?;
+    let opts = RunOptions {
+        out: args.out_dir(),
+        shard: args.shard,
+        resume: args.resume,
+        progress: !args.quiet,
+    };
+    let r = sweep::run_sweep(&cfg, &sw, backend, &opts)?;
+    eprintln!(
+        "{}: {} instances ({} diverged; {} batches computed, {} resumed) → report.md",
+        opts.out.display(),
+        r.instances,
+        r.diverged,
+        r.computed_batches,
+        r.resumed_batches
+    );
+    Ok(())
+}
+
+/// The backend `--backend` names. The GPU plugs in here (`crate::gpu::select_backend`)
+/// once it exists; until then `auto` means the CPU and `gpu` is an error.
+pub type BackendFactory = fn(BackendArg) -> anyhow::Result<Box<dyn Backend>>;
+
+/// Runs `ridesweep run` with the backend that `factory` makes for `--backend`.
+pub fn run_with_factory(args: &RunArgs, factory: BackendFactory) -> anyhow::Result<()> {
+    // The config is checked before a backend (possibly a GPU) is started.
+    sweep::load(&args.config, args.instances)?;
+    let backend = factory(args.backend)?;
+    run_with_backend(args, backend.as_ref())
+}
+
+/// `ridesweep run` with the default factory ([`default_backend`]).
+pub fn run(args: &RunArgs) -> anyhow::Result<()> {
+    run_with_factory(args, default_backend)
+}
+
+/// The default backend factory. Replace the body's arms when the backends land:
+/// `Cpu` → `crate::sim::CpuBackend`, `Gpu`/`Auto` → `crate::gpu::select_backend`.
+pub fn default_backend(choice: BackendArg) -> anyhow::Result<Box<dyn Backend>> {
+    anyhow::bail!("backend {choice:?} is not available in this build yet (the lead wires CpuBackend / gpu::select_backend here)")
+}

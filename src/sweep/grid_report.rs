@@ -1,0 +1,178 @@
+//! Tables and heat maps over a grid of one or two swept parameters (e.g. ISO 8608 class ×
+//! speed): per cell the median of the report's metrics and the exceedance probabilities
+//! of comfort, health and exposure.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::config::ParamSpec;
+use super::output::Derived;
+use super::plots;
+use super::report::fmt;
+use super::table::Record;
+use crate::error::Result;
+use crate::sim::metric_names;
+use crate::stats;
+
+macro_rules! w {
+    ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };
+}
+
+/// A per-cell quantity: title, file stem, and its value from the cell's records.
+type Quantity<'a> = (String, String, Box<dyn Fn(&[&Record]) -> f64 + 'a>);
+
+/// Writes the grid section (nothing unless the sweep is a grid of 1 or 2 parameters).
+pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
+    let Some(levels) = &d.plan.grid else {
+        return Ok(());
+    };
+    if levels.is_empty() || levels.len() > 2 {
+        return Ok(());
+    }
+    let cells: usize = levels.iter().product();
+    let reps = (d.plan.points.len() / cells).max(1);
+    let cell_of = |r: &Record| r.point / reps;
+    // Level labels from the records (class letters for a class list).
+    let label = |dim: usize, r: &Record| -> String {
+        let name = &d.plan.dims[dim];
+        match &d.sw.params.0[name] {
+            ParamSpec::Classes(_) => r.class.clone(),
+            _ => fmt(r.param(name)),
+        }
+    };
+    let (ny, nx) = if levels.len() == 2 {
+        (levels[0], levels[1])
+    } else {
+        (1, levels[0])
+    };
+    let mut xl = vec![String::new(); nx];
+    let mut yl = vec![String::new(); ny];
+    for r in d.records {
+        let c = cell_of(r);
+        let (iy, ix) = (c / nx, c % nx);
+        if levels.len() == 2 {
+            yl[iy] = label(0, r);
+            xl[ix] = label(1, r);
+        } else {
+            xl[ix] = label(0, r);
+        }
+    }
+    let (xname, yname) = if levels.len() == 2 {
+        (d.plan.dims[1].clone(), d.plan.dims[0].clone())
+    } else {
+        (d.plan.dims[0].clone(), String::new())
+    };
+    let names = metric_names();
+    let col = |m: &str| names.iter().position(|n| n == m).expect("known metric");
+    let mut qs: Vec<Quantity> = Vec::new();
+    for m in &d.sw.report.metrics {
+        let k = col(m);
+        qs.push((
+            format!("median {m}"),
+            format!("median_{}", m.replace('.', "_")),
+            Box::new(move |rs: &[&Record]| {
+                let v: Vec<f64> = rs
+                    .iter()
+                    .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
+                    .filter(|x| !x.is_nan())
+                    .collect();
+                // Sorting with ∞ is fine; the type-7 median of values with ∞ may be ∞.
+                let mut v = v;
+                v.sort_by(f64::total_cmp);
+                if v.is_empty() {
+                    f64::NAN
+                } else {
+                    stats::quantile_sorted(&v, 0.5).unwrap_or(f64::NAN)
+                }
+            }),
+        ));
+    }
+    let prob = move |k: usize, test: Box<dyn Fn(f64) -> bool>| -> Box<dyn Fn(&[&Record]) -> f64> {
+        Box::new(move |rs: &[&Record]| {
+            let v: Vec<f64> = rs
+                .iter()
+                .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
+                .filter(|x| !x.is_nan())
+                .collect();
+            if v.is_empty() {
+                f64::NAN
+            } else {
+                v.iter().filter(|x| test(**x)).count() as f64 / v.len() as f64
+            }
+        })
+    };
+    if let Some(t) = d.sw.exceedance.comfort_a_w {
+        qs.push((
+            format!("P(seat.a_w > {t})"),
+            "p_comfort".into(),
+            prob(col("seat.a_w"), Box::new(move |x| x > t)),
+        ));
+    }
+    if d.sw.exceedance.health_zone {
+        qs.push((
+            "P(health caution zone reached)".into(),
+            "p_health".into(),
+            prob(col("seat.health_zone"), Box::new(|x| x >= 1.0)),
+        ));
+    }
+    for &t in &d.sw.exceedance.fdp_hours {
+        for seg in ["pelvis", "head"] {
+            qs.push((
+                format!("P({seg}.fdp_hours < {t})"),
+                format!("p_fdp_{seg}_{t}"),
+                prob(col(&format!("{seg}.fdp_hours")), Box::new(move |x| x < t)),
+            ));
+        }
+    }
+
+    w!(
+        s,
+        "\n## Grid: {}\n",
+        if yname.is_empty() {
+            xname.clone()
+        } else {
+            format!("{yname} × {xname}")
+        }
+    );
+    w!(s, "{reps} road(s) per cell; replicate r of every cell runs on road r (common roads across cells and scenarios). Probabilities are shares of the cell's non-diverged instances.\n");
+    for sc in &d.plan.scenarios {
+        let rs: Vec<&Record> = d.records.iter().filter(|r| r.scenario == sc.name).collect();
+        let mut by_cell: Vec<Vec<&Record>> = vec![Vec::new(); cells];
+        for r in &rs {
+            by_cell[cell_of(r).min(cells - 1)].push(r);
+        }
+        for (title, stem, f) in &qs {
+            let values: Vec<Vec<f64>> = (0..ny)
+                .map(|iy| (0..nx).map(|ix| f(&by_cell[iy * nx + ix])).collect())
+                .collect();
+            w!(s, "\n**{} — {title}**\n", sc.name);
+            w!(
+                s,
+                "| {} \\ {xname} | {} |\n|---|{}",
+                if yname.is_empty() { "" } else { &yname },
+                xl.join(" | "),
+                "---|".repeat(nx)
+            );
+            for (iy, row) in values.iter().enumerate() {
+                w!(
+                    s,
+                    "| {} | {} |",
+                    yl[iy],
+                    row.iter().map(|v| fmt(*v)).collect::<Vec<_>>().join(" | ")
+                );
+            }
+            let file = format!("grid_{}_{stem}.svg", sc.name);
+            plots::heatmap(
+                &plots_dir.join(&file),
+                &format!("{}: {title}", sc.name),
+                &xname,
+                &yname,
+                &xl,
+                &yl,
+                &values,
+            )?;
+            w!(s, "\n![{title}](plots/{file})");
+        }
+    }
+    Ok(())
+}

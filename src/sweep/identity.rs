@@ -1,0 +1,179 @@
+//! What identifies a run's output folder (`run.json`), so that a folder is only ever
+//! continued by the run that started it, and the manifest written when it completes.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use super::config::SweepConfig;
+use super::fsio::{fnv1a64, write_atomic};
+use super::shard::Shard;
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::sim::BackendInfo;
+
+/// Version of the folder layout; a folder of another version is refused, not misread.
+pub const LAYOUT_VERSION: u32 = 1;
+
+/// Name of the identity file in a run's folder.
+pub const RUN_FILE: &str = "run.json";
+
+/// The identity of a run: written when it starts, checked by `--resume` and `merge`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunIdentity {
+    /// [`LAYOUT_VERSION`].
+    pub layout: u32,
+    /// Hash of everything that decides the instance table (see [`config_hash`]).
+    pub config_hash: String,
+    /// This folder's shard.
+    pub shard: Shard,
+    /// Instances per batch (part file).
+    pub batch: usize,
+    /// Instances of the whole run (all shards).
+    pub total_instances: u64,
+    /// The configuration as parsed (with any `--instances` override applied).
+    pub config: Config,
+}
+
+/// The parts of a config that decide the instance table: the model, road, controller and
+/// simulation sections and the sweep's instances, seed, sampling, batch, params and
+/// scenarios. The exceedance, sensitivity and report settings are left out on purpose:
+/// changing them and running `--resume` re-derives the reports without rerunning.
+pub fn config_hash(cfg: &Config, sw: &SweepConfig) -> String {
+    let key = serde_json::json!({
+        "model": cfg.model,
+        "road": cfg.road,
+        "controller": cfg.controller,
+        "simulation": cfg.simulation,
+        "instances": sw.instances,
+        "seed": sw.seed,
+        "sampling": sw.sampling,
+        "batch": sw.batch,
+        "params": sw.params,
+        "scenario": sw.scenario,
+    });
+    format!("{:016x}", fnv1a64(key.to_string().as_bytes()))
+}
+
+/// Reads `dir/run.json`, if there is one.
+pub fn read_identity(dir: &Path) -> Result<Option<RunIdentity>> {
+    let path = dir.join(RUN_FILE);
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let id: RunIdentity = serde_json::from_str(&text).map_err(|e| Error::Input {
+        file: path.clone(),
+        line: Some(e.line()),
+        message: format!("not a ridesweep run identity: {e}"),
+    })?;
+    if id.layout != LAYOUT_VERSION {
+        return Err(Error::Input {
+            file: path,
+            line: None,
+            message: format!(
+                "folder layout {} is not this version's {LAYOUT_VERSION}",
+                id.layout
+            ),
+        });
+    }
+    Ok(Some(id))
+}
+
+/// Writes `dir/run.json` atomically.
+pub fn write_identity(dir: &Path, id: &RunIdentity) -> Result<()> {
+    let text = serde_json::to_string_pretty(id).map_err(|e| Error::Other(e.to_string()))?;
+    write_atomic(&dir.join(RUN_FILE), text.as_bytes())
+}
+
+/// The commit the binary was built from, if git can tell (`unknown` otherwise), with
+/// `-dirty` when the working tree had changes.
+pub fn git_commit() -> String {
+    let dir = env!("CARGO_MANIFEST_DIR");
+    let out = |args: &[&str]| {
+        std::process::Command::new("git")
+            .arg("-C")
+            .arg(dir)
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    match out(&["rev-parse", "HEAD"]) {
+        Some(h) if !h.is_empty() => {
+            let dirty = out(&["status", "--porcelain", "--untracked-files=no"])
+                .is_some_and(|s| !s.is_empty());
+            if dirty {
+                format!("{h}-dirty")
+            } else {
+                h
+            }
+        }
+        _ => "unknown".into(),
+    }
+}
+
+/// Timings of a run, s.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Timings {
+    /// Wall time of the command that wrote the manifest.
+    pub wall_s: f64,
+    /// Backend time over all batches, including those of interrupted earlier sessions
+    /// (from the journal; batches whose journal line was lost count 0).
+    pub compute_s: f64,
+    /// Instances per second of backend time.
+    pub instances_per_s: f64,
+    /// Batches computed by this command.
+    pub batches_computed: usize,
+    /// Batches taken over from an interrupted run.
+    pub batches_resumed: usize,
+}
+
+/// Instance counts.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Counts {
+    /// Instances of the whole sweep (all shards).
+    pub total: u64,
+    /// Instances in this folder.
+    pub here: u64,
+    /// Of those, with metrics.
+    pub ok: u64,
+    /// Of those, diverged (listed in diverged.csv, excluded from every statistic).
+    pub diverged: u64,
+    /// Sample points (roads × parameter draws) and scenarios.
+    pub points: u64,
+    /// Scenarios.
+    pub scenarios: u64,
+}
+
+/// `manifest.json`: written last, so its presence marks a complete folder.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// `ridesweep`.
+    pub program: String,
+    /// Crate version.
+    pub version: String,
+    /// Git commit of the build, or `unknown`.
+    pub git_commit: String,
+    /// The random generator's name (`road::rng::GENERATOR_NAME`).
+    pub generator: String,
+    /// Master seed.
+    pub master_seed: u32,
+    /// Sampling name.
+    pub sampling: String,
+    /// See [`config_hash`].
+    pub config_hash: String,
+    /// Shards in this folder (one for a run, all of them after a merge).
+    pub shards: Vec<Shard>,
+    /// Backends that computed the instances (one per shard after a merge).
+    pub backends: Vec<BackendInfo>,
+    /// Counts.
+    pub counts: Counts,
+    /// Timings (summed over shards after a merge).
+    pub timings: Timings,
+    /// Seconds since the Unix epoch when written.
+    pub written_unix_s: u64,
+    /// The configuration as parsed.
+    pub config: Config,
+}

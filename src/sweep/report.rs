@@ -1,0 +1,348 @@
+//! `report.md`: the sweep's tables in Markdown, with its SVG figures in `plots/`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use super::output::{Derived, FinishInfo};
+use super::plots;
+use super::summary::of_scenario;
+use crate::error::Result;
+use crate::sim::metric_names;
+
+/// A number for people: 4 significant digits.
+pub fn fmt(x: f64) -> String {
+    if !x.is_finite() {
+        return if x.is_nan() {
+            "–".into()
+        } else {
+            "∞".into()
+        };
+    }
+    let a = x.abs();
+    if a != 0.0 && !(1e-3..1e5).contains(&a) {
+        format!("{x:.3e}")
+    } else {
+        let digits = if a == 0.0 {
+            0
+        } else {
+            (3 - a.log10().floor() as i32).max(0) as usize
+        };
+        format!("{x:.digits$}")
+    }
+}
+
+macro_rules! w {
+    ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };
+}
+
+/// The report text; writes its figures into `plots` (linked as `plots/…`).
+pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String> {
+    let mut s = String::new();
+    let sw = d.sw;
+    let n_div = d.records.iter().filter(|r| r.metrics.is_none()).count();
+    w!(s, "# Sweep report\n");
+    w!(s, "| | |\n|---|---|");
+    w!(
+        s,
+        "| program | ridesweep {} (commit `{}`) |",
+        env!("CARGO_PKG_VERSION"),
+        super::identity::git_commit()
+    );
+    w!(s, "| generator | {} |", crate::road::rng::GENERATOR_NAME);
+    w!(s, "| master seed | {} |", sw.seed);
+    w!(s, "| sampling | {} |", sw.sampling.name());
+    w!(
+        s,
+        "| sample points | {} (× {} scenarios = {} instances) |",
+        d.plan.points.len(),
+        d.plan.scenarios.len(),
+        d.plan.len()
+    );
+    w!(
+        s,
+        "| in this folder | {} instances, shards {} |",
+        d.records.len(),
+        info.shards
+            .iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    w!(
+        s,
+        "| diverged | {n_div} (excluded from every statistic; see below and `diverged.csv`) |"
+    );
+    for b in &info.backends {
+        w!(s, "| backend | {} on {} |", b.kind, b.device);
+    }
+    w!(
+        s,
+        "| simulated time | {} s at dt = {} s |",
+        d.cfg.simulation.duration_s,
+        d.cfg.simulation.dt_s
+    );
+    w!(
+        s,
+        "| backend time | {} s ({} instances/s) |",
+        fmt(info.compute_s),
+        fmt(if info.compute_s > 0.0 {
+            d.records.len() as f64 / info.compute_s
+        } else {
+            0.0
+        })
+    );
+    if !d.complete {
+        w!(s, "\n**This folder holds one shard.** Statistics below are of this shard only; `ridesweep merge` the shards for the sweep's.");
+    }
+
+    w!(s, "\n## Parameters\n");
+    w!(s, "Every scenario runs on the same sample points: the same road seeds (road index i has seed hash32(master seed, RoadSeed, i)) and the same sampled parameters, so differences between scenarios are not road noise.\n");
+    w!(s, "| parameter | value | unit |\n|---|---|---|");
+    for (name, spec) in &sw.params.0 {
+        w!(
+            s,
+            "| {name} | {spec} | {} |",
+            super::config::param_unit(name)
+        );
+    }
+    w!(s, "\n| scenario | controller | Γ (1/s) | α (1/s) | τ (s) | force limit (N) |\n|---|---|---|---|---|---|");
+    for sc in &d.plan.scenarios {
+        w!(
+            s,
+            "| {} | {:?} | {:?} | {:?} | {} | {} |",
+            sc.name,
+            sc.kind,
+            sc.gamma,
+            sc.alpha,
+            sc.tau,
+            fmt(sc.force_limit)
+        );
+    }
+    w!(
+        s,
+        "\n(Values set in `[sweep.params]` replace the scenario's.)"
+    );
+
+    w!(s, "\n## Summary across instances\n");
+    w!(s, "Over the finite values of the non-diverged instances; `excl.` counts the instances left out (diverged, or a non-finite value such as an unlimited FDP allowance). Full table of every metric: `summary.csv`.\n");
+    w!(s, "| metric | scenario | n | excl. | mean | std | 5 % | 50 % | 95 % |\n|---|---|---|---|---|---|---|---|---|");
+    for m in &sw.report.metrics {
+        for x in d.summaries.iter().filter(|x| !x.paired && &x.name == m) {
+            row_summary(&mut s, m, &x.scenario, x);
+        }
+    }
+    if d.plan.scenarios.len() > 1 {
+        w!(s, "\n### Paired differences on common roads\n");
+        w!(s, "Per sample point, the later scenario minus the first, on the same road and parameters.\n");
+        w!(s, "| difference | scenario | n | excl. | mean | std | 5 % | 50 % | 95 % |\n|---|---|---|---|---|---|---|---|---|");
+        for x in d.summaries.iter().filter(|x| x.paired) {
+            row_summary(&mut s, &x.name, &x.scenario, x);
+        }
+    }
+
+    w!(s, "\n## Exceedance probabilities\n");
+    w!(s, "Share of non-diverged instances, with {} % intervals ({:?}; the rule of three where the count is 0 or all).\n", sw.exceedance.level * 100.0, sw.exceedance.method);
+    let scen: Vec<&str> = d.plan.scenarios.iter().map(|x| x.name.as_str()).collect();
+    w!(
+        s,
+        "| event | {} |\n|---|{}",
+        scen.join(" | "),
+        "---|".repeat(scen.len())
+    );
+    let mut names: Vec<&str> = Vec::new();
+    for e in &d.exceedances {
+        if !names.contains(&e.name.as_str()) {
+            names.push(&e.name);
+        }
+    }
+    for n in &names {
+        let cells: Vec<String> = scen
+            .iter()
+            .map(|sc| {
+                d.exceedances
+                    .iter()
+                    .find(|e| e.name == *n && e.scenario == *sc)
+                    .and_then(|e| e.proportion.as_ref())
+                    .map(|p| {
+                        format!(
+                            "{} [{}, {}] ({}/{})",
+                            fmt(p.estimate),
+                            fmt(p.lower),
+                            fmt(p.upper),
+                            p.successes,
+                            p.trials
+                        )
+                    })
+                    .unwrap_or_else(|| "–".into())
+            })
+            .collect();
+        w!(s, "| P({n}) | {} |", cells.join(" | "));
+    }
+
+    sensitivity_section(&mut s, d, plots_dir)?;
+    super::grid_report::grid_section(&mut s, d, plots_dir)?;
+    if sw.report.paper {
+        super::paper::paper_section(&mut s, d, plots_dir)?;
+    }
+
+    w!(s, "\n## Distributions\n");
+    let names_all = metric_names();
+    for m in &sw.report.metrics {
+        let k = names_all.iter().position(|n| n == m).expect("validated");
+        let series: Vec<(String, Vec<f64>)> = d
+            .plan
+            .scenarios
+            .iter()
+            .map(|sc| {
+                let v = of_scenario(d.records, &sc.name)
+                    .iter()
+                    .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
+                    .filter(|x| x.is_finite())
+                    .collect();
+                (sc.name.clone(), v)
+            })
+            .collect();
+        let file = format!("hist_{}.svg", m.replace(['.', '[', ']'], "_"));
+        plots::histograms(
+            &plots_dir.join(&file),
+            &format!("{m} across instances"),
+            m,
+            &series,
+        )?;
+        w!(s, "![{m}](plots/{file})\n");
+    }
+
+    w!(s, "\n## Diverged instances\n");
+    if n_div == 0 {
+        w!(s, "None.");
+    } else {
+        w!(s, "Excluded from every statistic above. Listed with their parameters (all of them in `diverged.csv`).\n");
+        w!(s, "| index | scenario | road seed | C (m³) | speed (m/s) | Γ | α | τ (s) | at t (s) | message |\n|---|---|---|---|---|---|---|---|---|---|");
+        for r in d.records.iter().filter(|r| r.metrics.is_none()).take(100) {
+            let (_, t, msg) = r.divergence.clone().unwrap_or_default();
+            let seed = r.line.split(',').nth(5).unwrap_or("");
+            w!(
+                s,
+                "| {} | {} | {seed} | {} | {} | {:?} | {:?} | {} | {} | {msg} |",
+                r.index,
+                r.scenario,
+                fmt(r.c),
+                fmt(r.speed),
+                &r.control[0..3],
+                &r.control[3..6],
+                r.control[6],
+                fmt(t)
+            );
+        }
+        if n_div > 100 {
+            w!(s, "\n… and {} more in `diverged.csv`.", n_div - 100);
+        }
+    }
+    Ok(s)
+}
+
+fn row_summary(s: &mut String, name: &str, scenario: &str, x: &super::summary::MetricSummary) {
+    match &x.summary {
+        Some(m) => w!(
+            s,
+            "| {name} | {scenario} | {} | {} | {} | {} | {} | {} | {} |",
+            m.n,
+            x.excluded,
+            fmt(m.mean),
+            m.std.map(fmt).unwrap_or_else(|| "–".into()),
+            fmt(m.p05),
+            fmt(m.p50),
+            fmt(m.p95)
+        ),
+        None => w!(
+            s,
+            "| {name} | {scenario} | 0 | {} | – | – | – | – | – |",
+            x.excluded
+        ),
+    }
+}
+
+fn sensitivity_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
+    if d.plan.dims.is_empty() {
+        return Ok(());
+    }
+    w!(s, "\n## Sensitivity\n");
+    w!(s, "Spearman ρ (monotone association) and standardised regression coefficients (SRC, with the fit's R²: they describe the model only as far as R² is near 1) of each output on the swept parameters{}. Table: `sensitivity.csv`.\n",
+        if d.plan.saltelli.is_some() { "; first-order S and total ST Sobol' indices (Saltelli 2010 / Jansen estimators, 95 % bootstrap intervals). The road is an input that the design does not swap: 1 − Σ ST is roughly its share of the variance" } else { "" });
+    w!(s, "| scenario | output | parameter | ρ | SRC | R² | S [95 %] | ST [95 %] |\n|---|---|---|---|---|---|---|---|");
+    for r in &d.sensitivity.rows {
+        let idx = |x: &Option<(f64, [f64; 2])>| {
+            x.map(|(v, [a, b])| format!("{} [{}, {}]", fmt(v), fmt(a), fmt(b)))
+                .unwrap_or_else(|| "–".into())
+        };
+        w!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            r.scenario,
+            r.output,
+            r.param,
+            r.spearman.map(fmt).unwrap_or("–".into()),
+            r.src.map(fmt).unwrap_or("–".into()),
+            r.src_r2.map(fmt).unwrap_or("–".into()),
+            idx(&r.first),
+            idx(&r.total)
+        );
+    }
+    for n in &d.sensitivity.notes {
+        w!(s, "\n- {n}");
+    }
+    for sc in &d.plan.scenarios {
+        for out in &d.sw.sensitivity.outputs {
+            let rows: Vec<_> = d
+                .sensitivity
+                .rows
+                .iter()
+                .filter(|r| r.scenario == sc.name && &r.output == out)
+                .collect();
+            if rows.is_empty() {
+                continue;
+            }
+            let cats: Vec<String> = rows.iter().map(|r| r.param.clone()).collect();
+            let get = |f: &dyn Fn(&super::sensitivity::SensRow) -> Option<f64>| {
+                rows.iter()
+                    .map(|r| f(r).unwrap_or(f64::NAN))
+                    .collect::<Vec<_>>()
+            };
+            let mut series: Vec<plots::BarSeries> = vec![
+                ("Spearman ρ".into(), get(&|r| r.spearman), None),
+                ("SRC".into(), get(&|r| r.src), None),
+            ];
+            if rows.iter().any(|r| r.first.is_some()) {
+                let ci = |f: &dyn Fn(&super::sensitivity::SensRow) -> Option<(f64, [f64; 2])>| {
+                    rows.iter()
+                        .map(|r| f(r).map(|x| x.1).unwrap_or([f64::NAN; 2]))
+                        .collect::<Vec<_>>()
+                };
+                series.push((
+                    "Sobol' S".into(),
+                    get(&|r| r.first.map(|x| x.0)),
+                    Some(ci(&|r| r.first)),
+                ));
+                series.push((
+                    "Sobol' ST".into(),
+                    get(&|r| r.total.map(|x| x.0)),
+                    Some(ci(&|r| r.total)),
+                ));
+            }
+            let file = format!(
+                "sensitivity_{}_{}.svg",
+                sc.name,
+                out.replace(['.', '[', ']'], "_")
+            );
+            plots::bars(
+                &plots_dir.join(&file),
+                &format!("{out}, {}", sc.name),
+                "index / coefficient",
+                &cats,
+                &series,
+            )?;
+            w!(s, "\n![sensitivity of {out}, {}](plots/{file})", sc.name);
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,247 @@
+//! Per-scenario statistics of the instance table: summaries of every metric, exceedance
+//! probabilities with confidence intervals, and paired differences between scenarios on
+//! their common roads.
+//!
+//! Diverged instances are excluded explicitly (they have no metrics and are counted in
+//! `excluded`); a non-finite value of an otherwise finite instance (e.g. an FDP allowance
+//! of ∞ on a channel below every boundary) is excluded from that metric's mean and
+//! quantiles and counted, never averaged in.
+
+use super::config::{IntervalChoice, SweepConfig};
+use super::plan::Plan;
+use super::table::Record;
+use crate::config::Config;
+use crate::error::Result;
+use crate::sim::{metric_names, CHANNELS};
+use crate::stats::{self, IntervalMethod, Proportion, Summary};
+
+/// Summary of one metric of one scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetricSummary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Metric column (or `a: s − s0` for a paired difference).
+    pub name: String,
+    /// Whether this is a paired difference to the first scenario.
+    pub paired: bool,
+    /// Values excluded: diverged instances plus non-finite values.
+    pub excluded: usize,
+    /// The summary of the finite values (None if there are none).
+    pub summary: Option<Summary>,
+}
+
+/// One exceedance probability of one scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Exceedance {
+    /// Scenario name.
+    pub scenario: String,
+    /// What is counted, e.g. `seat.a_w > 0.315`.
+    pub name: String,
+    /// The threshold (in the quantity's unit).
+    pub threshold: f64,
+    /// The estimate and its interval.
+    pub proportion: Option<Proportion>,
+}
+
+/// The 11 occupant segments (the channels after the body and the seat).
+pub fn segments() -> Vec<&'static str> {
+    CHANNELS.iter().skip(2).map(|(n, _)| *n).collect()
+}
+
+/// Records of scenario s (by name), in index order.
+pub fn of_scenario<'a>(records: &'a [Record], name: &str) -> Vec<&'a Record> {
+    records.iter().filter(|r| r.scenario == name).collect()
+}
+
+fn summary_of(values: impl Iterator<Item = Option<f64>>) -> (usize, Option<Summary>) {
+    let mut excluded = 0;
+    let finite: Vec<f64> = values
+        .filter_map(|v| match v {
+            Some(x) if x.is_finite() => Some(x),
+            _ => {
+                excluded += 1;
+                None
+            }
+        })
+        .collect();
+    let s = if finite.is_empty() {
+        None
+    } else {
+        stats::summarize(&finite).ok()
+    };
+    (excluded, s)
+}
+
+/// Summaries of every metric per scenario, then the paired differences of the report's
+/// metrics between each later scenario and the first.
+pub fn metric_summaries(plan: &Plan, sw: &SweepConfig, records: &[Record]) -> Vec<MetricSummary> {
+    let names = metric_names();
+    let mut out = Vec::new();
+    for sc in &plan.scenarios {
+        let rs = of_scenario(records, &sc.name);
+        for (k, name) in names.iter().enumerate() {
+            let (excluded, summary) =
+                summary_of(rs.iter().map(|r| r.metrics.as_ref().map(|m| m[k])));
+            out.push(MetricSummary {
+                scenario: sc.name.clone(),
+                name: name.clone(),
+                paired: false,
+                excluded,
+                summary,
+            });
+        }
+    }
+    if plan.scenarios.len() > 1 {
+        let first = &plan.scenarios[0].name;
+        let base: std::collections::HashMap<usize, &Record> = of_scenario(records, first)
+            .into_iter()
+            .map(|r| (r.point, r))
+            .collect();
+        for sc in &plan.scenarios[1..] {
+            let rs = of_scenario(records, &sc.name);
+            for m in &sw.report.metrics {
+                let k = names.iter().position(|n| n == m).expect("validated metric");
+                let diffs = rs.iter().map(|r| {
+                    let b = base.get(&r.point)?;
+                    Some(r.metrics.as_ref()?[k] - b.metrics.as_ref()?[k])
+                });
+                let (excluded, summary) = summary_of(diffs);
+                out.push(MetricSummary {
+                    scenario: sc.name.clone(),
+                    name: format!("{m}: {} − {first}", sc.name),
+                    paired: true,
+                    excluded,
+                    summary,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// A counted event: name, threshold and the test on one instance's metrics
+/// (`None`: the value is NaN, so the instance is not a trial).
+type Event = (String, f64, Box<dyn Fn(&[f64]) -> Option<bool>>);
+
+fn events(cfg: &Config, sw: &SweepConfig) -> Vec<Event> {
+    let names = metric_names();
+    let col = |m: &str| names.iter().position(|n| n == m).expect("known metric");
+    let e = &sw.exceedance;
+    let test = |v: f64, pass: bool| if v.is_nan() { None } else { Some(pass) };
+    let mut ev: Vec<Event> = Vec::new();
+    if let Some(t) = e.comfort_a_w {
+        let k = col("seat.a_w");
+        ev.push((
+            format!("seat.a_w > {t}"),
+            t,
+            Box::new(move |m| test(m[k], m[k] > t)),
+        ));
+    }
+    if e.health_zone {
+        let k = col("seat.health_zone");
+        ev.push((
+            "seat.health_zone ≥ 1 (caution zone reached)".into(),
+            1.0,
+            Box::new(move |m| test(m[k], m[k] >= 1.0)),
+        ));
+    }
+    for &t in &e.fdp_hours {
+        for seg in segments() {
+            let k = col(&format!("{seg}.fdp_hours"));
+            ev.push((
+                format!("{seg}.fdp_hours < {t}"),
+                t,
+                Box::new(move |m| test(m[k], m[k] < t)),
+            ));
+        }
+    }
+    let corner_max =
+        |q: &str| -> Vec<usize> { (1..=4).map(|c| col(&format!("{q}_{c}.peak"))).collect() };
+    if let Some(f) = e.actuator_force.or(cfg.controller.force_limit) {
+        let ks = corner_max("actuator_force");
+        ev.push((
+            format!("max actuator_force peak ≥ {f}"),
+            f,
+            Box::new(move |m| {
+                let v = ks.iter().map(|&k| m[k]).fold(f64::NEG_INFINITY, f64::max);
+                test(v, v >= f)
+            }),
+        ));
+    }
+    if let Some(t) = e.travel {
+        let ks = corner_max("travel");
+        ev.push((
+            format!("max travel peak > {t}"),
+            t,
+            Box::new(move |m| {
+                let v = ks.iter().map(|&k| m[k]).fold(f64::NEG_INFINITY, f64::max);
+                test(v, v > t)
+            }),
+        ));
+    }
+    for x in &e.extra {
+        let k = col(&x.metric);
+        if let Some(a) = x.above {
+            ev.push((
+                format!("{} > {a}", x.metric),
+                a,
+                Box::new(move |m| test(m[k], m[k] > a)),
+            ));
+        } else if let Some(b) = x.below {
+            ev.push((
+                format!("{} < {b}", x.metric),
+                b,
+                Box::new(move |m| test(m[k], m[k] < b)),
+            ));
+        }
+    }
+    ev
+}
+
+/// The interval of `count` in `trials`: the rule of three at 0 or all, otherwise the
+/// configured method.
+pub fn interval(sw: &SweepConfig, count: u64, trials: u64) -> Result<Option<Proportion>> {
+    if trials == 0 {
+        return Ok(None);
+    }
+    let level = sw.exceedance.level;
+    let method = if count == 0 || count == trials {
+        IntervalMethod::RuleOfThree
+    } else {
+        match sw.exceedance.method {
+            IntervalChoice::Wilson => IntervalMethod::Wilson,
+            IntervalChoice::ClopperPearson => IntervalMethod::ClopperPearson,
+        }
+    };
+    Ok(Some(stats::proportion(count, trials, method, level)?))
+}
+
+/// Exceedance probabilities per scenario over its finite (non-diverged) instances.
+pub fn exceedances(
+    cfg: &Config,
+    plan: &Plan,
+    sw: &SweepConfig,
+    records: &[Record],
+) -> Result<Vec<Exceedance>> {
+    let ev = events(cfg, sw);
+    let mut out = Vec::new();
+    for sc in &plan.scenarios {
+        let rs = of_scenario(records, &sc.name);
+        for (name, threshold, test) in &ev {
+            let (mut count, mut trials) = (0u64, 0u64);
+            for m in rs.iter().filter_map(|r| r.metrics.as_ref()) {
+                if let Some(hit) = test(m) {
+                    trials += 1;
+                    count += hit as u64;
+                }
+            }
+            out.push(Exceedance {
+                scenario: sc.name.clone(),
+                name: name.clone(),
+                threshold: *threshold,
+                proportion: interval(sw, count, trials)?,
+            });
+        }
+    }
+    Ok(out)
+}

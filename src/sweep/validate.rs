@@ -1,0 +1,309 @@
+//! Checks of a `[sweep]` section against the rest of the file, before anything runs.
+//! Every error names its dotted key, so that [`super::load`] can add the file and line.
+
+use std::collections::BTreeSet;
+
+use super::config::{ParamSpec, Sampling, SweepConfig};
+use crate::config::{Config, ControllerKind};
+use crate::error::{Error, Result};
+use crate::road::spectrum::c_of_class;
+use crate::sim::metric_names;
+use crate::stats::{MAX_RANDOM_DIM, MAX_SALTELLI_DIM, MAX_SOBOL_DIM};
+
+/// The domain of a parameter: (lowest allowed, whether the lowest is excluded).
+fn domain(name: &str) -> (f64, bool) {
+    match name {
+        // C = 0 is a smooth road (allowed); speed, τ and the force limit must be > 0.
+        "c" => (0.0, false),
+        "speed" | "tau" | "force_limit" => (0.0, true),
+        _ => (0.0, false),
+    }
+}
+
+/// Checks one value of parameter `name` against its domain.
+pub fn check_value(key: &str, name: &str, v: f64) -> Result<()> {
+    let (lo, open) = domain(name);
+    if !v.is_finite() || v < lo || (open && v == lo) {
+        let rel = if open { ">" } else { "≥" };
+        return Err(Error::param(
+            key,
+            format!("value {v} is outside the parameter's domain (must be finite and {rel} {lo})"),
+        ));
+    }
+    Ok(())
+}
+
+/// The canonical dimension order of the swept parameters (see `PARAM_NAMES`).
+pub fn swept_names(sw: &SweepConfig) -> Vec<String> {
+    super::config::PARAM_NAMES
+        .iter()
+        .filter(|n| sw.params.0.get(**n).is_some_and(ParamSpec::is_swept))
+        .map(|n| n.to_string())
+        .collect()
+}
+
+fn check_spec(cfg: &Config, name: &str, spec: &ParamSpec, sampling: Sampling) -> Result<()> {
+    let key = format!("sweep.params.{name}");
+    let stats_err = |e: crate::stats::StatsError| Error::param(&key, e.to_string());
+    match spec {
+        ParamSpec::Fixed(v) => check_value(&key, name, *v),
+        ParamSpec::Uniform { lo, hi, levels } | ParamSpec::LogUniform { lo, hi, levels } => {
+            let t = match spec {
+                ParamSpec::Uniform { .. } => crate::stats::Transform::Uniform { lo: *lo, hi: *hi },
+                _ => crate::stats::Transform::LogUniform { lo: *lo, hi: *hi },
+            };
+            t.validate().map_err(stats_err)?;
+            check_value(&format!("{key}.lo"), name, *lo)?;
+            check_value(&format!("{key}.hi"), name, *hi)?;
+            if sampling == Sampling::Grid && levels.is_none() {
+                return Err(Error::param(
+                    &key,
+                    "grid sampling needs `levels = L` for a range (L values from lo to hi)",
+                ));
+            }
+            if sampling != Sampling::Grid && levels.is_some() {
+                return Err(Error::param(
+                    format!("{key}.levels"),
+                    format!(
+                        "`levels` only applies to grid sampling, not `{}`",
+                        sampling.name()
+                    ),
+                ));
+            }
+            Ok(())
+        }
+        ParamSpec::Normal { mean, std } => {
+            crate::stats::Transform::Normal {
+                mean: *mean,
+                std: *std,
+            }
+            .validate()
+            .map_err(stats_err)?;
+            if sampling == Sampling::Grid {
+                return Err(Error::param(
+                    &key,
+                    "a normal distribution has no ends to put grid levels at; use a uniform \
+                     range with `levels` or a `list`",
+                ));
+            }
+            Ok(())
+        }
+        ParamSpec::List(v) => {
+            if v.is_empty() {
+                return Err(Error::param(&key, "empty list"));
+            }
+            v.iter().try_for_each(|&x| check_value(&key, name, x))
+        }
+        ParamSpec::Classes(v) => {
+            if name != "c" {
+                return Err(Error::param(&key, "ISO 8608 classes apply to `c` only"));
+            }
+            if v.is_empty() {
+                return Err(Error::param(&key, "empty class list"));
+            }
+            for class in v {
+                c_of_class(class, cfg.road.w).map_err(|e| Error::param(&key, e.to_string()))?;
+            }
+            Ok(())
+        }
+    }
+}
+
+/// Checks the sweep section `sw` of config `cfg`.
+pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
+    match (sw.sampling, sw.instances) {
+        (Sampling::Grid, _) => {}
+        (_, None) => {
+            return Err(Error::param(
+                "sweep.instances",
+                "missing: how many sample points (roads) to run",
+            ))
+        }
+        _ => {}
+    }
+    if let Some(n) = sw.instances {
+        if n == 0 {
+            return Err(Error::param(
+                "sweep.instances",
+                "zero instances: a sweep needs at least one",
+            ));
+        }
+        if n > u32::MAX as u64 / 64 {
+            return Err(Error::param(
+                "sweep.instances",
+                format!("{n} is more than the generator's counters can index"),
+            ));
+        }
+        if sw.sampling == Sampling::Saltelli && n < 2 {
+            return Err(Error::param(
+                "sweep.instances",
+                "saltelli needs a base size of at least 2",
+            ));
+        }
+    }
+    if sw.batch == 0 {
+        return Err(Error::param("sweep.batch", "must be ≥ 1"));
+    }
+    for (g, parts) in [("gamma", "gamma[0]"), ("alpha", "alpha[0]")] {
+        let indexed = (0..3).any(|i| sw.params.0.contains_key(&format!("{g}[{i}]")));
+        if sw.params.0.contains_key(g) && indexed {
+            return Err(Error::param(
+                format!("sweep.params.{g}"),
+                format!("`{g}` sets all three gains; it cannot be combined with `{parts}`…"),
+            ));
+        }
+    }
+    for (name, spec) in &sw.params.0 {
+        check_spec(cfg, name, spec, sw.sampling)?;
+    }
+    let d = swept_names(sw).len();
+    let (max, what) = match sw.sampling {
+        Sampling::Random | Sampling::LatinHypercube => (MAX_RANDOM_DIM, "random/latin_hypercube"),
+        Sampling::Sobol => (MAX_SOBOL_DIM, "sobol"),
+        Sampling::Saltelli => (MAX_SALTELLI_DIM, "saltelli"),
+        Sampling::Grid => (usize::MAX, "grid"),
+    };
+    if d > max {
+        return Err(Error::param(
+            "sweep.params",
+            format!("{d} swept parameters; {what} sampling supports at most {max}"),
+        ));
+    }
+    if sw.sampling == Sampling::Saltelli && d == 0 {
+        return Err(Error::param(
+            "sweep.sampling",
+            "saltelli needs at least one swept parameter to have indices of",
+        ));
+    }
+    if sw.sampling == Sampling::Grid {
+        let cells = super::plan::grid_levels(sw)?.iter().product::<usize>() as u64;
+        if let Some(n) = sw.instances {
+            if n % cells != 0 {
+                return Err(Error::param(
+                    "sweep.instances",
+                    format!("grid sampling: {n} is not a multiple of the {cells} grid cells"),
+                ));
+            }
+        }
+    }
+
+    let mut names = BTreeSet::new();
+    for (k, s) in sw.scenario.iter().enumerate() {
+        let key = format!("sweep.scenario[{k}]");
+        if s.name.is_empty()
+            || !s
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        {
+            return Err(Error::param(
+                format!("{key}.name"),
+                format!("`{}`: use letters, digits, `_` or `-`", s.name),
+            ));
+        }
+        if !names.insert(s.name.clone()) {
+            return Err(Error::param(
+                format!("{key}.name"),
+                format!("scenario `{}` named twice", s.name),
+            ));
+        }
+        let overrides = [
+            ("gamma", s.gamma.is_some()),
+            ("alpha", s.alpha.is_some()),
+            ("tau", s.tau.is_some()),
+            ("force_limit", s.force_limit.is_some()),
+        ];
+        for (field, set) in overrides {
+            let swept = sw.params.0.keys().any(|p| p.starts_with(field));
+            if set && swept {
+                return Err(Error::param(
+                    format!("{key}.{field}"),
+                    format!(
+                        "scenario `{}` sets `{field}`, which [sweep.params] also sets; keep one",
+                        s.name
+                    ),
+                ));
+            }
+        }
+        for (field, v) in [("gamma", s.gamma), ("alpha", s.alpha)] {
+            for x in v.into_iter().flatten() {
+                check_value(&format!("{key}.{field}"), field, x)?;
+            }
+        }
+        if let Some(t) = s.tau {
+            check_value(&format!("{key}.tau"), "tau", t)?;
+        }
+        if let Some(f) = s.force_limit {
+            check_value(&format!("{key}.force_limit"), "force_limit", f)?;
+        }
+        let kind = s.controller.unwrap_or(cfg.controller.kind);
+        let tau = s.tau.unwrap_or(cfg.controller.tau);
+        if kind == ControllerKind::SlidingMode && tau <= 0.0 && !sw.params.0.contains_key("tau") {
+            return Err(Error::param(
+                format!("{key}.tau"),
+                "the sliding-mode controller needs τ > 0",
+            ));
+        }
+    }
+
+    let metrics = metric_names();
+    let known = |key: &str, m: &str| -> Result<()> {
+        if metrics.iter().any(|n| n == m) {
+            Ok(())
+        } else {
+            Err(Error::param(
+                key,
+                format!("unknown metric column `{m}` (e.g. seat.a_w, pelvis.fdp_hours)"),
+            ))
+        }
+    };
+    let e = &sw.exceedance;
+    if !(e.level > 0.0 && e.level < 1.0) {
+        return Err(Error::param(
+            "sweep.exceedance.level",
+            format!("{} is not in (0, 1)", e.level),
+        ));
+    }
+    for (k, v) in [
+        ("comfort_a_w", e.comfort_a_w),
+        ("actuator_force", e.actuator_force),
+        ("travel", e.travel),
+    ] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::param(
+                    format!("sweep.exceedance.{k}"),
+                    format!("threshold {v} must be finite and > 0"),
+                ));
+            }
+        }
+    }
+    for &t in &e.fdp_hours {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(Error::param(
+                "sweep.exceedance.fdp_hours",
+                format!("exposure time {t} h must be finite and > 0"),
+            ));
+        }
+    }
+    for (k, x) in e.extra.iter().enumerate() {
+        let key = format!("sweep.exceedance.extra[{k}]");
+        known(&key, &x.metric)?;
+        if x.above.is_some() == x.below.is_some() {
+            return Err(Error::param(key, "give exactly one of `above` and `below`"));
+        }
+    }
+    for m in &sw.sensitivity.outputs {
+        known("sweep.sensitivity.outputs", m)?;
+    }
+    if sw.sampling == Sampling::Saltelli && sw.sensitivity.resamples < 100 {
+        return Err(Error::param(
+            "sweep.sensitivity.resamples",
+            "at least 100 bootstrap resamples are needed for percentile intervals",
+        ));
+    }
+    for m in &sw.report.metrics {
+        known("sweep.report.metrics", m)?;
+    }
+    Ok(())
+}
