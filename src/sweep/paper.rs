@@ -184,7 +184,7 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
     for sc in [passive, smc].into_iter().flatten() {
         series.push((sc.name.clone(), Vec::new()));
     }
-    let mut reference = Vec::new();
+    let mut reference = vec![Vec::new(); series.len()];
     for seg in &segs {
         let (pp, pc) = paper_hours(seg);
         let k = col(&format!("{seg}.fdp_hours"));
@@ -221,11 +221,17 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
         }
         w!(s, "| {seg} | {} |", cells.join(" | "));
         cats.push(seg.replace('_', " "));
-        reference.push(Some((pp.0.max(0.05), pp.1)));
+        let mut r = 0;
+        for (sc, paper) in [(passive, pp), (smc, pc)] {
+            if sc.is_some() {
+                reference[r].push(Some((paper.0.max(0.05), paper.1)));
+                r += 1;
+            }
+        }
     }
     plots::ranges(
         &plots_dir.join("fdp_hours.svg"),
-        "Allowed exposure (FDP), 5–50–95 % across roads; grey: paper, passive",
+        "Allowed exposure (FDP): 5–50–95 % across roads; light bands: the paper's statements",
         "hours",
         &cats,
         &series,

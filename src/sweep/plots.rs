@@ -79,6 +79,7 @@ pub fn histograms(
         .map_err(&e)?;
     chart
         .configure_mesh()
+        .light_line_style(WHITE)
         .x_desc(x_label)
         .y_desc("instances")
         .draw()
@@ -141,16 +142,9 @@ pub fn bars(
         .map_err(&e)?;
     chart
         .configure_mesh()
+        .light_line_style(WHITE)
         .disable_x_mesh()
-        .x_labels(n)
-        .x_label_formatter(&|x| {
-            let i = x.floor() as usize;
-            if (x - i as f64 - 0.5).abs() < 0.26 {
-                cats.get(i).cloned().unwrap_or_default()
-            } else {
-                String::new()
-            }
-        })
+        .x_labels(0)
         .y_desc(y_label)
         .draw()
         .map_err(&e)?;
@@ -187,6 +181,16 @@ pub fn bars(
             vec![(0.0, 0.0), (n as f64, 0.0)],
             BLACK,
         )))
+        .map_err(&e)?;
+    // Category names under their groups (a float axis has no ticks at the centres).
+    chart
+        .draw_series(cats.iter().enumerate().map(|(i, c)| {
+            Text::new(
+                c.clone(),
+                (i as f64 + 0.1, lo - 0.6 * pad),
+                ("sans-serif", 13),
+            )
+        }))
         .map_err(&e)?;
     chart
         .configure_series_labels()
@@ -225,6 +229,7 @@ pub fn heatmap(
         .map_err(&e)?;
     chart
         .configure_mesh()
+        .light_line_style(WHITE)
         .disable_mesh()
         .x_labels(nc * 2 + 1)
         .y_labels(nr * 2 + 1)
@@ -354,6 +359,7 @@ fn panel(
         .build_cartesian_2d((f0..f1).log_scale(), (lo..hi).log_scale())?;
     chart
         .configure_mesh()
+        .light_line_style(WHITE)
         .x_desc("Hz")
         .y_desc("rms m/s²")
         .x_label_formatter(&|x| format!("{x:.0}"))
@@ -396,20 +402,27 @@ fn panel(
 }
 
 /// Horizontal ranges per category: per series the (5 %, 50 %, 95 %) values on a log axis,
-/// with optional reference intervals (e.g. the paper's statements) drawn as grey boxes.
+/// with optional reference intervals per series (e.g. the paper's statements) drawn as
+/// light bands behind the series' lines.
 pub fn ranges(
     path: &Path,
     title: &str,
     x_label: &str,
     categories: &[String],
     series: &[(String, Vec<[f64; 3]>)],
-    reference: &[Option<(f64, f64)>],
+    reference: &[Vec<Option<(f64, f64)>>],
 ) -> Result<()> {
     let e = err(path);
     let vals = series
         .iter()
         .flat_map(|(_, v)| v.iter().flat_map(|q| q.iter().copied()))
-        .chain(reference.iter().flatten().flat_map(|(a, b)| [*a, *b]))
+        .chain(
+            reference
+                .iter()
+                .flatten()
+                .flatten()
+                .flat_map(|(a, b)| [*a, b.min(1e3)]),
+        )
         .filter(|v| *v > 0.0);
     let (lo, hi) = finite_range(vals).unwrap_or((0.1, 100.0));
     let n = categories.len().max(1);
@@ -425,23 +438,34 @@ pub fn ranges(
         .map_err(&e)?;
     chart
         .configure_mesh()
+        .light_line_style(WHITE)
         .y_labels(2 * n + 1)
         .y_label_formatter(&|y| label_at(&cats, *y))
         .x_desc(x_label)
         .draw()
         .map_err(&e)?;
-    for (i, r) in reference.iter().enumerate() {
-        if let Some((a, b)) = r {
-            let y = i as f64;
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(a.max(lo * 0.7), y + 0.1), (b.min(hi * 1.4), y + 0.9)],
-                    RGBColor(220, 220, 220).filled(),
-                )))
-                .map_err(&e)?;
+    let k = series.len().max(1) as f64;
+    for (s, refs) in reference.iter().enumerate() {
+        let c = colour(s);
+        // The series' colour, much lighter: its reference band sits behind its line.
+        let light = RGBColor(
+            255 - (255 - c.0) / 4,
+            255 - (255 - c.1) / 4,
+            255 - (255 - c.2) / 4,
+        );
+        for (i, r) in refs.iter().enumerate() {
+            if let Some((a, b)) = r {
+                let y = i as f64 + (s as f64 + 1.0) / (k + 1.0);
+                let h = 0.4 / (k + 1.0);
+                chart
+                    .draw_series(std::iter::once(Rectangle::new(
+                        [(a.max(lo * 0.7), y - h), (b.min(hi * 1.4), y + h)],
+                        light.filled(),
+                    )))
+                    .map_err(&e)?;
+            }
         }
     }
-    let k = series.len().max(1) as f64;
     for (s, (name, v)) in series.iter().enumerate() {
         let col = colour(s);
         let y = |i: usize| i as f64 + (s as f64 + 1.0) / (k + 1.0);
