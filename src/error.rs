@@ -36,8 +36,8 @@ pub enum Error {
     /// No GPU adapter, a lost device, a validation error, a cut-short kernel…
     #[error("GPU: {0}")]
     Gpu(String),
-    /// Filesystem trouble.
-    #[error("{path}: {source}")]
+    /// Filesystem trouble (the cause follows in the error chain).
+    #[error("{}", path.display())]
     Io {
         path: PathBuf,
         #[source]

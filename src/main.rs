@@ -1,1 +1,5 @@
-fn main(){}
+//! The `ridesweep` binary: see `ridesweep --help`.
+
+fn main() -> std::process::ExitCode {
+    ridesweep::cli::main_entry()
+}

@@ -1,1 +1,7 @@
-//! (being written)
+//! The command-line interface: one file per subcommand.
+
+pub mod app;
+pub mod common;
+pub mod simulate_cmd;
+
+pub use app::{main_entry, Cli, Command};

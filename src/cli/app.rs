@@ -1,0 +1,46 @@
+//! The command line: subcommands and the error boundary (errors are printed, never a
+//! panic backtrace).
+
+use clap::{Parser, Subcommand};
+
+use super::simulate_cmd::{self, SimulateArgs};
+
+/// ridesweep — how road vibration reaches a seated driver, and for how long they may ride.
+///
+/// Monte Carlo sweeps of a 7-DOF nonlinear vehicle with a seat and an 11-DOF seated occupant
+/// (Qassem et al.), driven by random-plus-harmonic roads, passive or with a sliding-mode
+/// active suspension; integrated on the GPU (WGSL via wgpu) or the f64 CPU reference path,
+/// judged by ISO 2631.
+///
+/// Start with `ridesweep modes configs/paper.toml` (what the model is), then
+/// `ridesweep simulate configs/paper.toml` (one ride), then `ridesweep run
+/// configs/study_paper.toml` (the Monte Carlo study).
+#[derive(Parser, Debug)]
+#[command(name = "ridesweep", version, about, long_about, verbatim_doc_comment)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// One instance: time histories to CSV and rms per channel.
+    Simulate(SimulateArgs),
+}
+
+/// Parses the command line and runs it; returns the process exit code.
+pub fn main_entry() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Simulate(a) => simulate_cmd::run(a),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            std::process::ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,113 @@
+//! `ridesweep simulate CONFIG`: one instance, its time histories to CSV, rms per channel.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Context;
+
+use crate::config::load_config;
+use crate::model::DOF_NAMES;
+use crate::sim::{integrate_instance, road_grid, Scenario, CHANNELS};
+
+use super::common::ControllerChoice;
+
+/// Simulate one instance of a configuration and write its time histories.
+#[derive(clap::Args, Debug)]
+pub struct SimulateArgs {
+    /// Configuration file (TOML), e.g. configs/paper.toml.
+    pub config: PathBuf,
+    /// Road seed (rs-hash32 seed of the road's random phases).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u32,
+    /// Output folder: `history.csv` is written there.
+    #[arg(long, default_value = "results/simulate")]
+    pub out: PathBuf,
+    /// Controller: as in the config, or override it.
+    #[arg(long, value_enum, default_value_t = ControllerChoice::Config)]
+    pub controller: ControllerChoice,
+    /// Write every N-th step only (1 = every step).
+    #[arg(long, default_value_t = 4)]
+    pub every: u64,
+}
+
+/// Runs the command.
+pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
+    let cfg = load_config(&args.config)?;
+    let scn = Scenario::new(cfg)?;
+    let mut p = scn.base_instance(args.seed)?;
+    args.controller.apply(&mut p.control);
+    scn.check_step(&p.control)?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let path = args.out.join("history.csv");
+    let tmp = args.out.join(".history.csv.partial");
+    let file = std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+    let mut w = std::io::BufWriter::new(file);
+    let mut header = vec!["t".to_string()];
+    header.extend((1..=4).map(|c| format!("road_{c}")));
+    header.extend(DOF_NAMES.iter().map(|n| format!("acc_{n}")));
+    for q in ["travel", "tyre_force", "actuator_force"] {
+        header.extend((1..=4).map(|c| format!("{q}_{c}")));
+    }
+    writeln!(w, "{}", header.join(","))?;
+
+    let grid = road_grid(&scn, &p);
+    let t0 = scn.metrics_start(p.speed);
+    let mut sum_sq = vec![0.0; DOF_NAMES.len()];
+    let mut n = 0u64;
+    let every = args.every.max(1);
+    let mut io_err = None;
+    integrate_instance(&scn, &p, &grid, 0, |s| {
+        if s.t >= t0 {
+            for (d, acc) in sum_sq.iter_mut().enumerate() {
+                *acc += s.accel(d).powi(2);
+            }
+            n += 1;
+        }
+        if s.step % every == 0 && io_err.is_none() {
+            let mut row = format!("{:.6}", s.t);
+            for v in s.road.iter() {
+                row.push_str(&format!(",{v:.6e}"));
+            }
+            for d in 0..DOF_NAMES.len() {
+                row.push_str(&format!(",{:.6e}", s.accel(d)));
+            }
+            for q in [&s.extras.travel, &s.extras.tyre_force, &s.extras.actuator] {
+                for v in q.iter() {
+                    row.push_str(&format!(",{v:.6e}"));
+                }
+            }
+            if let Err(e) = writeln!(w, "{row}") {
+                io_err = Some(e);
+            }
+        }
+    })?;
+    if let Some(e) = io_err {
+        return Err(e).with_context(|| format!("writing {}", tmp.display()));
+    }
+    w.flush()?;
+    drop(w);
+    std::fs::rename(&tmp, &path)?;
+
+    println!(
+        "{} — road seed {}, C = {:.4e} m³, V = {} m/s, {} controller, {} steps of {} s",
+        args.config.display(),
+        p.road_seed,
+        p.c,
+        p.speed,
+        if p.control.active { "sliding-mode" } else { "passive" },
+        scn.steps,
+        scn.dt
+    );
+    println!("rms over t ≥ {t0:.3} s ({n} samples):");
+    for (name, dof) in CHANNELS {
+        println!("  {name:<16} {:>12.5} m/s²", (sum_sq[dof] / n.max(1) as f64).sqrt());
+    }
+    for (d, name) in DOF_NAMES.iter().enumerate() {
+        if !CHANNELS.iter().any(|(_, c)| *c == d) {
+            let unit = if d == 1 || d == 2 { "rad/s²" } else { "m/s²" };
+            println!("  {name:<16} {:>12.5} {unit}", (sum_sq[d] / n.max(1) as f64).sqrt());
+        }
+    }
+    println!("time histories: {}", path.display());
+    Ok(())
+}
