@@ -5,7 +5,12 @@ mod common;
 use common::{edited_paper_toml, ridesweep};
 
 fn fails_with(path: &std::path::Path, needles: &[&str]) {
-    let out = ridesweep(&["simulate", path.to_str().unwrap(), "--out", "/tmp/ridesweep-test-never"]);
+    let out = ridesweep(&[
+        "simulate",
+        path.to_str().unwrap(),
+        "--out",
+        "/tmp/ridesweep-test-never",
+    ]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "succeeded on bad input");
     assert_eq!(out.status.code(), Some(2), "exit code; stderr: {err}");
@@ -32,14 +37,24 @@ fn unknown_key_is_named_with_its_line() {
 fn negative_mass_zero_stiffness_and_nan_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let cases: [(&str, &str, &str, &[&str]); 3] = [
-        ("m5 = ", "m5 = -1108.64", "neg.toml", &["model.m5", "must be > 0", "line 5"]),
+        (
+            "m5 = ",
+            "m5 = -1108.64",
+            "neg.toml",
+            &["model.m5", "must be > 0", "line 5"],
+        ),
         (
             "k_tyre = ",
             "k_tyre = [211180.0, 0.0, 211180.0, 211180.0]",
             "zero.toml",
             &["model.k_tyre[1]", "must be > 0"],
         ),
-        ("k_seat = ", "k_seat = nan", "nan.toml", &["model.k_seat", "not a finite number"]),
+        (
+            "k_seat = ",
+            "k_seat = nan",
+            "nan.toml",
+            &["model.k_seat", "not a finite number"],
+        ),
     ];
     for (prefix, replacement, name, needles) in cases {
         let p = edited_paper_toml(dir.path(), name, |l| {
@@ -88,7 +103,11 @@ fn simulate_writes_histories_and_prints_rms() {
         "--every",
         "40",
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8_lossy(&out.stdout);
     let pelvis: f64 = text
         .lines()

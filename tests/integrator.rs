@@ -123,7 +123,11 @@ fn passive_free_response_decays() {
     for window in 0..4 {
         rk.integrate(&ode, window as f64 * 5.0, 2.5e-4, 20_000, &mut x);
         let e = energy(&x);
-        println!("after {} s: energy proxy {:.3e} (start {e0:.3e})", (window + 1) * 5, e);
+        println!(
+            "after {} s: energy proxy {:.3e} (start {e0:.3e})",
+            (window + 1) * 5,
+            e
+        );
         assert!(e < last, "energy proxy grew");
         last = e;
     }

@@ -10,11 +10,19 @@ use ridesweep::sim::{integrate_instance, road_grid};
 fn corner_distribution_returns_the_body_forces_exactly() {
     let (a, b, c, d) = (1.945, 2.115, 0.58, 1.16);
     let arms = ridesweep::model::description::corner_arms(a, b, c, d);
-    for u in [[1000.0, 0.0, 0.0], [0.0, 500.0, 0.0], [0.0, 0.0, 250.0], [-812.5, 77.0, 13.25]] {
+    for u in [
+        [1000.0, 0.0, 0.0],
+        [0.0, 500.0, 0.0],
+        [0.0, 0.0, 250.0],
+        [-812.5, 77.0, 13.25],
+    ] {
         let corners = distribute(a, b, c, d, u);
         let back = collect(&arms, &corners);
         for i in 0..3 {
-            assert!((back[i] - u[i]).abs() < 1e-12 * (1.0 + u[i].abs()), "{u:?} → {back:?}");
+            assert!(
+                (back[i] - u[i]).abs() < 1e-12 * (1.0 + u[i].abs()),
+                "{u:?} → {back:?}"
+            );
         }
         // The paper's split keeps the rear pair in the ratio d : c.
         assert!((corners[2] * c - corners[3] * d).abs() < 1e-9);
@@ -47,7 +55,14 @@ fn static_rhs_is_zero_and_a_bounce_displacement_pushes_back() {
     let scn = common::scenario_with(|_| {});
     let ctrl = scn.base_control();
     let mut dx = [0.0; N_STATE];
-    rhs(&scn.model, &ctrl, &[0.0; N_STATE], &[0.0; 4], &[0.0; 4], &mut dx);
+    rhs(
+        &scn.model,
+        &ctrl,
+        &[0.0; N_STATE],
+        &[0.0; 4],
+        &[0.0; 4],
+        &mut dx,
+    );
     assert!(dx.iter().all(|&v| v == 0.0));
     let mut x = [0.0; N_STATE];
     x[0] = 0.01;

@@ -92,18 +92,27 @@ fn random_part_psd_follows_c_omega_to_the_minus_w() {
 #[test]
 fn same_seed_same_road_other_seed_other_road() {
     let road = paper_road(0.1);
-    let (a, b, c) = (road.phase_table(5), road.phase_table(5), road.phase_table(6));
+    let (a, b, c) = (
+        road.phase_table(5),
+        road.phase_table(5),
+        road.phase_table(6),
+    );
     assert_eq!(a, b);
     let h = |t, l| road.height_exact(t, 1e-6, 0, l);
     assert_eq!(h(&a, 12.3), h(&b, 12.3));
     assert!((h(&a, 12.3) - h(&c, 12.3)).abs() > 1e-6);
     // Independent tracks differ; identical tracks coincide.
-    assert!((road.height_exact(&a, 1e-6, 0, 7.0) - road.height_exact(&a, 1e-6, 1, 7.0)).abs() > 1e-6);
+    assert!(
+        (road.height_exact(&a, 1e-6, 0, 7.0) - road.height_exact(&a, 1e-6, 1, 7.0)).abs() > 1e-6
+    );
     let mut cfg = common::paper_config();
     cfg.road.tracks = ridesweep::config::TrackRelation::Identical;
     let same = RoadModel::from_config(&cfg.road).unwrap();
     let t = same.phase_table(5);
-    assert_eq!(same.height_exact(&t, 1e-6, 0, 7.0), same.height_exact(&t, 1e-6, 1, 7.0));
+    assert_eq!(
+        same.height_exact(&t, 1e-6, 0, 7.0),
+        same.height_exact(&t, 1e-6, 1, 7.0)
+    );
 }
 
 #[test]

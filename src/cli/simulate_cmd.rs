@@ -37,10 +37,12 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let mut p = scn.base_instance(args.seed)?;
     args.controller.apply(&mut p.control);
     scn.check_step(&p.control)?;
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
     let path = args.out.join("history.csv");
     let tmp = args.out.join(".history.csv.partial");
-    let file = std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+    let file =
+        std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
     let mut w = std::io::BufWriter::new(file);
     let mut header = vec!["t".to_string()];
     header.extend((1..=4).map(|c| format!("road_{c}")));
@@ -94,18 +96,28 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         p.road_seed,
         p.c,
         p.speed,
-        if p.control.active { "sliding-mode" } else { "passive" },
+        if p.control.active {
+            "sliding-mode"
+        } else {
+            "passive"
+        },
         scn.steps,
         scn.dt
     );
     println!("rms over t ≥ {t0:.3} s ({n} samples):");
     for (name, dof) in CHANNELS {
-        println!("  {name:<16} {:>12.5} m/s²", (sum_sq[dof] / n.max(1) as f64).sqrt());
+        println!(
+            "  {name:<16} {:>12.5} m/s²",
+            (sum_sq[dof] / n.max(1) as f64).sqrt()
+        );
     }
     for (d, name) in DOF_NAMES.iter().enumerate() {
         if !CHANNELS.iter().any(|(_, c)| *c == d) {
             let unit = if d == 1 || d == 2 { "rad/s²" } else { "m/s²" };
-            println!("  {name:<16} {:>12.5} {unit}", (sum_sq[d] / n.max(1) as f64).sqrt());
+            println!(
+                "  {name:<16} {:>12.5} {unit}",
+                (sum_sq[d] / n.max(1) as f64).sqrt()
+            );
         }
     }
     println!("time histories: {}", path.display());

@@ -53,7 +53,12 @@ pub fn parse_config(text: &str, file: &Path) -> Result<Config> {
             Some(span) => {
                 let section = section_at(text, span.start);
                 let token = text[span.clone()].trim().trim_matches('"').to_string();
-                let token = token.split(['=', '\n']).next().unwrap_or("").trim().to_string();
+                let token = token
+                    .split(['=', '\n'])
+                    .next()
+                    .unwrap_or("")
+                    .trim()
+                    .to_string();
                 let key = if section.is_empty() {
                     token
                 } else if token.is_empty() || token.starts_with('[') {
@@ -157,7 +162,10 @@ pub fn validate(cfg: &Config) -> Result<()> {
     let r = &cfg.road;
     match (r.c, &r.class) {
         (Some(_), Some(_)) => {
-            return Err(Error::param("road.c", "give either `c` or `class`, not both"))
+            return Err(Error::param(
+                "road.c",
+                "give either `c` or `class`, not both",
+            ))
         }
         (None, None) => {
             return Err(Error::param(
@@ -173,7 +181,10 @@ pub fn validate(cfg: &Config) -> Result<()> {
     positive("road.w", r.w)?;
     finite("road.q", r.q)?;
     if !(0.0..1.0).contains(&r.q) {
-        return Err(Error::param("road.q", format!("must lie in [0, 1), got {}", r.q)));
+        return Err(Error::param(
+            "road.q",
+            format!("must lie in [0, 1), got {}", r.q),
+        ));
     }
     positive("road.l_min", r.l_min)?;
     positive("road.l_max", r.l_max)?;
@@ -233,7 +244,10 @@ pub fn validate(cfg: &Config) -> Result<()> {
         }
     }
     if s.duration_s / s.dt_s > 1e9 {
-        return Err(Error::param("simulation.dt_s", "more than 1e9 steps: refused"));
+        return Err(Error::param(
+            "simulation.dt_s",
+            "more than 1e9 steps: refused",
+        ));
     }
     Ok(())
 }

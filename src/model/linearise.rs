@@ -26,7 +26,11 @@ pub struct LinearModel {
 /// Linearises the model at rest. For the passive model the controller states are dropped
 /// (they are identically zero there), leaving the 38 mechanical states.
 pub fn linearise(desc: &ModelDescription, ctrl: &ControlParams) -> LinearModel {
-    let n = if ctrl.active { N_STATE } else { 2 * super::N_DOF };
+    let n = if ctrl.active {
+        N_STATE
+    } else {
+        2 * super::N_DOF
+    };
     let h = 1e-6;
     let eval = |x: &[f64; N_STATE], z: &[f64; 4], zd: &[f64; 4]| {
         let mut d = [0.0; N_STATE];
@@ -39,7 +43,10 @@ pub fn linearise(desc: &ModelDescription, ctrl: &ControlParams) -> LinearModel {
         let (mut xp, mut xm) = (zero, zero);
         xp[j] = h;
         xm[j] = -h;
-        let (fp, fm) = (eval(&xp, &[0.0; 4], &[0.0; 4]), eval(&xm, &[0.0; 4], &[0.0; 4]));
+        let (fp, fm) = (
+            eval(&xp, &[0.0; 4], &[0.0; 4]),
+            eval(&xm, &[0.0; 4], &[0.0; 4]),
+        );
         for i in 0..n {
             a[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
         }

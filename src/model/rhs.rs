@@ -1,7 +1,9 @@
 //! The CPU (f64) right-hand side, evaluated directly from the [`ModelDescription`] data.
 
 use super::controller::{control_forces, ControlParams};
-use super::description::{ModelDescription, Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL, N_DOF, N_STATE};
+use super::description::{
+    ModelDescription, Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL, N_DOF, N_STATE,
+};
 
 /// Kinematic context of one evaluation: the body's sines and cosines, computed once.
 #[derive(Clone, Copy, Debug)]

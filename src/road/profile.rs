@@ -164,7 +164,8 @@ impl RoadModel {
         let s = l / self.dx;
         let mut h0 = 0.0;
         for ((h, &inc), &p0) in self.harmonics.iter().zip(&table.inc).zip(phi0) {
-            h0 += h.unit_amplitude * (phase_angle(p0) + inc as f64 / TURN * std::f64::consts::TAU * s).cos();
+            h0 += h.unit_amplitude
+                * (phase_angle(p0) + inc as f64 / TURN * std::f64::consts::TAU * s).cos();
         }
         let h1 = (phase_angle(table.phi0_h1)
             + table.inc_h1 as f64 / TURN * std::f64::consts::TAU * s)

@@ -63,8 +63,16 @@ pub fn unit_from_bits(h: u32) -> f64 {
 #[inline]
 pub fn uniform_f64_hi(seed: u32, stream: u32, counter: u64) -> f64 {
     let c = counter.wrapping_mul(2);
-    let hi = hash32(seed, stream, c as u32 ^ ((c >> 32) as u32).wrapping_mul(0x9e37_79b9));
-    let lo = hash32(seed, stream, (c + 1) as u32 ^ (((c + 1) >> 32) as u32).wrapping_mul(0x9e37_79b9));
+    let hi = hash32(
+        seed,
+        stream,
+        c as u32 ^ ((c >> 32) as u32).wrapping_mul(0x9e37_79b9),
+    );
+    let lo = hash32(
+        seed,
+        stream,
+        (c + 1) as u32 ^ (((c + 1) >> 32) as u32).wrapping_mul(0x9e37_79b9),
+    );
     ((hi as u64) << 16 | (lo as u64 >> 16)) as f64 * (1.0 / (1u64 << 48) as f64)
 }
 

@@ -140,11 +140,19 @@ mod tests {
     fn d0_matches_the_papers_closed_form() {
         let s = paper();
         let c = 0.9527e-6;
-        let (lm, lmax, w) = (std::f64::consts::TAU / 80.0, std::f64::consts::TAU / 0.1, 2.0);
+        let (lm, lmax, w) = (
+            std::f64::consts::TAU / 80.0,
+            std::f64::consts::TAU / 0.1,
+            2.0,
+        );
         let closed = c * std::f64::consts::TAU.powf(1.0 - w) / (w - 1.0)
             * (lmax.powf(w - 1.0) - lm.powf(w - 1.0));
         assert!((s.d0(c) - closed).abs() < 1e-12 * closed);
-        let var: f64 = s.harmonics().iter().map(|h| h.unit_amplitude.powi(2) / 2.0).sum();
+        let var: f64 = s
+            .harmonics()
+            .iter()
+            .map(|h| h.unit_amplitude.powi(2) / 2.0)
+            .sum();
         assert!((var * c - closed).abs() < 1e-9 * closed);
     }
 

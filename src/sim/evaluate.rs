@@ -35,11 +35,8 @@ impl InstanceEvaluator {
             self.sum_sq[i] += a * a;
         }
         self.count += 1;
-        self.corners.push([
-            &s.extras.travel,
-            &s.extras.tyre_force,
-            &s.extras.actuator,
-        ]);
+        self.corners
+            .push([&s.extras.travel, &s.extras.tyre_force, &s.extras.actuator]);
     }
 
     /// The metric columns.

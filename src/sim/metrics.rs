@@ -81,8 +81,8 @@ pub const CHANNEL_SCALARS: [&str; 8] = [
 
 /// Seat-only assessment columns.
 pub const SEAT_ASSESSMENTS: [&str; 3] = [
-    "seat.health_zone",       // 0 below, 1 inside, 2 above the ISO 2631-1 caution zone
-    "seat.comfort_index",     // 0 not uncomfortable … 5 extremely uncomfortable
+    "seat.health_zone",   // 0 below, 1 inside, 2 above the ISO 2631-1 caution zone
+    "seat.comfort_index", // 0 not uncomfortable … 5 extremely uncomfortable
     "seat.motion_sickness_pct", // K_m · MSDV_z, % who may vomit
 ];
 

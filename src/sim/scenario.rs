@@ -169,7 +169,11 @@ impl Scenario {
     pub fn check_step(&self, ctrl: &ControlParams) -> Result<()> {
         let limit = self.step_limit(ctrl);
         if self.dt > limit {
-            let which = if ctrl.active { "sliding-mode" } else { "passive" };
+            let which = if ctrl.active {
+                "sliding-mode"
+            } else {
+                "passive"
+            };
             return Err(Error::param(
                 "simulation.dt_s",
                 format!(

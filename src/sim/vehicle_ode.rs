@@ -23,7 +23,12 @@ pub struct VehicleOde<'a> {
 impl VehicleOde<'_> {
     /// f(t, x) and the extras (forces, travel) of that evaluation.
     #[inline]
-    pub fn eval(&self, t: f64, x: &[f64; N_STATE], dx: &mut [f64; N_STATE]) -> (RhsExtras, [f64; 4]) {
+    pub fn eval(
+        &self,
+        t: f64,
+        x: &[f64; N_STATE],
+        dx: &mut [f64; N_STATE],
+    ) -> (RhsExtras, [f64; 4]) {
         let (z, zd) = corner_inputs(self.grid, self.speed, self.desc.wheelbase, t);
         (rhs(self.desc, &self.ctrl, x, &z, &zd, dx), z)
     }
