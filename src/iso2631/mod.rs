@@ -1,1 +1,21 @@
-//! (being written)
+//! ISO 2631 evaluation: frequency weightings, one-third-octave bands, the streaming per-channel
+//! evaluator (a_w, VDV, MTVV, MSDV, crest factor, band rms) that the GPU kernel mirrors, and the
+//! assessments (older ISO 2631 fatigue-decreased proficiency, ISO 2631-1 health, comfort,
+//! motion sickness, validity of the basic method).
+
+pub mod assess;
+pub mod bands;
+pub mod biquad;
+pub mod evaluator;
+pub mod weighting;
+
+pub use assess::{
+    comfort_label, fdp_allowed_exposure, health_zone, health_zone_vdv, motion_sickness_percent,
+    AssessmentLimits, BasicMethodValidity, FdpCriterion, FdpRange, FdpResult, HealthZone,
+};
+pub use bands::{band_centre_hz, band_edges_hz, BAND_LABELS, BAND_NOMINAL_HZ, NUM_BANDS};
+pub use evaluator::{
+    state_len, AccumulatedCounts, ChannelAccumulators, ChannelMetrics, Evaluator, EvaluatorConfig,
+    EvaluatorDesign,
+};
+pub use weighting::{analog_response, Weighting};

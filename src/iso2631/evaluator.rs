@@ -1,0 +1,488 @@
+//! The streaming evaluator of one acceleration channel: a fixed-size state updated per sample,
+//! written so that a WGSL kernel can mirror it line by line (f32), and generic over the float
+//! type so the CPU runs the very same arithmetic in f32 or f64.
+//!
+//! # Multirate scheme
+//! The input at fs (2–10 kHz in the simulation) passes a 6th-order Butterworth anti-alias
+//! low-pass at [`AA_CUTOFF_HZ`], then is decimated twice, by plain sample dropping:
+//! - the weighting path (a_w, VDV, running rms, peak) runs every D_w = ⌊fs/1000 Hz⌋ samples,
+//!   at fw = fs/D_w ∈ [1000, 2000) Hz: the magnitude-matched weighting (`weighting.rs`) is
+//!   within 0.8 % of the analog Wk up to 80 Hz there, but 3 % off at 500 Hz;
+//! - the band path (20 one-third-octave bands and Wf for MSDV) runs every D_b = ⌊fs/500 Hz⌋
+//!   samples, at fb ∈ [500, 1000) Hz, which halves the cost of its 64 sections and keeps the
+//!   1 Hz band's poles (and Wf's 0.08 Hz ones) far enough from z = 1 for f32.
+//!
+//! (D = 1 below 1 kHz or 2 kHz; the anti-alias filter is a pass-through when D_b = 1.) At 4 kHz
+//! D_w = 4 and D_b = 8: per input sample 3 + 4/4 + 64/8 = 12 section updates per channel.
+//! Content that aliases onto ≤ 89 Hz (≥ fb − 89 ≥ 411 Hz) is attenuated ≥ 49 dB by the
+//! anti-alias filter, whose droop is 1.2e-4 at 80 Hz. In f32 the evaluator stays within about
+//! 1e-4 of f64 (figure printed by `tests/iso2631_f32.rs`), thanks to the state-variable sections
+//! (`biquad.rs`).
+//!
+//! # Per-sample update (transcribe in this order)
+//! Input: sample x (m/s²) with index n = 0, 1, 2 … counted from the first sample; `on` = (n ≥
+//! `start_index`). `tick(s, v)` is [`Svf::tick`] of section s (coefficients at `6s .. 6s+6`
+//! of [`EvaluatorDesign::coefficient_table`], states at `2s .. 2s+2` of the state array).
+//! ```text
+//! 1. if on { st[SUM_X2] += x*x }
+//! 2. u = tick(0, x); u = tick(1, u); u = tick(2, u)             // anti-alias, every sample
+//! 3. if n % Dw == Dw - 1 {                                       // weighting instant
+//!      w = u; for s in 3..7 { w = tick(s, w) }                  // selected weighting
+//!      st[MS] += c_run * (w*w - st[MS])                         // running mean square, τ = 1 s
+//!      if on { st[SUM_W2] += w*w; st[SUM_W4] += (w*w)*(w*w);
+//!              st[MAX_MS] = max(st[MAX_MS], st[MS]); st[PEAK] = max(st[PEAK], abs(w)) }
+//!    }
+//! 4. if n % Db == Db - 1 {                                       // band instant
+//!      f = u; for s in 7..11 { f = tick(s, f) }                 // Wf, for MSDV
+//!      if on { st[SUM_WF2] += f*f }
+//!      for i in 0..20 { b = u; for j in 0..3 { b = tick(11 + 3i + j, b) }
+//!                       if on { st[BANDS + i] += b*b } }
+//!    }
+//! ```
+//! Control flow depends only on n, Dw, Db, `start_index` and fixed counts; c_run is the last
+//! entry of the coefficient table. Samples before `start_index` move every filter and the
+//! running mean square (the simulation's start transient settles them) but no accumulator.
+//!
+//! The host turns the accumulators into metrics with [`ChannelAccumulators::from_state`] and
+//! [`ChannelMetrics::from_accumulators`]; the sample counts follow from n and are computed
+//! there, so the kernel need not store them.
+
+use super::bands::{design_band, BAND_SECTIONS, NUM_BANDS};
+use super::biquad::{cascade_response, Biquad, Svf, SVF_COEFFS, SVF_STATES};
+use super::weighting::{Weighting, WEIGHTING_SECTIONS};
+use crate::{Error, Result};
+use num_complex::Complex64;
+use num_traits::Float;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// Lowest weighting-path rate in Hz: D_w = ⌊fs / this⌋. At ≥ 1 kHz the matched weightings are
+/// within 0.8 % of the analog ones up to 80 Hz.
+pub const WEIGHTING_RATE_HZ: f64 = 1000.0;
+/// Lowest band-path rate in Hz: D_b = ⌊fs / this⌋. 500 Hz keeps the 80 Hz band (edge 89 Hz) well
+/// inside Nyquist while decimating as much as possible.
+pub const BAND_RATE_HZ: f64 = 500.0;
+/// Anti-alias cutoff in Hz (6th-order Butterworth): droop 1.2e-4 at 80 Hz, −49 dB at 411 Hz.
+pub const AA_CUTOFF_HZ: f64 = 160.0;
+/// Running rms time constant τ in s (ISO 2631-1 recommends 1 s for MTVV). Exponential
+/// averaging, which ISO 2631-1 allows, because it needs one state instead of a 1 s buffer.
+pub const RUNNING_RMS_TAU_S: f64 = 1.0;
+/// Lowest accepted input rate in Hz: the 80 Hz band's upper edge (89 Hz) and the weightings'
+/// 100 Hz band limit need a Nyquist frequency well above 100 Hz.
+pub const MIN_SAMPLE_RATE_HZ: f64 = 250.0;
+
+/// Anti-alias sections (input rate).
+pub const AA_SECTIONS: usize = 3;
+/// First section of the selected weighting (weighting rate).
+pub const SEC_WEIGHTING: usize = AA_SECTIONS;
+/// First section of the Wf cascade for MSDV (band rate).
+pub const SEC_WF: usize = SEC_WEIGHTING + WEIGHTING_SECTIONS;
+/// First section of band 0 (band rate); band i section j is `SEC_BANDS + 3i + j`.
+pub const SEC_BANDS: usize = SEC_WF + WEIGHTING_SECTIONS;
+/// Total number of sections (71).
+pub const NUM_SECTIONS: usize = SEC_BANDS + NUM_BANDS * BAND_SECTIONS;
+/// Index of c_run in the coefficient table (426).
+pub const COEFF_RUN: usize = NUM_SECTIONS * SVF_COEFFS;
+/// Length of the flat coefficient table: 6 per section, then c_run (427).
+pub const COEFF_LEN: usize = COEFF_RUN + 1;
+
+/// State index of the running mean square (m²/s⁴); section s owns `2s .. 2s+2` before it.
+pub const ST_MS: usize = NUM_SECTIONS * SVF_STATES;
+/// Σ x² of the raw input over accumulated input samples.
+pub const ST_SUM_X2: usize = ST_MS + 1;
+/// Σ a_w² over accumulated weighting instants.
+pub const ST_SUM_W2: usize = ST_MS + 2;
+/// Σ a_w⁴.
+pub const ST_SUM_W4: usize = ST_MS + 3;
+/// Σ a_wf² (Wf-weighted) over accumulated band instants.
+pub const ST_SUM_WF2: usize = ST_MS + 4;
+/// Maximum running mean square.
+pub const ST_MAX_MS: usize = ST_MS + 5;
+/// Peak |a_w|.
+pub const ST_PEAK: usize = ST_MS + 6;
+/// First of the 20 band Σ b² (band instants).
+pub const ST_BANDS: usize = ST_MS + 7;
+/// State length per channel (169): section states, running ms, accumulators.
+pub const STATE_LEN: usize = ST_BANDS + NUM_BANDS;
+
+/// The length of one channel's state array, for the shader's buffer layout.
+pub const fn state_len() -> usize {
+    STATE_LEN
+}
+
+/// What an evaluator needs to know.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EvaluatorConfig {
+    /// Input sampling rate in Hz (≥ [`MIN_SAMPLE_RATE_HZ`]).
+    pub fs_hz: f64,
+    /// Weighting of a_w, VDV, MTVV, peak (Wk for seated z, Wd for x/y).
+    pub weighting: Weighting,
+    /// Metrics start, s after the first sample (default 0): earlier samples only settle the
+    /// filters, so the simulation's start transient is discarded.
+    pub start_s: f64,
+}
+
+/// The f64 design shared by every channel with the same configuration.
+#[derive(Clone, Debug)]
+pub struct EvaluatorDesign {
+    config: EvaluatorConfig,
+    decim_w: u32,
+    decim_b: u32,
+    start_index: u64,
+    sections: Vec<Biquad>,
+    svf: Vec<Svf>,
+    run_coeff: f64,
+}
+
+/// Sample counts that entered the accumulators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct AccumulatedCounts {
+    /// Input samples (for the unweighted rms).
+    pub input: u64,
+    /// Weighting instants (a_w, VDV).
+    pub weighted: u64,
+    /// Band instants (bands, MSDV).
+    pub band: u64,
+}
+
+/// Number of indices m in [start, n_total) with m % d == d − 1.
+fn instants(n_total: u64, start: u64, d: u64) -> u64 {
+    (n_total / d).saturating_sub(start / d)
+}
+
+impl EvaluatorDesign {
+    /// Designs every section. Errors if fs is below [`MIN_SAMPLE_RATE_HZ`] or not finite, or if
+    /// start_s is negative or not finite.
+    pub fn new(config: EvaluatorConfig) -> Result<Self> {
+        let fs = config.fs_hz;
+        if !(fs.is_finite() && fs >= MIN_SAMPLE_RATE_HZ) {
+            return Err(Error::param(
+                "iso2631.fs_hz",
+                format!("sampling rate {fs} Hz: need at least {MIN_SAMPLE_RATE_HZ} Hz"),
+            ));
+        }
+        if !(config.start_s.is_finite() && config.start_s >= 0.0) {
+            return Err(Error::param(
+                "iso2631.start_s",
+                format!("start {} s must be ≥ 0", config.start_s),
+            ));
+        }
+        let decim = |rate: f64| ((fs / rate).floor() as u32).max(1);
+        let (decim_w, decim_b) = (decim(WEIGHTING_RATE_HZ), decim(BAND_RATE_HZ));
+        let (fw, fb) = (fs / decim_w as f64, fs / decim_b as f64);
+        let mut sections = Vec::with_capacity(NUM_SECTIONS);
+        if decim_b > 1 {
+            sections.extend(butterworth_lowpass6(AA_CUTOFF_HZ, fs));
+        } else {
+            sections.extend([Biquad::IDENTITY; AA_SECTIONS]);
+        }
+        sections.extend(config.weighting.design(fw));
+        sections.extend(Weighting::Wf.design(fb));
+        for i in 0..NUM_BANDS {
+            sections.extend(design_band(i, fb));
+        }
+        debug_assert_eq!(sections.len(), NUM_SECTIONS);
+        let svf = sections.iter().map(Svf::from_biquad).collect();
+        Ok(EvaluatorDesign {
+            config,
+            decim_w,
+            decim_b,
+            // The tolerance keeps start_s = k/fs from rounding up to k + 1.
+            start_index: (config.start_s * fs - 1e-6).ceil().max(0.0) as u64,
+            sections,
+            svf,
+            run_coeff: -(-1.0 / (RUNNING_RMS_TAU_S * fw)).exp_m1(),
+        })
+    }
+
+    /// The configuration it was designed for.
+    pub fn config(&self) -> &EvaluatorConfig {
+        &self.config
+    }
+
+    /// Weighting-path decimation factor D_w.
+    pub fn weighting_decimation(&self) -> u32 {
+        self.decim_w
+    }
+
+    /// Band-path decimation factor D_b.
+    pub fn band_decimation(&self) -> u32 {
+        self.decim_b
+    }
+
+    /// Weighting-path rate fs/D_w, Hz.
+    pub fn weighting_rate_hz(&self) -> f64 {
+        self.config.fs_hz / self.decim_w as f64
+    }
+
+    /// Band-path rate fs/D_b, Hz.
+    pub fn band_rate_hz(&self) -> f64 {
+        self.config.fs_hz / self.decim_b as f64
+    }
+
+    /// Index of the first sample that enters the accumulators: ⌈start_s·fs⌉.
+    pub fn start_index(&self) -> u64 {
+        self.start_index
+    }
+
+    /// The designed biquads in layout order (anti-alias, weighting, Wf, bands).
+    pub fn sections(&self) -> &[Biquad] {
+        &self.sections
+    }
+
+    /// Flat coefficient table for the shader: section s at `6s .. 6s+6` as
+    /// `[g, g+k, h, m0, m1, m2]`, then c_run = 1 − e^{−1/(τ fw)} at [`COEFF_RUN`]. Length
+    /// [`COEFF_LEN`].
+    pub fn coefficient_table(&self) -> Vec<f32> {
+        self.coefficient_table_f64()
+            .into_iter()
+            .map(|v| v as f32)
+            .collect()
+    }
+
+    /// The same table in f64.
+    pub fn coefficient_table_f64(&self) -> Vec<f64> {
+        let mut t: Vec<f64> = self.svf.iter().flat_map(|s| s.coeffs).collect();
+        t.push(self.run_coeff);
+        t
+    }
+
+    /// Sample counts that entered the accumulators after `n_total` input samples.
+    pub fn accumulated_counts(&self, n_total: u64) -> AccumulatedCounts {
+        let s = self.start_index;
+        AccumulatedCounts {
+            input: n_total.saturating_sub(s),
+            weighted: instants(n_total, s, self.decim_w as u64),
+            band: instants(n_total, s, self.decim_b as u64),
+        }
+    }
+
+    /// Response of the designed chain anti-alias × weighting at `f_hz` (< fw/2), for checking
+    /// against the analog definition.
+    pub fn weighting_response(&self, f_hz: f64) -> Complex64 {
+        let fw = self.weighting_rate_hz();
+        self.aa_response(f_hz) * self.cascade(SEC_WEIGHTING, WEIGHTING_SECTIONS, f_hz, fw)
+    }
+
+    /// Response of anti-alias × Wf at `f_hz`.
+    pub fn wf_response(&self, f_hz: f64) -> Complex64 {
+        let fb = self.band_rate_hz();
+        self.aa_response(f_hz) * self.cascade(SEC_WF, WEIGHTING_SECTIONS, f_hz, fb)
+    }
+
+    /// Response of anti-alias × band `i` at `f_hz`.
+    pub fn band_response(&self, i: usize, f_hz: f64) -> Complex64 {
+        let first = SEC_BANDS + BAND_SECTIONS * i;
+        self.aa_response(f_hz) * self.cascade(first, BAND_SECTIONS, f_hz, self.band_rate_hz())
+    }
+
+    fn aa_response(&self, f_hz: f64) -> Complex64 {
+        cascade_response(&self.sections[..AA_SECTIONS], f_hz, self.config.fs_hz)
+    }
+
+    fn cascade(&self, first: usize, len: usize, f_hz: f64, rate: f64) -> Complex64 {
+        cascade_response(&self.sections[first..first + len], f_hz, rate)
+    }
+}
+
+/// 6th-order Butterworth low-pass at `fc_hz`, bilinear with pre-warping, three sections.
+fn butterworth_lowpass6(fc_hz: f64, fs_hz: f64) -> [Biquad; AA_SECTIONS] {
+    let c = 2.0 * fs_hz;
+    let wc = c * (PI * fc_hz / fs_hz).tan();
+    std::array::from_fn(|k| {
+        // Butterworth pole pairs of order 6: s² + 2 sin(π(2k+1)/12)·ωc·s + ωc².
+        let damping = 2.0 * (PI * (2 * k + 1) as f64 / 12.0).sin();
+        Biquad::bilinear([0.0, 0.0, wc * wc], [1.0, damping * wc, wc * wc], c)
+    })
+}
+
+/// The per-channel streaming evaluator, generic over f32/f64 (the f32 instance is the shader's
+/// arithmetic). Holds the coefficients cast to `T` and a [`STATE_LEN`] state array.
+#[derive(Clone, Debug)]
+pub struct Evaluator<T: Float> {
+    design: EvaluatorDesign,
+    coeffs: Vec<[T; SVF_COEFFS]>,
+    run_coeff: T,
+    decim_w: u64,
+    decim_b: u64,
+    start_index: u64,
+    state: [T; STATE_LEN],
+    n: u64,
+}
+
+impl<T: Float> Evaluator<T> {
+    /// A fresh evaluator (all states zero) for `design`.
+    pub fn new(design: &EvaluatorDesign) -> Self {
+        Evaluator {
+            design: design.clone(),
+            coeffs: design.svf.iter().map(Svf::cast::<T>).collect(),
+            run_coeff: T::from(design.run_coeff).unwrap_or_else(T::zero),
+            decim_w: design.decim_w as u64,
+            decim_b: design.decim_b as u64,
+            start_index: design.start_index,
+            state: [T::zero(); STATE_LEN],
+            n: 0,
+        }
+    }
+
+    /// Feeds one sample (m/s²); see the module docs for the exact update.
+    #[inline]
+    pub fn push(&mut self, x: T) {
+        let n = self.n;
+        self.n += 1;
+        let on = n >= self.start_index;
+        let st = &mut self.state;
+        let c = &self.coeffs;
+        if on {
+            st[ST_SUM_X2] = st[ST_SUM_X2] + x * x;
+        }
+        let mut u = x;
+        for s in 0..AA_SECTIONS {
+            u = Svf::tick(&c[s], &mut st[2 * s..2 * s + 2], u);
+        }
+        if n % self.decim_w == self.decim_w - 1 {
+            let mut w = u;
+            for s in SEC_WEIGHTING..SEC_WEIGHTING + WEIGHTING_SECTIONS {
+                w = Svf::tick(&c[s], &mut st[2 * s..2 * s + 2], w);
+            }
+            let w2 = w * w;
+            st[ST_MS] = st[ST_MS] + self.run_coeff * (w2 - st[ST_MS]);
+            if on {
+                st[ST_SUM_W2] = st[ST_SUM_W2] + w2;
+                st[ST_SUM_W4] = st[ST_SUM_W4] + w2 * w2;
+                st[ST_MAX_MS] = st[ST_MAX_MS].max(st[ST_MS]);
+                st[ST_PEAK] = st[ST_PEAK].max(w.abs());
+            }
+        }
+        if n % self.decim_b == self.decim_b - 1 {
+            let mut f = u;
+            for s in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
+                f = Svf::tick(&c[s], &mut st[2 * s..2 * s + 2], f);
+            }
+            if on {
+                st[ST_SUM_WF2] = st[ST_SUM_WF2] + f * f;
+            }
+            for i in 0..NUM_BANDS {
+                let mut b = u;
+                for j in 0..BAND_SECTIONS {
+                    let s = SEC_BANDS + BAND_SECTIONS * i + j;
+                    b = Svf::tick(&c[s], &mut st[2 * s..2 * s + 2], b);
+                }
+                if on {
+                    st[ST_BANDS + i] = st[ST_BANDS + i] + b * b;
+                }
+            }
+        }
+    }
+
+    /// Feeds a slice of samples.
+    pub fn push_all(&mut self, xs: &[T]) {
+        for &x in xs {
+            self.push(x);
+        }
+    }
+
+    /// Number of samples fed so far.
+    pub fn samples(&self) -> u64 {
+        self.n
+    }
+
+    /// The flat state (layout in the module docs and the `ST_*` constants).
+    pub fn state(&self) -> &[T] {
+        &self.state
+    }
+
+    /// The accumulators as they stand.
+    pub fn accumulators(&self) -> ChannelAccumulators {
+        ChannelAccumulators::from_state(&self.state, self.n, &self.design)
+    }
+
+    /// The metrics so far (the evaluator can go on afterwards).
+    pub fn finish(&self) -> ChannelMetrics {
+        ChannelMetrics::from_accumulators(&self.accumulators(), &self.design)
+    }
+}
+
+/// What the kernel returns per channel, as f64: sample counts and the accumulators.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChannelAccumulators {
+    /// Samples that entered the sums.
+    pub counts: AccumulatedCounts,
+    /// Σ x² of the raw input (input rate), m²/s⁴.
+    pub sum_x2: f64,
+    /// Σ a_w² (weighting rate), m²/s⁴.
+    pub sum_w2: f64,
+    /// Σ a_w⁴ (weighting rate), m⁴/s⁸.
+    pub sum_w4: f64,
+    /// Σ a_wf² with Wf (band rate), m²/s⁴.
+    pub sum_wf2: f64,
+    /// Largest running mean square (τ = 1 s), m²/s⁴.
+    pub max_ms: f64,
+    /// Largest |a_w| (weighting rate), m/s².
+    pub peak: f64,
+    /// Σ b² per one-third-octave band of the unweighted signal (band rate), m²/s⁴.
+    pub band_sum2: [f64; NUM_BANDS],
+}
+
+impl ChannelAccumulators {
+    /// Reads a channel's flat state (as returned by the kernel, any float type, laid out as
+    /// in the module docs) after `n_total` input samples of `design`.
+    pub fn from_state<T: Float>(state: &[T], n_total: u64, design: &EvaluatorDesign) -> Self {
+        let g = |i: usize| state.get(i).and_then(|v| v.to_f64()).unwrap_or(0.0);
+        ChannelAccumulators {
+            counts: design.accumulated_counts(n_total),
+            sum_x2: g(ST_SUM_X2),
+            sum_w2: g(ST_SUM_W2),
+            sum_w4: g(ST_SUM_W4),
+            sum_wf2: g(ST_SUM_WF2),
+            max_ms: g(ST_MAX_MS),
+            peak: g(ST_PEAK),
+            band_sum2: std::array::from_fn(|i| g(ST_BANDS + i)),
+        }
+    }
+}
+
+/// ISO 2631-1 quantities of one channel over the accumulated part of the record.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChannelMetrics {
+    /// Duration over which the metrics were accumulated, s (weighting instants × D_w/fs).
+    pub duration_s: f64,
+    /// Unweighted rms of the raw input, m/s².
+    pub rms: f64,
+    /// Weighted rms a_w, m/s².
+    pub a_w: f64,
+    /// Vibration dose value [∫ a_w⁴ dt]^¼, m/s^1.75.
+    pub vdv: f64,
+    /// Maximum transient vibration value: largest running rms (τ = 1 s, exponential), m/s².
+    pub mtvv: f64,
+    /// Motion sickness dose value [∫ a_wf² dt]^½ with Wf, m/s^1.5.
+    pub msdv: f64,
+    /// Peak |a_w| of the weighted signal at the weighting rate (≥ 1 kHz), m/s².
+    pub peak: f64,
+    /// peak / a_w (0 when a_w = 0).
+    pub crest_factor: f64,
+    /// One-third-octave band rms of the unweighted signal, m/s², bands 1…80 Hz.
+    pub band_rms: [f64; NUM_BANDS],
+}
+
+impl ChannelMetrics {
+    /// The host finishing step, shared by the CPU and GPU paths.
+    pub fn from_accumulators(acc: &ChannelAccumulators, design: &EvaluatorDesign) -> Self {
+        let mean = |sum: f64, n: u64| if n == 0 { 0.0 } else { sum / n as f64 };
+        let dt_w = 1.0 / design.weighting_rate_hz();
+        let dt_b = 1.0 / design.band_rate_hz();
+        let c = acc.counts;
+        let a_w = mean(acc.sum_w2, c.weighted).sqrt();
+        ChannelMetrics {
+            duration_s: c.weighted as f64 * dt_w,
+            rms: mean(acc.sum_x2, c.input).sqrt(),
+            a_w,
+            vdv: (acc.sum_w4 * dt_w).powf(0.25),
+            mtvv: acc.max_ms.sqrt(),
+            msdv: (acc.sum_wf2 * dt_b).sqrt(),
+            peak: acc.peak,
+            crest_factor: if a_w > 0.0 { acc.peak / a_w } else { 0.0 },
+            band_rms: acc.band_sum2.map(|s| mean(s, c.band).sqrt()),
+        }
+    }
+}
