@@ -446,8 +446,8 @@ mod tests {
 
     #[test]
     fn r40_rounding() {
-        assert_eq!(round_r40(0.4455), 0.45);
-        assert_eq!(round_r40(0.5635), 0.56);
+        assert!((round_r40(0.4455) - 0.45).abs() < 1e-12);
+        assert!((round_r40(0.5635) - 0.56).abs() < 1e-12);
         assert!((round_r40(3.15) - 3.15).abs() < 1e-12);
         assert!((round_r40(0.2214) - 0.224).abs() < 1e-12);
     }

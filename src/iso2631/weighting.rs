@@ -155,7 +155,8 @@ impl Weighting {
         } else {
             unity
         };
-        // K (1 + s/ω3) / (1 + s/(Q4 ω4) + s²/ω4²), multiplied through by ω4².
+        // K (1 + s/ω3) / (1 + s/(Q4 ω4) + s²/ω4²), multiplied through by ω4². With f4 = ∞
+        // the stage is the constant K (the table never has f3 finite with f4 infinite).
         let ht = if p.f4.is_finite() {
             let w4 = w(p.f4);
             let s1 = if p.f3.is_finite() {
@@ -166,12 +167,6 @@ impl Weighting {
             AnalogSection {
                 n: [0.0, s1, p.k * w4 * w4],
                 d: [1.0, w4 / p.q4, w4 * w4],
-            }
-        } else if p.f3.is_finite() {
-            // A zero without poles does not occur in the table; keep it first order.
-            AnalogSection {
-                n: [0.0, p.k / w(p.f3), p.k],
-                d: [0.0, 0.0, 1.0],
             }
         } else {
             AnalogSection {
@@ -223,10 +218,19 @@ pub fn analog_response(w: Weighting, f_hz: f64) -> Complex64 {
 /// become a gain. Falls back to the bilinear transform pre-warped at the pole frequency if the
 /// three-point match has no real solution (does not happen for the ISO weightings).
 pub fn design_section(sec: &AnalogSection, fs_hz: f64) -> Biquad {
+    matched_section(sec, fs_hz).unwrap_or_else(|| {
+        let f_pole = (sec.d[2] / sec.d[0]).sqrt() / (2.0 * PI);
+        let wp = 2.0 * PI * f_pole.min(0.45 * fs_hz);
+        Biquad::bilinear(sec.n, sec.d, wp / (wp / (2.0 * fs_hz)).tan())
+    })
+}
+
+/// The magnitude-matched design, `None` where the three-point match has no real solution.
+fn matched_section(sec: &AnalogSection, fs_hz: f64) -> Option<Biquad> {
     let [d2, d1, d0] = sec.d;
     if d2 == 0.0 && d1 == 0.0 {
-        // No poles: a constant, or (not in the tables) a first-order zero, kept bilinear.
-        return Biquad::bilinear(sec.n, sec.d, 2.0 * fs_hz);
+        // No poles: a constant gain (an absent stage, or Ht = K of Wj).
+        return Some(Biquad([sec.n[2] / d0, 0.0, 0.0, 0.0, 0.0]));
     }
     let disc = Complex64::new(d1 * d1 - 4.0 * d2 * d0, 0.0).sqrt();
     let p1 = (-d1 + disc) / (2.0 * d2);
@@ -240,7 +244,7 @@ pub fn design_section(sec: &AnalogSection, fs_hz: f64) -> Biquad {
     let h_nyq = sec.response(fs_hz / 2.0).norm();
     if sec.n[1] == 0.0 && sec.n[2] == 0.0 {
         let beta = h_nyq * big_a1.sqrt() / 4.0;
-        return Biquad([beta, -2.0 * beta, beta, a1, a2]);
+        return Some(Biquad([beta, -2.0 * beta, beta, a1, a2]));
     }
     let f_pole = (d0 / d2).sqrt() / (2.0 * PI);
     let f_m = f_pole.min(0.45 * fs_hz);
@@ -257,13 +261,12 @@ pub fn design_section(sec: &AnalogSection, fs_hz: f64) -> Biquad {
     let w = 0.5 * (sb0 + sb1);
     let disc_b = w * w + big_b2;
     if disc_b < 0.0 || w <= 0.0 {
-        let wp = 2.0 * PI * f_m;
-        return Biquad::bilinear(sec.n, sec.d, wp / (wp / (2.0 * fs_hz)).tan());
+        return None;
     }
     let b0 = 0.5 * (w + disc_b.sqrt());
     let b1 = 0.5 * (sb0 - sb1);
     let b2 = -big_b2 / (4.0 * b0);
-    Biquad([b0, b1, b2, a1, a2])
+    Some(Biquad([b0, b1, b2, a1, a2]))
 }
 
 impl fmt::Display for Weighting {
@@ -284,5 +287,39 @@ impl FromStr for Weighting {
             .ok_or_else(|| {
                 format!("unknown weighting `{s}` (expected one of wk, wd, wf, wc, we, wj, wb)")
             })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The documented claim: the matched design never falls back to the bilinear transform
+    /// at the rates the evaluator uses.
+    #[test]
+    fn matched_design_exists_at_evaluator_rates() {
+        for w in Weighting::ALL {
+            for fs in [500.0, 700.0, 999.0, 1000.0, 1500.0, 1999.0] {
+                for sec in w.analog_sections() {
+                    assert!(
+                        matched_section(&sec, fs).is_some(),
+                        "{w} at {fs} Hz: {sec:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for w in Weighting::ALL {
+            assert_eq!(w.name().parse::<Weighting>(), Ok(w));
+            assert_eq!(
+                serde_json::to_string(&w).unwrap(),
+                format!("\"{}\"", w.name())
+            );
+        }
+        assert_eq!("WK".parse::<Weighting>(), Ok(Weighting::Wk));
+        assert!("wz".parse::<Weighting>().is_err());
     }
 }
