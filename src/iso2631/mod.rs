@@ -6,6 +6,7 @@
 pub mod assess;
 pub mod bands;
 pub mod biquad;
+pub mod csv_eval;
 pub mod evaluator;
 pub mod weighting;
 
@@ -14,6 +15,7 @@ pub use assess::{
     AssessmentLimits, BasicMethodValidity, FdpCriterion, FdpRange, FdpResult, HealthZone,
 };
 pub use bands::{band_centre_hz, band_edges_hz, BAND_LABELS, BAND_NOMINAL_HZ, NUM_BANDS};
+pub use csv_eval::{evaluate_csv, evaluate_csv_reader, CsvChannel, CsvEvaluation};
 pub use evaluator::{
     state_len, AccumulatedCounts, ChannelAccumulators, ChannelMetrics, Evaluator, EvaluatorConfig,
     EvaluatorDesign,
