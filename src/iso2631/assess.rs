@@ -267,7 +267,7 @@ pub fn fdp_allowed_exposure(
     let last = durations.len() - 1;
     let mut best: Option<(f64, usize, FdpRange)> = None;
     for (band, &a) in band_rms.iter().enumerate() {
-        if !(a > 0.0) {
+        if a.is_nan() || a <= 0.0 {
             continue;
         }
         let boundary = |row| fdp_boundary(band, row, criterion, limits);
@@ -289,7 +289,7 @@ pub fn fdp_allowed_exposure(
             };
             ((t0 + frac * (t1 - t0)).exp(), FdpRange::Within)
         };
-        if best.map_or(true, |(bt, _, _)| t < bt) {
+        if best.is_none_or(|(bt, _, _)| t < bt) {
             best = Some((t, band, range));
         }
     }

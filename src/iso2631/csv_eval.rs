@@ -155,7 +155,7 @@ pub fn evaluate_csv_reader<R: Read>(
     let line2 = record.position().map(|p| p.line());
     let t1 = parse(&record, &mut values)?;
     let dt = t1 - t0;
-    if !(dt > 0.0) {
+    if dt <= 0.0 {
         return Err(err(
             line2,
             format!("time does not increase: t = {t1} s after {t0} s"),
