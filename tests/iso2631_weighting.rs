@@ -50,3 +50,71 @@ fn every_weighting_within_2_percent_at_4k_and_1k() {
         }
     }
 }
+
+#[test]
+fn analog_check_values_at_100_rad_s() {
+    // ISO 8041 check values (spec): |H| at 100 rad/s, Wf at 2.5 rad/s; given to 4 digits.
+    let at =
+        |w: Weighting, rad_s: f64| analog_response(w, rad_s / (2.0 * std::f64::consts::PI)).norm();
+    for (w, rad_s, expected) in [
+        (Weighting::Wk, 100.0, 0.7718),
+        (Weighting::Wd, 100.0, 0.1261),
+        (Weighting::Wc, 100.0, 0.5145),
+        (Weighting::We, 100.0, 0.06287),
+        (Weighting::Wj, 100.0, 1.019),
+        (Weighting::Wb, 100.0, 0.8126),
+        (Weighting::Wf, 2.5, 0.3888),
+    ] {
+        let h = at(w, rad_s);
+        println!("{w}: |H({rad_s} rad/s)| = {h:.5} (check value {expected})");
+        assert!((h / expected - 1.0).abs() < 6e-4, "{w}: {h} vs {expected}");
+    }
+}
+
+#[test]
+fn digital_weighting_agrees_with_a_sine_through_the_evaluator() {
+    // The response used above must be what the evaluator really does: a sine through the
+    // f64 evaluator, every weighting, at 4 kHz, a few frequencies.
+    use ridesweep::iso2631::Evaluator;
+    for w in Weighting::ALL {
+        let freqs: &[f64] = if w == Weighting::Wf {
+            &[0.5, 1.0]
+        } else {
+            &[1.0, 6.3, 25.0, 63.0]
+        };
+        // Wf's 0.08 Hz high-pass rings for tens of seconds: settle 60 s.
+        let (start, len) = if w == Weighting::Wf {
+            (60.0, 40.0)
+        } else {
+            (10.0, 20.0)
+        };
+        for &f in freqs {
+            let fs = 4000.0;
+            let d = EvaluatorDesign::new(EvaluatorConfig {
+                fs_hz: fs,
+                weighting: w,
+                start_s: start,
+            })
+            .unwrap();
+            let mut e = Evaluator::<f64>::new(&d);
+            for n in 0..((start + len) * fs) as usize {
+                e.push((2.0 * std::f64::consts::PI * f * n as f64 / fs).sin());
+            }
+            let m = e.finish();
+            let (measured, expected) = if w == Weighting::Wf {
+                (m.msdv / len.sqrt(), d.wf_response(f).norm() / 2f64.sqrt())
+            } else {
+                (m.a_w, d.weighting_response(f).norm() / 2f64.sqrt())
+            };
+            assert!(
+                (measured / expected - 1.0).abs() < 1e-3,
+                "{w} {f} Hz: {measured} vs {expected}"
+            );
+            let analog = analog_response(w, f).norm() / 2f64.sqrt();
+            assert!(
+                (measured / analog - 1.0).abs() < 0.02,
+                "{w} {f} Hz vs analog"
+            );
+        }
+    }
+}
