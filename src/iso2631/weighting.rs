@@ -13,15 +13,19 @@
 //!   the stage's pole frequency (Vicanek, "Matched second order digital filters", 2016). The
 //!   high-pass stage Hh keeps its double zero at z = 1 and matches at Nyquist only.
 //!
-//! Why not the bilinear transform: it compresses the frequency axis by tan(πf/fs)/(πf/fs). At
-//! the evaluator's decimated rate of 500 Hz that is +9 % at 80 Hz, and Wk above 12.5 Hz falls as
-//! 1/f, so a bilinear Wk (pre-warped at each stage's pole) is about 8 % low at 80 Hz; even at
-//! 1 kHz it is 2 % low. The matched design has no axis compression.
+//! Why not the bilinear transform: it compresses the frequency axis by tan(πf/fs)/(πf/fs),
+//! +2 % at 80 Hz for fs = 1 kHz, and Wk above 12.5 Hz falls as 1/f, so a bilinear Wk
+//! (pre-warped at each stage's pole) is 2 % low at 80 Hz at 1 kHz (9 % at 500 Hz). The matched
+//! design has no axis compression; its residual error comes from the transition stage Ht,
+//! whose 1/f slope a biquad numerator follows only approximately: measured 3 % at 80 Hz at
+//! fs = 500 Hz, 0.8 % at 1 kHz, 0.2 % at 2 kHz. Hence the evaluator runs the weightings at
+//! ≥ 1 kHz (`evaluator.rs`), and Wf (nothing above 2 Hz) at the band rate ≥ 500 Hz.
 //!
-//! Measured error of |H_digital|/|H_analog| − 1 at the 1/3-octave centres 0.5–80 Hz (Wf 0.1–2 Hz),
-//! whole evaluator chain (anti-alias low-pass, decimation, weighting; see
-//! `tests/iso2631_weighting.rs`, which prints the figures): below 0.6 % for every weighting at
-//! 4 kHz and 1 kHz input (500 Hz processing rate); the largest error is at 80 Hz.
+//! Measured |H_digital|/|H_analog| − 1 at the 1/3-octave centres 0.5–80 Hz (Wf 0.1–2 Hz),
+//! whole evaluator chain (anti-alias low-pass, decimation, weighting), printed by
+//! `cargo test --test iso2631_weighting -- --nocapture`: at most 0.80 % (We, 80 Hz) for input
+//! rates 1, 2, 3, 4 and 10 kHz; Wk 0.76 %, Wj 0.016 %, Wf 2e-8. ISO 8041 allows about
+//! +12 %/−11 % in the pass band.
 
 use super::biquad::Biquad;
 use num_complex::Complex64;
