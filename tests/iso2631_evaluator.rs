@@ -247,10 +247,12 @@ fn f32_matches_f64_on_broadband_signal() {
         let d = design(fs, Weighting::Wk, 2.0);
         let mut e64 = Evaluator::<f64>::new(&d);
         let mut e32 = Evaluator::<f32>::new(&d);
-        for &v in &x {
-            e64.push(v);
-            e32.push(v as f32);
-        }
+        let x32: Vec<f32> = x.iter().map(|&v| v as f32).collect();
+        let clock = std::time::Instant::now();
+        e32.push_all(&x32);
+        let ns = clock.elapsed().as_nanos() as f64 / n as f64;
+        println!("f32 evaluator: {ns:.0} ns per input sample per channel (this build's opt level)");
+        e64.push_all(&x);
         let (m64, m32) = (e64.finish(), e32.finish());
         let mut worst = [
             ("rms", rel(m32.rms, m64.rms)),
@@ -328,4 +330,87 @@ fn design_layout_is_what_the_docs_say() {
         start_s: 0.0
     })
     .is_err());
+}
+
+/// Why the sections are state-variable filters: the same designed biquads run in f32 as
+/// transposed direct form II lose far more accuracy than the SVF realisation the evaluator
+/// uses. Printed for the record; asserted only for the SVF (and that TDF2 is worse).
+#[test]
+fn svf_beats_direct_form_in_f32() {
+    use ridesweep::iso2631::biquad::{Biquad, Svf};
+    use ridesweep::iso2631::evaluator::{SEC_BANDS, SEC_WEIGHTING};
+    let fs = 4000.0;
+    let d = design(fs, Weighting::Wk, 0.0);
+    let fb = d.band_rate_hz();
+    let fw = d.weighting_rate_hz();
+    let x = broadband((fs * 30.0) as usize, fs);
+    // Cascades at their own rate, fed with every D-th input sample (the filters' behaviour
+    // in f32 is what is compared, not the anti-aliasing).
+    let cases: [(&str, &[Biquad], usize); 2] = [
+        (
+            "1 Hz band @ fb",
+            &d.sections()[SEC_BANDS..SEC_BANDS + 3],
+            (fs / fb) as usize,
+        ),
+        (
+            "Wk @ fw",
+            &d.sections()[SEC_WEIGHTING..SEC_WEIGHTING + 4],
+            (fs / fw) as usize,
+        ),
+    ];
+    for (name, secs, step) in cases {
+        let input: Vec<f64> = x.iter().step_by(step).copied().collect();
+        let rms = |y: &[f64]| (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt();
+        let tdf2 = |v: &[f64], f32_path: bool| -> Vec<f64> {
+            let mut st = vec![[0.0f64; 2]; secs.len()];
+            let mut st32 = vec![[0.0f32; 2]; secs.len()];
+            v.iter()
+                .map(|&x| {
+                    let mut u = x;
+                    let mut u32 = x as f32;
+                    for (k, b) in secs.iter().enumerate() {
+                        let [b0, b1, b2, a1, a2] = b.0;
+                        if f32_path {
+                            let [b0, b1, b2, a1, a2] = [b0, b1, b2, a1, a2].map(|c| c as f32);
+                            let s = &mut st32[k];
+                            let y = b0 * u32 + s[0];
+                            s[0] = b1 * u32 - a1 * y + s[1];
+                            s[1] = b2 * u32 - a2 * y;
+                            u32 = y;
+                        } else {
+                            let s = &mut st[k];
+                            let y = b0 * u + s[0];
+                            s[0] = b1 * u - a1 * y + s[1];
+                            s[1] = b2 * u - a2 * y;
+                            u = y;
+                        }
+                    }
+                    if f32_path {
+                        u32 as f64
+                    } else {
+                        u
+                    }
+                })
+                .collect()
+        };
+        let svf32 = |v: &[f64]| -> Vec<f64> {
+            let c: Vec<[f32; 6]> = secs.iter().map(|b| Svf::from_biquad(b).cast()).collect();
+            let mut st = vec![[0.0f32; 2]; secs.len()];
+            v.iter()
+                .map(|&x| {
+                    let mut u = x as f32;
+                    for (k, ck) in c.iter().enumerate() {
+                        u = Svf::tick(ck, &mut st[k], u);
+                    }
+                    u as f64
+                })
+                .collect()
+        };
+        let reference = rms(&tdf2(&input, false));
+        let e_tdf2 = (rms(&tdf2(&input, true)) / reference - 1.0).abs();
+        let e_svf = (rms(&svf32(&input)) / reference - 1.0).abs();
+        println!("{name}: f32 rms error TDF2 {e_tdf2:.2e}, SVF {e_svf:.2e}");
+        assert!(e_svf < 1e-4, "{name}: SVF {e_svf}");
+        assert!(e_tdf2 > e_svf, "{name}");
+    }
 }

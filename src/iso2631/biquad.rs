@@ -11,6 +11,10 @@
 //! and its states are integrator outputs of the size of the signal. [`Svf::tick`] is further
 //! rearranged so that no coefficient of the form 1 − ε appears (see there).
 //!
+//! Measured (`cargo test --test iso2631_evaluator svf_beats -- --nocapture`): the 1 Hz band at
+//! 500 Hz on a broadband signal, rms error of f32 against f64, is 1.2e-3 in transposed direct
+//! form II and 6e-7 in this SVF; Wk at 1 kHz 2e-4 against 2e-7.
+//!
 //! Any digital biquad with no pole at z = −1 is realised exactly by the SVF: it is the bilinear
 //! image (s = (z−1)/(z+1)) of an analog biquad, which the SVF integrates trapezoidally.
 

@@ -15,9 +15,12 @@
 //! (D = 1 below 1 kHz or 2 kHz; the anti-alias filter is a pass-through when D_b = 1.) At 4 kHz
 //! D_w = 4 and D_b = 8: per input sample 3 + 4/4 + 64/8 = 12 section updates per channel.
 //! Content that aliases onto ≤ 89 Hz (≥ fb − 89 ≥ 411 Hz) is attenuated ≥ 49 dB by the
-//! anti-alias filter, whose droop is 1.2e-4 at 80 Hz. In f32 the evaluator stays within about
-//! 1e-4 of f64 (figure printed by `tests/iso2631_f32.rs`), thanks to the state-variable sections
-//! (`biquad.rs`).
+//! anti-alias filter, whose droop is 1.2e-4 at 80 Hz. In f32 the evaluator stays within 1.2e-5
+//! of f64 on every metric (a_w 4e-7, VDV 3e-6, bands 3e-6, on 30 s of broadband signal at
+//! 2, 4 and 10 kHz; printed by `cargo test --test iso2631_evaluator f32 -- --nocapture`),
+//! thanks to the state-variable sections (`biquad.rs`). The f32 accumulators are plain sums;
+//! the largest error, 1.2e-5 on the unweighted rms (120 000 input-rate terms), is theirs: for
+//! records much longer than 10⁶ samples, flush them into f64 on the host per dispatch chunk.
 //!
 //! # Per-sample update (transcribe in this order)
 //! Input: sample x (m/s²) with index n = 0, 1, 2 … counted from the first sample; `on` = (n ≥
