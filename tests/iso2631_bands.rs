@@ -24,8 +24,10 @@ fn sine_at_each_centre_reads_its_band() {
     let mut worst_adjacent: f64 = 0.0;
     for i in 0..NUM_BANDS {
         let f = band_centre_hz(i);
-        // Settle for 8 s (the 1 Hz band rings for a few seconds), then 10 s ≥ 10 periods.
-        let (start, len) = (8.0, 10.0);
+        // Settle for 30 s (the 1 Hz band's least damped poles, Q ≈ 8.7, decay as e^{-0.36 t}),
+        // then a whole number of periods, ≥ 10 s (a partial period would bias the rms by up
+        // to 1/(4πfT)).
+        let (start, len) = (30.0, (10.0 * f).ceil() / f);
         let d = design(fs, start);
         let mut e = Evaluator::<f64>::new(&d);
         for n in 0..((start + len) * fs) as usize {
@@ -33,8 +35,14 @@ fn sine_at_each_centre_reads_its_band() {
         }
         let m = e.finish();
         let own = m.band_rms[i] / rms - 1.0;
+        println!(
+            "band {i:2} ({f:7.3} Hz): own {own:+.2e}, lower {:.4}, upper {:.4}",
+            m.band_rms.get(i.wrapping_sub(1)).map_or(0.0, |v| v / rms),
+            m.band_rms.get(i + 1).map_or(0.0, |v| v / rms)
+        );
         worst_own = worst_own.max(own.abs());
-        assert!(own.abs() < 0.01, "band {i} ({f:.3} Hz): {own:+.4}");
+        // Issue 3 asks for 1 %; the filters do 100× better, so guard that.
+        assert!(own.abs() < 1e-3, "band {i} ({f:.3} Hz): {own:+.4}");
         for j in [i.wrapping_sub(1), i + 1] {
             if j < NUM_BANDS {
                 let ratio = m.band_rms[j] / rms;

@@ -46,7 +46,7 @@ pub struct AssessmentLimits {
     pub health_k_z: f64,
     /// Comfort scale (Annex C), `[lower, upper]` of each category in m/s², from "not
     /// uncomfortable" to "extremely uncomfortable"; they overlap on purpose. Default
-    /// [0, 0.315], [0.315, 0.63], [0.5, 1], [0.8, 1.6], [1.25, 2.5], [2, ∞] (from memory).
+    /// `[0, 0.315], [0.315, 0.63], [0.5, 1], [0.8, 1.6], [1.25, 2.5], [2, ∞]` (from memory).
     pub comfort_ranges_ms2: [[f64; 2]; 6],
     /// Motion sickness constant K_m, % per m/s^1.5: percentage who may vomit = K_m·MSDV_z.
     /// Default 1/3 for a mixed adult population (Annex D, from memory).

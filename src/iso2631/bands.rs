@@ -7,11 +7,18 @@
 //! 80 Hz band well inside Nyquist and the 1 Hz band's poles far enough from z = 1 for f32 in the
 //! state-variable form (`biquad.rs`).
 //!
-//! Achieved (printed by `tests/iso2631_bands.rs`): a sine at an exact centre 10^(n/10) Hz reads
-//! its own band within 0.01 % (the anti-alias low-pass takes 0.01 % at 80 Hz); the adjacent
-//! bands read it 18 dB down (amplitude ×0.12), the inherent skirt of a 6th-order Butterworth
-//! one-third-octave filter, within the IEC 61260 class-1 mask. Bands 0.5–0.8 Hz are not
-//! provided: they would need a second decimation stage to stay f32-accurate.
+//! Achieved (printed by `cargo test --test iso2631_bands -- --nocapture`, 4 kHz input): a sine
+//! at an exact centre 10^(n/10) Hz reads its own band within 1.3e-4 (the worst is 80 Hz, the
+//! anti-alias droop); the adjacent bands read it at 0.113–0.131 of its rms (−18.9 to −17.7 dB),
+//! the inherent skirt of a 6th-order Butterworth one-third-octave filter (IEC 61260 class 1
+//! asks about −17.5 dB or less at the adjacent centres, from memory); bands two away read < 2 %.
+//! The −3 dB points sit on the nominal edges within 2e-3.
+//!
+//! Settling: the 1 Hz band's least damped poles (Q ≈ 8.7) decay as e^{−0.36 t}, so its reading
+//! needs about 20 s after a start transient to settle to 1e-3, and its 0.23 Hz bandwidth needs
+//! records much longer than 1/B ≈ 4 s for a stable rms of a random signal. Bands 0.5–0.8 Hz are
+//! not provided: they would need a second decimation stage to stay f32-accurate and still
+//! longer records.
 
 use super::biquad::Biquad;
 use num_complex::Complex64;

@@ -36,7 +36,7 @@ impl Biquad {
     pub const IDENTITY: Biquad = Biquad([1.0, 0.0, 0.0, 0.0, 0.0]);
 
     /// Bilinear transform s = c·(z−1)/(z+1) of the analog section
-    /// (n[0] s² + n[1] s + n[2]) / (d[0] s² + d[1] s + d[2]), s in rad/s.
+    /// `(n[0] s² + n[1] s + n[2]) / (d[0] s² + d[1] s + d[2])`, s in rad/s.
     /// `c` = 2·fs for the plain transform, or ω_p / tan(ω_p/(2 fs)) to pre-warp at ω_p.
     pub fn bilinear(n: [f64; 3], d: [f64; 3], c: f64) -> Biquad {
         let c2 = c * c;

@@ -70,7 +70,8 @@ pub struct WeightingParams {
     pub k: f64,
 }
 
-/// An analog second-order stage (n[0] s² + n[1] s + n[2]) / (d[0] s² + d[1] s + d[2]), s in rad/s.
+/// An analog second-order stage `(n[0] s² + n[1] s + n[2]) / (d[0] s² + d[1] s + d[2])`,
+/// s in rad/s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AnalogSection {
     pub n: [f64; 3],
