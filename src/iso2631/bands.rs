@@ -10,8 +10,9 @@
 //! Achieved (printed by `cargo test --test iso2631_bands -- --nocapture`, 4 kHz input): a sine
 //! at an exact centre 10^(n/10) Hz reads its own band within 1.3e-4 (the worst is 80 Hz, the
 //! anti-alias droop); the adjacent bands read it at 0.113–0.131 of its rms (−18.9 to −17.7 dB),
-//! the inherent skirt of a 6th-order Butterworth one-third-octave filter (IEC 61260 class 1
-//! asks about −17.5 dB or less at the adjacent centres, from memory); bands two away read < 2 %.
+//! the inherent skirt of a 6th-order Butterworth one-third-octave filter, the usual
+//! realisation of a class-1 band filter (the IEC 61260 mask itself was not checked point by
+//! point); bands two away read < 2 %.
 //! The −3 dB points sit on the nominal edges within 2e-3.
 //!
 //! Settling: the 1 Hz band's least damped poles (Q ≈ 8.7) decay as e^{−0.36 t}, so its reading

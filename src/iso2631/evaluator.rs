@@ -12,8 +12,10 @@
 //!   samples, at fb ∈ [500, 1000) Hz, which halves the cost of its 64 sections and keeps the
 //!   1 Hz band's poles (and Wf's 0.08 Hz ones) far enough from z = 1 for f32.
 //!
-//! (D = 1 below 1 kHz or 2 kHz; the anti-alias filter is a pass-through when D_b = 1.) At 4 kHz
-//! D_w = 4 and D_b = 8: per input sample 3 + 4/4 + 64/8 = 12 section updates per channel.
+//! (D_w = 1 below 2 kHz, D_b = 1 below 1 kHz; the anti-alias filter is a pass-through when
+//! D_b = 1.) At 4 kHz D_w = 4 and D_b = 8: per input sample 3 + 4/4 + 64/8 = 12 section
+//! updates per channel (measured on the CPU: about 30 ns per sample per channel in f32, dev
+//! profile).
 //! Content that aliases onto ≤ 89 Hz (≥ fb − 89 ≥ 411 Hz) is attenuated ≥ 49 dB by the
 //! anti-alias filter, whose droop is 1.2e-4 at 80 Hz. In f32 the evaluator stays within 1.2e-5
 //! of f64 on every metric (a_w 4e-7, VDV 3e-6, bands 3e-6, on 30 s of broadband signal at
@@ -43,7 +45,9 @@
 //!    }
 //! ```
 //! Control flow depends only on n, Dw, Db, `start_index` and fixed counts; c_run is the last
-//! entry of the coefficient table. Samples before `start_index` move every filter and the
+//! entry of the coefficient table. In WGSL write the section and band loops out with constant
+//! indices: llvmpipe silently stops a shader's loops after 65 535 iterations in all
+//! (`shared/spec/platform.md`), and unrolled code keeps indices static on real GPUs. Samples before `start_index` move every filter and the
 //! running mean square (the simulation's start transient settles them) but no accumulator.
 //!
 //! The host turns the accumulators into metrics with [`ChannelAccumulators::from_state`] and
