@@ -189,7 +189,27 @@ fn json_report_of_a_sine() {
     assert!((head / aw - 0.5).abs() < 1e-6);
     // The text output names every channel and band.
     let text = render_text(&report);
+    println!("{text}");
     assert!(text.contains("seat") && text.contains("head") && text.contains("31.5"));
+    // run() prints either form without error.
+    iso2631_cmd::run(&a).unwrap();
+    a.json = false;
+    iso2631_cmd::run(&a).unwrap();
+    // A limits file moves the caution zone: 0.745 m/s² is below a 0.8–1.6 zone.
+    let limits = write_csv(
+        dir.path(),
+        "limits.toml",
+        "health_lower_8h_ms2 = 0.8\nhealth_upper_8h_ms2 = 1.6\n",
+    );
+    a.limits = Some(limits);
+    let r = evaluate(&a).unwrap();
+    assert_eq!(
+        serde_json::to_value(&r).unwrap()["channels"][0]["health_zone"],
+        "below"
+    );
+    a.limits = Some(write_csv(dir.path(), "bad.toml", "health_lower = 0.8\n"));
+    let e = evaluate(&a).unwrap_err();
+    assert!(format!("{e:#}").contains("health_lower"), "{e:#}");
 }
 
 #[test]

@@ -109,7 +109,9 @@ pub struct ChannelReport {
     pub health_zone_vdv: HealthZone,
     /// K_m·MSDV scaled to the exposure, (T_exp/T)^½: % who may vomit (meaningful for z).
     pub motion_sickness_percent: f64,
-    /// Allowed exposure by the older ISO 2631 fatigue-decreased proficiency boundary, h.
+    /// Allowed exposure by the older ISO 2631 fatigue-decreased proficiency boundary, h, from
+    /// the unweighted band spectrum; the boundary is the z-axis one, so for x/y channels this
+    /// is not the standard's figure.
     pub fdp_allowed_hours: f64,
     /// Nominal centre of the band that limits it, Hz.
     pub fdp_limiting_band_hz: Option<f64>,
