@@ -5,7 +5,9 @@
 //! acceleration columns (m/s²), every other column being a channel. Cells are trimmed. Every
 //! malformed input is an [`Error::Input`] with its 1-based line, never a panic.
 
-use super::evaluator::{ChannelMetrics, Evaluator, EvaluatorConfig, EvaluatorDesign};
+use super::evaluator::{
+    ChannelMetrics, Evaluator, EvaluatorConfig, EvaluatorDesign, MIN_SAMPLE_RATE_HZ,
+};
 use super::weighting::Weighting;
 use crate::{Error, Result};
 use std::io::Read;
@@ -159,6 +161,16 @@ pub fn evaluate_csv_reader<R: Read>(
         return Err(err(
             line2,
             format!("time does not increase: t = {t1} s after {t0} s"),
+        ));
+    }
+    if 1.0 / dt < MIN_SAMPLE_RATE_HZ {
+        return Err(err(
+            line2,
+            format!(
+                "sampling rate {} Hz (step {dt} s from the first rows): need at least \
+                 {MIN_SAMPLE_RATE_HZ} Hz for the 80 Hz band",
+                1.0 / dt
+            ),
         ));
     }
     let design = EvaluatorDesign::new(EvaluatorConfig {

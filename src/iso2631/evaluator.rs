@@ -310,9 +310,6 @@ pub struct Evaluator<T: Float> {
     design: EvaluatorDesign,
     coeffs: Vec<[T; SVF_COEFFS]>,
     run_coeff: T,
-    decim_w: u64,
-    decim_b: u64,
-    start_index: u64,
     state: [T; STATE_LEN],
     n: u64,
 }
@@ -324,9 +321,6 @@ impl<T: Float> Evaluator<T> {
             design: design.clone(),
             coeffs: design.svf.iter().map(Svf::cast::<T>).collect(),
             run_coeff: T::from(design.run_coeff).unwrap_or_else(T::zero),
-            decim_w: design.decim_w as u64,
-            decim_b: design.decim_b as u64,
-            start_index: design.start_index,
             state: [T::zero(); STATE_LEN],
             n: 0,
         }
@@ -337,7 +331,8 @@ impl<T: Float> Evaluator<T> {
     pub fn push(&mut self, x: T) {
         let n = self.n;
         self.n += 1;
-        let on = n >= self.start_index;
+        let on = n >= self.design.start_index;
+        let (dw, db) = (self.design.decim_w as u64, self.design.decim_b as u64);
         let st = &mut self.state;
         let c = &self.coeffs;
         if on {
@@ -347,7 +342,7 @@ impl<T: Float> Evaluator<T> {
         for s in 0..AA_SECTIONS {
             u = Svf::tick(&c[s], &mut st[2 * s..2 * s + 2], u);
         }
-        if n % self.decim_w == self.decim_w - 1 {
+        if n % dw == dw - 1 {
             let mut w = u;
             for s in SEC_WEIGHTING..SEC_WEIGHTING + WEIGHTING_SECTIONS {
                 w = Svf::tick(&c[s], &mut st[2 * s..2 * s + 2], w);
@@ -361,7 +356,7 @@ impl<T: Float> Evaluator<T> {
                 st[ST_PEAK] = st[ST_PEAK].max(w.abs());
             }
         }
-        if n % self.decim_b == self.decim_b - 1 {
+        if n % db == db - 1 {
             let mut f = u;
             for s in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
                 f = Svf::tick(&c[s], &mut st[2 * s..2 * s + 2], f);
