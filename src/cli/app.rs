@@ -3,6 +3,7 @@
 
 use clap::{Parser, Subcommand};
 
+use super::iso2631_cmd::{self, Iso2631Args};
 use super::simulate_cmd::{self, SimulateArgs};
 
 /// ridesweep — how road vibration reaches a seated driver, and for how long they may ride.
@@ -28,6 +29,10 @@ pub struct Cli {
 pub enum Command {
     /// One instance: time histories to CSV and rms per channel.
     Simulate(SimulateArgs),
+    /// Evaluate measured accelerations (CSV: column `t` in s, one column per channel in
+    /// m/s²) by ISO 2631: a_w, VDV, MTVV, MSDV, crest factor, 1/3-octave bands, comfort,
+    /// health caution zone and fatigue-decreased-proficiency exposure.
+    Iso2631(Iso2631Args),
 }
 
 /// Parses the command line and runs it; returns the process exit code.
@@ -35,6 +40,7 @@ pub fn main_entry() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Simulate(a) => simulate_cmd::run(a),
+        Command::Iso2631(a) => iso2631_cmd::run(a),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -2,6 +2,7 @@
 
 pub mod app;
 pub mod common;
+pub mod iso2631_cmd;
 pub mod simulate_cmd;
 
 pub use app::{main_entry, Cli, Command};

@@ -229,6 +229,15 @@ pub fn validate(cfg: &Config) -> Result<()> {
         positive("controller.force_limit", f)?;
     }
 
+    positive("assessment.daily_exposure_h", cfg.assessment.daily_exposure_h)?;
+    cfg.assessment.limits.validate().map_err(|e| match e {
+        Error::InvalidParameter { key, message } => Error::InvalidParameter {
+            key: key.replacen("iso2631.limits", "assessment.limits", 1),
+            message,
+        },
+        other => other,
+    })?;
+
     let s = &cfg.simulation;
     positive("simulation.duration_s", s.duration_s)?;
     positive("simulation.dt_s", s.dt_s)?;

@@ -17,6 +17,9 @@ pub struct Config {
     pub controller: ControllerConfig,
     /// Time integration and scenario.
     pub simulation: SimulationConfig,
+    /// ISO 2631 assessment: daily exposure and the thresholds (documented defaults).
+    #[serde(default)]
+    pub assessment: AssessmentConfig,
 }
 
 /// Vehicle body, wheels, seat and the 11-segment occupant (paper Appendix A; the
@@ -221,4 +224,25 @@ pub struct SimulationConfig {
 
 fn default_ramp() -> f64 {
     0.5
+}
+
+/// How instances are judged.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct AssessmentConfig {
+    /// Daily exposure for the ISO 2631-1 health guidance caution zone, h. Default 8
+    /// (a working day, the standard's reference duration).
+    pub daily_exposure_h: f64,
+    /// Thresholds; every value the standard gives only as a figure reading or from memory
+    /// is a documented default here (see `iso2631::AssessmentLimits`).
+    pub limits: crate::iso2631::AssessmentLimits,
+}
+
+impl Default for AssessmentConfig {
+    fn default() -> Self {
+        AssessmentConfig {
+            daily_exposure_h: 8.0,
+            limits: crate::iso2631::AssessmentLimits::default(),
+        }
+    }
 }

@@ -19,7 +19,20 @@ pub struct CpuBackend {
 /// Runs one instance on the CPU and evaluates it: the reference every other path is checked against.
 pub fn run_instance_cpu(scn: &Scenario, p: &InstanceParams, index: u64) -> InstanceOutcome {
     let grid = road_grid(scn, p);
-    let mut eval = InstanceEvaluator::new(scn, p);
+    let mut eval = match InstanceEvaluator::new(scn, p) {
+        Ok(e) => e,
+        Err(e) => {
+            return InstanceOutcome {
+                params: *p,
+                steps_taken: 0,
+                metrics: Err(Divergence {
+                    step: 0,
+                    time_s: 0.0,
+                    message: format!("evaluator: {e}"),
+                }),
+            }
+        }
+    };
     let mut samples = 0u64;
     let result = integrate_instance(scn, p, &grid, index, |s| {
         eval.push(s);
@@ -30,7 +43,7 @@ pub fn run_instance_cpu(scn: &Scenario, p: &InstanceParams, index: u64) -> Insta
         Ok(_) => InstanceOutcome {
             params: *p,
             steps_taken,
-            metrics: Ok(eval.finish()),
+            metrics: Ok(eval.finish(scn)),
         },
         Err(Error::Diverged {
             step,

@@ -1,60 +1,127 @@
 //! Turns an instance's stream of samples into its metric columns ([`metric_names`] order),
 //! with constant memory: the CPU twin of the metric accumulation inside the GPU kernel.
+//! Both paths end in [`finish_metrics`], so the columns are computed by one piece of code.
 
-use super::metrics::{metric_names, CornerAccumulators, BAND_LABELS, CHANNELS, CHANNEL_SCALARS};
+use super::metrics::{metric_names, CornerAccumulators, CHANNELS};
 use super::scenario::{InstanceParams, Scenario};
 use super::vehicle_ode::Sample;
+use crate::error::Result;
+use crate::iso2631::{
+    fdp_allowed_exposure, health_zone, motion_sickness_percent, ChannelMetrics, Evaluator,
+    EvaluatorConfig, EvaluatorDesign, FdpCriterion, HealthZone, Weighting,
+};
+
+/// Index of the seat in [`CHANNELS`].
+pub const SEAT_CHANNEL: usize = 1;
+
+/// The ISO 2631 evaluator design of an instance: Wk (seated, vertical) at the simulation's
+/// rate, metrics from the scenario's metrics start at this instance's speed.
+pub fn evaluator_design(scn: &Scenario, p: &InstanceParams) -> Result<EvaluatorDesign> {
+    EvaluatorDesign::new(EvaluatorConfig {
+        fs_hz: 1.0 / scn.dt,
+        weighting: Weighting::Wk,
+        start_s: scn.metrics_start(p.speed),
+    })
+}
 
 /// Streaming evaluator of one instance.
 pub struct InstanceEvaluator {
+    design: EvaluatorDesign,
+    channels: Vec<Evaluator<f64>>,
     start_step: u64,
-    sum_sq: [f64; CHANNELS.len()],
-    count: u64,
     corners: CornerAccumulators,
 }
 
 impl InstanceEvaluator {
-    /// For instance `p` of scenario `scn` (the metrics window starts at `scn.metrics_start`).
-    pub fn new(scn: &Scenario, p: &InstanceParams) -> Self {
-        InstanceEvaluator {
-            start_step: (scn.metrics_start(p.speed) / scn.dt).ceil() as u64,
-            sum_sq: [0.0; CHANNELS.len()],
-            count: 0,
+    /// For instance `p` of scenario `scn`.
+    pub fn new(scn: &Scenario, p: &InstanceParams) -> Result<Self> {
+        let design = evaluator_design(scn, p)?;
+        Ok(InstanceEvaluator {
+            channels: (0..CHANNELS.len()).map(|_| Evaluator::new(&design)).collect(),
+            start_step: design.start_index(),
+            design,
             corners: CornerAccumulators::default(),
-        }
+        })
     }
 
-    /// Consumes the sample at t_n.
+    /// Consumes the sample at t_n (samples must arrive in step order from n = 0).
     #[inline]
     pub fn push(&mut self, s: &Sample) {
-        if s.step < self.start_step {
-            return;
+        for (ev, &(_, dof)) in self.channels.iter_mut().zip(CHANNELS.iter()) {
+            ev.push(s.accel(dof));
         }
-        for (i, &(_, dof)) in CHANNELS.iter().enumerate() {
-            let a = s.accel(dof);
-            self.sum_sq[i] += a * a;
+        if s.step >= self.start_step {
+            self.corners.push([
+                &s.extras.travel,
+                &s.extras.tyre_force,
+                &s.extras.actuator,
+            ]);
         }
-        self.count += 1;
-        self.corners
-            .push([&s.extras.travel, &s.extras.tyre_force, &s.extras.actuator]);
     }
 
     /// The metric columns.
-    pub fn finish(&self) -> Vec<f64> {
-        let mut out = Vec::with_capacity(metric_names().len());
-        for i in 0..CHANNELS.len() {
-            let rms = (self.sum_sq[i] / self.count.max(1) as f64).sqrt();
-            out.push(rms);
-            out.extend(std::iter::repeat_n(0.0, CHANNEL_SCALARS.len() - 1));
-            out.extend(std::iter::repeat_n(0.0, BAND_LABELS.len()));
-        }
-        out.extend([0.0; 3]);
-        for q in 0..3 {
-            for c in 0..4 {
-                out.push(self.corners.rms(q, c));
-                out.push(self.corners.peak[q][c]);
-            }
-        }
-        out
+    pub fn finish(&self, scn: &Scenario) -> Vec<f64> {
+        let channels: Vec<ChannelMetrics> = self.channels.iter().map(|e| e.finish()).collect();
+        finish_metrics(scn, &channels, &self.corners)
     }
+
+    /// The design (for callers that need the sample counts or rates).
+    pub fn design(&self) -> &EvaluatorDesign {
+        &self.design
+    }
+}
+
+/// The most severe comfort category (0 "not uncomfortable" … 5 "extremely uncomfortable")
+/// whose range starts at or below a_w (the scale's ranges overlap on purpose).
+pub fn comfort_index(a_w: f64, lower_bounds: &[[f64; 2]; 6]) -> f64 {
+    lower_bounds
+        .iter()
+        .rposition(|r| a_w >= r[0])
+        .unwrap_or(0) as f64
+}
+
+/// Assembles an instance's metric columns from its channel metrics and corner accumulators.
+/// Shared by the CPU and GPU paths.
+pub fn finish_metrics(
+    scn: &Scenario,
+    channels: &[ChannelMetrics],
+    corners: &CornerAccumulators,
+) -> Vec<f64> {
+    let limits = &scn.config.assessment.limits;
+    let mut out = Vec::with_capacity(metric_names().len());
+    for m in channels {
+        let fdp = fdp_allowed_exposure(&m.band_rms, FdpCriterion::FatigueDecreasedProficiency, limits);
+        out.extend([
+            m.rms,
+            m.a_w,
+            m.vdv,
+            m.mtvv,
+            m.msdv,
+            m.peak,
+            m.crest_factor,
+            fdp.allowed_hours,
+        ]);
+        out.extend(m.band_rms);
+    }
+    let seat = &channels[SEAT_CHANNEL];
+    let zone = match health_zone(
+        seat.a_w * limits.health_k_z,
+        scn.config.assessment.daily_exposure_h,
+        limits,
+    ) {
+        HealthZone::Below => 0.0,
+        HealthZone::Inside => 1.0,
+        HealthZone::Above => 2.0,
+    };
+    out.push(zone);
+    out.push(comfort_index(seat.a_w, &limits.comfort_ranges_ms2));
+    out.push(motion_sickness_percent(seat.msdv, limits));
+    for q in 0..3 {
+        for c in 0..4 {
+            out.push(corners.rms(q, c));
+            out.push(corners.peak[q][c]);
+        }
+    }
+    debug_assert_eq!(out.len(), metric_names().len());
+    out
 }
