@@ -1,4 +1,10 @@
-//! (being written)
+//! The command-line interface: one file per subcommand.
 
+pub mod app;
+pub mod common;
+pub mod iso2631_cmd;
 pub mod merge_cmd;
 pub mod run_cmd;
+pub mod simulate_cmd;
+
+pub use app::{main_entry, Cli, Command};
