@@ -31,8 +31,30 @@ pub struct RunIdentity {
     pub batch: usize,
     /// Instances of the whole run (all shards).
     pub total_instances: u64,
-    /// The configuration as parsed (with any `--instances` override applied).
-    pub config: Config,
+    /// The configuration as parsed (with any `--instances` override applied), as TOML:
+    /// unlike JSON, TOML writes ±∞ (e.g. open-ended ISO ranges) and reads it back.
+    pub config_toml: String,
+}
+
+impl RunIdentity {
+    /// The identity of a run of `cfg` (sweep section `sw`) in shard `shard`.
+    pub fn new(cfg: &Config, sw: &SweepConfig, shard: Shard, total_instances: u64) -> Result<Self> {
+        Ok(RunIdentity {
+            layout: LAYOUT_VERSION,
+            config_hash: config_hash(cfg, sw),
+            shard,
+            batch: sw.batch,
+            total_instances,
+            config_toml: toml::to_string(cfg)
+                .map_err(|e| Error::Other(format!("config cannot be written as TOML: {e}")))?,
+        })
+    }
+
+    /// The configuration it was made from.
+    pub fn config(&self) -> Result<Config> {
+        toml::from_str(&self.config_toml)
+            .map_err(|e| Error::Other(format!("run.json: its config does not parse: {e}")))
+    }
 }
 
 /// The parts of a config that decide the instance table: the model, road, controller and
@@ -174,6 +196,7 @@ pub struct Manifest {
     pub timings: Timings,
     /// Seconds since the Unix epoch when written.
     pub written_unix_s: u64,
-    /// The configuration as parsed.
+    /// The configuration as parsed (JSON writes ±∞ as null; `run.json` keeps the exact
+    /// TOML form).
     pub config: Config,
 }

@@ -5,12 +5,20 @@
 use std::path::{Path, PathBuf};
 
 use super::fsio::{create_dir, write_atomic};
-use super::identity::{read_identity, write_identity, Manifest, RunIdentity};
+use super::identity::{read_identity, write_identity, RunIdentity, Timings};
 use super::output::{finish, FinishInfo};
 use super::plan::Plan;
 use super::shard::Shard;
 use super::table::{header, read_table};
 use crate::error::{Error, Result};
+
+/// What a merge needs of a shard's manifest (its config is read from run.json, which
+/// keeps ±∞ that the manifest's JSON cannot).
+#[derive(serde::Deserialize)]
+struct ShardManifest {
+    backends: Vec<crate::sim::BackendInfo>,
+    timings: Timings,
+}
 
 fn input_err(dir: &Path, msg: impl Into<String>) -> Error {
     Error::Input {
@@ -26,14 +34,14 @@ pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
     if dirs.is_empty() {
         return Err(Error::Other("merge: no shard folders given".into()));
     }
-    let mut shards: Vec<(PathBuf, RunIdentity, Manifest)> = Vec::new();
+    let mut shards: Vec<(PathBuf, RunIdentity, ShardManifest)> = Vec::new();
     for dir in dirs {
         let id = read_identity(dir)?
             .ok_or_else(|| input_err(dir, "not a ridesweep run folder (run.json missing)"))?;
         let mpath = dir.join("manifest.json");
         let text = std::fs::read_to_string(&mpath)
             .map_err(|_| input_err(dir, "the shard is not complete (no manifest.json); finish it with `ridesweep run … --resume`"))?;
-        let m: Manifest = serde_json::from_str(&text)
+        let m: ShardManifest = serde_json::from_str(&text)
             .map_err(|e| input_err(&mpath, format!("unreadable manifest: {e}")))?;
         shards.push((dir.clone(), id, m));
     }
@@ -123,7 +131,7 @@ pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
             first.total_instances
         )));
     }
-    let cfg = first.config.clone();
+    let cfg = first.config()?;
     let sw = cfg
         .sweep
         .clone()

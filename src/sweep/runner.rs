@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use super::config::SweepConfig;
 use super::fsio::{create_dir, write_atomic};
-use super::identity::{config_hash, read_identity, write_identity, RunIdentity, RUN_FILE};
+use super::identity::{read_identity, write_identity, RunIdentity, RUN_FILE};
 use super::output::{finish, FinishInfo};
 use super::plan::Plan;
 use super::shard::Shard;
@@ -203,14 +203,7 @@ pub fn run_sweep(
     let scn = Scenario::new(cfg.clone())?;
     let instances = opts.shard.instances(plan.len());
     check_stability(&scn, &plan, sw, &instances)?;
-    let id = RunIdentity {
-        layout: super::identity::LAYOUT_VERSION,
-        config_hash: config_hash(cfg, sw),
-        shard: opts.shard,
-        batch: sw.batch,
-        total_instances: plan.len(),
-        config: cfg.clone(),
-    };
+    let id = RunIdentity::new(cfg, sw, opts.shard, plan.len())?;
     let dir = &opts.out;
     claim(dir, &id, opts.resume)?;
     let table = dir.join("instances.csv");
