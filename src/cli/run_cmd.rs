@@ -94,8 +94,14 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     run_with_factory(args, default_backend)
 }
 
-/// The default backend factory. Replace the body's arms when the backends land:
-/// `Cpu` → `crate::sim::CpuBackend`, `Gpu`/`Auto` → `crate::gpu::select_backend`.
+/// The default backend factory: `cpu` is the f64 reference path on all cores; `auto`
+/// is the CPU until the GPU backend lands; `gpu` says it is not in this build. When
+/// `crate::gpu::select_backend` exists, `Gpu` and `Auto` go there.
 pub fn default_backend(choice: BackendArg) -> anyhow::Result<Box<dyn Backend>> {
-    anyhow::bail!("backend {choice:?} is not available in this build yet (the lead wires CpuBackend / gpu::select_backend here)")
+    match choice {
+        BackendArg::Cpu | BackendArg::Auto => Ok(Box::new(crate::sim::CpuBackend::default())),
+        BackendArg::Gpu => {
+            anyhow::bail!("the GPU backend is not in this build yet; use --backend cpu (or auto)")
+        }
+    }
 }

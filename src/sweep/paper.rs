@@ -11,6 +11,8 @@ use super::report::fmt;
 use super::summary::{of_scenario, segments};
 use crate::config::ControllerKind;
 use crate::error::Result;
+use crate::iso2631::assess::fdp_boundary;
+use crate::iso2631::{AssessmentLimits, FdpCriterion};
 use crate::sim::metric_names;
 use crate::sim::metrics::BAND_LABELS;
 use crate::stats;
@@ -19,45 +21,23 @@ macro_rules! w {
     ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };
 }
 
-/// Flat (4–8 Hz) FDP boundary values, (exposure h, rms m/s²), of the older ISO 2631
-/// (`shared/spec/iso2631.md`).
-const FDP_FLAT: [(f64, f64); 9] = [
-    (1.0 / 60.0, 2.80),
-    (16.0 / 60.0, 2.12),
-    (25.0 / 60.0, 1.80),
-    (1.0, 1.18),
-    (2.5, 0.71),
-    (4.0, 0.53),
-    (8.0, 0.315),
-    (16.0, 0.212),
-    (24.0, 0.14),
-];
-
-/// The FDP boundary, m/s² rms, of the 1/3-octave band at `f_hz` for `hours` of exposure:
-/// the flat value (log–log interpolated between the tabulated times) times the shape
-/// (4/f)^½ below 4 Hz, 1 from 4 to 8 Hz, f/8 above.
-///
-/// The sweep's own allowances (`{segment}.fdp_hours`) come from the backends' ISO module;
-/// this function only draws the boundary curves of the figure. It follows the same spec
-/// (`shared/spec/iso2631.md`) and should be replaced by the `iso2631` module's boundary
-/// once that is merged, so that the figure and the metrics cannot drift apart.
-pub fn fdp_boundary(f_hz: f64, hours: f64) -> f64 {
-    let h = hours.clamp(FDP_FLAT[0].0, FDP_FLAT[FDP_FLAT.len() - 1].0);
-    let k = FDP_FLAT
-        .windows(2)
-        .position(|w| h <= w[1].0)
-        .unwrap_or(FDP_FLAT.len() - 2);
-    let ((h0, a0), (h1, a1)) = (FDP_FLAT[k], FDP_FLAT[k + 1]);
-    let t = (h / h0).ln() / (h1 / h0).ln();
-    let flat = (a0.ln() + t * (a1 / a0).ln()).exp();
-    let shape = if f_hz < 4.0 {
-        (4.0 / f_hz).sqrt()
-    } else if f_hz <= 8.0 {
-        1.0
-    } else {
-        f_hz / 8.0
-    };
-    flat * shape
+/// The FDP boundary, m/s² rms, of band `band` (0 = 1 Hz) for `hours` of exposure, from
+/// the ISO module's table (`iso2631::assess::fdp_boundary`, the one the backends' allowed
+/// hours come from, so that figure and metrics cannot drift apart): at a tabulated
+/// duration its row, between two rows log–log interpolated, outside the table clamped.
+pub fn fdp_boundary_at(band: usize, hours: f64, limits: &AssessmentLimits) -> f64 {
+    let d = &limits.fdp_durations_h;
+    let at = |row| fdp_boundary(band, row, FdpCriterion::FatigueDecreasedProficiency, limits);
+    if hours <= d[0] {
+        return at(0);
+    }
+    let last = d.len() - 1;
+    if hours >= d[last] {
+        return at(last);
+    }
+    let row = (0..last).find(|&r| hours <= d[r + 1]).unwrap_or(last - 1);
+    let t = (hours / d[row]).ln() / (d[row + 1] / d[row]).ln();
+    (at(row).ln() + t * (at(row + 1) / at(row)).ln()).exp()
 }
 
 /// The paper's statements (section 5): allowed exposure without symptoms, hours, per
@@ -151,10 +131,9 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
             .fdp_curves_h
             .iter()
             .map(|&h| {
-                (
-                    format!("{h} h"),
-                    bands.iter().map(|&f| fdp_boundary(f, h)).collect(),
-                )
+                let limits = &d.cfg.assessment.limits;
+                let curve = (0..bands.len()).map(|b| fdp_boundary_at(b, h, limits));
+                (format!("{h} h"), curve.collect())
             })
             .collect();
     plots::spectra(
