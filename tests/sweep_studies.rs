@@ -1,0 +1,70 @@
+//! The ready studies in configs/ parse, validate and plan to the documented sizes.
+//! `STUDY=paper cargo test --release --test sweep_studies -- --ignored` runs one with the
+//! CPU backend into results/study_<name> (the same as `ridesweep run`, for use before the
+//! command is wired).
+
+use std::path::Path;
+
+use ridesweep::sweep::{load, Plan};
+
+fn plan(name: &str) -> (Plan, ridesweep::sweep::SweepConfig) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("configs/study_{name}.toml"));
+    let (cfg, sw) = load(&path, None).unwrap_or_else(|e| panic!("{name}: {e}"));
+    (Plan::new(&cfg, &sw).unwrap(), sw)
+}
+
+#[test]
+fn paper_study_compares_two_controllers_on_1000_common_roads() {
+    let (p, sw) = plan("paper");
+    assert_eq!(
+        (p.points.len(), p.scenarios.len(), p.len()),
+        (1000, 2, 2000)
+    );
+    assert!(p.dims.is_empty());
+    assert!(sw.report.paper);
+    assert!(p
+        .points
+        .iter()
+        .all(|x| x.values.c == 0.9527e-6 && x.values.speed == 20.0));
+}
+
+#[test]
+fn gains_study_is_a_saltelli_design_reaching_tau_of_005_and_beyond() {
+    let (p, _) = plan("gains");
+    assert_eq!(p.dims, ["gamma", "alpha", "tau", "force_limit"]);
+    assert_eq!(p.len(), 256 * 6);
+    let taus: Vec<f64> = p.points.iter().map(|x| x.values.tau).collect();
+    assert!(taus.iter().any(|&t| t < 0.02) && taus.iter().filter(|&&t| t >= 0.05).count() > 300);
+}
+
+#[test]
+fn road_class_study_is_a_class_by_speed_grid() {
+    let (p, _) = plan("road_classes");
+    assert_eq!(p.grid.as_deref(), Some(&[5usize, 5][..]));
+    assert_eq!(p.len(), 1000);
+    let classes: std::collections::BTreeSet<char> =
+        p.points.iter().map(|x| x.values.class).collect();
+    assert_eq!(classes.into_iter().collect::<String>(), "ABCDE");
+    let speeds: std::collections::BTreeSet<u64> =
+        p.points.iter().map(|x| x.values.speed.to_bits()).collect();
+    assert_eq!(speeds.len(), 5);
+}
+
+#[test]
+#[ignore]
+fn run_a_study() {
+    let name = std::env::var("STUDY").unwrap_or_else(|_| "paper".into());
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let args = ridesweep::cli::run_cmd::RunArgs {
+        config: root.join(format!("configs/study_{name}.toml")),
+        out: Some(root.join(std::env::var("OUT").unwrap_or(format!("results/study_{name}")))),
+        backend: ridesweep::cli::run_cmd::BackendArg::Cpu,
+        instances: std::env::var("INSTANCES").ok().map(|s| s.parse().unwrap()),
+        shard: ridesweep::sweep::Shard::WHOLE,
+        resume: std::env::var("RESUME").is_ok(),
+        quiet: false,
+    };
+    let t0 = std::time::Instant::now();
+    ridesweep::cli::run_cmd::run(&args).unwrap();
+    eprintln!("study {name}: {:.1} s", t0.elapsed().as_secs_f64());
+}
