@@ -21,6 +21,7 @@ pub mod report;
 pub mod runner;
 pub mod sensitivity;
 pub mod shard;
+pub mod stability;
 pub mod summary;
 pub mod table;
 pub mod validate;

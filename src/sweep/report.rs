@@ -179,6 +179,7 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
         w!(s, "| P({n}) | {} |", cells.join(" | "));
     }
 
+    super::stability::stability_section(&mut s, d)?;
     sensitivity_section(&mut s, d, plots_dir)?;
     super::grid_report::grid_section(&mut s, d, plots_dir)?;
     if sw.report.paper {
