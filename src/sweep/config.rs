@@ -323,13 +323,23 @@ impl ParamSpec {
 
 impl fmt::Display for ParamSpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let n = crate::sweep::report::fmt;
         match self {
-            ParamSpec::Fixed(v) => write!(f, "{v}"),
-            ParamSpec::Uniform { lo, hi, .. } => write!(f, "uniform [{lo}, {hi})"),
-            ParamSpec::LogUniform { lo, hi, .. } => write!(f, "log-uniform [{lo}, {hi})"),
-            ParamSpec::Normal { mean, std } => write!(f, "normal ({mean}, σ = {std})"),
-            ParamSpec::List(v) => write!(f, "one of {v:?}"),
-            ParamSpec::Classes(v) => write!(f, "ISO 8608 class one of {}", v.join(", ")),
+            ParamSpec::Fixed(v) => write!(f, "{}", n(*v)),
+            ParamSpec::Uniform { lo, hi, levels } => match levels {
+                Some(l) => write!(f, "{l} levels from {} to {}", n(*lo), n(*hi)),
+                None => write!(f, "uniform [{}, {})", n(*lo), n(*hi)),
+            },
+            ParamSpec::LogUniform { lo, hi, levels } => match levels {
+                Some(l) => write!(f, "{l} log-spaced levels from {} to {}", n(*lo), n(*hi)),
+                None => write!(f, "log-uniform [{}, {})", n(*lo), n(*hi)),
+            },
+            ParamSpec::Normal { mean, std } => write!(f, "normal ({}, σ = {})", n(*mean), n(*std)),
+            ParamSpec::List(v) => {
+                let items: Vec<String> = v.iter().map(|x| n(*x)).collect();
+                write!(f, "one of {}", items.join(", "))
+            }
+            ParamSpec::Classes(v) => write!(f, "ISO 8608 class, one of {}", v.join(", ")),
         }
     }
 }

@@ -62,7 +62,7 @@ fn range_text((a, b): (f64, f64)) -> String {
     }
 }
 
-/// Above this an allowance is shown as "> 24 h": the boundary is tabulated only to 24 h.
+/// From this on an allowance is shown as "≥ 24 h": the boundary is tabulated only to 24 h.
 const HOURS_CAP: f64 = 24.0;
 
 /// 5 %, 50 %, 95 % of values that may include +∞ (capped just above 24 h first, so the
@@ -79,8 +79,9 @@ fn quantiles_capped(mut v: Vec<f64>) -> [f64; 3] {
 }
 
 fn hours(x: f64) -> String {
-    if x > HOURS_CAP {
-        "> 24".into()
+    // The ISO module clamps allowances to the table's longest duration (24 h).
+    if x >= HOURS_CAP {
+        "≥ 24".into()
     } else {
         fmt(x)
     }
