@@ -32,6 +32,12 @@ pub struct Fake {
     pub instances_run: AtomicUsize,
 }
 
+impl Default for Fake {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 impl Fake {
     pub fn new() -> Self {
         Fake {

@@ -437,9 +437,9 @@ impl<'de> Deserialize<'de> for Params {
                 name
             };
             if out.insert(name.clone(), spec).is_some() {
-                return Err(serde::de::Error::custom(format!(
-                    "sweep.params: `c` and `class` both given; give one"
-                )));
+                return Err(serde::de::Error::custom(
+                    "sweep.params: `c` and `class` both given; give one",
+                ));
             }
         }
         Ok(Params(out))

@@ -19,7 +19,8 @@ macro_rules! w {
 }
 
 /// A per-cell quantity: title, file stem, and its value from the cell's records.
-type Quantity<'a> = (String, String, Box<dyn Fn(&[&Record]) -> f64 + 'a>);
+type CellFn<'a> = Box<dyn Fn(&[&Record]) -> f64 + 'a>;
+type Quantity<'a> = (String, String, CellFn<'a>);
 
 /// Writes the grid section (nothing unless the sweep is a grid of 1 or 2 parameters).
 pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
@@ -87,7 +88,7 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
             }),
         ));
     }
-    let prob = move |k: usize, test: Box<dyn Fn(f64) -> bool>| -> Box<dyn Fn(&[&Record]) -> f64> {
+    let prob = move |k: usize, test: Box<dyn Fn(f64) -> bool>| -> CellFn<'static> {
         Box::new(move |rs: &[&Record]| {
             let v: Vec<f64> = rs
                 .iter()

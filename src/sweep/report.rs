@@ -263,6 +263,9 @@ fn row_summary(s: &mut String, name: &str, scenario: &str, x: &super::summary::M
     }
 }
 
+/// Picks a Sobol' index (value, interval) out of a sensitivity row.
+type IndexOf = dyn Fn(&super::sensitivity::SensRow) -> Option<(f64, [f64; 2])>;
+
 fn sensitivity_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
     if d.plan.dims.is_empty() {
         return Ok(());
@@ -314,7 +317,7 @@ fn sensitivity_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<
                 ("SRC".into(), get(&|r| r.src), None),
             ];
             if rows.iter().any(|r| r.first.is_some()) {
-                let ci = |f: &dyn Fn(&super::sensitivity::SensRow) -> Option<(f64, [f64; 2])>| {
+                let ci = |f: &IndexOf| {
                     rows.iter()
                         .map(|r| f(r).map(|x| x.1).unwrap_or([f64::NAN; 2]))
                         .collect::<Vec<_>>()
