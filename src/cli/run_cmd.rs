@@ -27,7 +27,8 @@ pub struct RunArgs {
     /// Integration backend.
     #[arg(long, value_enum, default_value_t = BackendArg::Auto)]
     pub backend: BackendArg,
-    /// Override sweep.instances (sample points; each runs once per scenario).
+    /// Override sweep.instances (sample points, each run once per scenario; for a Saltelli
+    /// design the base size n; for a grid a multiple of the number of cells).
     #[arg(long)]
     pub instances: Option<u64>,
     /// Run only shard K of N: the instances i with i mod N = K − 1 (merge with `ridesweep merge`).

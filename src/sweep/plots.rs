@@ -365,13 +365,16 @@ fn panel(
         .x_label_formatter(&|x| format!("{x:.0}"))
         .y_label_formatter(&|y| format!("{y:.0e}"))
         .draw()?;
-    for (name, c) in curves {
+    for (k, (name, c)) in curves.iter().enumerate() {
         let grey = RGBColor(150, 150, 150);
         chart.draw_series(LineSeries::new(
             bands.iter().copied().zip(c.iter().copied()),
             grey.stroke_width(1),
         ))?;
-        if let (Some(&f), Some(&v)) = (bands.last(), c.last()) {
+        // Only the outermost curves are labelled: the others are too close to read, and
+        // the legend lists them in order.
+        let outer = k == 0 || k + 1 == curves.len();
+        if let (true, Some(&f), Some(&v)) = (outer, bands.last(), c.last()) {
             chart.draw_series(std::iter::once(Text::new(
                 name.clone(),
                 (f * 0.6, v * 1.1),
