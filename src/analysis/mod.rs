@@ -1,1 +1,19 @@
-//! (being written)
+//! Linear analysis of the linearised model: natural frequencies and eigenvalues
+//! ([`modes`]), the parameter sanity report ([`sanity`]), frequency responses to the road
+//! ([`freq_response`]), 1/3-octave band integration ([`bands`]), the exact steady-state
+//! response to one seeded road ([`steady_state`]) and the SVG charts ([`plots`]).
+//!
+//! These are the fast, exact answers for a stationary road that the time-domain Monte Carlo
+//! sweep is checked against (`tests/analysis_crosscheck.rs`).
+
+pub mod bands;
+pub mod freq_response;
+pub mod mechanics;
+pub mod modes;
+pub mod plots;
+pub mod sanity;
+pub mod steady_state;
+
+pub use mechanics::{mechanical_matrices, MechanicalMatrices};
+pub use modes::{modal_report, ModalReport};
+pub use sanity::{sanity_report, SanityReport};
