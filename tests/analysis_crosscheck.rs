@@ -136,3 +136,53 @@ fn long_passive_runs_match_the_frequency_domain() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The same exact per-seed comparison with the paper's undulation (q = 0.1, random phase)
+/// and identical tracks, which exercises the line and the amplitude addition of the
+/// tracks; 12 s, window [4 s, 12 s], two seeds, tolerance [`EXACT_TOL`].
+#[test]
+fn undulation_and_identical_tracks_match_the_steady_state() {
+    let mut cfg = load_config(std::path::Path::new("configs/paper.toml")).unwrap();
+    cfg.road.tracks = ridesweep::config::TrackRelation::Identical;
+    cfg.simulation.duration_s = 12.0;
+    let scn = Scenario::new(cfg).unwrap();
+    let t0 = 4.0;
+    for seed in [5u32, 6] {
+        let inst = scn.base_instance(seed).unwrap();
+        let fm = FreqModel::new(&scn, &inst.control, inst.speed, inst.c);
+        let grid = road_grid(&scn, &inst);
+        let mut sum = [0.0; N_DOF];
+        let mut count = 0u64;
+        integrate_instance(&scn, &inst, &grid, 0, |s| {
+            if s.t >= t0 {
+                for (i, acc) in sum.iter_mut().enumerate() {
+                    *acc += s.accel(i).powi(2);
+                }
+                count += 1;
+            }
+        })
+        .unwrap();
+        let table = scn.road.phase_table(seed);
+        let fd = window_mean_square(
+            &steady_state_sinusoids(&fm, &scn.road, &table, inst.c),
+            t0,
+            12.0,
+        );
+        for i in 0..N_DOF {
+            let td = sum[i] / count as f64;
+            let err = (td / fd[i]).sqrt() - 1.0;
+            println!(
+                "seed {seed} {:<16} rms {:.4e} err {:+.1e}",
+                output_name(i),
+                td.sqrt(),
+                err
+            );
+            // Identical tracks on this asymmetric car still roll (c ≠ d, off-centre seat).
+            assert!(
+                err.abs() < EXACT_TOL,
+                "seed {seed} {}: {err:+.2e}",
+                output_name(i)
+            );
+        }
+    }
+}
