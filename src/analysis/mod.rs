@@ -1,12 +1,15 @@
 //! Linear analysis of the linearised model: natural frequencies and eigenvalues
 //! ([`modes`]), the parameter sanity report ([`sanity`]), frequency responses to the road
 //! ([`freq_response`]), 1/3-octave band integration ([`bands`]), the exact steady-state
-//! response to one seeded road ([`steady_state`]) and the SVG charts ([`plots`]).
+//! response to one seeded road ([`steady_state`]), the CSV/SVG files of `ridesweep freq`
+//! ([`freq_report`]) and the SVG charts ([`plots`]). The second-order matrices M, C, K come
+//! from the linearisation itself ([`mechanics`]).
 //!
 //! These are the fast, exact answers for a stationary road that the time-domain Monte Carlo
 //! sweep is checked against (`tests/analysis_crosscheck.rs`).
 
 pub mod bands;
+pub mod freq_report;
 pub mod freq_response;
 pub mod mechanics;
 pub mod modes;
@@ -14,6 +17,8 @@ pub mod plots;
 pub mod sanity;
 pub mod steady_state;
 
+pub use freq_report::{FreqResults, FreqSetup};
+pub use freq_response::{FreqModel, RoadInput};
 pub use mechanics::{mechanical_matrices, MechanicalMatrices};
 pub use modes::{modal_report, ModalReport};
 pub use sanity::{sanity_report, SanityReport};

@@ -1,1 +1,110 @@
-//! (being written)
+//! SVG charts of the frequency-domain results (plotters, SVG backend only): one titled
+//! chart per file, log-log axes labelled with units.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use crate::error::{Error, Result};
+
+/// One curve: legend name and (x, y) points; non-positive or non-finite y are skipped
+/// (a log axis cannot show them).
+pub struct Series<'a> {
+    /// Legend entry.
+    pub name: &'a str,
+    /// Points (x, y).
+    pub points: Vec<(f64, f64)>,
+}
+
+/// The palette cycled through by the curves.
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Other(format!("{}: drawing the chart failed: {e}", path.display()))
+}
+
+/// Draws a log-log line chart of `series` into the SVG file `path`.
+pub fn loglog_chart(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<()> {
+    let ok = |&(x, y): &(f64, f64)| x > 0.0 && y > 0.0 && x.is_finite() && y.is_finite();
+    let pts = || {
+        series
+            .iter()
+            .flat_map(|s| s.points.iter().filter(|p| ok(p)))
+    };
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, 0.0f64, f64::INFINITY, 0.0f64);
+    for &(x, y) in pts() {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !(x0 < x1) {
+        return Err(Error::Other(format!(
+            "{}: nothing positive to plot",
+            path.display()
+        )));
+    }
+    // Whole decades on x: plotters' log-axis labels crowd on a range ending mid-decade.
+    let (x0, x1) = (
+        10f64.powf(x0.log10().floor()),
+        10f64.powf(x1.log10().ceil()),
+    );
+    // Keep at most 8 decades below the top, so a deep notch does not squash the curves.
+    y0 = y0.max(y1 * 1e-8);
+    if !(y0 < y1) {
+        y0 = y1 / 10.0;
+    }
+    let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d((x0..x1).log_scale(), (y0 * 0.8..y1 * 1.25).log_scale())
+        .map_err(|e| plot_err(path, e))?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .draw()
+        .map_err(|e| plot_err(path, e))?;
+    for (k, s) in series.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        chart
+            .draw_series(LineSeries::new(
+                s.points.iter().copied().filter(|p| ok(p) && p.1 >= y0),
+                colour.stroke_width(2),
+            ))
+            .map_err(|e| plot_err(path, e))?
+            .label(s.name)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(|e| plot_err(path, e))?;
+    root.present().map_err(|e| plot_err(path, e))?;
+    Ok(())
+}

@@ -1,0 +1,91 @@
+//! `ridesweep freq`: frequency responses of the linearised model to the configured road —
+//! response PSDs, transmissibilities, rms and 1/3-octave band rms — as CSV and SVG.
+
+use std::path::PathBuf;
+
+use crate::analysis::freq_report::{compute, write_all, FreqSetup};
+use crate::analysis::modes::state_eigen;
+use crate::analysis::FreqModel;
+use crate::config::load_config;
+use crate::model::description::{DOF_PELVIS, DOF_SEAT};
+use crate::sim::Scenario;
+
+/// Arguments of `ridesweep freq`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct FreqArgs {
+    /// Configuration file (TOML).
+    pub config: PathBuf,
+    /// Output folder for transmissibility.csv, response_psd.csv, rms.csv and the SVG charts.
+    #[arg(long, default_value = "results/freq")]
+    pub out: PathBuf,
+    /// Lowest frequency of the tables and charts, Hz.
+    #[arg(long, default_value_t = 0.1)]
+    pub fmin: f64,
+    /// Highest frequency of the tables and charts, Hz.
+    #[arg(long, default_value_t = 100.0)]
+    pub fmax: f64,
+    /// Number of log-spaced frequencies.
+    #[arg(long, default_value_t = 400)]
+    pub points: usize,
+    /// Forward speed, m/s (default: the config's simulation.speed_mps).
+    #[arg(long)]
+    pub speed: Option<f64>,
+}
+
+/// Runs `ridesweep freq`.
+pub fn run(args: &FreqArgs) -> anyhow::Result<()> {
+    if !(args.fmin > 0.0 && args.fmax > args.fmin) {
+        anyhow::bail!(
+            "need 0 < --fmin < --fmax, got {} and {}",
+            args.fmin,
+            args.fmax
+        );
+    }
+    if args.points < 2 {
+        anyhow::bail!("--points must be at least 2");
+    }
+    let cfg = load_config(&args.config)?;
+    let scn = Scenario::new(cfg)?;
+    let speed = args.speed.unwrap_or(scn.config.simulation.speed_mps);
+    if !(speed > 0.0 && speed.is_finite()) {
+        anyhow::bail!("--speed must be positive, got {speed}");
+    }
+    let ctrl = scn.base_control();
+    let fm = FreqModel::new(&scn, &ctrl, speed, scn.base_c()?);
+    let unstable: Vec<_> = state_eigen(&fm.lin, &scn.model.inertia)
+        .into_iter()
+        .filter(|e| e.unstable)
+        .collect();
+    for e in &unstable {
+        eprintln!(
+            "WARNING: closed loop UNSTABLE ({}): the frequency response is not a steady state",
+            e.describe()
+        );
+    }
+    let setup = FreqSetup {
+        f_min_hz: args.fmin,
+        f_max_hz: args.fmax,
+        points: args.points,
+    };
+    let res = compute(&fm, &setup);
+    let files = write_all(&res, &fm, &args.out)?;
+    println!(
+        "road C = {:.4e} m³, q = {}, {:?} tracks, V = {speed} m/s",
+        fm.road.c, fm.road.q, fm.road.tracks
+    );
+    println!(
+        "{:<16} {:>12} {:>12} {:>10}",
+        "output", "rms (cont.)", "rms (disc.)", "unit"
+    );
+    for i in [0, DOF_SEAT, DOF_PELVIS, DOF_PELVIS + 4, DOF_PELVIS + 8] {
+        let r = &res.rms[i];
+        println!(
+            "{:<16} {:>12.4e} {:>12.4e} {:>10}",
+            r.output, r.rms_continuous, r.rms_discrete, r.unit
+        );
+    }
+    for f in files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}
