@@ -154,3 +154,55 @@ fn bands_partition_the_spectrum_and_carry_the_line() {
     let a = s.road.q * s.road.harmonic_amplitude(s.base_c().unwrap());
     assert!((line[wheel] - 0.5 * a * a * g.common_gain(wheel)).abs() < 1e-12 * line[wheel]);
 }
+
+#[test]
+fn freq_files_are_written_with_units() {
+    use ridesweep::analysis::freq_report::{compute, write_all, FreqSetup};
+    let s = paper();
+    let fm = FreqModel::new(&s, &s.base_control(), 20.0, s.base_c().unwrap());
+    let setup = FreqSetup {
+        f_min_hz: 0.1,
+        f_max_hz: 100.0,
+        points: 60,
+    };
+    let res = compute(&fm, &setup);
+    let dir = tempfile::tempdir().unwrap();
+    let files = write_all(&res, &fm, dir.path()).unwrap();
+    for name in [
+        "transmissibility.csv",
+        "response_psd.csv",
+        "rms.csv",
+        "transmissibility.svg",
+        "response_psd.svg",
+        "third_octave_rms.svg",
+    ] {
+        assert!(files.iter().any(|f| f.ends_with(name)), "{name} missing");
+    }
+    let psd = std::fs::read_to_string(dir.path().join("response_psd.csv")).unwrap();
+    assert!(psd.lines().next().unwrap().contains("head[(m/s^2)^2/Hz]"));
+    assert_eq!(psd.lines().count(), 61);
+    let tr = std::fs::read_to_string(dir.path().join("transmissibility.csv")).unwrap();
+    let header = tr.lines().next().unwrap();
+    for col in [
+        "seat_to_head",
+        "seat_to_pelvis",
+        "seat_to_lower_arm",
+        "seat_attachment_to_seat",
+        "body_bounce_to_seat",
+    ] {
+        assert!(header.contains(col), "{col}");
+    }
+    assert!(!tr.contains("NaN"));
+    let rms = std::fs::read_to_string(dir.path().join("rms.csv")).unwrap();
+    assert!(rms.lines().next().unwrap().ends_with("band_63,band_80"));
+    let svg = std::fs::read_to_string(dir.path().join("transmissibility.svg")).unwrap();
+    assert!(svg.contains("Acceleration transmissibility") && svg.contains("frequency (Hz)"));
+    // The random part's rms matches the road-PSD integral of the discrete harmonics.
+    for r in &res.rms {
+        assert!(
+            (r.rms_continuous / r.rms_discrete - 1.0).abs() < 0.01,
+            "{}",
+            r.output
+        );
+    }
+}

@@ -235,8 +235,8 @@ impl ModalReport {
         );
         let _ = writeln!(
             s,
-            "  {:>12}  {:>12}  {:>9}  {:>9}  {:>7}  {:<16} {}",
-            "Re λ (1/s)", "Im λ (rad/s)", "|λ|/2π Hz", "Im/2π Hz", "ζ", "dominant", ""
+            "  {:>12}  {:>12}  {:>9}  {:>9}  {:>7}  {:<16}",
+            "Re λ (1/s)", "Im λ (rad/s)", "|λ|/2π Hz", "Im/2π Hz", "ζ", "dominant"
         );
         for e in &self.eigenvalues {
             let _ = writeln!(

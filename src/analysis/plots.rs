@@ -53,7 +53,7 @@ pub fn loglog_chart(
         y0 = y0.min(y);
         y1 = y1.max(y);
     }
-    if !(x0 < x1) {
+    if x0.partial_cmp(&x1) != Some(std::cmp::Ordering::Less) {
         return Err(Error::Other(format!(
             "{}: nothing positive to plot",
             path.display()
@@ -66,7 +66,7 @@ pub fn loglog_chart(
     );
     // Keep at most 8 decades below the top, so a deep notch does not squash the curves.
     y0 = y0.max(y1 * 1e-8);
-    if !(y0 < y1) {
+    if y0.partial_cmp(&y1) != Some(std::cmp::Ordering::Less) {
         y0 = y1 / 10.0;
     }
     let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
