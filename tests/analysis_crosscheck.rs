@@ -2,15 +2,16 @@
 //!
 //! Setup: configs/paper.toml, passive, q = 0 (stationary Gaussian-like road, no line),
 //! 20 s at 20 m/s (400 m), RK4 at the config's dt; the metrics window is [5 s, 20 s], which
-//! leaves the ramp (0.5 s), the axle delay (0.2 s) and over 8 time constants of the
-//! slowest pole that the road excites strongly (the seat's −1.03 1/s) behind.
+//! leaves the ramp (0.5 s), the axle delay (0.2 s) and about 5 time constants of the seat's
+//! −1.03 1/s pole behind. (The slower torso pole, −0.32 1/s, has not decayed by then, but
+//! its acceleration carries a factor λ² ≈ 0.1 1/s² and is invisible: measured below.)
 //!
-//! Two comparisons, per degree of freedom's acceleration:
+//! Three comparisons, per degree of freedom's acceleration:
 //! 1. Per seed, the time-domain mean square against the exact steady-state mean square of
 //!    the same seed's road over the same window (`analysis::steady_state`). No Monte Carlo
 //!    error is involved, so the tolerance is tight: what remains is the start transient
-//!    (amplitude e^{−1.03·5} ≈ 0.6 % of its initial value at the window's start, decaying
-//!    further, so far less in mean square over 15 s), the Catmull–Rom road interpolation
+//!    (the seat's at e^{−1.03·5} ≈ 0.6 % of its initial amplitude at the window's start and
+//!    decaying, so far less in mean square over 15 s), the Catmull–Rom road interpolation
 //!    (amplitude error < 1 % only at the shortest wavelength, where little acceleration
 //!    lives), RK4 at ωh ≤ 0.4 and the sin/cos nonlinearity at milliradian angles. Measured:
 //!    below 1e-4 in rms on every output; tolerance [`EXACT_TOL`] = 0.2 %.
