@@ -5,7 +5,10 @@ mod common;
 use ridesweep::sim::{metric_names, Backend, CpuBackend};
 
 fn col(names: &[String], values: &[f64], name: &str) -> f64 {
-    values[names.iter().position(|n| n == name).unwrap_or_else(|| panic!("no column {name}"))]
+    values[names
+        .iter()
+        .position(|n| n == name)
+        .unwrap_or_else(|| panic!("no column {name}"))]
 }
 
 #[test]
@@ -16,7 +19,9 @@ fn paper_instances_give_complete_coherent_metrics() {
     smc.control.active = true;
     smc.control.tau = 0.1;
     batch.push(smc);
-    let out = CpuBackend::default().run_batch(&scn, &batch, &|_| {}).unwrap();
+    let out = CpuBackend::default()
+        .run_batch(&scn, &batch, &|_| {})
+        .unwrap();
     let names = metric_names();
     for o in &out {
         assert_eq!(o.steps_taken, scn.steps);

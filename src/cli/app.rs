@@ -3,7 +3,9 @@
 
 use clap::{Parser, Subcommand};
 
+use super::freq_cmd::{self, FreqArgs};
 use super::iso2631_cmd::{self, Iso2631Args};
+use super::modes_cmd::{self, ModesArgs};
 use super::simulate_cmd::{self, SimulateArgs};
 
 /// ridesweep — how road vibration reaches a seated driver, and for how long they may ride.
@@ -27,6 +29,12 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// The linearised model: natural frequencies, damping ratios, dominant degrees of
+    /// freedom, the fastest eigenvalue and the RK4 step limit, and a parameter sanity report.
+    Modes(ModesArgs),
+    /// Frequency-domain solution of the linearised model: transfer functions, response PSDs
+    /// and rms for the configured road, transmissibility (CSV and SVG plots).
+    Freq(FreqArgs),
     /// One instance: time histories to CSV and rms per channel.
     Simulate(SimulateArgs),
     /// Evaluate measured accelerations (CSV: column `t` in s, one column per channel in
@@ -39,6 +47,8 @@ pub enum Command {
 pub fn main_entry() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Modes(a) => modes_cmd::run(a),
+        Command::Freq(a) => freq_cmd::run(a),
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Iso2631(a) => iso2631_cmd::run(a),
     };

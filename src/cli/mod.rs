@@ -2,7 +2,9 @@
 
 pub mod app;
 pub mod common;
+pub mod freq_cmd;
 pub mod iso2631_cmd;
+pub mod modes_cmd;
 pub mod simulate_cmd;
 
 pub use app::{main_entry, Cli, Command};

@@ -229,7 +229,10 @@ pub fn validate(cfg: &Config) -> Result<()> {
         positive("controller.force_limit", f)?;
     }
 
-    positive("assessment.daily_exposure_h", cfg.assessment.daily_exposure_h)?;
+    positive(
+        "assessment.daily_exposure_h",
+        cfg.assessment.daily_exposure_h,
+    )?;
     cfg.assessment.limits.validate().map_err(|e| match e {
         Error::InvalidParameter { key, message } => Error::InvalidParameter {
             key: key.replacen("iso2631.limits", "assessment.limits", 1),

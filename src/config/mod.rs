@@ -5,6 +5,6 @@ pub mod schema;
 
 pub use load::{key_line, load_config, parse_config, validate};
 pub use schema::{
-    AssessmentConfig, Config, ControllerConfig, ControllerKind, HarmonicPhase, ModelConfig, RoadConfig,
-    SimulationConfig, TrackRelation,
+    AssessmentConfig, Config, ControllerConfig, ControllerKind, HarmonicPhase, ModelConfig,
+    RoadConfig, SimulationConfig, TrackRelation,
 };

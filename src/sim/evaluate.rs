@@ -37,7 +37,9 @@ impl InstanceEvaluator {
     pub fn new(scn: &Scenario, p: &InstanceParams) -> Result<Self> {
         let design = evaluator_design(scn, p)?;
         Ok(InstanceEvaluator {
-            channels: (0..CHANNELS.len()).map(|_| Evaluator::new(&design)).collect(),
+            channels: (0..CHANNELS.len())
+                .map(|_| Evaluator::new(&design))
+                .collect(),
             start_step: design.start_index(),
             design,
             corners: CornerAccumulators::default(),
@@ -51,11 +53,8 @@ impl InstanceEvaluator {
             ev.push(s.accel(dof));
         }
         if s.step >= self.start_step {
-            self.corners.push([
-                &s.extras.travel,
-                &s.extras.tyre_force,
-                &s.extras.actuator,
-            ]);
+            self.corners
+                .push([&s.extras.travel, &s.extras.tyre_force, &s.extras.actuator]);
         }
     }
 
@@ -74,10 +73,7 @@ impl InstanceEvaluator {
 /// The most severe comfort category (0 "not uncomfortable" … 5 "extremely uncomfortable")
 /// whose range starts at or below a_w (the scale's ranges overlap on purpose).
 pub fn comfort_index(a_w: f64, lower_bounds: &[[f64; 2]; 6]) -> f64 {
-    lower_bounds
-        .iter()
-        .rposition(|r| a_w >= r[0])
-        .unwrap_or(0) as f64
+    lower_bounds.iter().rposition(|r| a_w >= r[0]).unwrap_or(0) as f64
 }
 
 /// Assembles an instance's metric columns from its channel metrics and corner accumulators.
@@ -90,7 +86,11 @@ pub fn finish_metrics(
     let limits = &scn.config.assessment.limits;
     let mut out = Vec::with_capacity(metric_names().len());
     for m in channels {
-        let fdp = fdp_allowed_exposure(&m.band_rms, FdpCriterion::FatigueDecreasedProficiency, limits);
+        let fdp = fdp_allowed_exposure(
+            &m.band_rms,
+            FdpCriterion::FatigueDecreasedProficiency,
+            limits,
+        );
         out.extend([
             m.rms,
             m.a_w,
