@@ -2,8 +2,10 @@
 
 pub mod app;
 pub mod common;
+pub mod freq_cmd;
 pub mod iso2631_cmd;
 pub mod merge_cmd;
+pub mod modes_cmd;
 pub mod run_cmd;
 pub mod simulate_cmd;
 
