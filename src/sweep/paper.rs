@@ -147,67 +147,58 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
     w!(s, "Lines: median band rms over the roads; dots: 5 % and 95 %. Grey: FDP boundaries for the exposure times given (an instance's allowed hours for a segment are set by the band closest to its boundary).\n");
 
     w!(s, "### Allowed exposure per segment\n");
-    let passive = d
-        .plan
-        .scenarios
-        .iter()
-        .find(|x| x.kind == ControllerKind::Passive);
-    let smc = d
-        .plan
-        .scenarios
-        .iter()
-        .find(|x| x.kind == ControllerKind::SlidingMode);
-    w!(s, "Allowed hours by the FDP boundary (`{{segment}}.fdp_hours`): median [5 %, 95 %] across roads, and the share of roads on which the allowance falls inside the paper's statement.\n");
-    w!(s, "| segment | paper, passive | sweep, passive | share in paper's range | paper, controlled | sweep, controlled | share in paper's range |\n|---|---|---|---|---|---|---|");
-    let mut cats = Vec::new();
-    let mut series: Vec<(String, Vec<[f64; 3]>)> = Vec::new();
-    for sc in [passive, smc].into_iter().flatten() {
-        series.push((sc.name.clone(), Vec::new()));
+    // Every scenario, each against the paper's statement for its kind of suspension.
+    let scen: Vec<_> = d.plan.scenarios.iter().collect();
+    let paper_of = |kind: ControllerKind, seg: &str| {
+        let (passive, controlled) = paper_hours(seg);
+        if kind == ControllerKind::Passive {
+            passive
+        } else {
+            controlled
+        }
+    };
+    w!(s, "Allowed hours by the FDP boundary (`{{segment}}.fdp_hours`): median [5 %, 95 %] across roads, and the share of roads on which the allowance falls inside the paper's statement (its passive statement for passive scenarios, its controlled one for sliding-mode scenarios).\n");
+    let mut head = String::from("| segment |");
+    for sc in &scen {
+        let _ = write!(
+            head,
+            " paper ({0}) | sweep, {0} | share in paper's range |",
+            sc.name
+        );
     }
-    let mut reference = vec![Vec::new(); series.len()];
+    w!(s, "{head}\n|---|{}", "---|---|---|".repeat(scen.len()));
+    let mut cats = Vec::new();
+    let mut series: Vec<(String, Vec<[f64; 3]>)> = scen
+        .iter()
+        .map(|sc| (sc.name.clone(), Vec::new()))
+        .collect();
+    let mut reference = vec![Vec::new(); scen.len()];
     for seg in &segs {
-        let (pp, pc) = paper_hours(seg);
         let k = col(&format!("{seg}.fdp_hours"));
         let mut cells = Vec::new();
-        let mut si = 0;
-        for (sc, paper) in [(passive, pp), (smc, pc)] {
+        for (si, sc) in scen.iter().enumerate() {
+            let paper = paper_of(sc.kind, seg);
+            let v = per(&sc.name, k);
+            let q = quantiles_capped(v.clone());
+            let inside = v.iter().filter(|&&x| x > paper.0 && x <= paper.1).count();
             cells.push(range_text(paper));
-            match sc {
-                Some(sc) => {
-                    let v = per(&sc.name, k);
-                    let q = quantiles_capped(v.clone());
-                    let inside = v.iter().filter(|&&x| x > paper.0 && x <= paper.1).count();
-                    cells.push(format!(
-                        "{} [{}, {}]",
-                        hours(q[1]),
-                        hours(q[0]),
-                        hours(q[2])
-                    ));
-                    cells.push(if v.is_empty() {
-                        "–".into()
-                    } else {
-                        format!(
-                            "{} ({}/{})",
-                            fmt(inside as f64 / v.len() as f64),
-                            inside,
-                            v.len()
-                        )
-                    });
-                    series[si].1.push(q);
-                    si += 1;
-                }
-                None => cells.extend(["no such scenario".to_string(), "–".to_string()]),
-            }
+            cells.push(format!(
+                "{} [{}, {}]",
+                hours(q[1]),
+                hours(q[0]),
+                hours(q[2])
+            ));
+            cells.push(if v.is_empty() {
+                "–".into()
+            } else {
+                let share = fmt(inside as f64 / v.len() as f64);
+                format!("{share} ({inside}/{})", v.len())
+            });
+            series[si].1.push(q);
+            reference[si].push(Some((paper.0.max(0.05), paper.1)));
         }
         w!(s, "| {seg} | {} |", cells.join(" | "));
         cats.push(seg.replace('_', " "));
-        let mut r = 0;
-        for (sc, paper) in [(passive, pp), (smc, pc)] {
-            if sc.is_some() {
-                reference[r].push(Some((paper.0.max(0.05), paper.1)));
-                r += 1;
-            }
-        }
     }
     plots::ranges(
         &plots_dir.join("fdp_hours.svg"),
