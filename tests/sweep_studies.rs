@@ -16,10 +16,7 @@ fn plan(name: &str) -> (Plan, ridesweep::sweep::SweepConfig) {
 #[test]
 fn paper_study_compares_controllers_on_500_common_roads() {
     let (p, sw) = plan("paper");
-    assert_eq!(
-        (p.points.len(), p.scenarios.len(), p.len()),
-        (500, 3, 1500)
-    );
+    assert_eq!((p.points.len(), p.scenarios.len(), p.len()), (500, 3, 1500));
     assert!(p.dims.is_empty());
     assert!(sw.report.paper);
     assert!(p

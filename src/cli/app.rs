@@ -5,7 +5,9 @@ use clap::{Parser, Subcommand};
 
 use super::freq_cmd::{self, FreqArgs};
 use super::iso2631_cmd::{self, Iso2631Args};
+use super::merge_cmd::{self, MergeArgs};
 use super::modes_cmd::{self, ModesArgs};
+use super::run_cmd::{self, RunArgs};
 use super::simulate_cmd::{self, SimulateArgs};
 
 /// ridesweep — how road vibration reaches a seated driver, and for how long they may ride.
@@ -35,6 +37,12 @@ pub enum Command {
     /// Frequency-domain solution of the linearised model: transfer functions, response PSDs
     /// and rms for the configured road, transmissibility (CSV and SVG plots).
     Freq(FreqArgs),
+    /// A Monte Carlo sweep: instances through the chosen backend, then instances.csv,
+    /// summary.csv (quantiles, exceedance probabilities with 95 % intervals), sensitivity,
+    /// manifest.json and report.md with SVG plots. Shardable and resumable.
+    Run(RunArgs),
+    /// Combine the shard folders of one sweep into exactly the unsharded result.
+    Merge(MergeArgs),
     /// One instance: time histories to CSV and rms per channel.
     Simulate(SimulateArgs),
     /// Evaluate measured accelerations (CSV: column `t` in s, one column per channel in
@@ -50,6 +58,8 @@ pub fn main_entry() -> std::process::ExitCode {
         Command::Modes(a) => modes_cmd::run(a),
         Command::Freq(a) => freq_cmd::run(a),
         Command::Simulate(a) => simulate_cmd::run(a),
+        Command::Run(a) => run_cmd::run(a),
+        Command::Merge(a) => merge_cmd::run(a),
         Command::Iso2631(a) => iso2631_cmd::run(a),
     };
     match result {
