@@ -1,7 +1,5 @@
-//! The ready studies in configs/ parse, validate and plan to the documented sizes.
-//! `STUDY=paper cargo test --release --test sweep_studies -- --ignored` runs one with the
-//! CPU backend into results/study_<name> (the same as `ridesweep run`, for use before the
-//! command is wired).
+//! The ready studies in configs/ parse, validate and plan to the documented sizes
+//! (`ridesweep run configs/study_<name>.toml` runs one; see the README).
 
 use std::path::Path;
 
@@ -45,23 +43,4 @@ fn road_class_study_is_a_class_by_speed_grid() {
     let speeds: std::collections::BTreeSet<u64> =
         p.points.iter().map(|x| x.values.speed.to_bits()).collect();
     assert_eq!(speeds.len(), 5);
-}
-
-#[test]
-#[ignore]
-fn run_a_study() {
-    let name = std::env::var("STUDY").unwrap_or_else(|_| "paper".into());
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let args = ridesweep::cli::run_cmd::RunArgs {
-        config: root.join(format!("configs/study_{name}.toml")),
-        out: Some(root.join(std::env::var("OUT").unwrap_or(format!("results/study_{name}")))),
-        backend: ridesweep::cli::run_cmd::BackendArg::Cpu,
-        instances: std::env::var("INSTANCES").ok().map(|s| s.parse().unwrap()),
-        shard: ridesweep::sweep::Shard::WHOLE,
-        resume: std::env::var("RESUME").is_ok(),
-        quiet: false,
-    };
-    let t0 = std::time::Instant::now();
-    ridesweep::cli::run_cmd::run(&args).unwrap();
-    eprintln!("study {name}: {:.1} s", t0.elapsed().as_secs_f64());
 }
