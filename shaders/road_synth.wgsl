@@ -1,0 +1,85 @@
+// Road synthesis: the per-instance road grid, the f32 twin of `RoadGrid::synthesize`.
+// Two entry points, dispatched in this order:
+//   road_phases: one invocation per (instance, track, harmonic): φ0 = hash32(seed, stream, k);
+//   road_synth:  one invocation per (instance, track, grid sample j): Σ_k A_k cos(φ0_k + j·inc_k)
+//                with the same u32 fixed-point phases as `RoadModel::height_at_index`.
+// The harmonic loop runs n_harmonics ≤ 4096 times (config-validated): well under llvmpipe's
+// 65 535-iteration cut-off.
+
+#include "shared/types.wgsl"
+#include "shared/rng.wgsl"
+
+@group(0) @binding(0) var<uniform> globals: Globals;
+@group(0) @binding(1) var<storage, read> harmonics: array<Harmonic>;
+@group(0) @binding(2) var<storage, read> instances: array<Instance>;
+@group(0) @binding(3) var<storage, read_write> phases: array<u32>;
+@group(0) @binding(4) var<storage, read_write> road_grid: array<f32>;
+
+const TWO_PI: f32 = 6.283185307179586;
+const PI: f32 = 3.141592653589793;
+// 2π / 2^32: radians per fixed-point phase unit.
+const RAD_PER_UNIT: f32 = 1.4629180792671596e-9;
+
+// The angle of a fixed-point phase, in [−π, π): the same cosine as the CPU's [0, 2π) angle,
+// but where GPU cosines are specified to be accurate.
+fn phase_angle(phase: u32) -> f32 {
+    return f32(bitcast<i32>(phase)) * RAD_PER_UNIT;
+}
+
+// Stream numbers of `road::rng::Stream`.
+const STREAM_ROAD_LEFT: u32 = 1u;
+const STREAM_ROAD_RIGHT: u32 = 2u;
+const STREAM_HARMONIC: u32 = 3u;
+
+// gid.x: harmonic k; gid.y: row = 2·instance + track.
+@compute @workgroup_size(64)
+fn road_phases(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let k = gid.x;
+    let row = gid.y;
+    let i = row / 2u;
+    let track = row % 2u;
+    if (k >= globals.n_harmonics || i >= globals.n_instances) {
+        return;
+    }
+    var stream = STREAM_ROAD_LEFT;
+    if (track == 1u && globals.identical_tracks == 0u) {
+        stream = STREAM_ROAD_RIGHT;
+    }
+    phases[row * globals.n_harmonics + k] = hash32(instances[i].seed, stream, k);
+}
+
+// gid.x: grid sample j; gid.y: row = 2·instance + track.
+@compute @workgroup_size(64)
+fn road_synth(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let j = gid.x;
+    let row = gid.y;
+    let i = row / 2u;
+    if (i >= globals.n_instances || j >= globals.grid_stride) {
+        return;
+    }
+    let inst = instances[i];
+    let out = row * globals.grid_stride + j;
+    let l = f32(j) * globals.dx;
+    if (j == 0u || j >= inst.grid_len) {
+        // l = 0: the ramp window is 0 there; past grid_len: padding of the row.
+        road_grid[out] = 0.0;
+        return;
+    }
+    var w = 1.0;
+    if (l < inst.ramp_len) {
+        w = 0.5 * (1.0 - cos(PI * l / inst.ramp_len));
+    }
+    let base = row * globals.n_harmonics;
+    var h0 = 0.0;
+    for (var k = 0u; k < globals.n_harmonics; k = k + 1u) {
+        let h = harmonics[k];
+        let phase = phases[base + k] + j * h.inc;
+        h0 = h0 + h.amp * cos(phase_angle(phase));
+    }
+    var phi_h1 = globals.h1_phase0;
+    if (globals.h1_fixed == 0u) {
+        phi_h1 = hash32(inst.seed, STREAM_HARMONIC, 0u);
+    }
+    let h1 = cos(phase_angle(phi_h1 + j * globals.h1_inc));
+    road_grid[out] = w * inst.sqrt_c * (h0 + globals.h1_amp_unit * h1);
+}

@@ -1,0 +1,534 @@
+//! The GPU backend: a batch of instances becomes per-instance Pod records, a road grid
+//! synthesised on the device, and a series of RK4 dispatches of bounded length; the
+//! per-instance accumulators come back and are finished on the host. Batches larger than
+//! the adapter's buffers allow run as several sub-batches.
+//!
+//! Every instance counts the steps and samples it really took; the host checks them against
+//! the scenario, so a kernel that stopped early (llvmpipe cuts loops off silently at 65 535
+//! iterations) is an [`Error::Gpu`], never a result.
+
+use std::sync::Mutex;
+use std::time::Instant;
+
+use super::accumulators::{finish_metrics, metrics_start_index, InstanceAccumulators};
+use super::context::GpuContext;
+use super::kernels::Kernels;
+use super::layout::{GpuGlobals, GpuHarmonic, GpuInstance, GpuState, NO_DIVERGENCE};
+use crate::config::TrackRelation;
+use crate::error::{Error, Result};
+use crate::road::grid::grid_len;
+use crate::sim::metrics::CHANNELS;
+use crate::sim::{Backend, BackendInfo, Divergence, InstanceOutcome, InstanceParams, Scenario};
+
+/// llvmpipe's loop cut-off, iterations per invocation (shared/spec/platform.md).
+pub const LLVMPIPE_LOOP_LIMIT: u64 = 65_535;
+/// The most loop iterations the host lets one invocation run per dispatch: the limit with
+/// a margin for the loop's bookkeeping.
+pub const MAX_LOOP_ITERATIONS: u64 = 60_000;
+/// Loop iterations per RK4 step of the integrate stage: the time loop itself; everything
+/// inside it is straight-line generated code.
+pub const LOOP_ITERATIONS_PER_STEP: u64 = 1;
+/// Workgroup size of every stage.
+const WORKGROUP: u32 = 64;
+/// Most workgroups per dispatch dimension.
+const MAX_WORKGROUPS: u64 = 65_535;
+
+/// Tuning and test knobs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GpuOptions {
+    /// RK4 steps per dispatch. Default 1000: about 0.1–1 s per dispatch on llvmpipe for a
+    /// few hundred instances, frequent progress, and far from the loop limit.
+    pub steps_per_dispatch: u32,
+    /// Cap on instances per sub-batch (None: from the adapter's limits). Tests force a tiny
+    /// one to exercise batching.
+    pub max_batch: Option<usize>,
+    /// Test knob: the kernel stops after this many steps in total, as if cut short.
+    pub debug_step_cap: Option<u32>,
+    /// Test knob: skip the host's loop-limit check on `steps_per_dispatch` (to show that a
+    /// dispatch the driver cuts short is still caught by the step counts).
+    pub allow_long_dispatch: bool,
+    /// Record GPU-only time with timestamp queries where the device has them.
+    pub timestamps: bool,
+}
+
+impl Default for GpuOptions {
+    fn default() -> Self {
+        GpuOptions {
+            steps_per_dispatch: 1000,
+            max_batch: None,
+            debug_step_cap: None,
+            allow_long_dispatch: false,
+            timestamps: false,
+        }
+    }
+}
+
+/// Timing of the last `run_batch`, s.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GpuTiming {
+    /// Wall-clock time of the whole batch (upload, synthesis, integration, readback).
+    pub wall_s: f64,
+    /// GPU time of the road passes from timestamps (None when unavailable).
+    pub road_gpu_s: Option<f64>,
+    /// GPU time of the integrate passes from timestamps.
+    pub integrate_gpu_s: Option<f64>,
+    /// Instance-steps integrated.
+    pub instance_steps: u64,
+    /// Dispatches of the integrate stage.
+    pub dispatches: u64,
+}
+
+/// The GPU backend.
+pub struct GpuBackend {
+    ctx: GpuContext,
+    options: GpuOptions,
+    kernels: Mutex<Option<Kernels>>,
+    timing: Mutex<GpuTiming>,
+}
+
+/// Splits a value v ≥ 0 into 32.32 fixed point (integer, fraction·2^32).
+fn fixed(v: f64) -> (u32, u32) {
+    let int = v.floor();
+    let mut frac = ((v - int) * 4_294_967_296.0).round();
+    let mut int = int as u64;
+    if frac >= 4_294_967_296.0 {
+        frac = 0.0;
+        int += 1;
+    }
+    (int as u32, frac as u32)
+}
+
+/// The device record of one instance.
+pub fn gpu_instance(scn: &Scenario, p: &InstanceParams) -> GpuInstance {
+    let dx = scn.road.dx;
+    let (pos_int, pos_frac) = fixed(p.speed * 0.5 * scn.dt / dx);
+    let c = &p.control;
+    let f3 = |v: [f64; 3]| v.map(|x| x as f32);
+    GpuInstance {
+        seed: p.road_seed,
+        ctrl_on: c.active as u32,
+        grid_len: grid_len(scn.road_length(p.speed), dx) as u32,
+        start_index: metrics_start_index(scn, p.speed).min(u32::MAX as u64) as u32,
+        pos_int,
+        pos_frac,
+        sqrt_c: p.c.sqrt() as f32,
+        ramp_len: (p.speed * scn.ramp_s) as f32,
+        speed_over_dx: (p.speed / dx) as f32,
+        ramp_pad: 0,
+        gamma: f3(c.gamma),
+        alpha: f3(c.alpha),
+        x_ref: f3(c.x_ref),
+        v_ref: f3(c.v_ref),
+        inv_tau: if c.active { (1.0 / c.tau) as f32 } else { 0.0 },
+        force_limit: if c.force_limit.is_finite() {
+            c.force_limit.min(3e38) as f32
+        } else {
+            3e38
+        },
+    }
+}
+
+/// The per-batch constants (everything but the instance count and grid stride).
+pub fn gpu_globals(scn: &Scenario) -> GpuGlobals {
+    let road = &scn.road;
+    // Seed 0's table: its increments and the fixed undulation phase do not depend on the seed.
+    let table = road.phase_table(0);
+    let (wheelbase_int, wheelbase_frac) = fixed(scn.model.wheelbase / road.dx);
+    GpuGlobals {
+        n_instances: 0,
+        steps: scn.steps as u32,
+        chunk_steps: 0,
+        debug_step_cap: u32::MAX,
+        dt: scn.dt as f32,
+        half_dt: (0.5 * scn.dt) as f32,
+        dt_over_6: (scn.dt / 6.0) as f32,
+        grid_stride: 0,
+        wheelbase_int,
+        wheelbase_frac,
+        n_harmonics: road.harmonics.len() as u32,
+        identical_tracks: (road.tracks == TrackRelation::Identical) as u32,
+        h1_fixed: road.harmonic_phase.is_some() as u32,
+        h1_phase0: table.phi0_h1,
+        h1_amp_unit: (road.q * road.harmonic_amplitude(1.0)) as f32,
+        dx: road.dx as f32,
+        h1_inc: table.inc_h1,
+        pad: [0; 3],
+    }
+}
+
+/// The harmonic table (increments, (1 − q)-scaled unit amplitudes).
+pub fn gpu_harmonics(scn: &Scenario) -> Vec<GpuHarmonic> {
+    let table = scn.road.phase_table(0);
+    scn.road
+        .harmonics
+        .iter()
+        .zip(&table.inc)
+        .map(|(h, &inc)| GpuHarmonic {
+            inc,
+            amp: ((1.0 - scn.road.q) * h.unit_amplitude) as f32,
+        })
+        .collect()
+}
+
+fn workgroups(n: u64) -> u32 {
+    n.div_ceil(WORKGROUP as u64) as u32
+}
+
+impl GpuBackend {
+    /// A backend on `ctx`.
+    pub fn new(ctx: GpuContext, options: GpuOptions) -> Self {
+        GpuBackend {
+            ctx,
+            options,
+            kernels: Mutex::new(None),
+            timing: Mutex::new(GpuTiming::default()),
+        }
+    }
+
+    /// The device context.
+    pub fn context(&self) -> &GpuContext {
+        &self.ctx
+    }
+
+    /// The options.
+    pub fn options(&self) -> &GpuOptions {
+        &self.options
+    }
+
+    /// Timing of the last batch.
+    pub fn last_timing(&self) -> GpuTiming {
+        self.timing.lock().map(|t| *t).unwrap_or_default()
+    }
+
+    /// Flops per RK4 step of a passive and an active instance (from the generated code).
+    pub fn step_flops(&self, scn: &Scenario) -> (usize, usize) {
+        let g = super::codegen::generate(&scn.model);
+        (g.step_flops_passive, g.step_flops_active)
+    }
+
+    /// Largest buffer a binding may have, bytes.
+    fn max_binding(&self) -> u64 {
+        let l = self.ctx.device.limits();
+        (l.max_storage_buffer_binding_size as u64).min(l.max_buffer_size)
+    }
+
+    /// Most instances one sub-batch may hold when its longest road has `stride` samples.
+    pub fn batch_limit(&self, scn: &Scenario, stride: u64) -> usize {
+        let max = self.max_binding();
+        let per_grid = 2 * stride.max(1) * 4;
+        let per_phase = 2 * scn.road.harmonics.len().max(1) as u64 * 4;
+        let per_state = std::mem::size_of::<GpuState>() as u64;
+        let mut n = (max / per_grid).min(max / per_phase).min(max / per_state);
+        // Dispatch dimensions: integrate x = n/64 ≤ 65 535; road stages y = 2n ≤ 65 535.
+        n = n
+            .min(MAX_WORKGROUPS * WORKGROUP as u64)
+            .min(MAX_WORKGROUPS / 2);
+        let n = n.max(1) as usize;
+        match self.options.max_batch {
+            Some(cap) => n.min(cap.max(1)),
+            None => n,
+        }
+    }
+
+    fn check_scenario(&self, scn: &Scenario) -> Result<()> {
+        if scn.steps >= u32::MAX as u64 - 1 {
+            return Err(Error::Gpu(format!(
+                "{} steps: more than the GPU's u32 step counter holds",
+                scn.steps
+            )));
+        }
+        let chunk = self.options.steps_per_dispatch as u64;
+        if chunk == 0 {
+            return Err(Error::Gpu("steps_per_dispatch must be ≥ 1".into()));
+        }
+        let iterations = chunk * LOOP_ITERATIONS_PER_STEP;
+        if iterations > MAX_LOOP_ITERATIONS && !self.options.allow_long_dispatch {
+            return Err(Error::Gpu(format!(
+                "steps_per_dispatch {chunk} means {iterations} loop iterations per invocation per \
+                 dispatch, above the {MAX_LOOP_ITERATIONS} allowed (llvmpipe silently cuts loops \
+                 off at {LLVMPIPE_LOOP_LIMIT})"
+            )));
+        }
+        Ok(())
+    }
+
+    fn with_kernels<T>(&self, scn: &Scenario, f: impl FnOnce(&Kernels) -> Result<T>) -> Result<T> {
+        let mut guard = self
+            .kernels
+            .lock()
+            .map_err(|_| Error::Gpu("kernel cache poisoned".into()))?;
+        if guard.as_ref().map(|k| k.desc != scn.model).unwrap_or(true) {
+            *guard = Some(Kernels::new(&self.ctx, &scn.model)?);
+        }
+        f(guard.as_ref().expect("kernels just built"))
+    }
+
+    /// Runs one sub-batch that fits the buffers; `done` counts instance-steps before it.
+    fn run_sub_batch(
+        &self,
+        k: &Kernels,
+        scn: &Scenario,
+        batch: &[InstanceParams],
+        first_index: u64,
+        done: u64,
+        progress: &(dyn Fn(u64) + Sync),
+        timing: &mut GpuTiming,
+    ) -> Result<Vec<InstanceOutcome>> {
+        let ctx = &self.ctx;
+        let n = batch.len() as u64;
+        let instances: Vec<GpuInstance> = batch.iter().map(|p| gpu_instance(scn, p)).collect();
+        let stride = instances.iter().map(|i| i.grid_len).max().unwrap_or(1) as u64;
+        let harmonics = gpu_harmonics(scn);
+        let mut globals = gpu_globals(scn);
+        globals.n_instances = n as u32;
+        globals.chunk_steps = self.options.steps_per_dispatch;
+        globals.grid_stride = stride as u32;
+        if let Some(cap) = self.options.debug_step_cap {
+            globals.debug_step_cap = cap;
+        }
+        let states0 = vec![GpuState::initial(); batch.len()];
+        let use_ts = self.options.timestamps && ctx.has_timestamps();
+
+        let (buffers, groups, ts) = ctx.scoped("batch set-up", || {
+            use wgpu::util::DeviceExt;
+            let g = ctx
+                .device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("globals"),
+                    contents: bytemuck::bytes_of(&globals),
+                    usage: wgpu::BufferUsages::UNIFORM,
+                });
+            let h = ctx.storage_buffer("harmonics", bytemuck::cast_slice(&harmonics));
+            let inst = ctx.storage_buffer("instances", bytemuck::cast_slice(&instances));
+            let phases = ctx.empty_storage("phases", 2 * n * harmonics.len() as u64 * 4);
+            let grid = ctx.empty_storage("road grid", 2 * n * stride * 4);
+            let states = ctx.storage_buffer("states", bytemuck::cast_slice(&states0));
+            let ts = use_ts.then(|| {
+                let set = ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
+                    label: Some("timestamps"),
+                    ty: wgpu::QueryType::Timestamp,
+                    count: 2,
+                });
+                let resolve = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("timestamp resolve"),
+                    size: 16,
+                    usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                    mapped_at_creation: false,
+                });
+                (set, resolve)
+            });
+            ((g, h, inst, phases, grid, states), (), ts)
+        })?;
+        let _ = groups;
+        let (g, h, inst, phases, grid, states) = &buffers;
+        let road_bg = ctx.bind(&k.road_phases, &[g, h, inst, phases, grid])?;
+        let synth_bg = ctx.bind(&k.road_synth, &[g, h, inst, phases, grid])?;
+        let int_bg = ctx.bind(&k.integrate, &[g, inst, grid, states])?;
+
+        // One pass per submission; with timestamps its GPU time is read back right after.
+        let run_pass = |label: &str,
+                        pipeline: &wgpu::ComputePipeline,
+                        bg: &wgpu::BindGroup,
+                        wg: (u32, u32)|
+         -> Result<Option<f64>> {
+            ctx.scoped(label, || {
+                let mut enc = ctx
+                    .device
+                    .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
+                {
+                    let tw = ts
+                        .as_ref()
+                        .map(|(set, _)| wgpu::ComputePassTimestampWrites {
+                            query_set: set,
+                            beginning_of_pass_write_index: Some(0),
+                            end_of_pass_write_index: Some(1),
+                        });
+                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                        label: Some(label),
+                        timestamp_writes: tw,
+                    });
+                    pass.set_pipeline(pipeline);
+                    pass.set_bind_group(0, bg, &[]);
+                    pass.dispatch_workgroups(wg.0, wg.1, 1);
+                }
+                if let Some((set, resolve)) = &ts {
+                    enc.resolve_query_set(set, 0..2, resolve, 0);
+                }
+                ctx.queue.submit([enc.finish()]);
+            })?;
+            ctx.wait()?;
+            match &ts {
+                Some((_, resolve)) => {
+                    let t: Vec<u64> = ctx.read_buffer(resolve, 2)?;
+                    let period = ctx.queue.get_timestamp_period() as f64;
+                    Ok(Some(t[1].saturating_sub(t[0]) as f64 * period * 1e-9))
+                }
+                None => Ok(None),
+            }
+        };
+        let add = |acc: &mut Option<f64>, v: Option<f64>| {
+            if let Some(v) = v {
+                *acc = Some(acc.unwrap_or(0.0) + v);
+            }
+        };
+
+        let rows = (2 * n) as u32;
+        let t = run_pass(
+            "road_phases",
+            &k.road_phases,
+            &road_bg,
+            (workgroups(harmonics.len() as u64), rows),
+        )?;
+        add(&mut timing.road_gpu_s, t);
+        let t = run_pass(
+            "road_synth",
+            &k.road_synth,
+            &synth_bg,
+            (workgroups(stride), rows),
+        )?;
+        add(&mut timing.road_gpu_s, t);
+
+        let chunk = self.options.steps_per_dispatch as u64;
+        let dispatches = scn.steps.div_ceil(chunk).max(1);
+        let mut steps_dispatched = 0u64;
+        for _ in 0..dispatches {
+            let t = run_pass("integrate", &k.integrate, &int_bg, (workgroups(n), 1))?;
+            add(&mut timing.integrate_gpu_s, t);
+            timing.dispatches += 1;
+            steps_dispatched = (steps_dispatched + chunk).min(scn.steps);
+            progress(done + steps_dispatched * n);
+        }
+
+        let out: Vec<GpuState> = ctx.read_buffer(states, batch.len())?;
+        timing.instance_steps += scn.steps * n;
+        batch
+            .iter()
+            .zip(&out)
+            .enumerate()
+            .map(|(j, (p, st))| outcome(scn, p, st, first_index + j as u64))
+            .collect()
+    }
+}
+
+/// Checks one instance's counters and finishes its metrics.
+fn outcome(
+    scn: &Scenario,
+    p: &InstanceParams,
+    st: &GpuState,
+    index: u64,
+) -> Result<InstanceOutcome> {
+    let (steps, samples) = (st.steps_done as u64, st.samples_done as u64);
+    if st.diverged_at != NO_DIVERGENCE {
+        let step = st.diverged_at as u64;
+        if steps != step || samples != step || step > scn.steps {
+            return Err(Error::Gpu(format!(
+                "instance {index}: inconsistent counters after divergence (step {step}, \
+                 {steps} steps, {samples} samples)"
+            )));
+        }
+        return Ok(InstanceOutcome {
+            params: *p,
+            steps_taken: steps,
+            metrics: Err(Divergence {
+                step,
+                time_s: step as f64 * scn.dt,
+                message: "non-finite state or derivative (GPU, f32)".into(),
+            }),
+        });
+    }
+    if steps != scn.steps || samples != scn.steps + 1 {
+        return Err(Error::Gpu(format!(
+            "instance {index}: the kernel took {steps} of {} steps ({samples} of {} samples): \
+             it was cut short (a driver loop limit or a lost dispatch), so no result is returned",
+            scn.steps,
+            scn.steps + 1
+        )));
+    }
+    let start = metrics_start_index(scn, p.speed);
+    let mut acc = InstanceAccumulators::default();
+    for k in 0..CHANNELS.len() {
+        acc.channel_sum_sq[k] = st.chan_sum_sq[k] as f64;
+    }
+    for q in 0..3 {
+        for c in 0..4 {
+            acc.corners.sum_sq[q][c] = st.corner_sum_sq[4 * q + c] as f64;
+            acc.corners.peak[q][c] = st.corner_peak[4 * q + c] as f64;
+        }
+    }
+    acc.corners.count = (scn.steps + 1).saturating_sub(start);
+    let values = finish_metrics(&acc);
+    if values.iter().any(|v| v.is_infinite()) {
+        return Err(Error::Gpu(format!(
+            "instance {index}: infinite accumulator read back"
+        )));
+    }
+    Ok(InstanceOutcome {
+        params: *p,
+        steps_taken: steps,
+        metrics: Ok(values),
+    })
+}
+
+impl Backend for GpuBackend {
+    fn info(&self) -> BackendInfo {
+        BackendInfo {
+            kind: "gpu".into(),
+            device: self.ctx.describe(),
+        }
+    }
+
+    fn max_batch(&self, scn: &Scenario) -> usize {
+        let stride = grid_len(
+            scn.road_length(scn.config.simulation.speed_mps),
+            scn.road.dx,
+        ) as u64;
+        self.batch_limit(scn, stride)
+    }
+
+    fn run_batch(
+        &self,
+        scn: &Scenario,
+        batch: &[InstanceParams],
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Result<Vec<InstanceOutcome>> {
+        self.check_scenario(scn)?;
+        let t0 = Instant::now();
+        let mut timing = GpuTiming::default();
+        let out = self.with_kernels(scn, |k| {
+            let mut out = Vec::with_capacity(batch.len());
+            let mut start = 0usize;
+            while start < batch.len() {
+                // Grow the sub-batch while its longest road still fits the limit.
+                let mut end = start;
+                let mut stride = 0u64;
+                while end < batch.len() {
+                    let s = grid_len(scn.road_length(batch[end].speed), scn.road.dx) as u64;
+                    let s = stride.max(s);
+                    if end > start && end - start + 1 > self.batch_limit(scn, s) {
+                        break;
+                    }
+                    stride = s;
+                    end += 1;
+                }
+                let sub = &batch[start..end];
+                let done = start as u64 * scn.steps;
+                out.extend(self.run_sub_batch(
+                    k,
+                    scn,
+                    sub,
+                    start as u64,
+                    done,
+                    progress,
+                    &mut timing,
+                )?);
+                start = end;
+            }
+            Ok(out)
+        })?;
+        timing.wall_s = t0.elapsed().as_secs_f64();
+        if let Ok(mut t) = self.timing.lock() {
+            *t = timing;
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,408 @@
+//! Generates the WGSL right-hand side of the model from its [`ModelDescription`]: one
+//! straight-line function with constant indices, the parameters baked in as f32 literals and
+//! zero-coefficient terms dropped. The CPU evaluates the same description in
+//! `model::rhs`, so the two cannot drift apart; `tests/gpu_rhs.rs` compares them at random
+//! states.
+//!
+//! Straight-line code matters twice: llvmpipe cuts every loop off after 65 535 iterations
+//! per invocation (so a loop over links inside the time loop would eat that budget), and on
+//! real GPUs constant indices keep the state in registers.
+//!
+//! Every binary operation is written with spaces around it (` + `, ` - `, ` * `, ` / `) and
+//! no literal contains a space, so the flop count of the generated text is the number of
+//! those tokens ([`count_flops`]).
+
+use std::fmt::Write;
+
+use crate::model::description::{Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL};
+use crate::model::{ModelDescription, N_DOF, N_STATE};
+use crate::sim::metrics::CHANNELS;
+
+/// Floating-point operations of `control_forces` in `shaders/shared/controller.wgsl`,
+/// counted by hand (σ 12, u 9, distribution 28, clamp 8, totals 17, dû 6); only active
+/// instances execute it.
+pub const CONTROLLER_FLOPS: usize = 80;
+
+/// Floating-point operations of one `corner_inputs` call (road lookup of four corners:
+/// two Catmull–Rom height and slope evaluations of about 14 and 12 operations each, per
+/// corner, and the velocity scaling), counted by hand. RK4 calls it twice per step.
+pub const ROAD_LOOKUP_FLOPS: usize = 4 * (14 + 12 + 2) + 4;
+
+/// The generated pieces spliced into the stage templates.
+#[derive(Clone, Debug)]
+pub struct GeneratedWgsl {
+    /// Model constants, `RhsOut`, `model_rhs`, `state_axpy`, `state_rk4`, `state_finite`.
+    pub rhs: String,
+    /// `Partial`, `accumulate`, `add_partial` (the metric accumulators of the integrate stage).
+    pub accumulate: String,
+    /// Flop count of one `model_rhs` evaluation without the controller (sin/cos count 1).
+    pub rhs_flops: usize,
+    /// Flop count of one RK4 step of an instance (4 RHS, state updates, road lookups,
+    /// accumulation), without the controller.
+    pub step_flops_passive: usize,
+    /// The same with the sliding-mode controller (4 controller evaluations more).
+    pub step_flops_active: usize,
+}
+
+/// Number of binary floating-point operations in generated text (see the module doc).
+pub fn count_flops(text: &str) -> usize {
+    [" + ", " - ", " * ", " / "]
+        .iter()
+        .map(|op| text.matches(op).count())
+        .sum()
+}
+
+/// An f32 literal: the shortest decimal that round-trips the f32, with the `f` suffix,
+/// parenthesised when negative so it can stand anywhere in an expression.
+pub fn lit(v: f64) -> String {
+    let f = v as f32;
+    let s = format!("{f:?}f");
+    if f.is_sign_negative() {
+        format!("({s})")
+    } else {
+        s
+    }
+}
+
+fn paren(e: &str) -> String {
+    if e.contains(' ') {
+        format!("({e})")
+    } else {
+        e.to_string()
+    }
+}
+
+const ROAD_COMPONENTS: [&str; 4] = ["x", "y", "z", "w"];
+
+/// Position expression of a point.
+fn position(pt: Point) -> String {
+    match pt {
+        Point::Dof(i) => format!("x[{i}]"),
+        Point::Body { p, r } => {
+            let mut terms = vec![format!("x[{DOF_BOUNCE}]")];
+            if p != 0.0 {
+                terms.push(format!("{} * st", lit(p)));
+            }
+            if r != 0.0 {
+                terms.push(format!("{} * sa", lit(r)));
+            }
+            terms.join(" + ")
+        }
+        Point::Road { corner } => format!("z.{}", ROAD_COMPONENTS[corner]),
+    }
+}
+
+/// Velocity expression of a point (`ctv` = cos θ·θ̇, `cav` = cos α·α̇).
+fn velocity(pt: Point) -> String {
+    match pt {
+        Point::Dof(i) => format!("x[{}]", N_DOF + i),
+        Point::Body { p, r } => {
+            let mut terms = vec![format!("x[{}]", N_DOF + DOF_BOUNCE)];
+            if p != 0.0 {
+                terms.push(format!("{} * ctv", lit(p)));
+            }
+            if r != 0.0 {
+                terms.push(format!("{} * cav", lit(r)));
+            }
+            terms.join(" + ")
+        }
+        Point::Road { corner } => format!("zd.{}", ROAD_COMPONENTS[corner]),
+    }
+}
+
+/// Generalised-force terms per degree of freedom: (coefficient, variable). For pitch and
+/// roll the coefficient is the lever arm; the cos θ / cos α factor is applied once per sum.
+type Terms = Vec<Vec<(f64, String)>>;
+
+fn apply_force(pt: Point, sign: f64, var: &str, gen: &mut Terms) {
+    match pt {
+        Point::Dof(i) => gen[i].push((sign, var.to_string())),
+        Point::Body { p, r } => {
+            gen[DOF_BOUNCE].push((sign, var.to_string()));
+            if p != 0.0 {
+                gen[DOF_PITCH].push((sign * p, var.to_string()));
+            }
+            if r != 0.0 {
+                gen[DOF_ROLL].push((sign * r, var.to_string()));
+            }
+        }
+        Point::Road { .. } => {}
+    }
+}
+
+fn sum_expr(terms: &[(f64, String)]) -> String {
+    if terms.is_empty() {
+        return "0.0f".into();
+    }
+    let mut s = String::new();
+    for (k, (coef, var)) in terms.iter().enumerate() {
+        let neg = *coef < 0.0;
+        let mag = coef.abs();
+        let term = if mag == 1.0 {
+            var.clone()
+        } else {
+            format!("{} * {var}", lit(mag))
+        };
+        match (k, neg) {
+            (0, false) => s.push_str(&term),
+            (0, true) => s.push_str(&format!("-{}", paren(&term))),
+            (_, false) => s.push_str(&format!(" + {term}")),
+            (_, true) => s.push_str(&format!(" - {term}")),
+        }
+    }
+    s
+}
+
+fn state_array(f: impl Fn(usize) -> String) -> String {
+    let items: Vec<String> = (0..N_STATE).map(f).collect();
+    format!(
+        "array<f32, {N_STATE}>(\n        {},\n    )",
+        items.join(",\n        ")
+    )
+}
+
+/// Writes the model constants and `model_rhs` (plus the state helpers).
+fn generate_rhs(desc: &ModelDescription) -> (String, String) {
+    let mut out = String::new();
+    let w = &mut out;
+    writeln!(
+        w,
+        "// ---- generated by src/gpu/codegen.rs from the ModelDescription ----"
+    )
+    .unwrap();
+    let (a, b) = (desc.arms[0].0, -desc.arms[2].0);
+    let (c, d) = (-desc.arms[0].1, desc.arms[1].1);
+    for (name, v) in [("CTRL_A", a), ("CTRL_B", b), ("CTRL_C", c), ("CTRL_D", d)] {
+        writeln!(w, "const {name}: f32 = {};", lit(v)).unwrap();
+    }
+    for (i, &(p, r)) in desc.arms.iter().enumerate() {
+        writeln!(w, "const ARM_P_{i}: f32 = {};", lit(p)).unwrap();
+        writeln!(w, "const ARM_R_{i}: f32 = {};", lit(r)).unwrap();
+    }
+    for i in 0..3 {
+        writeln!(w, "const INERTIA_{i}: f32 = {};", lit(desc.inertia[i])).unwrap();
+    }
+    writeln!(
+        w,
+        "\n// Derivative and extras of one evaluation (twin of the CPU `rhs` + `RhsExtras`).\n\
+         struct RhsOut {{\n    dx: array<f32, {N_STATE}>,\n    travel: vec4<f32>,   // m\n    \
+         tyre: vec4<f32>,     // N, compression +\n    act: vec4<f32>,      // N\n}}\n"
+    )
+    .unwrap();
+
+    // The body of model_rhs, kept apart to count its flops.
+    let mut body = String::new();
+    let bw = &mut body;
+    writeln!(bw, "    let st = sin(x[{DOF_PITCH}]);").unwrap();
+    writeln!(bw, "    let ct = cos(x[{DOF_PITCH}]);").unwrap();
+    writeln!(bw, "    let sa = sin(x[{DOF_ROLL}]);").unwrap();
+    writeln!(bw, "    let ca = cos(x[{DOF_ROLL}]);").unwrap();
+    writeln!(bw, "    let ctv = ct * x[{}];", N_DOF + DOF_PITCH).unwrap();
+    writeln!(bw, "    let cav = ca * x[{}];", N_DOF + DOF_ROLL).unwrap();
+    let mut gen: Terms = vec![Vec::new(); N_DOF];
+    let mut travel = Vec::new();
+    let mut tyre = Vec::new();
+    for (li, link) in desc.links.iter().enumerate() {
+        let (zu, zl) = (position(link.upper), position(link.lower));
+        writeln!(
+            bw,
+            "    let d{li} = {} - {}; // {}",
+            paren(&zu),
+            paren(&zl),
+            link.name
+        )
+        .unwrap();
+        let mut terms = Vec::new();
+        if link.k != 0.0 {
+            terms.push(format!("{} * d{li}", lit(link.k)));
+        }
+        if link.c != 0.0 {
+            let (vu, vl) = (velocity(link.upper), velocity(link.lower));
+            writeln!(bw, "    let v{li} = {} - {};", paren(&vu), paren(&vl)).unwrap();
+            terms.push(format!("{} * v{li}", lit(link.c)));
+        }
+        let f = if terms.is_empty() {
+            "0.0f".to_string()
+        } else {
+            terms.join(" + ")
+        };
+        writeln!(bw, "    let f{li} = {f};").unwrap();
+        let var = format!("f{li}");
+        apply_force(link.upper, -1.0, &var, &mut gen);
+        apply_force(link.lower, 1.0, &var, &mut gen);
+        // Links 0..4 are the suspensions, 4..8 the tyres (description order, as on the CPU).
+        if li < 4 {
+            travel.push(format!("d{li}"));
+        } else if li < 8 {
+            tyre.push(format!("f{li}"));
+        }
+    }
+    writeln!(
+        bw,
+        "    let cf = control_forces(inst, vec3<f32>(x[0], x[1], x[2]), vec3<f32>(x[{}], x[{}], x[{}]), vec3<f32>(x[{}], x[{}], x[{}]));",
+        N_DOF,
+        N_DOF + 1,
+        N_DOF + 2,
+        2 * N_DOF,
+        2 * N_DOF + 1,
+        2 * N_DOF + 2
+    )
+    .unwrap();
+    for (ci, act) in desc.actuators.iter().enumerate() {
+        let var = format!("cf.corner.{}", ROAD_COMPONENTS[ci]);
+        apply_force(act.body, 1.0, &var, &mut gen);
+        gen[act.wheel].push((-1.0, var));
+    }
+    for (i, terms) in gen.iter().enumerate() {
+        let s = sum_expr(terms);
+        let g = match i {
+            DOF_PITCH => format!("ct * {}", paren(&s)),
+            DOF_ROLL => format!("ca * {}", paren(&s)),
+            _ => s,
+        };
+        writeln!(bw, "    let g{i} = {g};").unwrap();
+    }
+    let dx = state_array(|k| {
+        if k < N_DOF {
+            format!("x[{}]", N_DOF + k)
+        } else if k < 2 * N_DOF {
+            let i = k - N_DOF;
+            format!("g{i} * {}", lit(1.0 / desc.inertia[i]))
+        } else {
+            format!("cf.du_hat[{}]", k - 2 * N_DOF)
+        }
+    });
+    assert_eq!(
+        travel.len(),
+        4,
+        "the model needs four suspension links first"
+    );
+    assert_eq!(
+        tyre.len(),
+        4,
+        "the model needs four tyre links after the suspensions"
+    );
+    writeln!(
+        bw,
+        "    return RhsOut(\n    {dx},\n        vec4<f32>({}),\n        -vec4<f32>({}),\n        cf.corner,\n    );",
+        travel.join(", "),
+        tyre.join(", ")
+    )
+    .unwrap();
+
+    writeln!(
+        w,
+        "// The model's right-hand side at state x with road heights z (m) and velocities zd\n\
+         // (m/s) under the four corners.\n\
+         fn model_rhs(x: array<f32, {N_STATE}>, z: vec4<f32>, zd: vec4<f32>, inst: Instance) -> RhsOut {{\n{body}}}\n"
+    )
+    .unwrap();
+
+    let mut helpers = String::new();
+    let hw = &mut helpers;
+    writeln!(
+        hw,
+        "// a + s·b, unrolled.\nfn state_axpy(a: array<f32, {N_STATE}>, b: array<f32, {N_STATE}>, s: f32) -> array<f32, {N_STATE}> {{\n    return {};\n}}\n",
+        state_array(|k| format!("a[{k}] + s * b[{k}]"))
+    )
+    .unwrap();
+    writeln!(
+        hw,
+        "// The RK4 update x + h/6·(k1 + 2 k2 + 2 k3 + k4), unrolled.\nfn state_rk4(x: array<f32, {N_STATE}>, k1: array<f32, {N_STATE}>, k2: array<f32, {N_STATE}>, k3: array<f32, {N_STATE}>, k4: array<f32, {N_STATE}>, h6: f32) -> array<f32, {N_STATE}> {{\n    return {};\n}}\n",
+        state_array(|k| format!("x[{k}] + h6 * (k1[{k}] + 2.0f * k2[{k}] + 2.0f * k3[{k}] + k4[{k}])"))
+    )
+    .unwrap();
+    let mut sum: Vec<String> = (0..N_STATE).map(|k| format!("x[{k}]")).collect();
+    sum.extend((N_DOF..N_STATE).map(|k| format!("d[{k}]")));
+    writeln!(
+        hw,
+        "// Whether the state and the derivative are finite (a non-finite entry makes the sum so).\n\
+         fn state_finite(x: array<f32, {N_STATE}>, d: array<f32, {N_STATE}>) -> bool {{\n    return is_finite_f32({});\n}}\n",
+        sum.join(" + ")
+    )
+    .unwrap();
+    out.push_str(&helpers);
+    (out, helpers)
+}
+
+fn generate_accumulate() -> String {
+    let nch = CHANNELS.len();
+    let mut s = String::new();
+    let w = &mut s;
+    writeln!(
+        w,
+        "// Per-chunk partial sums (added to the persistent totals once per dispatch, which keeps\n\
+         // the f32 summation error near (chunk + steps/chunk)·ε instead of steps·ε).\n\
+         struct Partial {{\n    chan: array<f32, {nch}>,\n    corner_sq: array<f32, 12>,\n}}\n"
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "// One sample into the partial sums and the peaks (channels of sim::metrics::CHANNELS).\n\
+         fn accumulate(part: ptr<function, Partial>, peak: ptr<function, array<f32, 12>>, r: RhsOut) {{"
+    )
+    .unwrap();
+    for (k, (name, dof)) in CHANNELS.iter().enumerate() {
+        writeln!(
+            w,
+            "    let a{k} = r.dx[{}]; // {name}\n    (*part).chan[{k}] = (*part).chan[{k}] + a{k} * a{k};",
+            N_DOF + dof
+        )
+        .unwrap();
+    }
+    for (q, field) in ["travel", "tyre", "act"].iter().enumerate() {
+        for c in 0..4 {
+            let i = 4 * q + c;
+            writeln!(
+                w,
+                "    let v{i} = r.{field}.{comp};\n    (*part).corner_sq[{i}] = (*part).corner_sq[{i}] + v{i} * v{i};\n    (*peak)[{i}] = max((*peak)[{i}], abs(v{i}));",
+                comp = ROAD_COMPONENTS[c]
+            )
+            .unwrap();
+        }
+    }
+    writeln!(w, "}}\n").unwrap();
+    writeln!(w, "// The chunk's partial sums into the persistent totals.\nfn add_partial(st: ptr<function, State>, part: ptr<function, Partial>) {{").unwrap();
+    for k in 0..nch {
+        writeln!(
+            w,
+            "    (*st).chan_sum_sq[{k}] = (*st).chan_sum_sq[{k}] + (*part).chan[{k}];"
+        )
+        .unwrap();
+    }
+    for i in 0..12 {
+        writeln!(
+            w,
+            "    (*st).corner_sum_sq[{i}] = (*st).corner_sum_sq[{i}] + (*part).corner_sq[{i}];"
+        )
+        .unwrap();
+    }
+    writeln!(w, "}}").unwrap();
+    s
+}
+
+/// Generates the WGSL pieces for `desc`.
+pub fn generate(desc: &ModelDescription) -> GeneratedWgsl {
+    let (rhs, helpers) = generate_rhs(desc);
+    let accumulate = generate_accumulate();
+    let rhs_body =
+        &rhs[rhs.find("fn model_rhs").unwrap_or(0)..rhs.find("// a + s·b").unwrap_or(rhs.len())];
+    // sin and cos: one flop each.
+    let rhs_flops = count_flops(rhs_body) + 4;
+    let axpy = count_flops(&helpers[..helpers.find("fn state_rk4").unwrap_or(0)]);
+    let rk4 = count_flops(
+        &helpers[helpers.find("fn state_rk4").unwrap_or(0)
+            ..helpers.find("fn state_finite").unwrap_or(helpers.len())],
+    );
+    let finite = 2 * N_STATE - N_DOF - 1;
+    // accumulate: 13 channels × 2 + 12 corner quantities × 2 (square-add) + 12 max/abs pairs.
+    let acc = 2 * CHANNELS.len() + 2 * 12 + 2 * 12;
+    let step_flops_passive = 4 * rhs_flops + 3 * axpy + rk4 + 2 * ROAD_LOOKUP_FLOPS + finite + acc;
+    GeneratedWgsl {
+        rhs,
+        accumulate,
+        rhs_flops,
+        step_flops_passive,
+        step_flops_active: step_flops_passive + 4 * CONTROLLER_FLOPS,
+    }
+}

@@ -1,0 +1,82 @@
+//! The composed shaders of a model and their compute pipelines.
+
+use super::codegen::{generate, GeneratedWgsl};
+use super::context::GpuContext;
+use super::shader_source::compose;
+use crate::error::Result;
+use crate::model::ModelDescription;
+
+/// Every stage's WGSL for one model, generated pieces spliced in.
+#[derive(Clone, Debug)]
+pub struct ComposedShaders {
+    /// `road_synth.wgsl` (entry points `road_phases`, `road_synth`).
+    pub road: String,
+    /// `integrate.wgsl` (entry point `integrate`).
+    pub integrate: String,
+    /// `probe_rng.wgsl` (entry point `probe_rng`).
+    pub probe_rng: String,
+    /// `probe_rhs.wgsl` (entry point `probe_rhs`).
+    pub probe_rhs: String,
+    /// The generated pieces and their flop counts.
+    pub generated: GeneratedWgsl,
+}
+
+impl ComposedShaders {
+    /// Generates and composes every stage for `desc`.
+    pub fn new(desc: &ModelDescription) -> Result<Self> {
+        let generated = generate(desc);
+        let pieces = [
+            ("rhs", generated.rhs.as_str()),
+            ("accumulate", generated.accumulate.as_str()),
+        ];
+        Ok(ComposedShaders {
+            road: compose("road_synth.wgsl", &pieces)?,
+            integrate: compose("integrate.wgsl", &pieces)?,
+            probe_rng: compose("probe_rng.wgsl", &pieces)?,
+            probe_rhs: compose("probe_rhs.wgsl", &pieces)?,
+            generated,
+        })
+    }
+
+    /// (label, source, entry points) of every stage, for tests.
+    pub fn stages(&self) -> Vec<(&'static str, &str, Vec<&'static str>)> {
+        vec![
+            (
+                "road_synth.wgsl",
+                &self.road,
+                vec!["road_phases", "road_synth"],
+            ),
+            ("integrate.wgsl", &self.integrate, vec!["integrate"]),
+            ("probe_rng.wgsl", &self.probe_rng, vec!["probe_rng"]),
+            ("probe_rhs.wgsl", &self.probe_rhs, vec!["probe_rhs"]),
+        ]
+    }
+}
+
+/// The production pipelines of one model.
+pub struct Kernels {
+    /// The model they were generated from (the cache key).
+    pub desc: ModelDescription,
+    /// Road phase table.
+    pub road_phases: wgpu::ComputePipeline,
+    /// Road grid synthesis.
+    pub road_synth: wgpu::ComputePipeline,
+    /// RK4 chunk.
+    pub integrate: wgpu::ComputePipeline,
+    /// The generated pieces (flop counts for the bench).
+    pub generated: GeneratedWgsl,
+}
+
+impl Kernels {
+    /// Generates, composes and compiles the pipelines for `desc`.
+    pub fn new(ctx: &GpuContext, desc: &ModelDescription) -> Result<Self> {
+        let s = ComposedShaders::new(desc)?;
+        Ok(Kernels {
+            desc: desc.clone(),
+            road_phases: ctx.pipeline("road_synth.wgsl", &s.road, "road_phases")?,
+            road_synth: ctx.pipeline("road_synth.wgsl", &s.road, "road_synth")?,
+            integrate: ctx.pipeline("integrate.wgsl", &s.integrate, "integrate")?,
+            generated: s.generated,
+        })
+    }
+}

@@ -1,0 +1,138 @@
+//! `#[repr(C)]` Pod structs shared with WGSL. Each names its twin in
+//! `shaders/shared/types.wgsl`; `tests/gpu_layout.rs` checks sizes and field offsets against
+//! what naga's layouter computes for the WGSL structs. Only 4-byte scalars and arrays of
+//! them, so Rust's C layout and WGSL's storage layout coincide.
+
+use bytemuck::{Pod, Zeroable};
+
+use crate::model::N_STATE;
+use crate::sim::metrics::CHANNELS;
+
+/// Number of acceleration channels accumulated per instance.
+pub const N_CHANNELS: usize = CHANNELS.len();
+
+/// "No divergence" marker of [`GpuState::diverged_at`].
+pub const NO_DIVERGENCE: u32 = u32::MAX;
+
+/// Per-batch constants. WGSL twin: `Globals` (uniform).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuGlobals {
+    /// Instances in the batch.
+    pub n_instances: u32,
+    /// RK4 steps of the run (samples: steps + 1).
+    pub steps: u32,
+    /// Steps per dispatch.
+    pub chunk_steps: u32,
+    /// Test knob: stop after this many steps in total (`u32::MAX`: off).
+    pub debug_step_cap: u32,
+    /// Step, s.
+    pub dt: f32,
+    /// Half step, s.
+    pub half_dt: f32,
+    /// dt/6, s.
+    pub dt_over_6: f32,
+    /// f32 per road-grid row (one row per instance and track).
+    pub grid_stride: u32,
+    /// Wheelbase in grid samples: integer part.
+    pub wheelbase_int: u32,
+    /// Wheelbase in grid samples: fraction, 2^-32 samples.
+    pub wheelbase_frac: u32,
+    /// Harmonics of the random road part.
+    pub n_harmonics: u32,
+    /// 1: the right track uses the left track's phases.
+    pub identical_tracks: u32,
+    /// 1: the harmonic undulation has the fixed phase `h1_phase0`.
+    pub h1_fixed: u32,
+    /// Fixed undulation phase, 2^-32 turn.
+    pub h1_phase0: u32,
+    /// q·A_d for C = 1 m³, m.
+    pub h1_amp_unit: f32,
+    /// Road grid spacing, m.
+    pub dx: f32,
+    /// Undulation phase increment per grid sample, 2^-32 turn.
+    pub h1_inc: u32,
+    /// Padding to 16 bytes (uniform layout).
+    pub pad: [u32; 3],
+}
+
+/// One harmonic of the random road part. WGSL twin: `Harmonic`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuHarmonic {
+    /// Phase increment per grid sample, 2^-32 turn.
+    pub inc: u32,
+    /// (1 − q)·amplitude for C = 1 m³, m.
+    pub amp: f32,
+}
+
+/// Everything a sweep varies, per instance. WGSL twin: `Instance`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuInstance {
+    /// Road seed.
+    pub seed: u32,
+    /// 1: sliding-mode controller on.
+    pub ctrl_on: u32,
+    /// Road samples per track.
+    pub grid_len: u32,
+    /// First sample index of the metrics window.
+    pub start_index: u32,
+    /// Road advance per half step, samples: integer part.
+    pub pos_int: u32,
+    /// Road advance per half step: fraction, 2^-32 samples.
+    pub pos_frac: u32,
+    /// sqrt(C), m^1.5.
+    pub sqrt_c: f32,
+    /// Ramp-in length, m.
+    pub ramp_len: f32,
+    /// V/dx, samples/s.
+    pub speed_over_dx: f32,
+    /// Padding.
+    pub ramp_pad: u32,
+    /// Γ1..Γ3, 1/s.
+    pub gamma: [f32; 3],
+    /// α1..α3, 1/s.
+    pub alpha: [f32; 3],
+    /// Position references (m, rad, rad).
+    pub x_ref: [f32; 3],
+    /// Velocity references (m/s, rad/s, rad/s).
+    pub v_ref: [f32; 3],
+    /// 1/τ, 1/s.
+    pub inv_tau: f32,
+    /// Per-corner force limit, N (3e38 for none).
+    pub force_limit: f32,
+}
+
+/// Per-instance integration state and accumulators, persisted between dispatches.
+/// WGSL twin: `State`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuState {
+    /// [q (19), v (19), û (3)].
+    pub x: [f32; N_STATE],
+    /// RK4 steps taken.
+    pub steps_done: u32,
+    /// Samples accumulated (inside or outside the metrics window).
+    pub samples_done: u32,
+    /// Step of the first non-finite sample ([`NO_DIVERGENCE`]: none).
+    pub diverged_at: u32,
+    /// Padding.
+    pub pad: u32,
+    /// Σ a² per channel over the window, (m/s²)².
+    pub chan_sum_sq: [f32; N_CHANNELS],
+    /// Σ v² of travel, tyre force, actuator force, index quantity·4 + corner.
+    pub corner_sum_sq: [f32; 12],
+    /// max |v|, same order.
+    pub corner_peak: [f32; 12],
+}
+
+impl GpuState {
+    /// The state at rest, before the first step.
+    pub fn initial() -> Self {
+        GpuState {
+            diverged_at: NO_DIVERGENCE,
+            ..Zeroable::zeroed()
+        }
+    }
+}

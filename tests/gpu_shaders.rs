@@ -1,0 +1,55 @@
+//! Structure tests without a GPU: every composed shader (with the generated right-hand
+//! side) parses and validates with naga, and the generated code has the promised shape.
+
+use ridesweep::config::load_config;
+use ridesweep::gpu::kernels::ComposedShaders;
+use ridesweep::gpu::validate::validate_wgsl;
+use ridesweep::sim::Scenario;
+
+fn paper() -> Scenario {
+    let cfg = load_config(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/paper.toml"
+    )))
+    .unwrap();
+    Scenario::new(cfg).unwrap()
+}
+
+#[test]
+fn every_composed_shader_validates() {
+    let scn = paper();
+    let s = ComposedShaders::new(&scn.model).unwrap();
+    for (label, src, entries) in s.stages() {
+        let (module, _) = validate_wgsl(label, src).unwrap_or_else(|e| panic!("{e}"));
+        for e in entries {
+            assert!(
+                module.entry_points.iter().any(|ep| ep.name == e),
+                "{label}: entry point {e} missing"
+            );
+        }
+    }
+}
+
+#[test]
+fn generated_rhs_is_straight_line_and_drops_zero_terms() {
+    let scn = paper();
+    let s = ComposedShaders::new(&scn.model).unwrap();
+    let g = &s.generated.rhs;
+    let body = &g[g.find("fn model_rhs").unwrap()..g.find("fn state_axpy").unwrap()];
+    assert!(!body.contains("for ("), "model_rhs must not loop");
+    assert!(!body.contains("loop"), "model_rhs must not loop");
+    // The paper has no tyre damping: no velocity difference is formed for the tyres (links 4..8).
+    for li in 4..8 {
+        assert!(
+            !body.contains(&format!("let v{li} ")),
+            "tyre link {li} has c = 0: no damper term"
+        );
+    }
+    println!(
+        "generated model_rhs: {} flops; RK4 step: {} flops passive, {} active",
+        s.generated.rhs_flops, s.generated.step_flops_passive, s.generated.step_flops_active
+    );
+    // The integrate stage has exactly one loop (the time loop).
+    let loops = s.integrate.matches("for (").count() + s.integrate.matches("loop {").count();
+    assert_eq!(loops, 1, "integrate.wgsl: only the time loop may loop");
+}
