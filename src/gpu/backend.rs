@@ -321,9 +321,9 @@ impl GpuBackend {
         })?;
         let _ = groups;
         let (g, h, inst, phases, grid, states) = &buffers;
-        let road_bg = ctx.bind(&k.road_phases, &[g, h, inst, phases, grid])?;
-        let synth_bg = ctx.bind(&k.road_synth, &[g, h, inst, phases, grid])?;
-        let int_bg = ctx.bind(&k.integrate, &[g, inst, grid, states])?;
+        let road_bg = ctx.bind(&k.road_phases, &[g, h, inst, phases, grid], &[1, 4])?;
+        let synth_bg = ctx.bind(&k.road_synth, &[g, h, inst, phases, grid], &[])?;
+        let int_bg = ctx.bind(&k.integrate, &[g, inst, grid, states], &[])?;
 
         // One pass per submission; with timestamps its GPU time is read back right after.
         let run_pass = |label: &str,

@@ -269,16 +269,20 @@ impl GpuContext {
         })
     }
 
-    /// A bind group for group 0 of `pipeline` with `buffers` at bindings 0, 1, 2…
+    /// A bind group for group 0 of `pipeline` with `buffers` at bindings 0, 1, 2… Entry
+    /// points get automatic layouts holding only the bindings they use: `skip` lists the
+    /// binding numbers an entry point leaves out.
     pub fn bind(
         &self,
         pipeline: &wgpu::ComputePipeline,
         buffers: &[&wgpu::Buffer],
+        skip: &[u32],
     ) -> Result<wgpu::BindGroup> {
         self.scoped("bind group", || {
             let entries: Vec<wgpu::BindGroupEntry> = buffers
                 .iter()
                 .enumerate()
+                .filter(|(i, _)| !skip.contains(&(*i as u32)))
                 .map(|(i, b)| wgpu::BindGroupEntry {
                     binding: i as u32,
                     resource: b.as_entire_binding(),

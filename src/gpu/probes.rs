@@ -40,7 +40,7 @@ pub fn gpu_hash32(ctx: &GpuContext, triples: &[[u32; 3]]) -> Result<Vec<u32>> {
     let p = ctx.pipeline("probe_rng.wgsl", &desc_free.probe_rng, "probe_rng")?;
     let input = ctx.storage_buffer("triples", bytemuck::cast_slice(triples));
     let output = ctx.empty_storage("hashes", triples.len() as u64 * 4);
-    let bg = ctx.bind(&p, &[&input, &output])?;
+    let bg = ctx.bind(&p, &[&input, &output], &[])?;
     run(
         ctx,
         "probe_rng",
@@ -86,7 +86,7 @@ pub fn gpu_rhs(ctx: &GpuContext, scn: &Scenario, probes: &[RhsProbe]) -> Result<
     let ib = ctx.storage_buffer("inputs", bytemuck::cast_slice(&inputs));
     let pb = ctx.storage_buffer("instances", bytemuck::cast_slice(&insts));
     let ob = ctx.empty_storage("outputs", probes.len() as u64 * 53 * 4);
-    let bg = ctx.bind(&p, &[&ib, &pb, &ob])?;
+    let bg = ctx.bind(&p, &[&ib, &pb, &ob], &[])?;
     run(
         ctx,
         "probe_rhs",
@@ -129,8 +129,8 @@ pub fn gpu_road_grids(
     let ib = ctx.storage_buffer("instances", bytemuck::cast_slice(&insts));
     let phb = ctx.empty_storage("phases", 2 * n * harm.len() as u64 * 4);
     let grb = ctx.empty_storage("grid", 2 * n * stride as u64 * 4);
-    let bg1 = ctx.bind(&k.road_phases, &[&gb, &hb, &ib, &phb, &grb])?;
-    let bg2 = ctx.bind(&k.road_synth, &[&gb, &hb, &ib, &phb, &grb])?;
+    let bg1 = ctx.bind(&k.road_phases, &[&gb, &hb, &ib, &phb, &grb], &[1, 4])?;
+    let bg2 = ctx.bind(&k.road_synth, &[&gb, &hb, &ib, &phb, &grb], &[])?;
     run(
         ctx,
         "road_phases",
