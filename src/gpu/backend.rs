@@ -152,7 +152,9 @@ pub fn gpu_globals(scn: &Scenario) -> GpuGlobals {
         h1_amp_unit: (road.q * road.harmonic_amplitude(1.0)) as f32,
         dx: road.dx as f32,
         h1_inc: table.inc_h1,
-        pad: [0; 3],
+        pad0: 0,
+        pad1: 0,
+        pad2: 0,
     }
 }
 

@@ -52,8 +52,12 @@ pub struct GpuGlobals {
     pub dx: f32,
     /// Undulation phase increment per grid sample, 2^-32 turn.
     pub h1_inc: u32,
-    /// Padding to 16 bytes (uniform layout).
-    pub pad: [u32; 3],
+    /// Padding to a multiple of 16 bytes (uniform layout).
+    pub pad0: u32,
+    /// Padding.
+    pub pad1: u32,
+    /// Padding.
+    pub pad2: u32,
 }
 
 /// One harmonic of the random road part. WGSL twin: `Harmonic`.
