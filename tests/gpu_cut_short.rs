@@ -1,0 +1,70 @@
+//! A kernel that stops early is caught by the host's step counts: the run is an Err, never
+//! a result.
+
+mod gpu_support;
+
+use gpu_support::*;
+use ridesweep::gpu::{GpuBackend, GpuOptions};
+use ridesweep::sim::Backend;
+use ridesweep::Error;
+
+#[test]
+fn kernel_stopping_early_is_an_error() {
+    let Some(ctx) = context() else { return };
+    let scn = scenario(paper_config(0.5));
+    let batch = sample_instances(&scn, 4, 1);
+    let opts = GpuOptions {
+        debug_step_cap: Some(scn.steps as u32 / 2),
+        ..GpuOptions::default()
+    };
+    let r = GpuBackend::new(ctx, opts).run_batch(&scn, &batch, &|_| {});
+    match r {
+        Err(Error::Gpu(msg)) => {
+            println!("caught: {msg}");
+            assert!(msg.contains("cut short"), "{msg}");
+        }
+        other => panic!("a cut-short kernel must be an Error::Gpu, got {other:?}"),
+    }
+}
+
+#[test]
+fn dispatch_above_the_loop_limit_is_refused() {
+    let Some(ctx) = context() else { return };
+    let scn = scenario(paper_config(0.5));
+    let batch = sample_instances(&scn, 1, 1);
+    let opts = GpuOptions {
+        steps_per_dispatch: 70_000,
+        ..GpuOptions::default()
+    };
+    let r = GpuBackend::new(ctx, opts).run_batch(&scn, &batch, &|_| {});
+    assert!(matches!(r, Err(Error::Gpu(_))), "{r:?}");
+}
+
+/// The real thing: a 70 000-step dispatch that llvmpipe cuts off at 65 535 loop iterations
+/// (on a driver without the cut-off the run is complete and correct, which passes too).
+#[test]
+fn driver_loop_cut_off_is_caught() {
+    let Some(ctx) = context() else { return };
+    let mut cfg = paper_config(17.5); // 70 000 steps of 0.25 ms
+    cfg.simulation.speed_mps = 10.0;
+    let scn = scenario(cfg);
+    let batch = sample_instances(&scn, 1, 1);
+    let opts = GpuOptions {
+        steps_per_dispatch: 70_000,
+        allow_long_dispatch: true,
+        ..GpuOptions::default()
+    };
+    let llvmpipe = ctx.adapter_info.name.contains("llvmpipe");
+    let r = GpuBackend::new(ctx, opts).run_batch(&scn, &batch, &|_| {});
+    match r {
+        Err(Error::Gpu(msg)) => println!("caught: {msg}"),
+        Ok(out) => {
+            assert!(
+                !llvmpipe,
+                "llvmpipe cuts loops at 65 535: this run cannot be complete"
+            );
+            assert_eq!(out[0].steps_taken, scn.steps);
+        }
+        Err(e) => panic!("{e}"),
+    }
+}
