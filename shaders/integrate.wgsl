@@ -7,7 +7,8 @@
 // 2n, whose road position is an exact fixed-point product.
 //
 // Per step n: k1 = f(t_n, x_n) gives sample n (accelerations, travel, forces), which is
-// accumulated when n ≥ start_index; then k2, k3, k4 and the update. After the last step the
+// accumulated when n ≥ start_index (the ISO evaluators see every sample: earlier ones
+// settle their filters); then k2, k3, k4 and the update. After the last step the
 // final sample (n = steps) is evaluated too, as the CPU loop does.
 
 #include "shared/types.wgsl"
@@ -15,14 +16,28 @@
 #include "shared/road_lookup.wgsl"
 #include "shared/controller.wgsl"
 #include "shared/numerics.wgsl"
+#include "shared/iso_eval.wgsl"
 
 @group(0) @binding(0) var<uniform> globals: Globals;
 @group(0) @binding(1) var<storage, read> instances: array<Instance>;
 @group(0) @binding(2) var<storage, read> road_grid: array<f32>;
 @group(0) @binding(3) var<storage, read_write> states: array<State>;
+// ISO 2631 evaluator states: N_CHANNELS × ISO_STATE_LEN per instance.
+@group(0) @binding(4) var<storage, read_write> iso_state: array<f32>;
 
 #generated rhs
 #generated accumulate
+#generated iso
+
+// Sample n into the ISO evaluators of every channel. The loop over the channels runs
+// N_CHANNELS iterations per sample, counted in the host's loop budget.
+fn iso_sample(i: u32, r: RhsOut, n: u32, on: bool) {
+    var acc = channel_accels(r);
+    let base = i * N_CHANNELS * ISO_STATE_LEN;
+    for (var ch = 0u; ch < N_CHANNELS; ch = ch + 1u) {
+        iso_push(base + ch * ISO_STATE_LEN, acc[ch], n, on);
+    }
+}
 
 @compute @workgroup_size(64)
 fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -52,9 +67,11 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
             diverged = true;
             break;
         }
-        if (n >= inst.start_index) {
+        let on1 = n >= inst.start_index;
+        if (on1) {
             accumulate(&part, &peak, r1);
         }
+        iso_sample(i, r1, n, on1);
         st.samples_done = st.samples_done + 1u;
         let road_mid = corner_inputs(inst, row0, 2u * n + 1u);
         let road_end = corner_inputs(inst, row0, 2u * n + 2u);
@@ -71,9 +88,11 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         if (!state_finite(x, r.dx)) {
             diverged = true;
         } else {
-            if (n >= inst.start_index) {
+            let on = n >= inst.start_index;
+            if (on) {
                 accumulate(&part, &peak, r);
             }
+            iso_sample(i, r, n, on);
             st.samples_done = st.samples_done + 1u;
         }
     }

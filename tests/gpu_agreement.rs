@@ -2,19 +2,20 @@
 //! relative, on the paper config (passive and sliding-mode instances with random road
 //! seeds, C, speeds and gains; τ ≥ 0.1 s, see `gpu_support::sample_instances`).
 //!
-//! Relative difference: |g − c| / max(|c|, floor), the floor 1e-9 of the metric's unit
-//! keeping metrics that are exactly zero (actuator forces of passive instances) from
-//! dividing by zero. Duration shortened to 2 s (CI has 2 cores); the metrics window
+//! Relative difference: |g − c| / max(|c|, floor) with the floors of
+//! `ridesweep::gpu::compare` (1e-3 × the channel's rms for channel metrics: f32 resolves
+//! accelerations only to ~1e-5 of their largest force term, so bands with less content
+//! than that sit at the f32 noise floor; 1e-9 of the unit for the others). Duration shortened to 2 s (CI has 2 cores); the metrics window
 //! starts at ramp end + axle delay, 0.64–0.92 s.
 
 mod gpu_support;
 
 use gpu_support::*;
-use ridesweep::gpu::{GpuBackend, GpuOptions, ReferenceCpuBackend};
-use ridesweep::sim::{metric_names, Backend};
+use ridesweep::gpu::compare::{fold_max, relative_differences};
+use ridesweep::gpu::{GpuBackend, GpuOptions};
+use ridesweep::sim::{metric_names, Backend, CpuBackend};
 
 const TOLERANCE: f64 = 1e-3;
-const FLOOR: f64 = 1e-9;
 
 #[test]
 fn gpu_metrics_agree_with_cpu() {
@@ -26,7 +27,7 @@ fn gpu_metrics_agree_with_cpu() {
     let g = gpu.run_batch(&scn, &batch, &|_| {}).unwrap();
     let tg = t.elapsed();
     let t = std::time::Instant::now();
-    let c = ReferenceCpuBackend
+    let c = CpuBackend::default()
         .run_batch(&scn, &batch, &|_| {})
         .unwrap();
     println!(
@@ -40,19 +41,7 @@ fn gpu_metrics_agree_with_cpu() {
     for (go, co) in g.iter().zip(&c) {
         assert_eq!(go.steps_taken, scn.steps);
         let (gm, cm) = (go.metrics.as_ref().unwrap(), co.metrics.as_ref().unwrap());
-        for k in 0..names.len() {
-            assert_eq!(
-                gm[k].is_nan(),
-                cm[k].is_nan(),
-                "{}: computed by one path only",
-                names[k]
-            );
-            if cm[k].is_nan() {
-                continue;
-            }
-            let r = (gm[k] - cm[k]).abs() / cm[k].abs().max(FLOOR);
-            worst[k] = worst[k].max(r);
-        }
+        fold_max(&mut worst, &relative_differences(&names, gm, cm));
     }
     let mut overall: (f64, &str) = (0.0, "");
     for (k, n) in names.iter().enumerate() {
@@ -96,18 +85,14 @@ fn paper_controller_agrees_with_cpu() {
     let g = GpuBackend::new(ctx, GpuOptions::default())
         .run_batch(&scn, &batch, &|_| {})
         .unwrap();
-    let c = ReferenceCpuBackend
+    let c = CpuBackend::default()
         .run_batch(&scn, &batch, &|_| {})
         .unwrap();
     let names = metric_names();
     let mut worst: (f64, String) = (0.0, String::new());
     for (go, co) in g.iter().zip(&c) {
         let (gm, cm) = (go.metrics.as_ref().unwrap(), co.metrics.as_ref().unwrap());
-        for k in 0..names.len() {
-            if cm[k].is_nan() {
-                continue;
-            }
-            let r = (gm[k] - cm[k]).abs() / cm[k].abs().max(FLOOR);
+        for (k, r) in relative_differences(&names, gm, cm).into_iter().enumerate() {
             if r > worst.0 {
                 worst = (r, names[k].clone());
             }

@@ -104,7 +104,6 @@ fn pod_structs_match_wgsl() {
             samples_done,
             diverged_at,
             pad,
-            chan_sum_sq,
             corner_sum_sq,
             corner_peak,
         ]

@@ -18,7 +18,7 @@ fn paper() -> Scenario {
 #[test]
 fn every_composed_shader_validates() {
     let scn = paper();
-    let s = ComposedShaders::new(&scn.model).unwrap();
+    let s = ComposedShaders::for_scenario(&scn).unwrap();
     for (label, src, entries) in s.stages() {
         let (module, _) = validate_wgsl(label, src).unwrap_or_else(|e| panic!("{e}"));
         for e in entries {
@@ -33,7 +33,7 @@ fn every_composed_shader_validates() {
 #[test]
 fn generated_rhs_is_straight_line_and_drops_zero_terms() {
     let scn = paper();
-    let s = ComposedShaders::new(&scn.model).unwrap();
+    let s = ComposedShaders::for_scenario(&scn).unwrap();
     let g = &s.generated.rhs;
     let body = &g[g.find("fn model_rhs").unwrap()..g.find("fn state_axpy").unwrap()];
     assert!(!body.contains("for ("), "model_rhs must not loop");
@@ -49,7 +49,13 @@ fn generated_rhs_is_straight_line_and_drops_zero_terms() {
         "generated model_rhs: {} flops; RK4 step: {} flops passive, {} active",
         s.generated.rhs_flops, s.generated.step_flops_passive, s.generated.step_flops_active
     );
-    // The integrate stage has exactly one loop (the time loop).
+    // The integrate stage has exactly two loops: the time loop and, inside it, the loop over
+    // the channels' ISO evaluators (the host's loop budget counts both).
     let loops = s.integrate.matches("for (").count() + s.integrate.matches("loop {").count();
-    assert_eq!(loops, 1, "integrate.wgsl: only the time loop may loop");
+    assert_eq!(
+        loops, 2,
+        "integrate.wgsl: only the time and channel loops may loop"
+    );
+    let iso = &s.generated.iso;
+    assert!(!iso.contains("for ("), "iso_push must be straight-line");
 }

@@ -59,7 +59,6 @@ struct State {
     samples_done: u32,            // samples accumulated (in or out of the window)
     diverged_at: u32,             // step of the first non-finite sample (0xffffffff: none)
     pad: u32,
-    chan_sum_sq: array<f32, 13>,  // Σ a² per channel over the window, (m/s²)²
     corner_sum_sq: array<f32, 12>,// Σ v² of travel, tyre force, actuator force (quantity·4 + corner)
     corner_peak: array<f32, 12>,  // max |v|, same order
 }

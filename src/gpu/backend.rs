@@ -10,14 +10,16 @@
 use std::sync::Mutex;
 use std::time::Instant;
 
-use super::accumulators::{finish_metrics, metrics_start_index, InstanceAccumulators};
 use super::context::GpuContext;
 use super::kernels::Kernels;
 use super::layout::{GpuGlobals, GpuHarmonic, GpuInstance, GpuState, NO_DIVERGENCE};
 use crate::config::TrackRelation;
 use crate::error::{Error, Result};
+use crate::iso2631::evaluator::STATE_LEN;
+use crate::iso2631::{ChannelAccumulators, ChannelMetrics};
 use crate::road::grid::grid_len;
-use crate::sim::metrics::CHANNELS;
+use crate::sim::evaluate::{evaluator_design, finish_metrics};
+use crate::sim::metrics::{CornerAccumulators, CHANNELS};
 use crate::sim::{Backend, BackendInfo, Divergence, InstanceOutcome, InstanceParams, Scenario};
 
 /// llvmpipe's loop cut-off, iterations per invocation (shared/spec/platform.md).
@@ -25,9 +27,11 @@ pub const LLVMPIPE_LOOP_LIMIT: u64 = 65_535;
 /// The most loop iterations the host lets one invocation run per dispatch: the limit with
 /// a margin for the loop's bookkeeping.
 pub const MAX_LOOP_ITERATIONS: u64 = 60_000;
-/// Loop iterations per RK4 step of the integrate stage: the time loop itself; everything
-/// inside it is straight-line generated code.
-pub const LOOP_ITERATIONS_PER_STEP: u64 = 1;
+/// Loop iterations per RK4 step of the integrate stage: the time loop itself and the loop
+/// over the ISO evaluators of the channels; everything else is straight-line generated code.
+pub const LOOP_ITERATIONS_PER_STEP: u64 = 1 + CHANNELS.len() as u64;
+/// f32 values of ISO evaluator state per instance.
+pub const ISO_STATE_PER_INSTANCE: usize = CHANNELS.len() * STATE_LEN;
 /// Workgroup size of every stage.
 const WORKGROUP: u32 = 64;
 /// Most workgroups per dispatch dimension.
@@ -36,8 +40,9 @@ const MAX_WORKGROUPS: u64 = 65_535;
 /// Tuning and test knobs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GpuOptions {
-    /// RK4 steps per dispatch. Default 1000: about 0.1–1 s per dispatch on llvmpipe for a
-    /// few hundred instances, frequent progress, and far from the loop limit.
+    /// RK4 steps per dispatch. Default 1000 (14 000 loop iterations per invocation, a
+    /// quarter of llvmpipe's cut-off): about a second per dispatch on llvmpipe for a few
+    /// hundred instances, and frequent progress.
     pub steps_per_dispatch: u32,
     /// Cap on instances per sub-batch (None: from the adapter's limits). Tests force a tiny
     /// one to exercise batching.
@@ -99,16 +104,17 @@ fn fixed(v: f64) -> (u32, u32) {
 }
 
 /// The device record of one instance.
-pub fn gpu_instance(scn: &Scenario, p: &InstanceParams) -> GpuInstance {
+pub fn gpu_instance(scn: &Scenario, p: &InstanceParams) -> Result<GpuInstance> {
     let dx = scn.road.dx;
     let (pos_int, pos_frac) = fixed(p.speed * 0.5 * scn.dt / dx);
     let c = &p.control;
     let f3 = |v: [f64; 3]| v.map(|x| x as f32);
-    GpuInstance {
+    let start_index = evaluator_design(scn, p)?.start_index();
+    Ok(GpuInstance {
         seed: p.road_seed,
         ctrl_on: c.active as u32,
         grid_len: grid_len(scn.road_length(p.speed), dx) as u32,
-        start_index: metrics_start_index(scn, p.speed).min(u32::MAX as u64) as u32,
+        start_index: start_index.min(u32::MAX as u64) as u32,
         pos_int,
         pos_frac,
         sqrt_c: p.c.sqrt() as f32,
@@ -125,7 +131,7 @@ pub fn gpu_instance(scn: &Scenario, p: &InstanceParams) -> GpuInstance {
         } else {
             3e38
         },
-    }
+    })
 }
 
 /// The per-batch constants (everything but the instance count and grid stride).
@@ -204,8 +210,13 @@ impl GpuBackend {
 
     /// Flops per RK4 step of a passive and an active instance (from the generated code).
     pub fn step_flops(&self, scn: &Scenario) -> (usize, usize) {
-        let g = super::codegen::generate(&scn.model);
-        (g.step_flops_passive, g.step_flops_active)
+        match super::kernels::ComposedShaders::for_scenario(scn) {
+            Ok(s) => (
+                s.generated.step_flops_passive,
+                s.generated.step_flops_active,
+            ),
+            Err(_) => (0, 0),
+        }
     }
 
     /// Largest buffer a binding may have, bytes.
@@ -220,7 +231,11 @@ impl GpuBackend {
         let per_grid = 2 * stride.max(1) * 4;
         let per_phase = 2 * scn.road.harmonics.len().max(1) as u64 * 4;
         let per_state = std::mem::size_of::<GpuState>() as u64;
-        let mut n = (max / per_grid).min(max / per_phase).min(max / per_state);
+        let per_iso = ISO_STATE_PER_INSTANCE as u64 * 4;
+        let mut n = (max / per_grid)
+            .min(max / per_phase)
+            .min(max / per_state)
+            .min(max / per_iso);
         // Dispatch dimensions: integrate x = n/64 ≤ 65 535; road stages y = 2n ≤ 65 535.
         n = n
             .min(MAX_WORKGROUPS * WORKGROUP as u64)
@@ -259,8 +274,12 @@ impl GpuBackend {
             .kernels
             .lock()
             .map_err(|_| Error::Gpu("kernel cache poisoned".into()))?;
-        if guard.as_ref().map(|k| k.desc != scn.model).unwrap_or(true) {
-            *guard = Some(Kernels::new(&self.ctx, &scn.model)?);
+        if guard
+            .as_ref()
+            .map(|k| k.desc != scn.model || k.dt != scn.dt)
+            .unwrap_or(true)
+        {
+            *guard = Some(Kernels::new(&self.ctx, scn)?);
         }
         f(guard.as_ref().expect("kernels just built"))
     }
@@ -278,7 +297,10 @@ impl GpuBackend {
     ) -> Result<Vec<InstanceOutcome>> {
         let ctx = &self.ctx;
         let n = batch.len() as u64;
-        let instances: Vec<GpuInstance> = batch.iter().map(|p| gpu_instance(scn, p)).collect();
+        let instances: Vec<GpuInstance> = batch
+            .iter()
+            .map(|p| gpu_instance(scn, p))
+            .collect::<Result<_>>()?;
         let stride = instances.iter().map(|i| i.grid_len).max().unwrap_or(1) as u64;
         let harmonics = gpu_harmonics(scn);
         let mut globals = gpu_globals(scn);
@@ -291,7 +313,7 @@ impl GpuBackend {
         let states0 = vec![GpuState::initial(); batch.len()];
         let use_ts = self.options.timestamps && ctx.has_timestamps();
 
-        let (buffers, groups, ts) = ctx.scoped("batch set-up", || {
+        let (buffers, ts) = ctx.scoped("batch set-up", || {
             use wgpu::util::DeviceExt;
             let g = ctx
                 .device
@@ -305,6 +327,7 @@ impl GpuBackend {
             let phases = ctx.empty_storage("phases", 2 * n * harmonics.len() as u64 * 4);
             let grid = ctx.empty_storage("road grid", 2 * n * stride * 4);
             let states = ctx.storage_buffer("states", bytemuck::cast_slice(&states0));
+            let iso = ctx.empty_storage("iso states", n * ISO_STATE_PER_INSTANCE as u64 * 4);
             let ts = use_ts.then(|| {
                 let set = ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
                     label: Some("timestamps"),
@@ -319,13 +342,12 @@ impl GpuBackend {
                 });
                 (set, resolve)
             });
-            ((g, h, inst, phases, grid, states), (), ts)
+            ((g, h, inst, phases, grid, states, iso), ts)
         })?;
-        let _ = groups;
-        let (g, h, inst, phases, grid, states) = &buffers;
+        let (g, h, inst, phases, grid, states, iso) = &buffers;
         let road_bg = ctx.bind(&k.road_phases, &[g, h, inst, phases, grid], &[1, 4])?;
         let synth_bg = ctx.bind(&k.road_synth, &[g, h, inst, phases, grid], &[])?;
-        let int_bg = ctx.bind(&k.integrate, &[g, inst, grid, states], &[])?;
+        let int_bg = ctx.bind(&k.integrate, &[g, inst, grid, states, iso], &[])?;
 
         // One pass per submission; with timestamps its GPU time is read back right after.
         let run_pass = |label: &str,
@@ -402,21 +424,25 @@ impl GpuBackend {
         }
 
         let out: Vec<GpuState> = ctx.read_buffer(states, batch.len())?;
+        let iso_out: Vec<f32> = ctx.read_buffer(iso, batch.len() * ISO_STATE_PER_INSTANCE)?;
         timing.instance_steps += scn.steps * n;
         batch
             .iter()
             .zip(&out)
+            .zip(iso_out.chunks_exact(ISO_STATE_PER_INSTANCE))
             .enumerate()
-            .map(|(j, (p, st))| outcome(scn, p, st, first_index + j as u64))
+            .map(|(j, ((p, st), iso))| outcome(scn, p, st, iso, first_index + j as u64))
             .collect()
     }
 }
 
-/// Checks one instance's counters and finishes its metrics.
+/// Checks one instance's counters and finishes its metrics with the code the CPU path
+/// uses (`iso2631` finishing, `sim::evaluate::finish_metrics`).
 fn outcome(
     scn: &Scenario,
     p: &InstanceParams,
     st: &GpuState,
+    iso: &[f32],
     index: u64,
 ) -> Result<InstanceOutcome> {
     let (steps, samples) = (st.steps_done as u64, st.samples_done as u64);
@@ -446,22 +472,28 @@ fn outcome(
             scn.steps + 1
         )));
     }
-    let start = metrics_start_index(scn, p.speed);
-    let mut acc = InstanceAccumulators::default();
-    for k in 0..CHANNELS.len() {
-        acc.channel_sum_sq[k] = st.chan_sum_sq[k] as f64;
-    }
+    let design = evaluator_design(scn, p)?;
+    let channels: Vec<ChannelMetrics> = iso
+        .chunks_exact(STATE_LEN)
+        .map(|s| {
+            ChannelMetrics::from_accumulators(
+                &ChannelAccumulators::from_state(s, samples, &design),
+                &design,
+            )
+        })
+        .collect();
+    let mut corners = CornerAccumulators::default();
     for q in 0..3 {
         for c in 0..4 {
-            acc.corners.sum_sq[q][c] = st.corner_sum_sq[4 * q + c] as f64;
-            acc.corners.peak[q][c] = st.corner_peak[4 * q + c] as f64;
+            corners.sum_sq[q][c] = st.corner_sum_sq[4 * q + c] as f64;
+            corners.peak[q][c] = st.corner_peak[4 * q + c] as f64;
         }
     }
-    acc.corners.count = (scn.steps + 1).saturating_sub(start);
-    let values = finish_metrics(&acc);
-    if values.iter().any(|v| v.is_infinite()) {
+    corners.count = samples.saturating_sub(design.start_index());
+    let values = finish_metrics(scn, &channels, &corners);
+    if values.iter().any(|v| !v.is_finite()) {
         return Err(Error::Gpu(format!(
-            "instance {index}: infinite accumulator read back"
+            "instance {index}: non-finite accumulator read back"
         )));
     }
     Ok(InstanceOutcome {

@@ -14,6 +14,13 @@
 
 use std::fmt::Write;
 
+use crate::iso2631::bands::{BAND_SECTIONS, NUM_BANDS};
+use crate::iso2631::biquad::SVF_COEFFS;
+use crate::iso2631::evaluator::{
+    EvaluatorDesign, AA_SECTIONS, COEFF_RUN, NUM_SECTIONS, SEC_BANDS, SEC_WEIGHTING, SEC_WF,
+    STATE_LEN, ST_BANDS, ST_MAX_MS, ST_MS, ST_PEAK, ST_SUM_W2, ST_SUM_W4, ST_SUM_WF2, ST_SUM_X2,
+};
+use crate::iso2631::weighting::WEIGHTING_SECTIONS;
 use crate::model::description::{Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL};
 use crate::model::{ModelDescription, N_DOF, N_STATE};
 use crate::sim::metrics::CHANNELS;
@@ -33,10 +40,15 @@ pub const ROAD_LOOKUP_FLOPS: usize = 4 * (14 + 12 + 2) + 4;
 pub struct GeneratedWgsl {
     /// Model constants, `RhsOut`, `model_rhs`, `state_axpy`, `state_rk4`, `state_finite`.
     pub rhs: String,
-    /// `Partial`, `accumulate`, `add_partial` (the metric accumulators of the integrate stage).
+    /// `Partial`, `accumulate`, `add_partial` (the corner accumulators of the integrate stage).
     pub accumulate: String,
+    /// `channel_accels`, `iso_push` (the ISO 2631 evaluator of every channel).
+    pub iso: String,
     /// Flop count of one `model_rhs` evaluation without the controller (sin/cos count 1).
     pub rhs_flops: usize,
+    /// Flops of the ISO evaluator per input sample of one channel (averaged over the
+    /// decimated paths).
+    pub iso_flops_per_channel_sample: usize,
     /// Flop count of one RK4 step of an instance (4 RHS, state updates, road lookups,
     /// accumulation), without the controller.
     pub step_flops_passive: usize,
@@ -326,30 +338,21 @@ fn generate_rhs(desc: &ModelDescription) -> (String, String) {
 }
 
 fn generate_accumulate() -> String {
-    let nch = CHANNELS.len();
     let mut s = String::new();
     let w = &mut s;
     writeln!(
         w,
         "// Per-chunk partial sums (added to the persistent totals once per dispatch, which keeps\n\
          // the f32 summation error near (chunk + steps/chunk)·ε instead of steps·ε).\n\
-         struct Partial {{\n    chan: array<f32, {nch}>,\n    corner_sq: array<f32, 12>,\n}}\n"
+         struct Partial {{\n    corner_sq: array<f32, 12>,\n}}\n"
     )
     .unwrap();
     writeln!(
         w,
-        "// One sample into the partial sums and the peaks (channels of sim::metrics::CHANNELS).\n\
+        "// One sample of the corner quantities into the partial sums and the peaks.\n\
          fn accumulate(part: ptr<function, Partial>, peak: ptr<function, array<f32, 12>>, r: RhsOut) {{"
     )
     .unwrap();
-    for (k, (name, dof)) in CHANNELS.iter().enumerate() {
-        writeln!(
-            w,
-            "    let a{k} = r.dx[{}]; // {name}\n    (*part).chan[{k}] = (*part).chan[{k}] + a{k} * a{k};",
-            N_DOF + dof
-        )
-        .unwrap();
-    }
     for (q, field) in ["travel", "tyre", "act"].iter().enumerate() {
         for c in 0..4 {
             let i = 4 * q + c;
@@ -362,14 +365,12 @@ fn generate_accumulate() -> String {
         }
     }
     writeln!(w, "}}\n").unwrap();
-    writeln!(w, "// The chunk's partial sums into the persistent totals.\nfn add_partial(st: ptr<function, State>, part: ptr<function, Partial>) {{").unwrap();
-    for k in 0..nch {
-        writeln!(
-            w,
-            "    (*st).chan_sum_sq[{k}] = (*st).chan_sum_sq[{k}] + (*part).chan[{k}];"
-        )
-        .unwrap();
-    }
+    writeln!(
+        w,
+        "// The chunk's partial sums into the persistent totals.\n\
+         fn add_partial(st: ptr<function, State>, part: ptr<function, Partial>) {{"
+    )
+    .unwrap();
     for i in 0..12 {
         writeln!(
             w,
@@ -381,10 +382,119 @@ fn generate_accumulate() -> String {
     s
 }
 
-/// Generates the WGSL pieces for `desc`.
-pub fn generate(desc: &ModelDescription) -> GeneratedWgsl {
+/// Whether a section is the pass-through H(z) = 1 (output = input exactly: m0 = 1,
+/// m1 = m2 = 0), which the generated code drops.
+fn is_pass_through(c: &[f64]) -> bool {
+    c[3] == 1.0 && c[4] == 0.0 && c[5] == 0.0
+}
+
+/// The ISO evaluator's per-sample update for `design`: `iso_push(base, x, n, on)`, the
+/// module docs of `iso2631::evaluator` transcribed with constant section indices.
+fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
+    let table = design.coefficient_table_f64();
+    let (dw, db) = (design.weighting_decimation(), design.band_decimation());
+    let mut s = String::new();
+    let w = &mut s;
+    let mut ticks = [0usize; 3]; // every sample, weighting instants, band instants
+    writeln!(w, "const N_CHANNELS: u32 = {}u;", CHANNELS.len()).unwrap();
+    writeln!(w, "const ISO_STATE_LEN: u32 = {STATE_LEN}u;").unwrap();
+    writeln!(
+        w,
+        "\n// The accelerations of the channels of sim::metrics::CHANNELS.\n\
+         fn channel_accels(r: RhsOut) -> array<f32, {n}> {{\n    return array<f32, {n}>({});\n}}\n",
+        CHANNELS
+            .iter()
+            .map(|(_, dof)| format!("r.dx[{}]", N_DOF + dof))
+            .collect::<Vec<_>>()
+            .join(", "),
+        n = CHANNELS.len()
+    )
+    .unwrap();
+    let tick = |w: &mut String, var: &str, sec: usize, indent: &str, count: &mut usize| {
+        let c = &table[SVF_COEFFS * sec..SVF_COEFFS * sec + SVF_COEFFS];
+        if is_pass_through(c) {
+            writeln!(w, "{indent}// section {sec}: pass-through, dropped").unwrap();
+            return;
+        }
+        *count += 1;
+        writeln!(
+            w,
+            "{indent}{var} = svf_tick(base + {}u, {}, {}, {}, {}, {}, {}, {var});",
+            2 * sec,
+            lit(c[0]),
+            lit(c[1]),
+            lit(c[2]),
+            lit(c[3]),
+            lit(c[4]),
+            lit(c[5])
+        )
+        .unwrap();
+    };
+    writeln!(
+        w,
+        "// Sample x (m/s²) with index n into the channel evaluator at `base` (D_w = {dw}, D_b = {db}).\n\
+         fn iso_push(base: u32, x: f32, n: u32, on: bool) {{"
+    )
+    .unwrap();
+    writeln!(w, "    if (on) {{\n        iso_state[base + {ST_SUM_X2}u] = iso_state[base + {ST_SUM_X2}u] + x * x;\n    }}").unwrap();
+    writeln!(w, "    var u = x;").unwrap();
+    for sec in 0..AA_SECTIONS {
+        tick(w, "u", sec, "    ", &mut ticks[0]);
+    }
+    writeln!(
+        w,
+        "    if (n % {dw}u == {}u) {{\n        var v = u;",
+        dw - 1
+    )
+    .unwrap();
+    for sec in SEC_WEIGHTING..SEC_WEIGHTING + WEIGHTING_SECTIONS {
+        tick(w, "v", sec, "        ", &mut ticks[1]);
+    }
+    writeln!(
+        w,
+        "        let v2 = v * v;\n        let ms = iso_state[base + {ST_MS}u] + {} * (v2 - iso_state[base + {ST_MS}u]);\n        iso_state[base + {ST_MS}u] = ms;\n        if (on) {{\n            iso_state[base + {ST_SUM_W2}u] = iso_state[base + {ST_SUM_W2}u] + v2;\n            iso_state[base + {ST_SUM_W4}u] = iso_state[base + {ST_SUM_W4}u] + v2 * v2;\n            iso_state[base + {ST_MAX_MS}u] = max(iso_state[base + {ST_MAX_MS}u], ms);\n            iso_state[base + {ST_PEAK}u] = max(iso_state[base + {ST_PEAK}u], abs(v));\n        }}\n    }}",
+        lit(table[COEFF_RUN])
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "    if (n % {db}u == {}u) {{\n        var f = u;",
+        db - 1
+    )
+    .unwrap();
+    for sec in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
+        tick(w, "f", sec, "        ", &mut ticks[2]);
+    }
+    writeln!(w, "        if (on) {{\n            iso_state[base + {ST_SUM_WF2}u] = iso_state[base + {ST_SUM_WF2}u] + f * f;\n        }}").unwrap();
+    for band in 0..NUM_BANDS {
+        writeln!(w, "        var b{band} = u;").unwrap();
+        for j in 0..BAND_SECTIONS {
+            tick(
+                w,
+                &format!("b{band}"),
+                SEC_BANDS + BAND_SECTIONS * band + j,
+                "        ",
+                &mut ticks[2],
+            );
+        }
+        let k = ST_BANDS + band;
+        writeln!(w, "        if (on) {{\n            iso_state[base + {k}u] = iso_state[base + {k}u] + b{band} * b{band};\n        }}").unwrap();
+    }
+    writeln!(w, "    }}\n}}").unwrap();
+    debug_assert_eq!(NUM_SECTIONS, SEC_BANDS + NUM_BANDS * BAND_SECTIONS);
+    // Flops per input sample of one channel: a section tick is 11 operations.
+    let per_sample = 2
+        + 11 * ticks[0]
+        + (11 * ticks[1] + 8) / dw as usize
+        + (11 * ticks[2] + 2 + 2 * NUM_BANDS) / db as usize;
+    (s, per_sample)
+}
+
+/// Generates the WGSL pieces for the model `desc` and the ISO evaluator `design`.
+pub fn generate(desc: &ModelDescription, design: &EvaluatorDesign) -> GeneratedWgsl {
     let (rhs, helpers) = generate_rhs(desc);
     let accumulate = generate_accumulate();
+    let (iso, iso_flops) = generate_iso(design);
     let rhs_body =
         &rhs[rhs.find("fn model_rhs").unwrap_or(0)..rhs.find("// a + s·b").unwrap_or(rhs.len())];
     // sin and cos: one flop each.
@@ -395,13 +505,21 @@ pub fn generate(desc: &ModelDescription) -> GeneratedWgsl {
             ..helpers.find("fn state_finite").unwrap_or(helpers.len())],
     );
     let finite = 2 * N_STATE - N_DOF - 1;
-    // accumulate: 13 channels × 2 + 12 corner quantities × 2 (square-add) + 12 max/abs pairs.
-    let acc = 2 * CHANNELS.len() + 2 * 12 + 2 * 12;
-    let step_flops_passive = 4 * rhs_flops + 3 * axpy + rk4 + 2 * ROAD_LOOKUP_FLOPS + finite + acc;
+    // accumulate: 12 corner quantities × 2 (square-add) + 12 max/abs pairs.
+    let acc = 2 * 12 + 2 * 12;
+    let step_flops_passive = 4 * rhs_flops
+        + 3 * axpy
+        + rk4
+        + 2 * ROAD_LOOKUP_FLOPS
+        + finite
+        + acc
+        + CHANNELS.len() * iso_flops;
     GeneratedWgsl {
         rhs,
         accumulate,
+        iso,
         rhs_flops,
+        iso_flops_per_channel_sample: iso_flops,
         step_flops_passive,
         step_flops_active: step_flops_passive + 4 * CONTROLLER_FLOPS,
     }

@@ -4,7 +4,9 @@ use super::codegen::{generate, GeneratedWgsl};
 use super::context::GpuContext;
 use super::shader_source::compose;
 use crate::error::Result;
+use crate::iso2631::EvaluatorDesign;
 use crate::model::ModelDescription;
+use crate::sim::Scenario;
 
 /// Every stage's WGSL for one model, generated pieces spliced in.
 #[derive(Clone, Debug)]
@@ -22,12 +24,13 @@ pub struct ComposedShaders {
 }
 
 impl ComposedShaders {
-    /// Generates and composes every stage for `desc`.
-    pub fn new(desc: &ModelDescription) -> Result<Self> {
-        let generated = generate(desc);
+    /// Generates and composes every stage for the model `desc` and the ISO evaluator `design`.
+    pub fn new(desc: &ModelDescription, design: &EvaluatorDesign) -> Result<Self> {
+        let generated = generate(desc, design);
         let pieces = [
             ("rhs", generated.rhs.as_str()),
             ("accumulate", generated.accumulate.as_str()),
+            ("iso", generated.iso.as_str()),
         ];
         Ok(ComposedShaders {
             road: compose("road_synth.wgsl", &pieces)?,
@@ -36,6 +39,16 @@ impl ComposedShaders {
             probe_rhs: compose("probe_rhs.wgsl", &pieces)?,
             generated,
         })
+    }
+
+    /// The shaders of scenario `scn` (its model, and the ISO evaluator at its rate; the
+    /// coefficients do not depend on the instance, only the start index does).
+    pub fn for_scenario(scn: &Scenario) -> Result<Self> {
+        let base = scn.base_instance(0)?;
+        Self::new(
+            &scn.model,
+            &crate::sim::evaluate::evaluator_design(scn, &base)?,
+        )
     }
 
     /// (label, source, entry points) of every stage, for tests.
@@ -55,8 +68,10 @@ impl ComposedShaders {
 
 /// The production pipelines of one model.
 pub struct Kernels {
-    /// The model they were generated from (the cache key).
+    /// The model they were generated from (the cache key, with `dt`).
     pub desc: ModelDescription,
+    /// The step they were generated for (it fixes the ISO evaluator's coefficients).
+    pub dt: f64,
     /// Road phase table.
     pub road_phases: wgpu::ComputePipeline,
     /// Road grid synthesis.
@@ -68,11 +83,12 @@ pub struct Kernels {
 }
 
 impl Kernels {
-    /// Generates, composes and compiles the pipelines for `desc`.
-    pub fn new(ctx: &GpuContext, desc: &ModelDescription) -> Result<Self> {
-        let s = ComposedShaders::new(desc)?;
+    /// Generates, composes and compiles the pipelines for scenario `scn`.
+    pub fn new(ctx: &GpuContext, scn: &Scenario) -> Result<Self> {
+        let s = ComposedShaders::for_scenario(scn)?;
         Ok(Kernels {
-            desc: desc.clone(),
+            desc: scn.model.clone(),
+            dt: scn.dt,
             road_phases: ctx.pipeline("road_synth.wgsl", &s.road, "road_phases")?,
             road_synth: ctx.pipeline("road_synth.wgsl", &s.road, "road_synth")?,
             integrate: ctx.pipeline("integrate.wgsl", &s.integrate, "integrate")?,

@@ -123,8 +123,6 @@ pub struct GpuState {
     pub diverged_at: u32,
     /// Padding.
     pub pad: u32,
-    /// Σ a² per channel over the window, (m/s²)².
-    pub chan_sum_sq: [f32; N_CHANNELS],
     /// Σ v² of travel, tyre force, actuator force, index quantity·4 + corner.
     pub corner_sum_sq: [f32; 12],
     /// max |v|, same order.

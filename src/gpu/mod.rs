@@ -3,19 +3,17 @@
 //! Pod structs shared with WGSL ([`layout`]), the backend ([`backend::GpuBackend`]) and the
 //! choice between GPU and CPU ([`select`]).
 
-pub mod accumulators;
 pub mod backend;
 pub mod codegen;
+pub mod compare;
 pub mod context;
 pub mod kernels;
 pub mod layout;
 pub mod probes;
-pub mod reference;
 pub mod select;
 pub mod shader_source;
 pub mod validate;
 
 pub use backend::{GpuBackend, GpuOptions};
 pub use context::{list_adapters, GpuContext, NO_ADAPTER_HINT};
-pub use reference::ReferenceCpuBackend;
 pub use select::{select_backend, BackendChoice};

@@ -6,7 +6,7 @@ use super::context::GpuContext;
 use super::kernels::{ComposedShaders, Kernels};
 use super::layout::GpuInstance;
 use crate::error::Result;
-use crate::model::{ModelDescription, N_STATE};
+use crate::model::N_STATE;
 use crate::sim::{InstanceParams, Scenario};
 
 fn run(
@@ -36,8 +36,8 @@ fn run(
 
 /// hash32 of every (seed, stream, counter) triple, computed on the device.
 pub fn gpu_hash32(ctx: &GpuContext, triples: &[[u32; 3]]) -> Result<Vec<u32>> {
-    let desc_free = ComposedShaders::new(&probe_model())?;
-    let p = ctx.pipeline("probe_rng.wgsl", &desc_free.probe_rng, "probe_rng")?;
+    let shaders = ComposedShaders::for_scenario(&probe_scenario()?)?;
+    let p = ctx.pipeline("probe_rng.wgsl", &shaders.probe_rng, "probe_rng")?;
     let input = ctx.storage_buffer("triples", bytemuck::cast_slice(triples));
     let output = ctx.empty_storage("hashes", triples.len() as u64 * 4);
     let bg = ctx.bind(&p, &[&input, &output], &[])?;
@@ -51,11 +51,11 @@ pub fn gpu_hash32(ctx: &GpuContext, triples: &[[u32; 3]]) -> Result<Vec<u32>> {
     ctx.read_buffer(&output, triples.len())
 }
 
-/// A model for the stages that do not depend on it (the RNG probe composes with any).
-fn probe_model() -> ModelDescription {
+/// A scenario for the stages that do not depend on it (the RNG probe composes with any).
+fn probe_scenario() -> Result<Scenario> {
     let cfg: crate::config::Config = toml::from_str(include_str!("../../configs/paper.toml"))
-        .expect("the bundled paper config parses");
-    ModelDescription::from_config(&cfg.model)
+        .map_err(|e| crate::Error::Other(format!("bundled paper config: {e}")))?;
+    Scenario::new(cfg)
 }
 
 /// One probe of the right-hand side: state, road heights and velocities, controller.
@@ -73,7 +73,7 @@ pub struct RhsProbe {
 
 /// The generated right-hand side at each probe: dx (41), travel, tyre force, actuator force.
 pub fn gpu_rhs(ctx: &GpuContext, scn: &Scenario, probes: &[RhsProbe]) -> Result<Vec<[f32; 53]>> {
-    let shaders = ComposedShaders::new(&scn.model)?;
+    let shaders = ComposedShaders::for_scenario(scn)?;
     let p = ctx.pipeline("probe_rhs.wgsl", &shaders.probe_rhs, "probe_rhs")?;
     let mut inputs = Vec::with_capacity(probes.len() * 49);
     for pr in probes {
@@ -82,7 +82,7 @@ pub fn gpu_rhs(ctx: &GpuContext, scn: &Scenario, probes: &[RhsProbe]) -> Result<
     let insts: Vec<GpuInstance> = probes
         .iter()
         .map(|pr| gpu_instance(scn, &pr.params))
-        .collect();
+        .collect::<Result<_>>()?;
     let ib = ctx.storage_buffer("inputs", bytemuck::cast_slice(&inputs));
     let pb = ctx.storage_buffer("instances", bytemuck::cast_slice(&insts));
     let ob = ctx.empty_storage("outputs", probes.len() as u64 * 53 * 4);
@@ -108,8 +108,11 @@ pub fn gpu_road_grids(
     scn: &Scenario,
     batch: &[InstanceParams],
 ) -> Result<Vec<[Vec<f32>; 2]>> {
-    let k = Kernels::new(ctx, &scn.model)?;
-    let insts: Vec<GpuInstance> = batch.iter().map(|p| gpu_instance(scn, p)).collect();
+    let k = Kernels::new(ctx, scn)?;
+    let insts: Vec<GpuInstance> = batch
+        .iter()
+        .map(|p| gpu_instance(scn, p))
+        .collect::<Result<_>>()?;
     let stride = insts.iter().map(|i| i.grid_len).max().unwrap_or(1);
     let harm = gpu_harmonics(scn);
     let mut g = gpu_globals(scn);

@@ -2,9 +2,8 @@
 
 use super::backend::{GpuBackend, GpuOptions};
 use super::context::{GpuContext, NO_ADAPTER_HINT};
-use super::reference::ReferenceCpuBackend;
 use crate::error::{Error, Result};
-use crate::sim::Backend;
+use crate::sim::{Backend, CpuBackend};
 
 /// Which backend the user asked for.
 #[derive(
@@ -38,7 +37,7 @@ pub fn select_backend(kind: BackendChoice) -> Result<Box<dyn Backend>> {
 /// [`select_backend`] with explicit GPU options.
 pub fn select_backend_with(kind: BackendChoice, options: GpuOptions) -> Result<Box<dyn Backend>> {
     match kind {
-        BackendChoice::Cpu => Ok(Box::new(ReferenceCpuBackend)),
+        BackendChoice::Cpu => Ok(Box::new(CpuBackend::default())),
         BackendChoice::Gpu => Ok(Box::new(GpuBackend::new(GpuContext::new()?, options))),
         BackendChoice::Auto => match GpuContext::new() {
             Ok(ctx) => Ok(Box::new(GpuBackend::new(ctx, options))),
@@ -48,7 +47,7 @@ pub fn select_backend_with(kind: BackendChoice, options: GpuOptions) -> Result<B
                 } else {
                     eprintln!("ridesweep: GPU unavailable ({msg}); using the CPU backend");
                 }
-                Ok(Box::new(ReferenceCpuBackend))
+                Ok(Box::new(CpuBackend::default()))
             }
             Err(e) => Err(e),
         },

@@ -11,7 +11,7 @@
 use crate::error::{Error, Result};
 
 /// Every embedded WGSL file, by its path under `shaders/`.
-pub const FILES: [(&str, &str); 10] = [
+pub const FILES: [(&str, &str); 11] = [
     (
         "road_synth.wgsl",
         include_str!("../../shaders/road_synth.wgsl"),
@@ -51,6 +51,10 @@ pub const FILES: [(&str, &str); 10] = [
     (
         "shared/numerics.wgsl",
         include_str!("../../shaders/shared/numerics.wgsl"),
+    ),
+    (
+        "shared/iso_eval.wgsl",
+        include_str!("../../shaders/shared/iso_eval.wgsl"),
     ),
 ];
 
