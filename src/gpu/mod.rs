@@ -13,6 +13,7 @@ pub mod probes;
 pub mod select;
 pub mod shader_source;
 pub mod validate;
+pub mod validation;
 
 pub use backend::{GpuBackend, GpuOptions};
 pub use context::{list_adapters, GpuContext, NO_ADAPTER_HINT};

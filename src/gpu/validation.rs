@@ -1,0 +1,169 @@
+//! The work behind `ridesweep validate` and `ridesweep bench`: sampling instances around a
+//! config, running them through both paths, comparing, timing.
+
+use std::time::Instant;
+
+use super::backend::{GpuBackend, GpuOptions};
+use super::compare::{fold_max, relative_differences};
+use super::context::GpuContext;
+use crate::error::{Error, Result};
+use crate::road::rng::{hash32, unit_from_bits, Stream};
+use crate::sim::{metric_names, Backend, CpuBackend, InstanceOutcome, InstanceParams, Scenario};
+
+/// A uniform in [lo, hi) from the Sampling stream.
+fn uniform(seed: u32, counter: u32, lo: f64, hi: f64) -> f64 {
+    lo + (hi - lo) * unit_from_bits(hash32(seed, Stream::Sampling as u32, counter))
+}
+
+/// `n` instances around the config's values (seeded by `seed`): random road seeds, C in
+/// [0.5, 2]× the config's, speeds in [0.5, 1.5]× the config's; every other instance
+/// sliding-mode with each Γ in [0.5, 1.5]× and each α in [0.5, 1.5]× the config's, and
+/// τ in [0.1, 0.3] s (τ ≥ 0.1: with τ = 0.01 the closed loop has a slowly unstable
+/// wheel-hop mode, Re λ ≈ +0.6 /s at 8.9 Hz, which makes f32/f64 comparisons
+/// ill-conditioned over long runs).
+pub fn sample_instances(scn: &Scenario, n: usize, seed: u32) -> Result<Vec<InstanceParams>> {
+    let base = scn.base_instance(0)?;
+    let ctrl = scn.base_control();
+    Ok((0..n)
+        .map(|i| {
+            let c = |k: u32| (i as u32).wrapping_mul(64).wrapping_add(k);
+            let mut p = base;
+            p.road_seed = hash32(seed, Stream::RoadSeed as u32, i as u32);
+            p.c = base.c * uniform(seed, c(0), 0.5, 2.0);
+            p.speed = base.speed * uniform(seed, c(1), 0.5, 1.5);
+            p.control = ctrl;
+            p.control.active = i % 2 == 1;
+            if p.control.active {
+                for k in 0..3 {
+                    p.control.gamma[k] = ctrl.gamma[k] * uniform(seed, c(2 + k as u32), 0.5, 1.5);
+                    p.control.alpha[k] = ctrl.alpha[k] * uniform(seed, c(5 + k as u32), 0.5, 1.5);
+                }
+                p.control.tau = uniform(seed, c(8), 0.1, 0.3);
+            }
+            p
+        })
+        .collect())
+}
+
+/// Outcomes of both paths and their wall-clock times.
+pub struct BothPaths {
+    /// GPU outcomes.
+    pub gpu: Vec<InstanceOutcome>,
+    /// CPU outcomes.
+    pub cpu: Vec<InstanceOutcome>,
+    /// GPU wall time, s (upload, road synthesis, integration, readback; pipelines built).
+    pub gpu_s: f64,
+    /// CPU wall time, s.
+    pub cpu_s: f64,
+    /// The GPU backend (for its timing and adapter).
+    pub backend: GpuBackend,
+}
+
+/// Runs `batch` on a GPU (the preferred adapter) and on the CPU (all cores). The GPU's
+/// pipelines are built before the clock starts (a warm-up run of one instance).
+pub fn run_both(
+    scn: &Scenario,
+    batch: &[InstanceParams],
+    options: GpuOptions,
+) -> Result<BothPaths> {
+    let backend = GpuBackend::new(GpuContext::new()?, options);
+    for p in batch {
+        scn.check_step(&p.control)?;
+    }
+    backend.run_batch(scn, &batch[..1.min(batch.len())], &|_| {})?;
+    let t = Instant::now();
+    let gpu = backend.run_batch(scn, batch, &|_| {})?;
+    let gpu_s = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let cpu = CpuBackend::default().run_batch(scn, batch, &|_| {})?;
+    let cpu_s = t.elapsed().as_secs_f64();
+    Ok(BothPaths {
+        gpu,
+        cpu,
+        gpu_s,
+        cpu_s,
+        backend,
+    })
+}
+
+/// The comparison of two sets of outcomes.
+#[derive(Clone, Debug)]
+pub struct Comparison {
+    /// Metric names, [`metric_names`] order.
+    pub names: Vec<String>,
+    /// Largest relative difference per metric (see `compare`).
+    pub max_rel_diff: Vec<f64>,
+    /// Instances where exactly one path diverged.
+    pub divergence_mismatches: usize,
+    /// Instances where both diverged.
+    pub both_diverged: usize,
+}
+
+impl Comparison {
+    /// The largest difference over all metrics and its metric.
+    pub fn worst(&self) -> (f64, &str) {
+        self.max_rel_diff
+            .iter()
+            .zip(&self.names)
+            .filter(|(v, _)| !v.is_nan())
+            .fold(
+                (0.0, ""),
+                |acc, (&v, n)| if v > acc.0 { (v, n) } else { acc },
+            )
+    }
+}
+
+/// Compares GPU outcomes with CPU ones, metric by metric.
+pub fn compare(gpu: &[InstanceOutcome], cpu: &[InstanceOutcome]) -> Result<Comparison> {
+    if gpu.len() != cpu.len() {
+        return Err(Error::Other(format!(
+            "{} GPU outcomes for {} CPU ones",
+            gpu.len(),
+            cpu.len()
+        )));
+    }
+    let names = metric_names();
+    let mut max = vec![0.0; names.len()];
+    let (mut mismatches, mut both) = (0, 0);
+    for (g, c) in gpu.iter().zip(cpu) {
+        match (&g.metrics, &c.metrics) {
+            (Ok(gm), Ok(cm)) => fold_max(&mut max, &relative_differences(&names, gm, cm)),
+            (Err(_), Err(_)) => both += 1,
+            _ => mismatches += 1,
+        }
+    }
+    Ok(Comparison {
+        names,
+        max_rel_diff: max,
+        divergence_mismatches: mismatches,
+        both_diverged: both,
+    })
+}
+
+/// Peak f32 throughput assumed for an adapter, flop/s, and the assumption in words; None
+/// where it is not known. llvmpipe compiles shaders to 256-bit (8 × f32) SIMD code on the
+/// host's cores: peak = cores × clock × 8 lanes × 2 (FMA) × 2 FMA units per core.
+pub fn assumed_peak_flops(adapter_name: &str) -> Option<(f64, String)> {
+    if !adapter_name.contains("llvmpipe") {
+        return None;
+    }
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1) as f64;
+    let mhz = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("cpu MHz"))
+                .and_then(|l| l.split_once(':'))
+                .and_then(|(_, v)| v.trim().parse::<f64>().ok())
+        })
+        .unwrap_or(2000.0);
+    let peak = cores * mhz * 1e6 * 8.0 * 2.0 * 2.0;
+    Some((
+        peak,
+        format!(
+            "llvmpipe: {cores} cores × {mhz:.0} MHz × 8 f32 lanes (256-bit) × 2 (FMA) × 2 FMA units"
+        ),
+    ))
+}
