@@ -1,9 +1,11 @@
 // Time integration: one invocation per instance, classical RK4 in f32, at most
 // `globals.chunk_steps` steps per dispatch (the state persists in `states` between
-// dispatches). The loop below is the only loop of the stage: the right-hand side, the state
-// updates and the accumulators are written out straight-line by `src/gpu/codegen.rs`, so a
-// dispatch runs chunk_steps loop iterations per invocation, which the host keeps under
-// llvmpipe's 65 535-iteration cut-off. Time is never accumulated: sample n sits at half-step
+// dispatches). The stage has two loops: the time loop and, per sample, the loop over the
+// channels' ISO evaluators; the right-hand side, the state updates, the accumulators and the
+// ISO filter cascades are written out straight-line by `src/gpu/codegen.rs`. A dispatch so
+// runs chunk_steps·(1 + N_CHANNELS) loop iterations per invocation, which the host keeps
+// under llvmpipe's 65 535-iteration cut-off (`backend::LOOP_ITERATIONS_PER_STEP`). The
+// occupant chain is integrated relative to its parents (see `codegen::Chains`). Time is never accumulated: sample n sits at half-step
 // 2n, whose road position is an exact fixed-point product.
 //
 // Per step n: k1 = f(t_n, x_n) gives sample n (accelerations, travel, forces), which is

@@ -26,9 +26,15 @@ fn probe_rhs(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let z = vec4<f32>(inputs[b + 41u], inputs[b + 42u], inputs[b + 43u], inputs[b + 44u]);
     let zd = vec4<f32>(inputs[b + 45u], inputs[b + 46u], inputs[b + 47u], inputs[b + 48u]);
-    let r = model_rhs(x, z, zd, instances[i]);
+    // The kernel integrates the occupant chain in relative coordinates: convert, evaluate,
+    // and report the absolute derivative (velocities are the inputs', accelerations absolute).
+    let r = model_rhs(state_from_absolute(x), z, zd, instances[i]);
     let o = 53u * i;
-    for (var k = 0u; k < 41u; k = k + 1u) {
+    for (var k = 0u; k < 19u; k = k + 1u) {
+        outputs[o + k] = x[19u + k];
+        outputs[o + 19u + k] = r.acc[k];
+    }
+    for (var k = 38u; k < 41u; k = k + 1u) {
         outputs[o + k] = r.dx[k];
     }
     for (var c = 0u; c < 4u; c = c + 1u) {

@@ -3,9 +3,9 @@
 //! seeds, C, speeds and gains; τ ≥ 0.1 s, see `gpu_support::sample_instances`).
 //!
 //! Relative difference: |g − c| / max(|c|, floor) with the floors of
-//! `ridesweep::gpu::compare` (1e-3 × the channel's rms for channel metrics: f32 resolves
-//! accelerations only to ~1e-5 of their largest force term, so bands with less content
-//! than that sit at the f32 noise floor; 1e-9 of the unit for the others). Duration shortened to 2 s (CI has 2 cores); the metrics window
+//! `ridesweep::gpu::compare` (1e-3 × the channel's unweighted rms for channel metrics: the
+//! 50–80 Hz bands of the occupant segments hold only 1e-4–1e-6 of it and sit at the f32
+//! rounding level; 1e-9 of the unit for the others). Achieved: ≤ 1.1e-4. Duration shortened to 2 s (CI has 2 cores); the metrics window
 //! starts at ramp end + axle delay, 0.64–0.92 s.
 
 mod gpu_support;

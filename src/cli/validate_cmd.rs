@@ -3,11 +3,11 @@
 //!
 //! Tolerance (default 1e-3 relative): the GPU integrates in f32, whose rounding (2^-24)
 //! grows over 10^4 RK4 steps and through the ISO filters to about 1e-5 in rms-type metrics
-//! (measured: ≤ 3e-5) and about 1e-4 in peaks and MSDV; 1e-3 leaves a margin of 10 over
-//! the worst seen. The relative difference uses the floors of `gpu::compare` (channel
-//! metrics: 1e-3 × the channel's rms, bands 0.25 × it, because f32 absolute positions put
-//! an acceleration noise floor of ~2e-4 × rms into the 25–80 Hz bands of the stiff, light
-//! occupant segments; others 1e-9 of the unit).
+//! and about 1e-4 in peaks, MSDV and the high bands (measured on the paper config: ≤ 1.1e-4
+//! over 256 instances); 1e-3 leaves a margin of about 10. The relative difference is
+//! |g − c| / max(|c|, floor) with the floors of `gpu::compare` (channel metrics: 1e-3 × the
+//! channel's unweighted rms, because the 50–80 Hz bands of the occupant segments hold only
+//! 1e-4–1e-6 of it and sit at the f32 rounding level; other metrics: 1e-9 of their unit).
 
 use std::path::PathBuf;
 

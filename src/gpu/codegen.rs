@@ -86,10 +86,100 @@ fn paren(e: &str) -> String {
 
 const ROAD_COMPONENTS: [&str; 4] = ["x", "y", "z", "w"];
 
+/// Which degrees of freedom the GPU state holds relative to a parent.
+///
+/// The kernel keeps positions in f32, quantised to ε·|x|. For a stiff, light segment a
+/// spring force k·(x_i − x_p) formed from two absolute positions carries noise ε·|x|·k/m
+/// in the acceleration (thorax: 2.3e-5 m/s² at 1 cm, a few 1e-3 of its rms), which is
+/// white and shows up in the high one-third-octave bands. So every degree of freedom whose
+/// first link from below is a spring to another degree of freedom (the occupant chain: each
+/// segment on its parent, the pelvis on the seat) is stored relative to that parent: state
+/// r_i = x_i − x_p, w_i = v_i − v_p, and every link between two such degrees of freedom is
+/// formed from the relative states along the chain. Accelerations stay absolute
+/// (a_i = g_i / m_i, the channels' signal); dw_i/dt = a_i − a_p. The CPU reference is
+/// unchanged: this is a change of the kernel's coordinates only.
+#[derive(Clone, Debug)]
+struct Chains {
+    parent: [Option<usize>; N_DOF],
+}
+
+impl Chains {
+    fn new(desc: &ModelDescription) -> Self {
+        let mut parent = [None; N_DOF];
+        for i in 0..N_DOF {
+            if let Some(l) = desc.links.iter().find(|l| l.upper == Point::Dof(i)) {
+                if let Point::Dof(p) = l.lower {
+                    parent[i] = Some(p);
+                }
+            }
+        }
+        // Break any cycle (none in this model): a degree of freedom whose chain returns to
+        // itself stays absolute.
+        for i in 0..N_DOF {
+            let mut k = i;
+            for _ in 0..N_DOF {
+                match parent[k] {
+                    Some(p) => k = p,
+                    None => break,
+                }
+            }
+            if parent[k].is_some() {
+                parent[i] = None;
+            }
+        }
+        Chains { parent }
+    }
+
+    /// [i, parent(i), …, root].
+    fn chain(&self, i: usize) -> Vec<usize> {
+        let mut c = vec![i];
+        while let Some(p) = self.parent[*c.last().unwrap_or(&i)] {
+            c.push(p);
+        }
+        c
+    }
+
+    /// Sum of the state entries `offset + k` over `ks`, "0.0f" when empty.
+    fn sum(ks: &[usize], offset: usize) -> String {
+        if ks.is_empty() {
+            "0.0f".into()
+        } else {
+            ks.iter()
+                .map(|k| format!("x[{}]", offset + k))
+                .collect::<Vec<_>>()
+                .join(" + ")
+        }
+    }
+
+    /// Absolute position (offset 0) or velocity (offset N_DOF) of degree of freedom i.
+    fn absolute(&self, i: usize, offset: usize) -> String {
+        Self::sum(&self.chain(i), offset)
+    }
+
+    /// (x_u − x_l) (offset 0) or (v_u − v_l) (offset N_DOF) of two degrees of freedom, from
+    /// the relative states below their lowest common ancestor when they share a root.
+    fn difference(&self, u: usize, l: usize, offset: usize) -> Option<String> {
+        let (cu, cl) = (self.chain(u), self.chain(l));
+        let lca = cu.iter().position(|k| cl.contains(k))?;
+        let lca_k = cu[lca];
+        let up = &cu[..lca];
+        let down = &cl[..cl.iter().position(|&k| k == lca_k).unwrap_or(cl.len())];
+        Some(match (up.is_empty(), down.is_empty()) {
+            (_, true) => Self::sum(up, offset),
+            (true, false) => format!("-({})", Self::sum(down, offset)),
+            _ => format!(
+                "({}) - ({})",
+                Self::sum(up, offset),
+                Self::sum(down, offset)
+            ),
+        })
+    }
+}
+
 /// Position expression of a point.
-fn position(pt: Point) -> String {
+fn position(pt: Point, ch: &Chains) -> String {
     match pt {
-        Point::Dof(i) => format!("x[{i}]"),
+        Point::Dof(i) => ch.absolute(i, 0),
         Point::Body { p, r } => {
             let mut terms = vec![format!("x[{DOF_BOUNCE}]")];
             if p != 0.0 {
@@ -105,9 +195,9 @@ fn position(pt: Point) -> String {
 }
 
 /// Velocity expression of a point (`ctv` = cos θ·θ̇, `cav` = cos α·α̇).
-fn velocity(pt: Point) -> String {
+fn velocity(pt: Point, ch: &Chains) -> String {
     match pt {
-        Point::Dof(i) => format!("x[{}]", N_DOF + i),
+        Point::Dof(i) => ch.absolute(i, N_DOF),
         Point::Body { p, r } => {
             let mut terms = vec![format!("x[{}]", N_DOF + DOF_BOUNCE)];
             if p != 0.0 {
@@ -197,7 +287,7 @@ fn generate_rhs(desc: &ModelDescription) -> (String, String) {
     writeln!(
         w,
         "\n// Derivative and extras of one evaluation (twin of the CPU `rhs` + `RhsExtras`).\n\
-         struct RhsOut {{\n    dx: array<f32, {N_STATE}>,\n    travel: vec4<f32>,   // m\n    \
+         struct RhsOut {{\n    dx: array<f32, {N_STATE}>,   // derivative of the kernel's state (relative chains)\n    acc: array<f32, {N_DOF}>,   // absolute accelerations, m/s² (rad/s²)\n    travel: vec4<f32>,   // m\n    \
          tyre: vec4<f32>,     // N, compression +\n    act: vec4<f32>,      // N\n}}\n"
     )
     .unwrap();
@@ -211,26 +301,34 @@ fn generate_rhs(desc: &ModelDescription) -> (String, String) {
     writeln!(bw, "    let ca = cos(x[{DOF_ROLL}]);").unwrap();
     writeln!(bw, "    let ctv = ct * x[{}];", N_DOF + DOF_PITCH).unwrap();
     writeln!(bw, "    let cav = ca * x[{}];", N_DOF + DOF_ROLL).unwrap();
+    let chains = Chains::new(desc);
     let mut gen: Terms = vec![Vec::new(); N_DOF];
     let mut travel = Vec::new();
     let mut tyre = Vec::new();
     for (li, link) in desc.links.iter().enumerate() {
-        let (zu, zl) = (position(link.upper), position(link.lower));
-        writeln!(
-            bw,
-            "    let d{li} = {} - {}; // {}",
-            paren(&zu),
-            paren(&zl),
-            link.name
-        )
-        .unwrap();
+        let d = match (link.upper, link.lower) {
+            (Point::Dof(u), Point::Dof(l)) => chains.difference(u, l, 0),
+            _ => None,
+        }
+        .unwrap_or_else(|| {
+            let (zu, zl) = (position(link.upper, &chains), position(link.lower, &chains));
+            format!("{} - {}", paren(&zu), paren(&zl))
+        });
+        writeln!(bw, "    let d{li} = {d}; // {}", link.name).unwrap();
         let mut terms = Vec::new();
         if link.k != 0.0 {
             terms.push(format!("{} * d{li}", lit(link.k)));
         }
         if link.c != 0.0 {
-            let (vu, vl) = (velocity(link.upper), velocity(link.lower));
-            writeln!(bw, "    let v{li} = {} - {};", paren(&vu), paren(&vl)).unwrap();
+            let v = match (link.upper, link.lower) {
+                (Point::Dof(u), Point::Dof(l)) => chains.difference(u, l, N_DOF),
+                _ => None,
+            }
+            .unwrap_or_else(|| {
+                let (vu, vl) = (velocity(link.upper, &chains), velocity(link.lower, &chains));
+                format!("{} - {}", paren(&vu), paren(&vl))
+            });
+            writeln!(bw, "    let v{li} = {v};").unwrap();
             terms.push(format!("{} * v{li}", lit(link.c)));
         }
         let f = if terms.is_empty() {
@@ -274,12 +372,18 @@ fn generate_rhs(desc: &ModelDescription) -> (String, String) {
         };
         writeln!(bw, "    let g{i} = {g};").unwrap();
     }
+    for i in 0..N_DOF {
+        writeln!(bw, "    let a{i} = g{i} * {};", lit(1.0 / desc.inertia[i])).unwrap();
+    }
     let dx = state_array(|k| {
         if k < N_DOF {
             format!("x[{}]", N_DOF + k)
         } else if k < 2 * N_DOF {
             let i = k - N_DOF;
-            format!("g{i} * {}", lit(1.0 / desc.inertia[i]))
+            match chains.parent[i] {
+                Some(p) => format!("a{i} - a{p}"),
+                None => format!("a{i}"),
+            }
         } else {
             format!("cf.du_hat[{}]", k - 2 * N_DOF)
         }
@@ -296,7 +400,8 @@ fn generate_rhs(desc: &ModelDescription) -> (String, String) {
     );
     writeln!(
         bw,
-        "    return RhsOut(\n    {dx},\n        vec4<f32>({}),\n        -vec4<f32>({}),\n        cf.corner,\n    );",
+        "    return RhsOut(\n    {dx},\n        array<f32, {N_DOF}>({}),\n        vec4<f32>({}),\n        -vec4<f32>({}),\n        cf.corner,\n    );",
+        (0..N_DOF).map(|i| format!("a{i}")).collect::<Vec<_>>().join(", "),
         travel.join(", "),
         tyre.join(", ")
     )
@@ -331,6 +436,19 @@ fn generate_rhs(desc: &ModelDescription) -> (String, String) {
         "// Whether the state and the derivative are finite (a non-finite entry makes the sum so).\n\
          fn state_finite(x: array<f32, {N_STATE}>, d: array<f32, {N_STATE}>) -> bool {{\n    return is_finite_f32({});\n}}\n",
         sum.join(" + ")
+    )
+    .unwrap();
+    let conv = state_array(|k| {
+        let i = k % N_DOF;
+        match (k < 2 * N_DOF, chains.parent[i]) {
+            (true, Some(p)) => format!("x[{k}] - x[{}]", k - i + p),
+            _ => format!("x[{k}]"),
+        }
+    });
+    writeln!(
+        hw,
+        "// The kernel's state (occupant chain relative to its parents) from an absolute one.\n\
+         fn state_from_absolute(x: array<f32, {N_STATE}>) -> array<f32, {N_STATE}> {{\n    return {conv};\n}}\n"
     )
     .unwrap();
     out.push_str(&helpers);
@@ -404,7 +522,7 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
          fn channel_accels(r: RhsOut) -> array<f32, {n}> {{\n    return array<f32, {n}>({});\n}}\n",
         CHANNELS
             .iter()
-            .map(|(_, dof)| format!("r.dx[{}]", N_DOF + dof))
+            .map(|(_, dof)| format!("r.acc[{dof}]"))
             .collect::<Vec<_>>()
             .join(", "),
         n = CHANNELS.len()
