@@ -45,10 +45,8 @@ fn gpu_metrics_agree_with_cpu() {
     }
     let mut overall: (f64, &str) = (0.0, "");
     for (k, n) in names.iter().enumerate() {
-        if worst[k] > 0.0 || !c[0].metrics.as_ref().unwrap()[k].is_nan() {
-            if worst[k] > overall.0 {
-                overall = (worst[k], n);
-            }
+        if worst[k] > overall.0 {
+            overall = (worst[k], n);
         }
     }
     for (k, n) in names.iter().enumerate() {

@@ -3,6 +3,8 @@
 //! probes (an f32 evaluation of sums of spring and damper forces with cancellation loses a
 //! few ulp of the largest term, which is of the order of the component's typical size).
 
+#![allow(clippy::needless_range_loop)] // index loops over fixed-size model arrays read clearest
+
 mod gpu_support;
 
 use gpu_support::*;

@@ -7,6 +7,8 @@
 //! sequence give at most about n·ε in the worst case, but rounding errors of a sum of
 //! terms of random sign grow like √n, and the measured K, 3.5 on llvmpipe, is printed).
 
+#![allow(clippy::needless_range_loop)] // index loops over fixed-size model arrays read clearest
+
 mod gpu_support;
 
 use gpu_support::*;

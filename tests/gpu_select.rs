@@ -10,10 +10,16 @@ fn select_backend_follows_the_choice() {
     if list_adapters().is_empty() {
         println!("SKIPPED: no GPU adapter (auto fell back to the CPU)");
         assert_eq!(auto.info().kind, "cpu");
-        assert!(matches!(select_backend(BackendChoice::Gpu), Err(ridesweep::Error::Gpu(_))));
+        assert!(matches!(
+            select_backend(BackendChoice::Gpu),
+            Err(ridesweep::Error::Gpu(_))
+        ));
     } else {
         assert_eq!(auto.info().kind, "gpu");
         println!("auto: {}", auto.info().device);
-        assert_eq!(select_backend(BackendChoice::Gpu).unwrap().info().kind, "gpu");
+        assert_eq!(
+            select_backend(BackendChoice::Gpu).unwrap().info().kind,
+            "gpu"
+        );
     }
 }

@@ -222,7 +222,7 @@ impl GpuBackend {
     /// Largest buffer a binding may have, bytes.
     fn max_binding(&self) -> u64 {
         let l = self.ctx.device.limits();
-        (l.max_storage_buffer_binding_size as u64).min(l.max_buffer_size)
+        l.max_storage_buffer_binding_size.min(l.max_buffer_size)
     }
 
     /// Most instances one sub-batch may hold when its longest road has `stride` samples.
@@ -285,6 +285,7 @@ impl GpuBackend {
     }
 
     /// Runs one sub-batch that fits the buffers; `done` counts instance-steps before it.
+    #[allow(clippy::too_many_arguments)] // private: each argument is a distinct input
     fn run_sub_batch(
         &self,
         k: &Kernels,

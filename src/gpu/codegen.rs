@@ -106,10 +106,10 @@ struct Chains {
 impl Chains {
     fn new(desc: &ModelDescription) -> Self {
         let mut parent = [None; N_DOF];
-        for i in 0..N_DOF {
+        for (i, slot) in parent.iter_mut().enumerate() {
             if let Some(l) = desc.links.iter().find(|l| l.upper == Point::Dof(i)) {
                 if let Point::Dof(p) = l.lower {
-                    parent[i] = Some(p);
+                    *slot = Some(p);
                 }
             }
         }
@@ -472,12 +472,11 @@ fn generate_accumulate() -> String {
     )
     .unwrap();
     for (q, field) in ["travel", "tyre", "act"].iter().enumerate() {
-        for c in 0..4 {
+        for (c, comp) in ROAD_COMPONENTS.iter().enumerate() {
             let i = 4 * q + c;
             writeln!(
                 w,
-                "    let v{i} = r.{field}.{comp};\n    (*part).corner_sq[{i}] = (*part).corner_sq[{i}] + v{i} * v{i};\n    (*peak)[{i}] = max((*peak)[{i}], abs(v{i}));",
-                comp = ROAD_COMPONENTS[c]
+                "    let v{i} = r.{field}.{comp};\n    (*part).corner_sq[{i}] = (*part).corner_sq[{i}] + v{i} * v{i};\n    (*peak)[{i}] = max((*peak)[{i}], abs(v{i}));"
             )
             .unwrap();
         }
