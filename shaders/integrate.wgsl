@@ -1,16 +1,16 @@
 // Time integration: one invocation per instance, classical RK4 in f32, at most
 // `globals.chunk_steps` steps per dispatch (the state persists in `states` between
-// dispatches). The stage has two loops: the time loop and, per sample, the loop over the
-// channels' ISO evaluators; the right-hand side, the state updates, the accumulators and the
-// ISO filter cascades are written out straight-line by `src/gpu/codegen.rs`. A dispatch so
-// runs chunk_steps·(1 + N_CHANNELS) loop iterations per invocation, which the host keeps
-// under llvmpipe's 65 535-iteration cut-off (`backend::LOOP_ITERATIONS_PER_STEP`). The
+// dispatches). The time loop is the only loop of the stage: the right-hand side, the state
+// updates and the accumulators are written out straight-line by `src/gpu/codegen.rs`, so a
+// dispatch runs chunk_steps loop iterations per invocation, which the host keeps under
+// llvmpipe's 65 535-iteration cut-off. Each sample's channel accelerations go to `acc_out`
+// for the ISO stage (`iso_eval.wgsl`), dispatched after each integrate dispatch. The
 // occupant chain is integrated relative to its parents (see `codegen::Chains`). Time is never accumulated: sample n sits at half-step
 // 2n, whose road position is an exact fixed-point product.
 //
 // Per step n: k1 = f(t_n, x_n) gives sample n (accelerations, travel, forces), which is
-// accumulated when n ≥ start_index (the ISO evaluators see every sample: earlier ones
-// settle their filters); then k2, k3, k4 and the update. After the last step the
+// accumulated when n ≥ start_index and handed to the ISO stage (which sees every sample:
+// earlier ones settle its filters); then k2, k3, k4 and the update. After the last step the
 // final sample (n = steps) is evaluated too, as the CPU loop does.
 
 #include "shared/types.wgsl"
@@ -18,28 +18,18 @@
 #include "shared/road_lookup.wgsl"
 #include "shared/controller.wgsl"
 #include "shared/numerics.wgsl"
-#include "shared/iso_eval.wgsl"
 
 @group(0) @binding(0) var<uniform> globals: Globals;
 @group(0) @binding(1) var<storage, read> instances: array<Instance>;
 @group(0) @binding(2) var<storage, read> road_grid: array<f32>;
 @group(0) @binding(3) var<storage, read_write> states: array<State>;
-// ISO 2631 evaluator states: N_CHANNELS × ISO_STATE_LEN per instance.
-@group(0) @binding(4) var<storage, read_write> iso_state: array<f32>;
+// This dispatch's channel accelerations for the ISO stage: per instance and channel
+// chunk_steps + 1 slots (the chunk's samples, plus the final one).
+@group(0) @binding(4) var<storage, read_write> acc_out: array<f32>;
 
 #generated rhs
 #generated accumulate
-#generated iso
-
-// Sample n into the ISO evaluators of every channel. The loop over the channels runs
-// N_CHANNELS iterations per sample, counted in the host's loop budget.
-fn iso_sample(i: u32, r: RhsOut, n: u32, on: bool) {
-    var acc = channel_accels(r);
-    let base = i * N_CHANNELS * ISO_STATE_LEN;
-    for (var ch = 0u; ch < N_CHANNELS; ch = ch + 1u) {
-        iso_push(base + ch * ISO_STATE_LEN, acc[ch], n, on);
-    }
-}
+const N_CHANNELS: u32 = 13u;
 
 @compute @workgroup_size(64)
 fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -60,6 +50,9 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     var peak = st.corner_peak;
     var road = corner_inputs(inst, row0, 2u * n);
     var diverged = false;
+    let cap = globals.chunk_steps + 1u;
+    let acc_base = i * N_CHANNELS * cap;
+    let first = st.samples_done;
     for (var it = 0u; it < globals.chunk_steps; it = it + 1u) {
         if (n >= n_end) {
             break;
@@ -73,7 +66,7 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
         if (on1) {
             accumulate(&part, &peak, r1);
         }
-        iso_sample(i, r1, n, on1);
+        store_accels(acc_base + (st.samples_done - first), cap, r1);
         st.samples_done = st.samples_done + 1u;
         let road_mid = corner_inputs(inst, row0, 2u * n + 1u);
         let road_end = corner_inputs(inst, row0, 2u * n + 2u);
@@ -94,13 +87,15 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
             if (on) {
                 accumulate(&part, &peak, r);
             }
-            iso_sample(i, r, n, on);
+            store_accels(acc_base + (st.samples_done - first), cap, r);
             st.samples_done = st.samples_done + 1u;
         }
     }
     if (diverged) {
         st.diverged_at = n;
     }
+    st.chunk_first = first;
+    st.chunk_count = st.samples_done - first;
     st.x = x;
     st.steps_done = n;
     st.corner_peak = peak;

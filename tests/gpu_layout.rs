@@ -103,7 +103,8 @@ fn pod_structs_match_wgsl() {
             steps_done,
             samples_done,
             diverged_at,
-            pad,
+            chunk_first,
+            chunk_count,
             corner_sum_sq,
             corner_peak,
         ]

@@ -49,13 +49,11 @@ fn generated_rhs_is_straight_line_and_drops_zero_terms() {
         "generated model_rhs: {} flops; RK4 step: {} flops passive, {} active",
         s.generated.rhs_flops, s.generated.step_flops_passive, s.generated.step_flops_active
     );
-    // The integrate stage has exactly two loops: the time loop and, inside it, the loop over
-    // the channels' ISO evaluators (the host's loop budget counts both).
-    let loops = s.integrate.matches("for (").count() + s.integrate.matches("loop {").count();
-    assert_eq!(
-        loops, 2,
-        "integrate.wgsl: only the time and channel loops may loop"
-    );
+    // The integrate and ISO stages have exactly one loop each (time, samples).
+    for (name, src) in [("integrate", &s.integrate), ("iso_eval", &s.iso)] {
+        let loops = src.matches("for (").count() + src.matches("loop {").count();
+        assert_eq!(loops, 1, "{name}: only its time/sample loop may loop");
+    }
     let iso = &s.generated.iso;
     assert!(!iso.contains("for ("), "iso_push must be straight-line");
 }

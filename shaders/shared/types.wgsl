@@ -58,7 +58,8 @@ struct State {
     steps_done: u32,              // RK4 steps taken
     samples_done: u32,            // samples accumulated (in or out of the window)
     diverged_at: u32,             // step of the first non-finite sample (0xffffffff: none)
-    pad: u32,
+    chunk_first: u32,             // index of the first sample of the last dispatch
+    chunk_count: u32,             // samples of the last dispatch (in acc_out)
     corner_sum_sq: array<f32, 12>,// Σ v² of travel, tyre force, actuator force (quantity·4 + corner)
     corner_peak: array<f32, 12>,  // max |v|, same order
 }

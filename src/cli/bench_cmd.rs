@@ -43,7 +43,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let gpu_rate = work / both.gpu_s;
     let cpu_rate = work / both.cpu_s;
     let timing = both.backend.last_timing();
-    let kernel_rate = timing.integrate_gpu_s.map(|s| work / s);
+    // GPU-only time of the per-step work: integrate and ISO passes.
+    let kernel_rate = timing
+        .integrate_gpu_s
+        .zip(timing.iso_gpu_s)
+        .map(|(a, b)| work / (a + b));
     let (fp, fa) = both.backend.step_flops(&scn);
     let active = batch.iter().filter(|p| p.control.active).count() as f64;
     let flops_per_step =
@@ -65,6 +69,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "gpu_kernel_instance_steps_per_s": kernel_rate,
         "gpu_integrate_s": timing.integrate_gpu_s,
         "gpu_road_s": timing.road_gpu_s,
+        "gpu_iso_s": timing.iso_gpu_s,
         "cpu_instance_steps_per_s": cpu_rate,
         "ratio": gpu_rate / cpu_rate,
         "flops_per_instance_step": flops_per_step,

@@ -27,11 +27,15 @@ pub const LLVMPIPE_LOOP_LIMIT: u64 = 65_535;
 /// The most loop iterations the host lets one invocation run per dispatch: the limit with
 /// a margin for the loop's bookkeeping.
 pub const MAX_LOOP_ITERATIONS: u64 = 60_000;
-/// Loop iterations per RK4 step of the integrate stage: the time loop itself and the loop
-/// over the ISO evaluators of the channels; everything else is straight-line generated code.
-pub const LOOP_ITERATIONS_PER_STEP: u64 = 1 + CHANNELS.len() as u64;
-/// f32 values of ISO evaluator state per instance.
-pub const ISO_STATE_PER_INSTANCE: usize = CHANNELS.len() * STATE_LEN;
+/// Loop iterations per RK4 step of each stage per dispatch: the integrate stage's time loop
+/// and the ISO stage's sample loop (one iteration per sample; everything inside both is
+/// straight-line generated code).
+pub const LOOP_ITERATIONS_PER_STEP: u64 = 1;
+/// 32-bit words of one channel's ISO record (`IsoChannel`: the evaluator state, then the
+/// count of samples taken).
+pub const ISO_CHANNEL_WORDS: usize = STATE_LEN + 1;
+/// 32-bit words of ISO records per instance.
+pub const ISO_STATE_PER_INSTANCE: usize = CHANNELS.len() * ISO_CHANNEL_WORDS;
 /// Workgroup size of every stage.
 const WORKGROUP: u32 = 64;
 /// Most workgroups per dispatch dimension.
@@ -77,6 +81,8 @@ pub struct GpuTiming {
     pub road_gpu_s: Option<f64>,
     /// GPU time of the integrate passes from timestamps.
     pub integrate_gpu_s: Option<f64>,
+    /// GPU time of the ISO evaluation passes from timestamps.
+    pub iso_gpu_s: Option<f64>,
     /// Instance-steps integrated.
     pub instance_steps: u64,
     /// Dispatches of the integrate stage.
@@ -232,10 +238,14 @@ impl GpuBackend {
         let per_phase = 2 * scn.road.harmonics.len().max(1) as u64 * 4;
         let per_state = std::mem::size_of::<GpuState>() as u64;
         let per_iso = ISO_STATE_PER_INSTANCE as u64 * 4;
+        let per_acc = CHANNELS.len() as u64 * (self.options.steps_per_dispatch as u64 + 1) * 4;
         let mut n = (max / per_grid)
             .min(max / per_phase)
             .min(max / per_state)
-            .min(max / per_iso);
+            .min(max / per_iso)
+            .min(max / per_acc);
+        // The ISO stage runs one invocation per (instance, channel).
+        n = n.min(MAX_WORKGROUPS * WORKGROUP as u64 / CHANNELS.len() as u64);
         // Dispatch dimensions: integrate x = n/64 ≤ 65 535; road stages y = 2n ≤ 65 535.
         n = n
             .min(MAX_WORKGROUPS * WORKGROUP as u64)
@@ -329,6 +339,10 @@ impl GpuBackend {
             let grid = ctx.empty_storage("road grid", 2 * n * stride * 4);
             let states = ctx.storage_buffer("states", bytemuck::cast_slice(&states0));
             let iso = ctx.empty_storage("iso states", n * ISO_STATE_PER_INSTANCE as u64 * 4);
+            let acc = ctx.empty_storage(
+                "channel accelerations",
+                n * CHANNELS.len() as u64 * (self.options.steps_per_dispatch as u64 + 1) * 4,
+            );
             let ts = use_ts.then(|| {
                 let set = ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
                     label: Some("timestamps"),
@@ -343,12 +357,13 @@ impl GpuBackend {
                 });
                 (set, resolve)
             });
-            ((g, h, inst, phases, grid, states, iso), ts)
+            ((g, h, inst, phases, grid, states, iso, acc), ts)
         })?;
-        let (g, h, inst, phases, grid, states, iso) = &buffers;
+        let (g, h, inst, phases, grid, states, iso, acc) = &buffers;
         let road_bg = ctx.bind(&k.road_phases, &[g, h, inst, phases, grid], &[1, 4])?;
         let synth_bg = ctx.bind(&k.road_synth, &[g, h, inst, phases, grid], &[])?;
-        let int_bg = ctx.bind(&k.integrate, &[g, inst, grid, states, iso], &[])?;
+        let int_bg = ctx.bind(&k.integrate, &[g, inst, grid, states, acc], &[])?;
+        let iso_bg = ctx.bind(&k.iso, &[g, inst, states, acc, iso], &[])?;
 
         // One pass per submission; with timestamps its GPU time is read back right after.
         let run_pass = |label: &str,
@@ -419,13 +434,16 @@ impl GpuBackend {
         for _ in 0..dispatches {
             let t = run_pass("integrate", &k.integrate, &int_bg, (workgroups(n), 1))?;
             add(&mut timing.integrate_gpu_s, t);
+            let channels = n * CHANNELS.len() as u64;
+            let t = run_pass("iso_eval", &k.iso, &iso_bg, (workgroups(channels), 1))?;
+            add(&mut timing.iso_gpu_s, t);
             timing.dispatches += 1;
             steps_dispatched = (steps_dispatched + chunk).min(scn.steps);
             progress(done + steps_dispatched * n);
         }
 
         let out: Vec<GpuState> = ctx.read_buffer(states, batch.len())?;
-        let iso_out: Vec<f32> = ctx.read_buffer(iso, batch.len() * ISO_STATE_PER_INSTANCE)?;
+        let iso_out: Vec<u32> = ctx.read_buffer(iso, batch.len() * ISO_STATE_PER_INSTANCE)?;
         timing.instance_steps += scn.steps * n;
         batch
             .iter()
@@ -443,7 +461,7 @@ fn outcome(
     scn: &Scenario,
     p: &InstanceParams,
     st: &GpuState,
-    iso: &[f32],
+    iso: &[u32],
     index: u64,
 ) -> Result<InstanceOutcome> {
     let (steps, samples) = (st.steps_done as u64, st.samples_done as u64);
@@ -474,15 +492,25 @@ fn outcome(
         )));
     }
     let design = evaluator_design(scn, p)?;
-    let channels: Vec<ChannelMetrics> = iso
-        .chunks_exact(STATE_LEN)
-        .map(|s| {
-            ChannelMetrics::from_accumulators(
-                &ChannelAccumulators::from_state(s, samples, &design),
-                &design,
-            )
-        })
-        .collect();
+    let mut channels: Vec<ChannelMetrics> = Vec::with_capacity(CHANNELS.len());
+    for (ch, rec) in iso.chunks_exact(ISO_CHANNEL_WORDS).enumerate() {
+        let taken = rec[STATE_LEN] as u64;
+        if taken != samples {
+            return Err(Error::Gpu(format!(
+                "instance {index}, channel {}: the ISO stage took {taken} of {samples} samples: \
+                 it was cut short, so no result is returned",
+                CHANNELS[ch].0
+            )));
+        }
+        let state: Vec<f32> = rec[..STATE_LEN]
+            .iter()
+            .map(|&b| f32::from_bits(b))
+            .collect();
+        channels.push(ChannelMetrics::from_accumulators(
+            &ChannelAccumulators::from_state(&state, samples, &design),
+            &design,
+        ));
+    }
     let mut corners = CornerAccumulators::default();
     for q in 0..3 {
         for c in 0..4 {

@@ -495,6 +495,21 @@ fn generate_accumulate() -> String {
         )
         .unwrap();
     }
+    writeln!(w, "}}\n").unwrap();
+    writeln!(
+        w,
+        "// The accelerations of the channels of sim::metrics::CHANNELS, for the ISO stage:\n\
+         // channel c of the sample at `base` goes to acc_out[base + c·stride].\n\
+         fn store_accels(base: u32, stride: u32, r: RhsOut) {{"
+    )
+    .unwrap();
+    for (c, (name, dof)) in CHANNELS.iter().enumerate() {
+        writeln!(
+            w,
+            "    acc_out[base + {c}u * stride] = r.acc[{dof}]; // {name}"
+        )
+        .unwrap();
+    }
     writeln!(w, "}}").unwrap();
     s
 }
@@ -517,14 +532,9 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
     writeln!(w, "const ISO_STATE_LEN: u32 = {STATE_LEN}u;").unwrap();
     writeln!(
         w,
-        "\n// The accelerations of the channels of sim::metrics::CHANNELS.\n\
-         fn channel_accels(r: RhsOut) -> array<f32, {n}> {{\n    return array<f32, {n}>({});\n}}\n",
-        CHANNELS
-            .iter()
-            .map(|(_, dof)| format!("r.acc[{dof}]"))
-            .collect::<Vec<_>>()
-            .join(", "),
-        n = CHANNELS.len()
+        "// One channel's evaluator state and the number of samples it has taken (the host\n\
+         // checks the count, so an ISO dispatch cut short is caught like an integrate one).\n\
+         struct IsoChannel {{\n    s: array<f32, ISO_STATE_LEN>,\n    count: u32,\n}}\n"
     )
     .unwrap();
     let tick = |w: &mut String, var: &str, sec: usize, indent: &str, count: &mut usize| {
@@ -536,7 +546,7 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
         *count += 1;
         writeln!(
             w,
-            "{indent}{var} = svf_tick(base + {}u, {}, {}, {}, {}, {}, {}, {var});",
+            "{indent}{var} = svf_tick(st, {}u, {}, {}, {}, {}, {}, {}, {var});",
             2 * sec,
             lit(c[0]),
             lit(c[1]),
@@ -550,10 +560,14 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
     writeln!(
         w,
         "// Sample x (m/s²) with index n into the channel evaluator at `base` (D_w = {dw}, D_b = {db}).\n\
-         fn iso_push(base: u32, x: f32, n: u32, on: bool) {{"
+         fn iso_push(st: ptr<function, array<f32, ISO_STATE_LEN>>, x: f32, n: u32, on: bool) {{"
     )
     .unwrap();
-    writeln!(w, "    if (on) {{\n        iso_state[base + {ST_SUM_X2}u] = iso_state[base + {ST_SUM_X2}u] + x * x;\n    }}").unwrap();
+    writeln!(
+        w,
+        "    if (on) {{\n        (*st)[{ST_SUM_X2}] = (*st)[{ST_SUM_X2}] + x * x;\n    }}"
+    )
+    .unwrap();
     writeln!(w, "    var u = x;").unwrap();
     for sec in 0..AA_SECTIONS {
         tick(w, "u", sec, "    ", &mut ticks[0]);
@@ -569,7 +583,7 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
     }
     writeln!(
         w,
-        "        let v2 = v * v;\n        let ms = iso_state[base + {ST_MS}u] + {} * (v2 - iso_state[base + {ST_MS}u]);\n        iso_state[base + {ST_MS}u] = ms;\n        if (on) {{\n            iso_state[base + {ST_SUM_W2}u] = iso_state[base + {ST_SUM_W2}u] + v2;\n            iso_state[base + {ST_SUM_W4}u] = iso_state[base + {ST_SUM_W4}u] + v2 * v2;\n            iso_state[base + {ST_MAX_MS}u] = max(iso_state[base + {ST_MAX_MS}u], ms);\n            iso_state[base + {ST_PEAK}u] = max(iso_state[base + {ST_PEAK}u], abs(v));\n        }}\n    }}",
+        "        let v2 = v * v;\n        let ms = (*st)[{ST_MS}] + {} * (v2 - (*st)[{ST_MS}]);\n        (*st)[{ST_MS}] = ms;\n        if (on) {{\n            (*st)[{ST_SUM_W2}] = (*st)[{ST_SUM_W2}] + v2;\n            (*st)[{ST_SUM_W4}] = (*st)[{ST_SUM_W4}] + v2 * v2;\n            (*st)[{ST_MAX_MS}] = max((*st)[{ST_MAX_MS}], ms);\n            (*st)[{ST_PEAK}] = max((*st)[{ST_PEAK}], abs(v));\n        }}\n    }}",
         lit(table[COEFF_RUN])
     )
     .unwrap();
@@ -582,7 +596,7 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
     for sec in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
         tick(w, "f", sec, "        ", &mut ticks[2]);
     }
-    writeln!(w, "        if (on) {{\n            iso_state[base + {ST_SUM_WF2}u] = iso_state[base + {ST_SUM_WF2}u] + f * f;\n        }}").unwrap();
+    writeln!(w, "        if (on) {{\n            (*st)[{ST_SUM_WF2}] = (*st)[{ST_SUM_WF2}] + f * f;\n        }}").unwrap();
     for band in 0..NUM_BANDS {
         writeln!(w, "        var b{band} = u;").unwrap();
         for j in 0..BAND_SECTIONS {
@@ -595,7 +609,7 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
             );
         }
         let k = ST_BANDS + band;
-        writeln!(w, "        if (on) {{\n            iso_state[base + {k}u] = iso_state[base + {k}u] + b{band} * b{band};\n        }}").unwrap();
+        writeln!(w, "        if (on) {{\n            (*st)[{k}] = (*st)[{k}] + b{band} * b{band};\n        }}").unwrap();
     }
     writeln!(w, "    }}\n}}").unwrap();
     debug_assert_eq!(NUM_SECTIONS, SEC_BANDS + NUM_BANDS * BAND_SECTIONS);

@@ -15,6 +15,8 @@ pub struct ComposedShaders {
     pub road: String,
     /// `integrate.wgsl` (entry point `integrate`).
     pub integrate: String,
+    /// `iso_eval.wgsl` (entry point `iso_eval`).
+    pub iso: String,
     /// `probe_rng.wgsl` (entry point `probe_rng`).
     pub probe_rng: String,
     /// `probe_rhs.wgsl` (entry point `probe_rhs`).
@@ -35,6 +37,7 @@ impl ComposedShaders {
         Ok(ComposedShaders {
             road: compose("road_synth.wgsl", &pieces)?,
             integrate: compose("integrate.wgsl", &pieces)?,
+            iso: compose("iso_eval.wgsl", &pieces)?,
             probe_rng: compose("probe_rng.wgsl", &pieces)?,
             probe_rhs: compose("probe_rhs.wgsl", &pieces)?,
             generated,
@@ -60,6 +63,7 @@ impl ComposedShaders {
                 vec!["road_phases", "road_synth"],
             ),
             ("integrate.wgsl", &self.integrate, vec!["integrate"]),
+            ("iso_eval.wgsl", &self.iso, vec!["iso_eval"]),
             ("probe_rng.wgsl", &self.probe_rng, vec!["probe_rng"]),
             ("probe_rhs.wgsl", &self.probe_rhs, vec!["probe_rhs"]),
         ]
@@ -78,6 +82,8 @@ pub struct Kernels {
     pub road_synth: wgpu::ComputePipeline,
     /// RK4 chunk.
     pub integrate: wgpu::ComputePipeline,
+    /// ISO 2631 evaluation of a chunk's samples.
+    pub iso: wgpu::ComputePipeline,
     /// The generated pieces (flop counts for the bench).
     pub generated: GeneratedWgsl,
 }
@@ -92,6 +98,7 @@ impl Kernels {
             road_phases: ctx.pipeline("road_synth.wgsl", &s.road, "road_phases")?,
             road_synth: ctx.pipeline("road_synth.wgsl", &s.road, "road_synth")?,
             integrate: ctx.pipeline("integrate.wgsl", &s.integrate, "integrate")?,
+            iso: ctx.pipeline("iso_eval.wgsl", &s.iso, "iso_eval")?,
             generated: s.generated,
         })
     }

@@ -121,8 +121,10 @@ pub struct GpuState {
     pub samples_done: u32,
     /// Step of the first non-finite sample ([`NO_DIVERGENCE`]: none).
     pub diverged_at: u32,
-    /// Padding.
-    pub pad: u32,
+    /// Index of the first sample of the last dispatch.
+    pub chunk_first: u32,
+    /// Samples the last dispatch produced (handed to the ISO stage).
+    pub chunk_count: u32,
     /// Σ v² of travel, tyre force, actuator force, index quantity·4 + corner.
     pub corner_sum_sq: [f32; 12],
     /// max |v|, same order.

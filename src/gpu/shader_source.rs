@@ -11,7 +11,8 @@
 use crate::error::{Error, Result};
 
 /// Every embedded WGSL file, by its path under `shaders/`.
-pub const FILES: [(&str, &str); 11] = [
+pub const FILES: [(&str, &str); 12] = [
+    ("iso_eval.wgsl", include_str!("../../shaders/iso_eval.wgsl")),
     (
         "road_synth.wgsl",
         include_str!("../../shaders/road_synth.wgsl"),
@@ -59,7 +60,8 @@ pub const FILES: [(&str, &str); 11] = [
 ];
 
 /// The stage files (entry points live there), for tests that compose every shader.
-pub const STAGES: [&str; 4] = [
+pub const STAGES: [&str; 5] = [
+    "iso_eval.wgsl",
     "road_synth.wgsl",
     "integrate.wgsl",
     "probe_rng.wgsl",
