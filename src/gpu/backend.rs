@@ -1,11 +1,15 @@
 //! The GPU backend: a batch of instances becomes per-instance Pod records, a road grid
-//! synthesised on the device, and a series of RK4 dispatches of bounded length; the
-//! per-instance accumulators come back and are finished on the host. Batches larger than
-//! the adapter's buffers allow run as several sub-batches.
+//! synthesised on the device (`road_phases`, `road_synth`), and a series of chunks, each an
+//! RK4 dispatch of bounded length (`integrate`, one invocation per instance) followed by
+//! the ISO 2631 evaluation of that chunk's samples (`iso_eval`, one invocation per instance
+//! and channel); the per-instance accumulators come back and are finished on the host with
+//! the CPU path's code. Batches larger than the adapter's buffers allow run as several
+//! sub-batches.
 //!
-//! Every instance counts the steps and samples it really took; the host checks them against
-//! the scenario, so a kernel that stopped early (llvmpipe cuts loops off silently at 65 535
-//! iterations) is an [`Error::Gpu`], never a result.
+//! Every instance counts the steps and samples it really took, and every channel the
+//! samples its evaluator took; the host checks them against the scenario, so a kernel that
+//! stopped early (llvmpipe cuts loops off silently at 65 535 iterations) is an
+//! [`Error::Gpu`], never a result.
 
 use std::sync::Mutex;
 use std::time::Instant;
@@ -44,8 +48,8 @@ const MAX_WORKGROUPS: u64 = 65_535;
 /// Tuning and test knobs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GpuOptions {
-    /// RK4 steps per dispatch. Default 1000 (14 000 loop iterations per invocation, a
-    /// quarter of llvmpipe's cut-off): about a second per dispatch on llvmpipe for a few
+    /// RK4 steps per dispatch. Default 1000 (1000 loop iterations per invocation in each
+    /// stage, far below llvmpipe's cut-off): a fraction of a second per dispatch on llvmpipe for a few
     /// hundred instances, and frequent progress.
     pub steps_per_dispatch: u32,
     /// Cap on instances per sub-batch (None: from the adapter's limits). Tests force a tiny
