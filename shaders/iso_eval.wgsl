@@ -30,7 +30,7 @@ fn iso_eval(@builtin(global_invocation_id) gid: vec3<u32>) {
     var s = iso_channels[idx].s;
     var k = 0u;
     for (var it = 0u; it <= globals.chunk_steps; it = it + 1u) {
-        if (k >= count) {
+        if (k >= count || first + k >= globals.debug_iso_cap) {
             break;
         }
         let n = first + k;

@@ -28,6 +28,24 @@ fn kernel_stopping_early_is_an_error() {
 }
 
 #[test]
+fn iso_stage_stopping_early_is_an_error() {
+    let Some(ctx) = context() else { return };
+    let scn = scenario(paper_config(0.5));
+    let batch = sample_instances(&scn, 3, 1);
+    let opts = GpuOptions {
+        debug_iso_cap: Some(1500),
+        ..GpuOptions::default()
+    };
+    match GpuBackend::new(ctx, opts).run_batch(&scn, &batch, &|_| {}) {
+        Err(Error::Gpu(msg)) => {
+            println!("caught: {msg}");
+            assert!(msg.contains("ISO stage"), "{msg}");
+        }
+        other => panic!("a cut-short ISO stage must be an Error::Gpu, got {other:?}"),
+    }
+}
+
+#[test]
 fn dispatch_above_the_loop_limit_is_refused() {
     let Some(ctx) = context() else { return };
     let scn = scenario(paper_config(0.5));

@@ -67,7 +67,7 @@ fn pod_structs_match_wgsl() {
             h1_amp_unit,
             dx,
             h1_inc,
-            pad0,
+            debug_iso_cap,
             pad1,
             pad2,
         ]

@@ -21,7 +21,7 @@ struct Globals {
     h1_amp_unit: f32,     // q·A_d for C = 1 m³, m
     dx: f32,              // road grid spacing, m
     h1_inc: u32,          // phase increment of the undulation per sample, 2^-32 turn
-    pad0: u32,
+    debug_iso_cap: u32,   // test knob: the ISO stage stops at this sample index (0xffffffff: off)
     pad1: u32,
     pad2: u32,
 }

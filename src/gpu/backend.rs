@@ -57,6 +57,8 @@ pub struct GpuOptions {
     pub max_batch: Option<usize>,
     /// Test knob: the kernel stops after this many steps in total, as if cut short.
     pub debug_step_cap: Option<u32>,
+    /// Test knob: the ISO stage stops at this sample index, as if cut short.
+    pub debug_iso_cap: Option<u32>,
     /// Test knob: skip the host's loop-limit check on `steps_per_dispatch` (to show that a
     /// dispatch the driver cuts short is still caught by the step counts).
     pub allow_long_dispatch: bool,
@@ -70,6 +72,7 @@ impl Default for GpuOptions {
             steps_per_dispatch: 1000,
             max_batch: None,
             debug_step_cap: None,
+            debug_iso_cap: None,
             allow_long_dispatch: false,
             timestamps: false,
         }
@@ -168,7 +171,7 @@ pub fn gpu_globals(scn: &Scenario) -> GpuGlobals {
         h1_amp_unit: (road.q * road.harmonic_amplitude(1.0)) as f32,
         dx: road.dx as f32,
         h1_inc: table.inc_h1,
-        pad0: 0,
+        debug_iso_cap: u32::MAX,
         pad1: 0,
         pad2: 0,
     }
@@ -324,6 +327,9 @@ impl GpuBackend {
         globals.grid_stride = stride as u32;
         if let Some(cap) = self.options.debug_step_cap {
             globals.debug_step_cap = cap;
+        }
+        if let Some(cap) = self.options.debug_iso_cap {
+            globals.debug_iso_cap = cap;
         }
         let states0 = vec![GpuState::initial(); batch.len()];
         let use_ts = self.options.timestamps && ctx.has_timestamps();

@@ -52,9 +52,9 @@ pub struct GpuGlobals {
     pub dx: f32,
     /// Undulation phase increment per grid sample, 2^-32 turn.
     pub h1_inc: u32,
+    /// Test knob: the ISO stage stops at this sample index (`u32::MAX`: off).
+    pub debug_iso_cap: u32,
     /// Padding to a multiple of 16 bytes (uniform layout).
-    pub pad0: u32,
-    /// Padding.
     pub pad1: u32,
     /// Padding.
     pub pad2: u32,
