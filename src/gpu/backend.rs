@@ -275,7 +275,16 @@ impl GpuBackend {
         if chunk == 0 {
             return Err(Error::Gpu("steps_per_dispatch must be ≥ 1".into()));
         }
-        let iterations = chunk * LOOP_ITERATIONS_PER_STEP;
+        // road_synth loops once per harmonic (the config allows at most 4096).
+        let harmonics = scn.road.harmonics.len() as u64;
+        if harmonics > MAX_LOOP_ITERATIONS {
+            return Err(Error::Gpu(format!(
+                "{harmonics} road harmonics: the synthesis loop would exceed the \
+                 {MAX_LOOP_ITERATIONS} iterations allowed per invocation"
+            )));
+        }
+        // The ISO stage loops once per sample of the chunk (chunk + 1 with the final one).
+        let iterations = (chunk + 1) * LOOP_ITERATIONS_PER_STEP;
         if iterations > MAX_LOOP_ITERATIONS && !self.options.allow_long_dispatch {
             return Err(Error::Gpu(format!(
                 "steps_per_dispatch {chunk} means {iterations} loop iterations per invocation per \
