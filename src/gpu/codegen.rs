@@ -1,0 +1,657 @@
+//! Generates the WGSL right-hand side of the model from its [`ModelDescription`]: one
+//! straight-line function with constant indices, the parameters baked in as f32 literals and
+//! zero-coefficient terms dropped. The CPU evaluates the same description in
+//! `model::rhs`, so the two cannot drift apart; `tests/gpu_rhs.rs` compares them at random
+//! states.
+//!
+//! Straight-line code matters twice: llvmpipe cuts every loop off after 65 535 iterations
+//! per invocation (so a loop over links inside the time loop would eat that budget), and on
+//! real GPUs constant indices keep the state in registers.
+//!
+//! Every binary operation is written with spaces around it (` + `, ` - `, ` * `, ` / `) and
+//! no literal contains a space, so the flop count of the generated text is the number of
+//! those tokens ([`count_flops`]).
+
+use std::fmt::Write;
+
+use crate::iso2631::bands::{BAND_SECTIONS, NUM_BANDS};
+use crate::iso2631::biquad::SVF_COEFFS;
+use crate::iso2631::evaluator::{
+    EvaluatorDesign, AA_SECTIONS, COEFF_RUN, NUM_SECTIONS, SEC_BANDS, SEC_WEIGHTING, SEC_WF,
+    STATE_LEN, ST_BANDS, ST_MAX_MS, ST_MS, ST_PEAK, ST_SUM_W2, ST_SUM_W4, ST_SUM_WF2, ST_SUM_X2,
+};
+use crate::iso2631::weighting::WEIGHTING_SECTIONS;
+use crate::model::description::{Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL};
+use crate::model::{ModelDescription, N_DOF, N_STATE};
+use crate::sim::metrics::CHANNELS;
+
+/// Floating-point operations of `control_forces` in `shaders/shared/controller.wgsl`,
+/// counted by hand (σ 12, u 9, distribution 28, clamp 8, totals 17, dû 6); only active
+/// instances execute it.
+pub const CONTROLLER_FLOPS: usize = 80;
+
+/// Floating-point operations of one `corner_inputs` call (road lookup of four corners:
+/// two Catmull–Rom height and slope evaluations of about 14 and 12 operations each, per
+/// corner, and the velocity scaling), counted by hand. RK4 calls it twice per step.
+pub const ROAD_LOOKUP_FLOPS: usize = 4 * (14 + 12 + 2) + 4;
+
+/// The generated pieces spliced into the stage templates.
+#[derive(Clone, Debug)]
+pub struct GeneratedWgsl {
+    /// Model constants, `RhsOut`, `model_rhs`, `state_axpy`, `state_rk4`, `state_finite`.
+    pub rhs: String,
+    /// `Partial`, `accumulate`, `add_partial` (the corner accumulators of the integrate stage).
+    pub accumulate: String,
+    /// `channel_accels`, `iso_push` (the ISO 2631 evaluator of every channel).
+    pub iso: String,
+    /// Flop count of one `model_rhs` evaluation without the controller (sin/cos count 1).
+    pub rhs_flops: usize,
+    /// Flops of the ISO evaluator per input sample of one channel (averaged over the
+    /// decimated paths).
+    pub iso_flops_per_channel_sample: usize,
+    /// Flop count of one RK4 step of an instance (4 RHS, state updates, road lookups,
+    /// accumulation), without the controller.
+    pub step_flops_passive: usize,
+    /// The same with the sliding-mode controller (4 controller evaluations more).
+    pub step_flops_active: usize,
+}
+
+/// Number of binary floating-point operations in generated text (see the module doc).
+pub fn count_flops(text: &str) -> usize {
+    [" + ", " - ", " * ", " / "]
+        .iter()
+        .map(|op| text.matches(op).count())
+        .sum()
+}
+
+/// An f32 literal: the shortest decimal that round-trips the f32, with the `f` suffix,
+/// parenthesised when negative so it can stand anywhere in an expression.
+pub fn lit(v: f64) -> String {
+    let f = v as f32;
+    let s = format!("{f:?}f");
+    if f.is_sign_negative() {
+        format!("({s})")
+    } else {
+        s
+    }
+}
+
+fn paren(e: &str) -> String {
+    if e.contains(' ') {
+        format!("({e})")
+    } else {
+        e.to_string()
+    }
+}
+
+const ROAD_COMPONENTS: [&str; 4] = ["x", "y", "z", "w"];
+
+/// Which degrees of freedom the GPU state holds relative to a parent.
+///
+/// The kernel keeps positions in f32, quantised to ε·|x|. For a stiff, light segment a
+/// spring force k·(x_i − x_p) formed from two absolute positions carries noise ε·|x|·k/m
+/// in the acceleration (thorax: 2.3e-5 m/s² at 1 cm, a few 1e-3 of its rms), which is
+/// white and shows up in the high one-third-octave bands. So every degree of freedom whose
+/// first link from below is a spring to another degree of freedom (the occupant chain: each
+/// segment on its parent, the pelvis on the seat) is stored relative to that parent: state
+/// r_i = x_i − x_p, w_i = v_i − v_p, and every link between two such degrees of freedom is
+/// formed from the relative states along the chain. Accelerations stay absolute
+/// (a_i = g_i / m_i, the channels' signal); dw_i/dt = a_i − a_p. The CPU reference is
+/// unchanged: this is a change of the kernel's coordinates only.
+#[derive(Clone, Debug)]
+struct Chains {
+    parent: [Option<usize>; N_DOF],
+}
+
+impl Chains {
+    fn new(desc: &ModelDescription) -> Self {
+        let mut parent = [None; N_DOF];
+        for (i, slot) in parent.iter_mut().enumerate() {
+            if let Some(l) = desc.links.iter().find(|l| l.upper == Point::Dof(i)) {
+                if let Point::Dof(p) = l.lower {
+                    *slot = Some(p);
+                }
+            }
+        }
+        // Break any cycle (none in this model): a degree of freedom whose chain returns to
+        // itself stays absolute.
+        for i in 0..N_DOF {
+            let mut k = i;
+            for _ in 0..N_DOF {
+                match parent[k] {
+                    Some(p) => k = p,
+                    None => break,
+                }
+            }
+            if parent[k].is_some() {
+                parent[i] = None;
+            }
+        }
+        Chains { parent }
+    }
+
+    /// [i, parent(i), …, root].
+    fn chain(&self, i: usize) -> Vec<usize> {
+        let mut c = vec![i];
+        while let Some(p) = self.parent[*c.last().unwrap_or(&i)] {
+            c.push(p);
+        }
+        c
+    }
+
+    /// Sum of the state entries `offset + k` over `ks`, "0.0f" when empty.
+    fn sum(ks: &[usize], offset: usize) -> String {
+        if ks.is_empty() {
+            "0.0f".into()
+        } else {
+            ks.iter()
+                .map(|k| format!("x[{}]", offset + k))
+                .collect::<Vec<_>>()
+                .join(" + ")
+        }
+    }
+
+    /// Absolute position (offset 0) or velocity (offset N_DOF) of degree of freedom i.
+    fn absolute(&self, i: usize, offset: usize) -> String {
+        Self::sum(&self.chain(i), offset)
+    }
+
+    /// (x_u − x_l) (offset 0) or (v_u − v_l) (offset N_DOF) of two degrees of freedom, from
+    /// the relative states below their lowest common ancestor when they share a root.
+    fn difference(&self, u: usize, l: usize, offset: usize) -> Option<String> {
+        let (cu, cl) = (self.chain(u), self.chain(l));
+        let lca = cu.iter().position(|k| cl.contains(k))?;
+        let lca_k = cu[lca];
+        let up = &cu[..lca];
+        let down = &cl[..cl.iter().position(|&k| k == lca_k).unwrap_or(cl.len())];
+        Some(match (up.is_empty(), down.is_empty()) {
+            (_, true) => Self::sum(up, offset),
+            (true, false) => format!("-({})", Self::sum(down, offset)),
+            _ => format!(
+                "({}) - ({})",
+                Self::sum(up, offset),
+                Self::sum(down, offset)
+            ),
+        })
+    }
+}
+
+/// Position expression of a point.
+fn position(pt: Point, ch: &Chains) -> String {
+    match pt {
+        Point::Dof(i) => ch.absolute(i, 0),
+        Point::Body { p, r } => {
+            let mut terms = vec![format!("x[{DOF_BOUNCE}]")];
+            if p != 0.0 {
+                terms.push(format!("{} * st", lit(p)));
+            }
+            if r != 0.0 {
+                terms.push(format!("{} * sa", lit(r)));
+            }
+            terms.join(" + ")
+        }
+        Point::Road { corner } => format!("z.{}", ROAD_COMPONENTS[corner]),
+    }
+}
+
+/// Velocity expression of a point (`ctv` = cos θ·θ̇, `cav` = cos α·α̇).
+fn velocity(pt: Point, ch: &Chains) -> String {
+    match pt {
+        Point::Dof(i) => ch.absolute(i, N_DOF),
+        Point::Body { p, r } => {
+            let mut terms = vec![format!("x[{}]", N_DOF + DOF_BOUNCE)];
+            if p != 0.0 {
+                terms.push(format!("{} * ctv", lit(p)));
+            }
+            if r != 0.0 {
+                terms.push(format!("{} * cav", lit(r)));
+            }
+            terms.join(" + ")
+        }
+        Point::Road { corner } => format!("zd.{}", ROAD_COMPONENTS[corner]),
+    }
+}
+
+/// Generalised-force terms per degree of freedom: (coefficient, variable). For pitch and
+/// roll the coefficient is the lever arm; the cos θ / cos α factor is applied once per sum.
+type Terms = Vec<Vec<(f64, String)>>;
+
+fn apply_force(pt: Point, sign: f64, var: &str, gen: &mut Terms) {
+    match pt {
+        Point::Dof(i) => gen[i].push((sign, var.to_string())),
+        Point::Body { p, r } => {
+            gen[DOF_BOUNCE].push((sign, var.to_string()));
+            if p != 0.0 {
+                gen[DOF_PITCH].push((sign * p, var.to_string()));
+            }
+            if r != 0.0 {
+                gen[DOF_ROLL].push((sign * r, var.to_string()));
+            }
+        }
+        Point::Road { .. } => {}
+    }
+}
+
+fn sum_expr(terms: &[(f64, String)]) -> String {
+    if terms.is_empty() {
+        return "0.0f".into();
+    }
+    let mut s = String::new();
+    for (k, (coef, var)) in terms.iter().enumerate() {
+        let neg = *coef < 0.0;
+        let mag = coef.abs();
+        let term = if mag == 1.0 {
+            var.clone()
+        } else {
+            format!("{} * {var}", lit(mag))
+        };
+        match (k, neg) {
+            (0, false) => s.push_str(&term),
+            (0, true) => s.push_str(&format!("-{}", paren(&term))),
+            (_, false) => s.push_str(&format!(" + {term}")),
+            (_, true) => s.push_str(&format!(" - {term}")),
+        }
+    }
+    s
+}
+
+fn state_array(f: impl Fn(usize) -> String) -> String {
+    let items: Vec<String> = (0..N_STATE).map(f).collect();
+    format!(
+        "array<f32, {N_STATE}>(\n        {},\n    )",
+        items.join(",\n        ")
+    )
+}
+
+/// Writes the model constants and `model_rhs` (plus the state helpers).
+fn generate_rhs(desc: &ModelDescription) -> (String, String) {
+    let mut out = String::new();
+    let w = &mut out;
+    writeln!(
+        w,
+        "// ---- generated by src/gpu/codegen.rs from the ModelDescription ----"
+    )
+    .unwrap();
+    let (a, b) = (desc.arms[0].0, -desc.arms[2].0);
+    let (c, d) = (-desc.arms[0].1, desc.arms[1].1);
+    for (name, v) in [("CTRL_A", a), ("CTRL_B", b), ("CTRL_C", c), ("CTRL_D", d)] {
+        writeln!(w, "const {name}: f32 = {};", lit(v)).unwrap();
+    }
+    for (i, &(p, r)) in desc.arms.iter().enumerate() {
+        writeln!(w, "const ARM_P_{i}: f32 = {};", lit(p)).unwrap();
+        writeln!(w, "const ARM_R_{i}: f32 = {};", lit(r)).unwrap();
+    }
+    for i in 0..3 {
+        writeln!(w, "const INERTIA_{i}: f32 = {};", lit(desc.inertia[i])).unwrap();
+    }
+    writeln!(
+        w,
+        "\n// Derivative and extras of one evaluation (twin of the CPU `rhs` + `RhsExtras`).\n\
+         struct RhsOut {{\n    dx: array<f32, {N_STATE}>,   // derivative of the kernel's state (relative chains)\n    acc: array<f32, {N_DOF}>,   // absolute accelerations, m/s² (rad/s²)\n    travel: vec4<f32>,   // m\n    \
+         tyre: vec4<f32>,     // N, compression +\n    act: vec4<f32>,      // N\n}}\n"
+    )
+    .unwrap();
+
+    // The body of model_rhs, kept apart to count its flops.
+    let mut body = String::new();
+    let bw = &mut body;
+    writeln!(bw, "    let st = sin(x[{DOF_PITCH}]);").unwrap();
+    writeln!(bw, "    let ct = cos(x[{DOF_PITCH}]);").unwrap();
+    writeln!(bw, "    let sa = sin(x[{DOF_ROLL}]);").unwrap();
+    writeln!(bw, "    let ca = cos(x[{DOF_ROLL}]);").unwrap();
+    writeln!(bw, "    let ctv = ct * x[{}];", N_DOF + DOF_PITCH).unwrap();
+    writeln!(bw, "    let cav = ca * x[{}];", N_DOF + DOF_ROLL).unwrap();
+    let chains = Chains::new(desc);
+    let mut gen: Terms = vec![Vec::new(); N_DOF];
+    let mut travel = Vec::new();
+    let mut tyre = Vec::new();
+    for (li, link) in desc.links.iter().enumerate() {
+        let d = match (link.upper, link.lower) {
+            (Point::Dof(u), Point::Dof(l)) => chains.difference(u, l, 0),
+            _ => None,
+        }
+        .unwrap_or_else(|| {
+            let (zu, zl) = (position(link.upper, &chains), position(link.lower, &chains));
+            format!("{} - {}", paren(&zu), paren(&zl))
+        });
+        writeln!(bw, "    let d{li} = {d}; // {}", link.name).unwrap();
+        let mut terms = Vec::new();
+        if link.k != 0.0 {
+            terms.push(format!("{} * d{li}", lit(link.k)));
+        }
+        if link.c != 0.0 {
+            let v = match (link.upper, link.lower) {
+                (Point::Dof(u), Point::Dof(l)) => chains.difference(u, l, N_DOF),
+                _ => None,
+            }
+            .unwrap_or_else(|| {
+                let (vu, vl) = (velocity(link.upper, &chains), velocity(link.lower, &chains));
+                format!("{} - {}", paren(&vu), paren(&vl))
+            });
+            writeln!(bw, "    let v{li} = {v};").unwrap();
+            terms.push(format!("{} * v{li}", lit(link.c)));
+        }
+        let f = if terms.is_empty() {
+            "0.0f".to_string()
+        } else {
+            terms.join(" + ")
+        };
+        writeln!(bw, "    let f{li} = {f};").unwrap();
+        let var = format!("f{li}");
+        apply_force(link.upper, -1.0, &var, &mut gen);
+        apply_force(link.lower, 1.0, &var, &mut gen);
+        // Links 0..4 are the suspensions, 4..8 the tyres (description order, as on the CPU).
+        if li < 4 {
+            travel.push(format!("d{li}"));
+        } else if li < 8 {
+            tyre.push(format!("f{li}"));
+        }
+    }
+    writeln!(
+        bw,
+        "    let cf = control_forces(inst, vec3<f32>(x[0], x[1], x[2]), vec3<f32>(x[{}], x[{}], x[{}]), vec3<f32>(x[{}], x[{}], x[{}]));",
+        N_DOF,
+        N_DOF + 1,
+        N_DOF + 2,
+        2 * N_DOF,
+        2 * N_DOF + 1,
+        2 * N_DOF + 2
+    )
+    .unwrap();
+    for (ci, act) in desc.actuators.iter().enumerate() {
+        let var = format!("cf.corner.{}", ROAD_COMPONENTS[ci]);
+        apply_force(act.body, 1.0, &var, &mut gen);
+        gen[act.wheel].push((-1.0, var));
+    }
+    for (i, terms) in gen.iter().enumerate() {
+        let s = sum_expr(terms);
+        let g = match i {
+            DOF_PITCH => format!("ct * {}", paren(&s)),
+            DOF_ROLL => format!("ca * {}", paren(&s)),
+            _ => s,
+        };
+        writeln!(bw, "    let g{i} = {g};").unwrap();
+    }
+    for i in 0..N_DOF {
+        writeln!(bw, "    let a{i} = g{i} * {};", lit(1.0 / desc.inertia[i])).unwrap();
+    }
+    let dx = state_array(|k| {
+        if k < N_DOF {
+            format!("x[{}]", N_DOF + k)
+        } else if k < 2 * N_DOF {
+            let i = k - N_DOF;
+            match chains.parent[i] {
+                Some(p) => format!("a{i} - a{p}"),
+                None => format!("a{i}"),
+            }
+        } else {
+            format!("cf.du_hat[{}]", k - 2 * N_DOF)
+        }
+    });
+    assert_eq!(
+        travel.len(),
+        4,
+        "the model needs four suspension links first"
+    );
+    assert_eq!(
+        tyre.len(),
+        4,
+        "the model needs four tyre links after the suspensions"
+    );
+    writeln!(
+        bw,
+        "    return RhsOut(\n    {dx},\n        array<f32, {N_DOF}>({}),\n        vec4<f32>({}),\n        -vec4<f32>({}),\n        cf.corner,\n    );",
+        (0..N_DOF).map(|i| format!("a{i}")).collect::<Vec<_>>().join(", "),
+        travel.join(", "),
+        tyre.join(", ")
+    )
+    .unwrap();
+
+    writeln!(
+        w,
+        "// The model's right-hand side at state x with road heights z (m) and velocities zd\n\
+         // (m/s) under the four corners.\n\
+         fn model_rhs(x: array<f32, {N_STATE}>, z: vec4<f32>, zd: vec4<f32>, inst: Instance) -> RhsOut {{\n{body}}}\n"
+    )
+    .unwrap();
+
+    let mut helpers = String::new();
+    let hw = &mut helpers;
+    writeln!(
+        hw,
+        "// a + s·b, unrolled.\nfn state_axpy(a: array<f32, {N_STATE}>, b: array<f32, {N_STATE}>, s: f32) -> array<f32, {N_STATE}> {{\n    return {};\n}}\n",
+        state_array(|k| format!("a[{k}] + s * b[{k}]"))
+    )
+    .unwrap();
+    writeln!(
+        hw,
+        "// The RK4 update x + h/6·(k1 + 2 k2 + 2 k3 + k4), unrolled.\nfn state_rk4(x: array<f32, {N_STATE}>, k1: array<f32, {N_STATE}>, k2: array<f32, {N_STATE}>, k3: array<f32, {N_STATE}>, k4: array<f32, {N_STATE}>, h6: f32) -> array<f32, {N_STATE}> {{\n    return {};\n}}\n",
+        state_array(|k| format!("x[{k}] + h6 * (k1[{k}] + 2.0f * k2[{k}] + 2.0f * k3[{k}] + k4[{k}])"))
+    )
+    .unwrap();
+    let mut sum: Vec<String> = (0..N_STATE).map(|k| format!("x[{k}]")).collect();
+    sum.extend((N_DOF..N_STATE).map(|k| format!("d[{k}]")));
+    writeln!(
+        hw,
+        "// Whether the state and the derivative are finite (a non-finite entry makes the sum so).\n\
+         fn state_finite(x: array<f32, {N_STATE}>, d: array<f32, {N_STATE}>) -> bool {{\n    return is_finite_f32({});\n}}\n",
+        sum.join(" + ")
+    )
+    .unwrap();
+    let conv = state_array(|k| {
+        let i = k % N_DOF;
+        match (k < 2 * N_DOF, chains.parent[i]) {
+            (true, Some(p)) => format!("x[{k}] - x[{}]", k - i + p),
+            _ => format!("x[{k}]"),
+        }
+    });
+    writeln!(
+        hw,
+        "// The kernel's state (occupant chain relative to its parents) from an absolute one.\n\
+         fn state_from_absolute(x: array<f32, {N_STATE}>) -> array<f32, {N_STATE}> {{\n    return {conv};\n}}\n"
+    )
+    .unwrap();
+    out.push_str(&helpers);
+    (out, helpers)
+}
+
+fn generate_accumulate() -> String {
+    let mut s = String::new();
+    let w = &mut s;
+    writeln!(
+        w,
+        "// Per-chunk partial sums (added to the persistent totals once per dispatch, which keeps\n\
+         // the f32 summation error near (chunk + steps/chunk)·ε instead of steps·ε).\n\
+         struct Partial {{\n    corner_sq: array<f32, 12>,\n}}\n"
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "// One sample of the corner quantities into the partial sums and the peaks.\n\
+         fn accumulate(part: ptr<function, Partial>, peak: ptr<function, array<f32, 12>>, r: RhsOut) {{"
+    )
+    .unwrap();
+    for (q, field) in ["travel", "tyre", "act"].iter().enumerate() {
+        for (c, comp) in ROAD_COMPONENTS.iter().enumerate() {
+            let i = 4 * q + c;
+            writeln!(
+                w,
+                "    let v{i} = r.{field}.{comp};\n    (*part).corner_sq[{i}] = (*part).corner_sq[{i}] + v{i} * v{i};\n    (*peak)[{i}] = max((*peak)[{i}], abs(v{i}));"
+            )
+            .unwrap();
+        }
+    }
+    writeln!(w, "}}\n").unwrap();
+    writeln!(
+        w,
+        "// The chunk's partial sums into the persistent totals.\n\
+         fn add_partial(st: ptr<function, State>, part: ptr<function, Partial>) {{"
+    )
+    .unwrap();
+    for i in 0..12 {
+        writeln!(
+            w,
+            "    (*st).corner_sum_sq[{i}] = (*st).corner_sum_sq[{i}] + (*part).corner_sq[{i}];"
+        )
+        .unwrap();
+    }
+    writeln!(w, "}}\n").unwrap();
+    writeln!(
+        w,
+        "// The accelerations of the channels of sim::metrics::CHANNELS, for the ISO stage:\n\
+         // channel c of the sample at `base` goes to acc_out[base + c·stride].\n\
+         fn store_accels(base: u32, stride: u32, r: RhsOut) {{"
+    )
+    .unwrap();
+    for (c, (name, dof)) in CHANNELS.iter().enumerate() {
+        writeln!(
+            w,
+            "    acc_out[base + {c}u * stride] = r.acc[{dof}]; // {name}"
+        )
+        .unwrap();
+    }
+    writeln!(w, "}}").unwrap();
+    s
+}
+
+/// Whether a section is the pass-through H(z) = 1 (output = input exactly: m0 = 1,
+/// m1 = m2 = 0), which the generated code drops.
+fn is_pass_through(c: &[f64]) -> bool {
+    c[3] == 1.0 && c[4] == 0.0 && c[5] == 0.0
+}
+
+/// The ISO evaluator's per-sample update for `design`: `iso_push(base, x, n, on)`, the
+/// module docs of `iso2631::evaluator` transcribed with constant section indices.
+fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
+    let table = design.coefficient_table_f64();
+    let (dw, db) = (design.weighting_decimation(), design.band_decimation());
+    let mut s = String::new();
+    let w = &mut s;
+    let mut ticks = [0usize; 3]; // every sample, weighting instants, band instants
+    writeln!(w, "const N_CHANNELS: u32 = {}u;", CHANNELS.len()).unwrap();
+    writeln!(w, "const ISO_STATE_LEN: u32 = {STATE_LEN}u;").unwrap();
+    writeln!(
+        w,
+        "// One channel's evaluator state and the number of samples it has taken (the host\n\
+         // checks the count, so an ISO dispatch cut short is caught like an integrate one).\n\
+         struct IsoChannel {{\n    s: array<f32, ISO_STATE_LEN>,\n    count: u32,\n}}\n"
+    )
+    .unwrap();
+    let tick = |w: &mut String, var: &str, sec: usize, indent: &str, count: &mut usize| {
+        let c = &table[SVF_COEFFS * sec..SVF_COEFFS * sec + SVF_COEFFS];
+        if is_pass_through(c) {
+            writeln!(w, "{indent}// section {sec}: pass-through, dropped").unwrap();
+            return;
+        }
+        *count += 1;
+        writeln!(
+            w,
+            "{indent}{var} = svf_tick(st, {}u, {}, {}, {}, {}, {}, {}, {var});",
+            2 * sec,
+            lit(c[0]),
+            lit(c[1]),
+            lit(c[2]),
+            lit(c[3]),
+            lit(c[4]),
+            lit(c[5])
+        )
+        .unwrap();
+    };
+    writeln!(
+        w,
+        "// Sample x (m/s²) with index n into the channel evaluator at `base` (D_w = {dw}, D_b = {db}).\n\
+         fn iso_push(st: ptr<function, array<f32, ISO_STATE_LEN>>, x: f32, n: u32, on: bool) {{"
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "    if (on) {{\n        (*st)[{ST_SUM_X2}] = (*st)[{ST_SUM_X2}] + x * x;\n    }}"
+    )
+    .unwrap();
+    writeln!(w, "    var u = x;").unwrap();
+    for sec in 0..AA_SECTIONS {
+        tick(w, "u", sec, "    ", &mut ticks[0]);
+    }
+    writeln!(
+        w,
+        "    if (n % {dw}u == {}u) {{\n        var v = u;",
+        dw - 1
+    )
+    .unwrap();
+    for sec in SEC_WEIGHTING..SEC_WEIGHTING + WEIGHTING_SECTIONS {
+        tick(w, "v", sec, "        ", &mut ticks[1]);
+    }
+    writeln!(
+        w,
+        "        let v2 = v * v;\n        let ms = (*st)[{ST_MS}] + {} * (v2 - (*st)[{ST_MS}]);\n        (*st)[{ST_MS}] = ms;\n        if (on) {{\n            (*st)[{ST_SUM_W2}] = (*st)[{ST_SUM_W2}] + v2;\n            (*st)[{ST_SUM_W4}] = (*st)[{ST_SUM_W4}] + v2 * v2;\n            (*st)[{ST_MAX_MS}] = max((*st)[{ST_MAX_MS}], ms);\n            (*st)[{ST_PEAK}] = max((*st)[{ST_PEAK}], abs(v));\n        }}\n    }}",
+        lit(table[COEFF_RUN])
+    )
+    .unwrap();
+    writeln!(
+        w,
+        "    if (n % {db}u == {}u) {{\n        var f = u;",
+        db - 1
+    )
+    .unwrap();
+    for sec in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
+        tick(w, "f", sec, "        ", &mut ticks[2]);
+    }
+    writeln!(w, "        if (on) {{\n            (*st)[{ST_SUM_WF2}] = (*st)[{ST_SUM_WF2}] + f * f;\n        }}").unwrap();
+    for band in 0..NUM_BANDS {
+        writeln!(w, "        var b{band} = u;").unwrap();
+        for j in 0..BAND_SECTIONS {
+            tick(
+                w,
+                &format!("b{band}"),
+                SEC_BANDS + BAND_SECTIONS * band + j,
+                "        ",
+                &mut ticks[2],
+            );
+        }
+        let k = ST_BANDS + band;
+        writeln!(w, "        if (on) {{\n            (*st)[{k}] = (*st)[{k}] + b{band} * b{band};\n        }}").unwrap();
+    }
+    writeln!(w, "    }}\n}}").unwrap();
+    debug_assert_eq!(NUM_SECTIONS, SEC_BANDS + NUM_BANDS * BAND_SECTIONS);
+    // Flops per input sample of one channel: a section tick is 11 operations.
+    let per_sample = 2
+        + 11 * ticks[0]
+        + (11 * ticks[1] + 8) / dw as usize
+        + (11 * ticks[2] + 2 + 2 * NUM_BANDS) / db as usize;
+    (s, per_sample)
+}
+
+/// Generates the WGSL pieces for the model `desc` and the ISO evaluator `design`.
+pub fn generate(desc: &ModelDescription, design: &EvaluatorDesign) -> GeneratedWgsl {
+    let (rhs, helpers) = generate_rhs(desc);
+    let accumulate = generate_accumulate();
+    let (iso, iso_flops) = generate_iso(design);
+    let rhs_body =
+        &rhs[rhs.find("fn model_rhs").unwrap_or(0)..rhs.find("// a + s·b").unwrap_or(rhs.len())];
+    // sin and cos: one flop each.
+    let rhs_flops = count_flops(rhs_body) + 4;
+    let axpy = count_flops(&helpers[..helpers.find("fn state_rk4").unwrap_or(0)]);
+    let rk4 = count_flops(
+        &helpers[helpers.find("fn state_rk4").unwrap_or(0)
+            ..helpers.find("fn state_finite").unwrap_or(helpers.len())],
+    );
+    let finite = 2 * N_STATE - N_DOF - 1;
+    // accumulate: 12 corner quantities × 2 (square-add) + 12 max/abs pairs.
+    let acc = 2 * 12 + 2 * 12;
+    let step_flops_passive = 4 * rhs_flops
+        + 3 * axpy
+        + rk4
+        + 2 * ROAD_LOOKUP_FLOPS
+        + finite
+        + acc
+        + CHANNELS.len() * iso_flops;
+    GeneratedWgsl {
+        rhs,
+        accumulate,
+        iso,
+        rhs_flops,
+        iso_flops_per_channel_sample: iso_flops,
+        step_flops_passive,
+        step_flops_active: step_flops_passive + 4 * CONTROLLER_FLOPS,
+    }
+}
