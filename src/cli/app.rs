@@ -3,12 +3,15 @@
 
 use clap::{Parser, Subcommand};
 
+use super::bench_cmd::{self, BenchArgs};
+use super::devices_cmd::{self, DevicesArgs};
 use super::freq_cmd::{self, FreqArgs};
 use super::iso2631_cmd::{self, Iso2631Args};
 use super::merge_cmd::{self, MergeArgs};
 use super::modes_cmd::{self, ModesArgs};
 use super::run_cmd::{self, RunArgs};
 use super::simulate_cmd::{self, SimulateArgs};
+use super::validate_cmd::{self, ValidateArgs};
 
 /// ridesweep — how road vibration reaches a seated driver, and for how long they may ride.
 ///
@@ -45,6 +48,13 @@ pub enum Command {
     Merge(MergeArgs),
     /// One instance: time histories to CSV and rms per channel.
     Simulate(SimulateArgs),
+    /// Run the same instances through the GPU and the f64 CPU path and compare every
+    /// metric; exits non-zero beyond the tolerance.
+    Validate(ValidateArgs),
+    /// Instance-steps per second of the GPU and the CPU path on the same work, in one run.
+    Bench(BenchArgs),
+    /// List the GPU adapters wgpu finds.
+    Devices(DevicesArgs),
     /// Evaluate measured accelerations (CSV: column `t` in s, one column per channel in
     /// m/s²) by ISO 2631: a_w, VDV, MTVV, MSDV, crest factor, 1/3-octave bands, comfort,
     /// health caution zone and fatigue-decreased-proficiency exposure.
@@ -59,6 +69,9 @@ pub fn main_entry() -> std::process::ExitCode {
         Command::Freq(a) => freq_cmd::run(a),
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Run(a) => run_cmd::run(a),
+        Command::Validate(a) => validate_cmd::run(a),
+        Command::Bench(a) => bench_cmd::run(a),
+        Command::Devices(a) => devices_cmd::run(a),
         Command::Merge(a) => merge_cmd::run(a),
         Command::Iso2631(a) => iso2631_cmd::run(a),
     };

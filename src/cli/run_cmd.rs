@@ -5,16 +5,8 @@ use std::path::PathBuf;
 use crate::sim::Backend;
 use crate::sweep::{self, RunOptions, Shard};
 
-/// Which backend integrates the instances.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum BackendArg {
-    /// The GPU if an adapter is found, else the CPU.
-    Auto,
-    /// The GPU (an error if none is found).
-    Gpu,
-    /// The f64 CPU reference path.
-    Cpu,
-}
+/// Which backend integrates the instances (`--backend auto|gpu|cpu`).
+pub use crate::gpu::BackendChoice as BackendArg;
 
 /// Options of `ridesweep run`.
 #[derive(clap::Args, Clone, Debug)]
@@ -78,8 +70,7 @@ pub fn run_with_backend(args: &RunArgs, backend: &dyn Backend) -> anyhow::Result
     Ok(())
 }
 
-/// The backend `--backend` names. The GPU plugs in here (`crate::gpu::select_backend`)
-/// once it exists; until then `auto` means the CPU and `gpu` is an error.
+/// Makes the backend `--backend` names (tests hand in their own).
 pub type BackendFactory = fn(BackendArg) -> anyhow::Result<Box<dyn Backend>>;
 
 /// Runs `ridesweep run` with the backend that `factory` makes for `--backend`.
@@ -95,14 +86,8 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     run_with_factory(args, default_backend)
 }
 
-/// The default backend factory: `cpu` is the f64 reference path on all cores; `auto`
-/// is the CPU until the GPU backend lands; `gpu` says it is not in this build. When
-/// `crate::gpu::select_backend` exists, `Gpu` and `Auto` go there.
+/// The default backend factory: [`crate::gpu::select_backend`] (`auto` takes a GPU
+/// adapter where one exists, else the CPU path and says how to get one).
 pub fn default_backend(choice: BackendArg) -> anyhow::Result<Box<dyn Backend>> {
-    match choice {
-        BackendArg::Cpu | BackendArg::Auto => Ok(Box::new(crate::sim::CpuBackend::default())),
-        BackendArg::Gpu => {
-            anyhow::bail!("the GPU backend is not in this build yet; use --backend cpu (or auto)")
-        }
-    }
+    Ok(crate::gpu::select_backend(choice)?)
 }

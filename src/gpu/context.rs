@@ -36,13 +36,21 @@ pub fn describe_adapter(info: &wgpu::AdapterInfo) -> String {
     )
 }
 
-fn instance() -> wgpu::Instance {
-    wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
+fn instance(backends: wgpu::Backends) -> wgpu::Instance {
+    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+    desc.backends &= backends;
+    wgpu::Instance::new(desc)
 }
 
 /// Every adapter wgpu can see, in preference order (Vulkan first, then the others).
+/// The primary backends (Vulkan, Metal, DX12) are asked first; GL only when they offer none,
+/// since probing EGL prints harmless but alarming `XDG_RUNTIME_DIR` errors on headless machines.
 pub fn list_adapters() -> Vec<wgpu::Adapter> {
-    let mut adapters = pollster::block_on(instance().enumerate_adapters(wgpu::Backends::all()));
+    let enumerate = |b: wgpu::Backends| pollster::block_on(instance(b).enumerate_adapters(b));
+    let mut adapters = enumerate(wgpu::Backends::PRIMARY);
+    if adapters.is_empty() {
+        adapters = enumerate(wgpu::Backends::SECONDARY);
+    }
     adapters.sort_by_key(|a| {
         let info = a.get_info();
         let backend_rank = match info.backend {
