@@ -120,3 +120,29 @@ fn simulate_writes_histories_and_prints_rms() {
     assert_eq!(csv.lines().count(), 1 + 20_000 / 40 + 1);
     assert!(csv.starts_with("t,road_1,road_2,road_3,road_4,acc_body_bounce"));
 }
+
+#[test]
+fn a_config_builds_on_its_base_and_errors_name_the_right_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = common::repo().join("configs/paper.toml");
+    let write = |name: &str, body: &str| {
+        let p = dir.path().join(name);
+        std::fs::write(&p, format!("base = {:?}\n{body}", base.to_str().unwrap())).unwrap();
+        p
+    };
+    // A value of the file replaces the base's, key by key; the rest comes from the base.
+    let ok = write("fast.toml", "[simulation]\nspeed_mps = 30.0\n");
+    let cfg = ridesweep::config::load_config(&ok).unwrap();
+    assert_eq!(cfg.simulation.speed_mps, 30.0);
+    assert_eq!(cfg.simulation.duration_s, 5.0);
+    assert_eq!(cfg.model.m5, 1108.64);
+    // A bad value in the file is located in the file…
+    let bad = write("bad.toml", "\n[model]\nm5 = -1.0\n");
+    fails_with(&bad, &["bad.toml", "line 4", "model.m5", "must be > 0"]);
+    // …an unknown key too, and a missing base is named.
+    let unknown = write("unknown.toml", "[road]\nqq = 1.0\n");
+    fails_with(&unknown, &["unknown.toml", "qq", "unknown field"]);
+    let p = dir.path().join("nobase.toml");
+    std::fs::write(&p, "base = \"does-not-exist.toml\"\n").unwrap();
+    fails_with(&p, &["nobase.toml", "base", "cannot read"]);
+}

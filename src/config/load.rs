@@ -1,7 +1,7 @@
 //! Reading and validating a configuration file. Every error names the file, the dotted
 //! key and, where it can be found, the line.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::schema::{Config, ControllerKind, HarmonicPhase};
 use crate::error::{Error, Result};
@@ -46,44 +46,152 @@ pub fn key_line(text: &str, dotted: &str) -> Option<usize> {
     None
 }
 
-/// Parses TOML text into a [`Config`] and validates it. `file` names the source in errors.
-pub fn parse_config(text: &str, file: &Path) -> Result<Config> {
-    let cfg: Config = toml::from_str(text).map_err(|e| {
-        let (line, key) = match e.span() {
-            Some(span) => {
-                let section = section_at(text, span.start);
-                let token = text[span.clone()].trim().trim_matches('"').to_string();
-                let token = token
-                    .split(['=', '\n'])
-                    .next()
-                    .unwrap_or("")
-                    .trim()
-                    .to_string();
-                let key = if section.is_empty() {
-                    token
-                } else if token.is_empty() || token.starts_with('[') {
-                    section
-                } else {
-                    format!("{section}.{token}")
-                };
-                (Some(line_of(text, span.start)), key)
-            }
-            None => (None, String::new()),
-        };
-        Error::Config {
-            file: file.to_path_buf(),
-            key,
-            line,
-            message: e.message().trim().to_string(),
+/// Maps a TOML error with a span in `text` to an [`Error::Config`] naming key and line.
+fn toml_error(text: &str, file: &Path, e: toml::de::Error) -> Error {
+    let (line, key) = match e.span() {
+        Some(span) => {
+            let section = section_at(text, span.start);
+            let token = text[span.clone()].trim().trim_matches('"').to_string();
+            let token = token
+                .split(['=', '\n'])
+                .next()
+                .unwrap_or("")
+                .trim()
+                .to_string();
+            let key = if section.is_empty() {
+                token
+            } else if token.is_empty() || token.starts_with('[') {
+                section
+            } else {
+                format!("{section}.{token}")
+            };
+            (Some(line_of(text, span.start)), key)
         }
-    })?;
+        None => (None, String::new()),
+    };
+    Error::Config {
+        file: file.to_path_buf(),
+        key,
+        line,
+        message: e.message().trim().to_string(),
+    }
+}
+
+/// How deep `base = "…"` chains may go (a cycle would otherwise never end).
+const MAX_BASE_DEPTH: usize = 8;
+
+/// The file and the files it builds on: `[(file, text, table)]`, the file itself first.
+fn config_sources(text: &str, file: &Path) -> Result<Vec<(PathBuf, String, toml::Table)>> {
+    let mut sources = Vec::new();
+    let (mut path, mut text) = (file.to_path_buf(), text.to_string());
+    loop {
+        let table: toml::Table = toml::from_str(&text).map_err(|e| toml_error(&text, &path, e))?;
+        let base = match table.get("base") {
+            None => None,
+            Some(toml::Value::String(b)) => Some(b.clone()),
+            Some(_) => {
+                return Err(Error::Config {
+                    file: path.clone(),
+                    key: "base".into(),
+                    line: key_line(&text, "base"),
+                    message: "must be a string: the path of the config this one builds on".into(),
+                })
+            }
+        };
+        sources.push((path.clone(), text, table));
+        let Some(base) = base else { break };
+        if sources.len() > MAX_BASE_DEPTH {
+            return Err(Error::Config {
+                file: path,
+                key: "base".into(),
+                line: None,
+                message: format!("more than {MAX_BASE_DEPTH} nested `base` files (a cycle?)"),
+            });
+        }
+        let next = path.parent().unwrap_or(Path::new(".")).join(&base);
+        text = std::fs::read_to_string(&next).map_err(|e| Error::Config {
+            file: path.clone(),
+            key: "base".into(),
+            line: key_line(&sources.last().unwrap().1, "base"),
+            message: format!("cannot read `{}`: {e}", next.display()),
+        })?;
+        path = next;
+    }
+    Ok(sources)
+}
+
+/// Merges `over` into `under`: tables merge key by key, everything else is replaced.
+fn merge_tables(under: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (under.get_mut(&k), v) {
+            (Some(toml::Value::Table(u)), toml::Value::Table(o)) => merge_tables(u, o),
+            (_, v) => {
+                under.insert(k, v);
+            }
+        }
+    }
+}
+
+/// The file (of `sources`) and line where the dotted `key`, or a bare token, is spelt out.
+fn locate(sources: &[(PathBuf, String, toml::Table)], key: &str) -> (PathBuf, Option<usize>) {
+    for (path, text, _) in sources {
+        if let Some(line) = key_line(text, key) {
+            return (path.clone(), Some(line));
+        }
+        if !key.contains('.') {
+            if let Some(i) = text.lines().position(|l| {
+                l.trim_start()
+                    .split_once('=')
+                    .is_some_and(|(k, _)| k.trim() == key)
+            }) {
+                return (path.clone(), Some(i + 1));
+            }
+        }
+    }
+    (sources[0].0.clone(), None)
+}
+
+/// Parses TOML text into a [`Config`] and validates it. `file` names the source in errors.
+///
+/// A config may build on another: `base = "paper.toml"` (a path relative to the file) at the
+/// top takes every value from that file, and the file's own values replace them key by key
+/// (tables merge, values and arrays are replaced). The studies use it so the paper's model
+/// is written once.
+pub fn parse_config(text: &str, file: &Path) -> Result<Config> {
+    let sources = config_sources(text, file)?;
+    let cfg: Config = if sources.len() == 1 {
+        toml::from_str(text).map_err(|e| toml_error(text, file, e))?
+    } else {
+        let mut merged = toml::Table::new();
+        for (_, _, table) in sources.iter().rev() {
+            let mut table = table.clone();
+            table.remove("base");
+            merge_tables(&mut merged, table);
+        }
+        toml::Value::Table(merged)
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                let message = e.message().trim().to_string();
+                let token = message.split('`').nth(1).unwrap_or("").to_string();
+                let (path, line) = locate(&sources, &token);
+                Error::Config {
+                    file: path,
+                    key: token,
+                    line,
+                    message,
+                }
+            })?
+    };
     validate(&cfg).map_err(|e| match e {
-        Error::InvalidParameter { key, message } => Error::Config {
-            file: file.to_path_buf(),
-            line: key_line(text, &key),
-            key,
-            message,
-        },
+        Error::InvalidParameter { key, message } => {
+            let (path, line) = locate(&sources, &key);
+            Error::Config {
+                file: path,
+                line,
+                key,
+                message,
+            }
+        }
         other => other,
     })?;
     Ok(cfg)
