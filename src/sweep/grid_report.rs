@@ -59,9 +59,9 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
         }
     }
     let (xname, yname) = if levels.len() == 2 {
-        (d.plan.dims[1].clone(), d.plan.dims[0].clone())
+        (dim_label(&d.plan.dims[1]), dim_label(&d.plan.dims[0]))
     } else {
-        (d.plan.dims[0].clone(), String::new())
+        (dim_label(&d.plan.dims[0]), String::new())
     };
     let names = metric_names();
     let col = |m: &str| names.iter().position(|n| n == m).expect("known metric");
@@ -176,4 +176,17 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
         }
     }
     Ok(())
+}
+
+/// A swept dimension's axis label with its unit ("speed" → "speed (m/s)").
+fn dim_label(dim: &str) -> String {
+    match dim {
+        "speed" => "speed (m/s)".into(),
+        "c" => "road (C in m³, or ISO 8608 class)".into(),
+        "tau" => "τ (s)".into(),
+        "force_limit" => "force limit (N)".into(),
+        d if d.starts_with("gamma") => format!("{d} (1/s)"),
+        d if d.starts_with("alpha") => format!("{d} (1/s)"),
+        d => d.to_string(),
+    }
 }
