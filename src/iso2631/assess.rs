@@ -309,6 +309,24 @@ pub fn fdp_allowed_exposure(
     }
 }
 
+/// How close a spectrum comes to the boundary of table row `row` (e.g. the last, 24 h):
+/// max over bands of band rms / boundary. ≥ 1 means that duration is not allowed; unlike
+/// the allowed time it keeps resolving spectra far below the longest duration's boundary,
+/// where [`fdp_allowed_exposure`] is clamped.
+pub fn fdp_boundary_ratio(
+    band_rms: &[f64; NUM_BANDS],
+    row: usize,
+    criterion: FdpCriterion,
+    limits: &AssessmentLimits,
+) -> f64 {
+    band_rms
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| a.is_finite())
+        .map(|(band, a)| a / fdp_boundary(band, row, criterion, limits))
+        .fold(0.0, f64::max)
+}
+
 // ---------------------------------------------------------------------------------------------
 // (b) Health guidance caution zone (ISO 2631-1 Annex B).
 

@@ -11,8 +11,9 @@ pub mod evaluator;
 pub mod weighting;
 
 pub use assess::{
-    comfort_label, fdp_allowed_exposure, health_zone, health_zone_vdv, motion_sickness_percent,
-    AssessmentLimits, BasicMethodValidity, FdpCriterion, FdpRange, FdpResult, HealthZone,
+    comfort_label, fdp_allowed_exposure, fdp_boundary_ratio, health_zone, health_zone_vdv,
+    motion_sickness_percent, AssessmentLimits, BasicMethodValidity, FdpCriterion, FdpRange,
+    FdpResult, HealthZone,
 };
 pub use bands::{band_centre_hz, band_edges_hz, BAND_LABELS, BAND_NOMINAL_HZ, NUM_BANDS};
 pub use csv_eval::{evaluate_csv, evaluate_csv_reader, CsvChannel, CsvEvaluation};

@@ -7,8 +7,8 @@ use super::scenario::{InstanceParams, Scenario};
 use super::vehicle_ode::Sample;
 use crate::error::Result;
 use crate::iso2631::{
-    fdp_allowed_exposure, health_zone, motion_sickness_percent, ChannelMetrics, Evaluator,
-    EvaluatorConfig, EvaluatorDesign, FdpCriterion, HealthZone, Weighting,
+    fdp_allowed_exposure, fdp_boundary_ratio, health_zone, motion_sickness_percent, ChannelMetrics,
+    Evaluator, EvaluatorConfig, EvaluatorDesign, FdpCriterion, HealthZone, Weighting,
 };
 
 /// Index of the seat in [`CHANNELS`].
@@ -100,6 +100,12 @@ pub fn finish_metrics(
             m.peak,
             m.crest_factor,
             fdp.allowed_hours,
+            fdp_boundary_ratio(
+                &m.band_rms,
+                limits.fdp_durations_h.len() - 1,
+                FdpCriterion::FatigueDecreasedProficiency,
+                limits,
+            ),
         ]);
         out.extend(m.band_rms);
     }

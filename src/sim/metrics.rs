@@ -68,15 +68,16 @@ pub const BAND_LABELS: [&str; 20] = [
 ];
 
 /// Per-channel scalar metrics, in column order (before the bands).
-pub const CHANNEL_SCALARS: [&str; 8] = [
-    "rms",          // unweighted rms, m/s²
-    "a_w",          // Wk-weighted rms, m/s²
-    "vdv",          // vibration dose value (Wk), m/s^1.75
-    "mtvv",         // maximum transient vibration value (τ = 1 s running rms, Wk), m/s²
-    "msdv",         // motion sickness dose value (Wf), m/s^1.5
-    "peak",         // peak |a_w|, m/s²
-    "crest_factor", // peak / a_w
-    "fdp_hours",    // allowed exposure, h, by the fatigue-decreased-proficiency boundary
+pub const CHANNEL_SCALARS: [&str; 9] = [
+    "rms",           // unweighted rms, m/s²
+    "a_w",           // Wk-weighted rms, m/s²
+    "vdv",           // vibration dose value (Wk), m/s^1.75
+    "mtvv",          // maximum transient vibration value (τ = 1 s running rms, Wk), m/s²
+    "msdv",          // motion sickness dose value (Wf), m/s^1.5
+    "peak",          // peak |a_w|, m/s²
+    "crest_factor",  // peak / a_w
+    "fdp_hours",     // allowed exposure, h, by the fatigue-decreased-proficiency boundary
+    "fdp_ratio_24h", // max over bands of band rms / 24 h FDP boundary (≥ 1: 24 h not allowed)
 ];
 
 /// Seat-only assessment columns.
