@@ -12,6 +12,7 @@ pub mod gpu;
 pub mod integrate;
 pub mod iso2631;
 pub mod model;
+pub mod plot_style;
 pub mod road;
 pub mod sim;
 pub mod stats;

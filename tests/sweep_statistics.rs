@@ -230,5 +230,6 @@ controller = "passive"
         .unwrap();
     assert!((c_b - ridesweep::road::spectrum::c_of_class("B", 2.0).unwrap()).abs() < 1e-20);
     assert!(out.join("plots/grid_passive_median_seat_a_w.svg").exists());
-    assert!(read(&out.join("report.md")).contains("## Grid: road (C in m³, or ISO 8608 class) × speed (m/s)"));
+    assert!(read(&out.join("report.md"))
+        .contains("## Grid: road (C in m³, or ISO 8608 class) × speed (m/s)"));
 }

@@ -16,21 +16,7 @@ pub struct Series<'a> {
     pub points: Vec<(f64, f64)>,
 }
 
-/// The palette cycled through by the curves.
-const COLOURS: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-];
-
-fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
-    Error::Other(format!("{}: drawing the chart failed: {e}", path.display()))
-}
+use crate::plot_style::{colour, plot_error};
 
 /// Draws a log-log line chart of `series` into the SVG file `path`.
 pub fn loglog_chart(
@@ -70,29 +56,29 @@ pub fn loglog_chart(
         y0 = y1 / 10.0;
     }
     let root = SVGBackend::new(path, (900, 600)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
+    root.fill(&WHITE).map_err(plot_error(path))?;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 22))
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(80)
         .build_cartesian_2d((x0..x1).log_scale(), (y0 * 0.8..y1 * 1.25).log_scale())
-        .map_err(|e| plot_err(path, e))?;
+        .map_err(plot_error(path))?;
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
         .y_label_formatter(&|v| format!("{v:.0e}"))
         .draw()
-        .map_err(|e| plot_err(path, e))?;
+        .map_err(plot_error(path))?;
     for (k, s) in series.iter().enumerate() {
-        let colour = COLOURS[k % COLOURS.len()];
+        let colour = colour(k);
         chart
             .draw_series(LineSeries::new(
                 s.points.iter().copied().filter(|p| ok(p) && p.1 >= y0),
                 colour.stroke_width(2),
             ))
-            .map_err(|e| plot_err(path, e))?
+            .map_err(plot_error(path))?
             .label(s.name)
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
@@ -104,7 +90,7 @@ pub fn loglog_chart(
         .border_style(BLACK)
         .position(SeriesLabelPosition::UpperRight)
         .draw()
-        .map_err(|e| plot_err(path, e))?;
-    root.present().map_err(|e| plot_err(path, e))?;
+        .map_err(plot_error(path))?;
+    root.present().map_err(plot_error(path))?;
     Ok(())
 }

@@ -5,26 +5,9 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 
-/// Series colours (Okabe–Ito: distinguishable with the common colour-vision deficiencies).
-pub const COLOURS: [RGBColor; 7] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 0, 0),
-];
-
-fn colour(i: usize) -> RGBColor {
-    COLOURS[i % COLOURS.len()]
-}
-
-fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Error + '_ {
-    move |e| Error::Other(format!("{}: plotting failed: {e}", path.display()))
-}
+use crate::plot_style::{colour, plot_error as err};
 
 fn finite_range(vs: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = vs
