@@ -119,6 +119,13 @@ fn simulate_writes_histories_and_prints_rms() {
     let csv = std::fs::read_to_string(dir.path().join("history.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 20_000 / 40 + 1);
     assert!(csv.starts_with("t,road_1,road_2,road_3,road_4,acc_body_bounce"));
+    for plot in ["accelerations.svg", "road.svg"] {
+        let svg = std::fs::read_to_string(dir.path().join(plot)).unwrap();
+        assert!(
+            svg.contains("<svg") && svg.contains("polyline"),
+            "{plot} has no curve"
+        );
+    }
 }
 
 #[test]

@@ -5,7 +5,9 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 
+use crate::analysis::plots::{line_chart, Series};
 use crate::config::load_config;
+use crate::model::description::{DOF_BOUNCE, DOF_PELVIS, DOF_SEAT};
 use crate::model::DOF_NAMES;
 use crate::sim::{integrate_instance, road_grid, Scenario, CHANNELS};
 
@@ -58,12 +60,29 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let mut n = 0u64;
     let every = args.every.max(1);
     let mut io_err = None;
+    // Decimated series for the plots (about 2000 points each).
+    let plot_every = (scn.steps / 2000).max(1);
+    let plot_dofs = [
+        ("body bounce", DOF_BOUNCE),
+        ("seat", DOF_SEAT),
+        ("pelvis", DOF_PELVIS),
+        ("head", DOF_PELVIS + 4),
+    ];
+    let mut acc_series: Vec<Vec<(f64, f64)>> = vec![Vec::new(); plot_dofs.len()];
+    let mut road_series: Vec<Vec<(f64, f64)>> = vec![Vec::new(); 2];
     integrate_instance(&scn, &p, &grid, 0, |s| {
         if s.t >= t0 {
             for (d, acc) in sum_sq.iter_mut().enumerate() {
                 *acc += s.accel(d).powi(2);
             }
             n += 1;
+        }
+        if s.step % plot_every == 0 {
+            for (series, &(_, dof)) in acc_series.iter_mut().zip(&plot_dofs) {
+                series.push((s.t, s.accel(dof)));
+            }
+            road_series[0].push((s.t, s.road[0] * 1e3));
+            road_series[1].push((s.t, s.road[2] * 1e3));
         }
         if s.step % every == 0 && io_err.is_none() {
             let mut row = format!("{:.6}", s.t);
@@ -89,6 +108,38 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     w.flush()?;
     drop(w);
     std::fs::rename(&tmp, &path)?;
+
+    let acc_plot = args.out.join("accelerations.svg");
+    let series: Vec<Series> = plot_dofs
+        .iter()
+        .zip(acc_series)
+        .map(|(&(name, _), points)| Series { name, points })
+        .collect();
+    line_chart(
+        &acc_plot,
+        &format!("Vertical accelerations, road seed {}", p.road_seed),
+        "t (s)",
+        "acceleration (m/s²)",
+        &series,
+    )?;
+    let road_plot = args.out.join("road.svg");
+    let [front, rear]: [Vec<(f64, f64)>; 2] = road_series.try_into().expect("two tracks");
+    line_chart(
+        &road_plot,
+        "Road under the driver-side wheels",
+        "t (s)",
+        "height (mm)",
+        &[
+            Series {
+                name: "front (corner 1)",
+                points: front,
+            },
+            Series {
+                name: "rear (corner 3)",
+                points: rear,
+            },
+        ],
+    )?;
 
     println!(
         "{} — road seed {}, C = {:.4e} m³, V = {} m/s, {} controller, {} steps of {} s",
@@ -120,6 +171,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             );
         }
     }
-    println!("time histories: {}", path.display());
+    println!(
+        "time histories: {}; plots: {}, {}",
+        path.display(),
+        acc_plot.display(),
+        road_plot.display()
+    );
     Ok(())
 }
