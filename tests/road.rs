@@ -136,6 +136,15 @@ fn grid_samples_equal_the_exact_function_and_interpolate_closely() {
         }
     }
     println!("Catmull–Rom interpolation error: max {max_rel:.2e} of the road's rms");
+    // The grid's samples (phasor recurrence) equal the exact function at the grid points
+    // (j = 0, at l = 0, is flat by the ramp convention).
+    let mut max_grid = 0.0f64;
+    for (j, &g) in grid.tracks[0].iter().enumerate().skip(1) {
+        let exact = road.height_at_index(&t, c, 0, j as i64);
+        max_grid = max_grid.max((g - exact).abs() / rms);
+    }
+    println!("grid samples vs height_at_index: max {max_grid:.2e} of the road's rms");
+    assert!(max_grid < 1e-11, "{max_grid}");
     assert!(max_rel < 0.01, "{max_rel}");
 }
 

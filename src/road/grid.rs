@@ -7,7 +7,10 @@
 //! its amplitude error is under 1 % at L_m and falls as (dx/λ)² for longer waves
 //! (`tests/road.rs` measures it).
 
-use super::profile::{ramp_window, PhaseTable, RoadModel};
+use super::profile::{phase_angle, ramp_window, PhaseTable, RoadModel};
+
+/// Samples between re-anchorings of the phasor recurrence in [`RoadGrid::synthesize`].
+const REANCHOR: usize = 256;
 
 /// Road heights of the left (0) and right (1) tracks on l_j = j·dx, j = 0..len.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,16 +55,42 @@ impl RoadGrid {
         length: f64,
     ) -> Self {
         let n = grid_len(length, model.dx);
+        let amp_h1 = model.q * model.harmonic_amplitude(c);
+        let scale = (1.0 - model.q) * c.sqrt();
         let track = |t: usize| -> Vec<f64> {
-            (0..n)
-                .map(|j| {
-                    let l = j as f64 * model.dx;
-                    let w = ramp_window(l, ramp_length);
-                    if w == 0.0 {
-                        0.0
-                    } else {
-                        w * model.height_at_index(table, c, t, j as i64)
+            let phi0 = if t == 0 {
+                &table.phi0_left
+            } else {
+                &table.phi0_right
+            };
+            // Σ_k A_k cos(θ_k(j)) by rotating each harmonic's phasor from sample to sample,
+            // re-anchored on the exact integer phase every REANCHOR samples: one complex
+            // multiply per sample and harmonic instead of a cosine, with the rounding drift
+            // bounded by REANCHOR rotations (≈ 1e-14 of the amplitude). The samples equal
+            // `RoadModel::height_at_index` to that precision (tests/road.rs).
+            let mut h0 = vec![0.0; n];
+            for ((harm, &inc), &p0) in model.harmonics.iter().zip(&table.inc).zip(phi0) {
+                let (ds, dc) = phase_angle(inc).sin_cos();
+                for start in (0..n).step_by(REANCHOR) {
+                    let phase = p0.wrapping_add((start as u32).wrapping_mul(inc));
+                    let (mut si, mut co) = phase_angle(phase).sin_cos();
+                    for h in &mut h0[start..(start + REANCHOR).min(n)] {
+                        *h += harm.unit_amplitude * co;
+                        (co, si) = (co * dc - si * ds, co * ds + si * dc);
                     }
+                }
+            }
+            h0.iter()
+                .enumerate()
+                .map(|(j, &h)| {
+                    let w = ramp_window(j as f64 * model.dx, ramp_length);
+                    if w == 0.0 {
+                        return 0.0;
+                    }
+                    let ph1 = table
+                        .phi0_h1
+                        .wrapping_add((j as u32).wrapping_mul(table.inc_h1));
+                    w * (scale * h + amp_h1 * phase_angle(ph1).cos())
                 })
                 .collect()
         };
