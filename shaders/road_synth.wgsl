@@ -1,10 +1,9 @@
 // Road synthesis: the per-instance road grid, the f32 twin of `RoadGrid::synthesize`.
 // Two entry points, dispatched in this order:
 //   road_phases: one invocation per (instance, track, harmonic): φ0 = hash32(seed, stream, k);
-//   road_synth:  one invocation per (instance, track, grid sample j): Σ_k A_k cos(φ0_k + j·inc_k)
-//                with the same u32 fixed-point phases as `RoadModel::height_at_index`.
-// The harmonic loop runs n_harmonics ≤ 4096 times (config-validated): well under llvmpipe's
-// 65 535-iteration cut-off.
+//   road_synth:  one invocation per (instance, track, block of ROAD_BLOCK grid samples):
+//                Σ_k A_k cos(φ0_k + j·inc_k) with the same u32 fixed-point phases as
+//                `RoadModel::height_at_index`.
 
 #include "shared/types.wgsl"
 #include "shared/rng.wgsl"
@@ -48,38 +47,61 @@ fn road_phases(@builtin(global_invocation_id) gid: vec3<u32>) {
     phases[row * globals.n_harmonics + k] = hash32(instances[i].seed, stream, k);
 }
 
-// gid.x: grid sample j; gid.y: row = 2·instance + track.
+// Samples per road_synth invocation (twin: `gpu::backend::ROAD_SYNTH_BLOCK`). Each harmonic's
+// phasor is anchored on its exact integer phase at the block's first sample and rotated
+// through the block: 4 trigonometric calls per harmonic and block instead of one cosine per
+// sample (the CPU does the same with re-anchoring every 256 samples, in f64). Loop count per
+// invocation: n_harmonics·(ROAD_BLOCK + 1) + ROAD_BLOCK ≤ 2048·17 + 16, under llvmpipe's cut-off.
+const ROAD_BLOCK: u32 = 16u;
+
+// gid.x: block of ROAD_BLOCK grid samples; gid.y: row = 2·instance + track.
 @compute @workgroup_size(64)
 fn road_synth(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let j = gid.x;
+    let j0 = gid.x * ROAD_BLOCK;
     let row = gid.y;
     let i = row / 2u;
-    if (i >= globals.n_instances || j >= globals.grid_stride) {
+    if (i >= globals.n_instances || j0 >= globals.grid_stride) {
         return;
     }
     let inst = instances[i];
-    let out = row * globals.grid_stride + j;
-    let l = f32(j) * globals.dx;
-    if (j == 0u || j >= inst.grid_len) {
-        // l = 0: the ramp window is 0 there; past grid_len: padding of the row.
-        road_grid[out] = 0.0;
-        return;
-    }
-    var w = 1.0;
-    if (l < inst.ramp_len) {
-        w = 0.5 * (1.0 - cos(PI * l / inst.ramp_len));
-    }
     let base = row * globals.n_harmonics;
-    var h0 = 0.0;
+    var acc: array<f32, ROAD_BLOCK>;
     for (var k = 0u; k < globals.n_harmonics; k = k + 1u) {
         let h = harmonics[k];
-        let phase = phases[base + k] + j * h.inc;
-        h0 = h0 + h.amp * cos(phase_angle(phase));
+        let a = phase_angle(phases[base + k] + j0 * h.inc);
+        let d = phase_angle(h.inc);
+        let dc = cos(d);
+        let ds = sin(d);
+        var c = cos(a);
+        var s = sin(a);
+        for (var b = 0u; b < ROAD_BLOCK; b = b + 1u) {
+            acc[b] = acc[b] + h.amp * c;
+            let c_next = c * dc - s * ds;
+            s = c * ds + s * dc;
+            c = c_next;
+        }
     }
     var phi_h1 = globals.h1_phase0;
     if (globals.h1_fixed == 0u) {
         phi_h1 = hash32(inst.seed, STREAM_HARMONIC, 0u);
     }
-    let h1 = cos(phase_angle(phi_h1 + j * globals.h1_inc));
-    road_grid[out] = w * inst.sqrt_c * (h0 + globals.h1_amp_unit * h1);
+    for (var b = 0u; b < ROAD_BLOCK; b = b + 1u) {
+        let j = j0 + b;
+        if (j >= globals.grid_stride) {
+            break;
+        }
+        let out = row * globals.grid_stride + j;
+        let l = f32(j) * globals.dx;
+        if (j == 0u || j >= inst.grid_len) {
+            // l = 0: the ramp window is 0 there; past grid_len: padding of the row.
+            road_grid[out] = 0.0;
+            continue;
+        }
+        var w = 1.0;
+        if (l < inst.ramp_len) {
+            w = 0.5 * (1.0 - cos(PI * l / inst.ramp_len));
+        }
+        let h1 = cos(phase_angle(phi_h1 + j * globals.h1_inc));
+        road_grid[out] = w * inst.sqrt_c * (acc[b] + globals.h1_amp_unit * h1);
+    }
 }

@@ -303,11 +303,12 @@ pub fn validate(cfg: &Config) -> Result<()> {
         ));
     }
     positive("road.l1", r.l1)?;
-    if r.harmonics == 0 || r.harmonics > 4096 {
+    if r.harmonics == 0 || r.harmonics > 2048 {
         return Err(Error::param(
             "road.harmonics",
             format!(
-                "must lie in 1..=4096, got {} (the GPU synthesis loops over them)",
+                "must lie in 1..=2048, got {} (the GPU synthesis loops over them, and \
+                 llvmpipe cuts loops at 65 535 iterations)",
                 r.harmonics
             ),
         ));

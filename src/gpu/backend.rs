@@ -191,6 +191,9 @@ pub fn gpu_harmonics(scn: &Scenario) -> Vec<GpuHarmonic> {
         .collect()
 }
 
+/// Grid samples per `road_synth` invocation (twin: `ROAD_BLOCK` in road_synth.wgsl).
+pub const ROAD_SYNTH_BLOCK: u64 = 16;
+
 fn workgroups(n: u64) -> u32 {
     n.div_ceil(WORKGROUP as u64) as u32
 }
@@ -275,9 +278,9 @@ impl GpuBackend {
         if chunk == 0 {
             return Err(Error::Gpu("steps_per_dispatch must be ≥ 1".into()));
         }
-        // road_synth loops once per harmonic (the config allows at most 4096).
+        // road_synth loops ROAD_SYNTH_BLOCK + 1 times per harmonic (the config allows 2048).
         let harmonics = scn.road.harmonics.len() as u64;
-        if harmonics > MAX_LOOP_ITERATIONS {
+        if harmonics * (ROAD_SYNTH_BLOCK + 1) + ROAD_SYNTH_BLOCK > MAX_LOOP_ITERATIONS {
             return Err(Error::Gpu(format!(
                 "{harmonics} road harmonics: the synthesis loop would exceed the \
                  {MAX_LOOP_ITERATIONS} iterations allowed per invocation"
@@ -443,7 +446,7 @@ impl GpuBackend {
             "road_synth",
             &k.road_synth,
             &synth_bg,
-            (workgroups(stride), rows),
+            (workgroups(stride.div_ceil(ROAD_SYNTH_BLOCK)), rows),
         )?;
         add(&mut timing.road_gpu_s, t);
 

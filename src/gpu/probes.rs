@@ -146,7 +146,12 @@ pub fn gpu_road_grids(
         "road_synth",
         &k.road_synth,
         &bg2,
-        (stride.div_ceil(64), 2 * n as u32),
+        (
+            (stride as u64)
+                .div_ceil(super::backend::ROAD_SYNTH_BLOCK)
+                .div_ceil(64) as u32,
+            2 * n as u32,
+        ),
     )?;
     let flat: Vec<f32> = ctx.read_buffer(&grb, (2 * n * stride as u64) as usize)?;
     Ok(insts
