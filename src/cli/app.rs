@@ -22,7 +22,8 @@ use super::validate_cmd::{self, ValidateArgs};
 ///
 /// Start with `ridesweep modes configs/paper.toml` (what the model is), then
 /// `ridesweep simulate configs/paper.toml` (one ride), then `ridesweep run
-/// configs/study_paper.toml` (the Monte Carlo study).
+/// configs/study_paper.toml --out runs/paper` (the Monte Carlo study: open
+/// runs/paper/report.md).
 #[derive(Parser, Debug)]
 #[command(name = "ridesweep", version, about, long_about, verbatim_doc_comment)]
 pub struct Cli {
