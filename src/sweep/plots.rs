@@ -345,7 +345,7 @@ fn panel(
         .light_line_style(WHITE)
         .x_desc("Hz")
         .y_desc("rms m/s²")
-        .x_label_formatter(&|x| format!("{x:.0}"))
+        .x_label_formatter(&one_two_five)
         .y_label_formatter(&|y| format!("{y:.0e}"))
         .draw()?;
     for (k, (name, c)) in curves.iter().enumerate() {
@@ -385,6 +385,17 @@ fn panel(
         }
     }
     Ok(())
+}
+
+/// Labels a log-axis tick only at 1, 2 and 5 × 10ⁿ: plotters puts ticks at every integer
+/// multiple, whose labels collide towards the top of each decade.
+fn one_two_five(x: &f64) -> String {
+    let m = x / 10f64.powf(x.log10().floor());
+    if [1.0, 2.0, 5.0, 10.0].iter().any(|t| (m - t).abs() < 0.02) {
+        format!("{x:.0}")
+    } else {
+        String::new()
+    }
 }
 
 /// Horizontal ranges per category: per series the (5 %, 50 %, 95 %) values on a log axis,
