@@ -16,7 +16,7 @@ pub struct Series<'a> {
     pub points: Vec<(f64, f64)>,
 }
 
-use crate::plot_style::{colour, plot_error};
+use crate::plot_style::{colour, draw_legend, plot_error};
 
 /// Draws a log-log line chart of `series` into the SVG file `path`.
 pub fn loglog_chart(
@@ -84,13 +84,7 @@ pub fn loglog_chart(
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
             });
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(plot_error(path))?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(plot_error(path))?;
     root.present().map_err(plot_error(path))?;
     Ok(())
 }
@@ -153,12 +147,7 @@ pub fn line_chart(
             .label(s.name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(plot_error(path))?;
+    draw_legend(&mut chart, SeriesLabelPosition::MiddleRight).map_err(plot_error(path))?;
     root.present().map_err(plot_error(path))?;
     Ok(())
 }

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 use crate::error::Result;
 
-use crate::plot_style::{colour, plot_error as err};
+use crate::plot_style::{colour, draw_legend, plot_error as err};
 
 fn finite_range(vs: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = vs
@@ -82,12 +82,7 @@ pub fn histograms(
             .label(name.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(&e)?;
+    draw_legend(&mut chart, SeriesLabelPosition::MiddleRight).map_err(&e)?;
     root.present().map_err(&e)?;
     Ok(())
 }
@@ -175,12 +170,7 @@ pub fn bars(
             )
         }))
         .map_err(&e)?;
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(&e)?;
+    draw_legend(&mut chart, SeriesLabelPosition::MiddleRight).map_err(&e)?;
     root.present().map_err(&e)?;
     Ok(())
 }
@@ -487,12 +477,7 @@ pub fn ranges(
             )
             .map_err(&e)?;
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(&e)?;
+    draw_legend(&mut chart, SeriesLabelPosition::MiddleRight).map_err(&e)?;
     root.present().map_err(&e)?;
     Ok(())
 }
