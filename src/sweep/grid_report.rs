@@ -72,13 +72,8 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
             format!("median {m}"),
             format!("median_{}", m.replace('.', "_")),
             Box::new(move |rs: &[&Record]| {
-                let v: Vec<f64> = rs
-                    .iter()
-                    .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
-                    .filter(|x| !x.is_nan())
-                    .collect();
+                let mut v = cell_values(rs, k);
                 // Sorting with ∞ is fine; the type-7 median of values with ∞ may be ∞.
-                let mut v = v;
                 v.sort_by(f64::total_cmp);
                 if v.is_empty() {
                     f64::NAN
@@ -90,11 +85,7 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
     }
     let prob = move |k: usize, test: Box<dyn Fn(f64) -> bool>| -> CellFn<'static> {
         Box::new(move |rs: &[&Record]| {
-            let v: Vec<f64> = rs
-                .iter()
-                .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
-                .filter(|x| !x.is_nan())
-                .collect();
+            let v = cell_values(rs, k);
             if v.is_empty() {
                 f64::NAN
             } else {
@@ -189,4 +180,12 @@ fn dim_label(dim: &str) -> String {
         d if d.starts_with("alpha") => format!("{d} (1/s)"),
         d => d.to_string(),
     }
+}
+
+/// Metric `k` of a cell's non-diverged instances, NaN left out.
+fn cell_values(rs: &[&Record], k: usize) -> Vec<f64> {
+    rs.iter()
+        .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
+        .filter(|x| !x.is_nan())
+        .collect()
 }
