@@ -6,22 +6,17 @@
 //! - [`plan`]: the instance list, a pure function of the config (common random roads).
 //! - [`runner`]: batches, part files, `--resume`, `--shard`; [`merge`]: shards → one run.
 //! - [`table`]: `instances.csv`; [`summary`], [`sensitivity`]: statistics;
-//!   [`output`], [`report`], [`grid_report`], [`paper`], [`plots`]: what is written.
+//!   [`output`]: what is written (the report itself is `crate::report`).
 
 pub mod config;
 pub mod fsio;
-pub mod grid_report;
 pub mod identity;
 pub mod merge;
 pub mod output;
-pub mod paper;
 pub mod plan;
-pub mod plots;
-pub mod report;
 pub mod runner;
 pub mod sensitivity;
 pub mod shard;
-pub mod stability;
 pub mod summary;
 pub mod table;
 pub mod validate;

@@ -183,7 +183,7 @@ pub fn finish(
     write_atomic(&dir.join("sensitivity.csv"), sensitivity_csv(&d).as_bytes())?;
     let plots = dir.join("plots");
     create_dir(&plots)?;
-    let report = super::report::report(&d, info, &plots)?;
+    let report = crate::report::markdown::report(&d, info, &plots)?;
     write_atomic(&dir.join("report.md"), report.as_bytes())?;
     let diverged = records.iter().filter(|r| r.metrics.is_none()).count() as u64;
     let manifest = Manifest {

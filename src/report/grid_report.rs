@@ -5,14 +5,14 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::config::ParamSpec;
-use super::output::Derived;
+use super::markdown::fmt;
 use super::plots;
-use super::report::fmt;
-use super::table::Record;
 use crate::error::Result;
 use crate::sim::metric_names;
 use crate::stats;
+use crate::sweep::config::ParamSpec;
+use crate::sweep::output::Derived;
+use crate::sweep::table::Record;
 
 macro_rules! w {
     ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };

@@ -8,11 +8,11 @@ use std::fmt::Write as _;
 
 use rayon::prelude::*;
 
-use super::output::Derived;
-use super::report::fmt;
+use super::markdown::fmt;
 use crate::error::Result;
 use crate::model::ControlParams;
 use crate::sim::Scenario;
+use crate::sweep::output::Derived;
 
 macro_rules! w {
     ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };

@@ -5,10 +5,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::output::Derived;
+use super::markdown::fmt;
 use super::plots;
-use super::report::fmt;
-use super::summary::{of_scenario, segments};
 use crate::config::ControllerKind;
 use crate::error::Result;
 use crate::iso2631::assess::fdp_boundary;
@@ -16,6 +14,8 @@ use crate::iso2631::{AssessmentLimits, FdpCriterion};
 use crate::sim::metric_names;
 use crate::sim::metrics::BAND_LABELS;
 use crate::stats;
+use crate::sweep::output::Derived;
+use crate::sweep::summary::{of_scenario, segments};
 
 macro_rules! w {
     ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };

@@ -3,11 +3,11 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::output::{Derived, FinishInfo};
 use super::plots;
-use super::summary::of_scenario;
 use crate::error::Result;
 use crate::sim::metric_names;
+use crate::sweep::output::{Derived, FinishInfo};
+use crate::sweep::summary::of_scenario;
 
 /// A number for people: 4 significant digits.
 pub fn fmt(x: f64) -> String {
@@ -46,7 +46,7 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
         s,
         "| program | ridesweep {} (commit `{}`) |",
         env!("CARGO_PKG_VERSION"),
-        super::identity::git_commit()
+        crate::sweep::identity::git_commit()
     );
     w!(s, "| generator | {} |", crate::road::rng::GENERATOR_NAME);
     w!(s, "| master seed | {} |", sw.seed);
@@ -102,7 +102,7 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
         w!(
             s,
             "| {name} | {spec} | {} |",
-            super::config::param_unit(name)
+            crate::sweep::config::param_unit(name)
         );
     }
     w!(s, "\n| scenario | controller | Γ (1/s) | α (1/s) | τ (s) | force limit (N) |\n|---|---|---|---|---|---|");
@@ -242,7 +242,12 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
     Ok(s)
 }
 
-fn row_summary(s: &mut String, name: &str, scenario: &str, x: &super::summary::MetricSummary) {
+fn row_summary(
+    s: &mut String,
+    name: &str,
+    scenario: &str,
+    x: &crate::sweep::summary::MetricSummary,
+) {
     match &x.summary {
         Some(m) => w!(
             s,
@@ -264,7 +269,7 @@ fn row_summary(s: &mut String, name: &str, scenario: &str, x: &super::summary::M
 }
 
 /// Picks a Sobol' index (value, interval) out of a sensitivity row.
-type IndexOf = dyn Fn(&super::sensitivity::SensRow) -> Option<(f64, [f64; 2])>;
+type IndexOf = dyn Fn(&crate::sweep::sensitivity::SensRow) -> Option<(f64, [f64; 2])>;
 
 fn sensitivity_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
     if d.plan.dims.is_empty() {
@@ -307,7 +312,7 @@ fn sensitivity_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<
                 continue;
             }
             let cats: Vec<String> = rows.iter().map(|r| r.param.clone()).collect();
-            let get = |f: &dyn Fn(&super::sensitivity::SensRow) -> Option<f64>| {
+            let get = |f: &dyn Fn(&crate::sweep::sensitivity::SensRow) -> Option<f64>| {
                 rows.iter()
                     .map(|r| f(r).unwrap_or(f64::NAN))
                     .collect::<Vec<_>>()
