@@ -9,6 +9,7 @@ use super::freq_cmd::{self, FreqArgs};
 use super::iso2631_cmd::{self, Iso2631Args};
 use super::merge_cmd::{self, MergeArgs};
 use super::modes_cmd::{self, ModesArgs};
+use super::report_cmd::{self, ReportArgs};
 use super::run_cmd::{self, RunArgs};
 use super::simulate_cmd::{self, SimulateArgs};
 use super::validate_cmd::{self, ValidateArgs};
@@ -47,6 +48,9 @@ pub enum Command {
     Run(RunArgs),
     /// Combine the shard folders of one sweep into exactly the unsharded result.
     Merge(MergeArgs),
+    /// Write the report (report.md and plots/) of a finished run folder again from its
+    /// results, computing nothing (e.g. after a change to the report code).
+    Report(ReportArgs),
     /// One instance: time histories to CSV and rms per channel.
     Simulate(SimulateArgs),
     /// Run the same instances through the GPU and the f64 CPU path and compare every
@@ -74,6 +78,7 @@ pub fn main_entry() -> std::process::ExitCode {
         Command::Bench(a) => bench_cmd::run(a),
         Command::Devices(a) => devices_cmd::run(a),
         Command::Merge(a) => merge_cmd::run(a),
+        Command::Report(a) => report_cmd::run(a),
         Command::Iso2631(a) => iso2631_cmd::run(a),
     };
     match result {

@@ -16,6 +16,7 @@ pub struct MergeArgs {
 /// Merges the shards; the result equals the unsharded run (same instances.csv bytes).
 pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
     let n = crate::sweep::merge_runs(&args.dirs, &args.out)?;
+    crate::report::write_report(&args.out)?;
     eprintln!(
         "{}: {n} instances merged from {} shards → report.md",
         args.out.display(),

@@ -8,6 +8,7 @@ pub mod freq_cmd;
 pub mod iso2631_cmd;
 pub mod merge_cmd;
 pub mod modes_cmd;
+pub mod report_cmd;
 pub mod run_cmd;
 pub mod simulate_cmd;
 pub mod validate_cmd;

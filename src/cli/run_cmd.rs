@@ -27,7 +27,8 @@ pub struct RunArgs {
     #[arg(long, default_value = "1/1")]
     pub shard: Shard,
     /// Continue an interrupted run in --out (finished batches are kept), or re-derive the
-    /// reports of a finished one.
+    /// statistics and report of a finished one (`ridesweep report DIR` redoes the report
+    /// alone).
     #[arg(long)]
     pub resume: bool,
     /// No progress bar (it is hidden anyway when stderr is not a terminal).
@@ -59,6 +60,8 @@ pub fn run_with_backend(args: &RunArgs, backend: &dyn Backend) -> anyhow::Result
         progress: !args.quiet,
     };
     let r = sweep::run_sweep(&cfg, &sw, backend, &opts)?;
+    // The sweep has written its results; the report is derived from them.
+    crate::report::write_report(&opts.out)?;
     eprintln!(
         "{}: {} instances ({} diverged; {} batches computed, {} resumed) → report.md",
         opts.out.display(),

@@ -5,12 +5,12 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::markdown::fmt;
 use super::plots;
 use crate::error::Result;
 use crate::sim::metric_names;
 use crate::stats;
 use crate::sweep::config::ParamSpec;
+use crate::sweep::number::fmt;
 use crate::sweep::output::Derived;
 use crate::sweep::table::Record;
 

@@ -6,37 +6,18 @@ use std::path::Path;
 use super::plots;
 use crate::error::Result;
 use crate::sim::metric_names;
+use crate::sweep::number::fmt;
 use crate::sweep::output::{Derived, FinishInfo};
 use crate::sweep::summary::of_scenario;
-
-/// A number for people: 4 significant digits.
-pub fn fmt(x: f64) -> String {
-    if !x.is_finite() {
-        return if x.is_nan() {
-            "–".into()
-        } else {
-            "∞".into()
-        };
-    }
-    let a = x.abs();
-    if a != 0.0 && !(1e-3..1e5).contains(&a) {
-        format!("{x:.3e}")
-    } else {
-        let digits = if a == 0.0 {
-            0
-        } else {
-            (3 - a.log10().floor() as i32).max(0) as usize
-        };
-        format!("{x:.digits$}")
-    }
-}
 
 macro_rules! w {
     ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };
 }
 
-/// The report text; writes its figures into `plots` (linked as `plots/…`).
-pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String> {
+/// The report text; writes its figures into `plots` (linked as `plots/…`). `commit` is
+/// the build that computed the run (its manifest's), so that regenerating the report
+/// with another build gives the same text.
+pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) -> Result<String> {
     let mut s = String::new();
     let sw = d.sw;
     let n_div = d.records.iter().filter(|r| r.metrics.is_none()).count();
@@ -46,7 +27,7 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
         s,
         "| program | ridesweep {} (commit `{}`) |",
         env!("CARGO_PKG_VERSION"),
-        crate::sweep::identity::git_commit()
+        commit
     );
     w!(s, "| generator | {} |", crate::road::rng::GENERATOR_NAME);
     w!(s, "| master seed | {} |", sw.seed);

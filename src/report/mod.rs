@@ -3,9 +3,13 @@
 //!
 //! - [`markdown`]: `report.md`, its tables and the number format for people.
 //! - [`stability`], [`grid_report`], [`paper`]: report sections; [`plots`]: the SVG charts.
+//! - [`write`]: the report of a finished run folder ([`write_report`]).
 
 pub mod grid_report;
 pub mod markdown;
 pub mod paper;
 pub mod plots;
 pub mod stability;
+pub mod write;
+
+pub use write::write_report;

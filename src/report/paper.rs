@@ -5,7 +5,6 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::markdown::fmt;
 use super::plots;
 use crate::config::ControllerKind;
 use crate::error::Result;
@@ -14,6 +13,7 @@ use crate::iso2631::{AssessmentLimits, FdpCriterion};
 use crate::sim::metric_names;
 use crate::sim::metrics::BAND_LABELS;
 use crate::stats;
+use crate::sweep::number::fmt;
 use crate::sweep::output::Derived;
 use crate::sweep::summary::{of_scenario, segments};
 

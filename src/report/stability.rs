@@ -8,10 +8,10 @@ use std::fmt::Write as _;
 
 use rayon::prelude::*;
 
-use super::markdown::fmt;
 use crate::error::Result;
 use crate::model::ControlParams;
 use crate::sim::Scenario;
+use crate::sweep::number::fmt;
 use crate::sweep::output::Derived;
 
 macro_rules! w {

@@ -11,8 +11,6 @@ use crate::road::rng::{hash32, uniform_f64_hi, Stream};
 
 use super::error::{StatsError, StatsResult};
 
-pub use super::sobol_seq::{sobol, sobol_scrambled, MAX_SOBOL_DIM};
-
 /// Points of a design: `design[i][j]` is coordinate `j` of point `i`, in [0, 1).
 pub type Design = Vec<Vec<f64>>;
 

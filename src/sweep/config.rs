@@ -323,7 +323,7 @@ impl ParamSpec {
 
 impl fmt::Display for ParamSpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let n = crate::report::markdown::fmt;
+        let n = super::number::fmt;
         match self {
             ParamSpec::Fixed(v) => write!(f, "{}", n(*v)),
             ParamSpec::Uniform { lo, hi, levels } => match levels {

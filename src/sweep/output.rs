@@ -1,13 +1,15 @@
 //! Everything derived from a complete instance table: `diverged.csv`, `summary.csv`,
-//! `sensitivity.csv`, `report.md` with its SVG plots, and `manifest.json` (written last:
-//! its presence marks a complete folder). Used by `run` and by `merge` alike, so that a
-//! merge of shards derives exactly what the unsharded run derives.
+//! `sensitivity.csv` and `manifest.json` (written last: its presence marks a folder whose
+//! computation is complete). Used by `run` and by `merge` alike, so that a merge of
+//! shards derives exactly what the unsharded run derives. The report (`report.md` and its
+//! plots) is the next layer, `crate::report`, which reads these results back through
+//! [`derive`] and `sweep::finished`.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use super::config::SweepConfig;
-use super::fsio::{create_dir, write_atomic};
+use super::fsio::write_atomic;
 use super::identity::{config_hash, git_commit, Counts, Manifest, Timings};
 use super::plan::Plan;
 use super::sensitivity::{sensitivity, Sensitivity};
@@ -37,7 +39,7 @@ pub struct FinishInfo {
     pub total_instances: u64,
 }
 
-/// Everything the report shows, computed once.
+/// Everything the report shows: the aggregation of an instance table ([`derive`]).
 pub struct Derived<'a> {
     /// The config.
     pub cfg: &'a Config,
@@ -158,17 +160,16 @@ fn diverged_csv(records: &[Record]) -> String {
     s
 }
 
-/// Derives and writes every output of a complete folder from its instance table.
-pub fn finish(
-    dir: &Path,
-    cfg: &Config,
-    sw: &SweepConfig,
-    plan: &Plan,
-    records: &[Record],
-    info: &FinishInfo,
-) -> Result<()> {
+/// The aggregation of `records` (the instance table of a run of `plan`): summaries,
+/// exceedances, sensitivities. Pure: nothing is integrated or written.
+pub fn derive<'a>(
+    cfg: &'a Config,
+    sw: &'a SweepConfig,
+    plan: &'a Plan,
+    records: &'a [Record],
+) -> Result<Derived<'a>> {
     let complete = records.len() as u64 == plan.len();
-    let d = Derived {
+    Ok(Derived {
         cfg,
         sw,
         plan,
@@ -177,14 +178,23 @@ pub fn finish(
         exceedances: exceedances(cfg, plan, sw, records)?,
         sensitivity: sensitivity(plan, sw, records, complete),
         complete,
-    };
+    })
+}
+
+/// Derives and writes the statistics of a complete folder from its instance table, then
+/// its manifest (the report is written after, by `crate::report`).
+pub fn finish(
+    dir: &Path,
+    cfg: &Config,
+    sw: &SweepConfig,
+    plan: &Plan,
+    records: &[Record],
+    info: &FinishInfo,
+) -> Result<()> {
+    let d = derive(cfg, sw, plan, records)?;
     write_atomic(&dir.join("diverged.csv"), diverged_csv(records).as_bytes())?;
     write_atomic(&dir.join("summary.csv"), summary_csv(&d).as_bytes())?;
     write_atomic(&dir.join("sensitivity.csv"), sensitivity_csv(&d).as_bytes())?;
-    let plots = dir.join("plots");
-    create_dir(&plots)?;
-    let report = crate::report::markdown::report(&d, info, &plots)?;
-    write_atomic(&dir.join("report.md"), report.as_bytes())?;
     let diverged = records.iter().filter(|r| r.metrics.is_none()).count() as u64;
     let manifest = Manifest {
         program: "ridesweep".into(),

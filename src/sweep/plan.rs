@@ -6,7 +6,7 @@
 //! neighbours, and share its road seed and parameters (common random roads).
 
 use super::config::{ParamSpec, Sampling, SweepConfig};
-use super::validate::{check_value, swept_names};
+use super::validate::{check_value, grid_levels, swept_names};
 use crate::config::{Config, ControllerKind};
 use crate::error::{Error, Result};
 use crate::model::ControlParams;
@@ -80,27 +80,6 @@ pub struct Plan {
     /// Grid levels per dimension, if sampled on a grid (points are cell-major: point
     /// p is cell p / replicates, road p % replicates).
     pub grid: Option<Vec<usize>>,
-}
-
-/// Number of levels of each swept parameter on a grid.
-pub fn grid_levels(sw: &SweepConfig) -> Result<Vec<usize>> {
-    swept_names(sw)
-        .iter()
-        .map(|n| match &sw.params.0[n] {
-            ParamSpec::List(v) => Ok(v.len()),
-            ParamSpec::Classes(v) => Ok(v.len()),
-            ParamSpec::Uniform {
-                levels: Some(l), ..
-            }
-            | ParamSpec::LogUniform {
-                levels: Some(l), ..
-            } => Ok(*l),
-            _ => Err(Error::param(
-                format!("sweep.params.{n}"),
-                "grid sampling needs a list, classes, or a range with `levels`",
-            )),
-        })
-        .collect()
 }
 
 fn base_values(cfg: &Config) -> Result<PointValues> {

@@ -5,7 +5,8 @@
 //! of batch N of this shard, each written atomically: a part file exists only complete),
 //! `journal.jsonl` (one line per finished batch: timing and counts, for the manifest).
 //! When all batches are done the parts are joined into `instances.csv`, the statistics
-//! and report are derived from it, `manifest.json` is written last, and the parts go.
+//! are derived from it, `manifest.json` is written last, and the parts go (the report
+//! follows, from `crate::report`, called by the run command).
 
 use std::collections::HashMap;
 use std::io::{IsTerminal, Write};

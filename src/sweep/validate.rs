@@ -176,7 +176,7 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
         ));
     }
     if sw.sampling == Sampling::Grid {
-        let cells = super::plan::grid_levels(sw)?.iter().product::<usize>() as u64;
+        let cells = grid_levels(sw)?.iter().product::<usize>() as u64;
         if let Some(n) = sw.instances {
             if n % cells != 0 {
                 return Err(Error::param(
@@ -306,4 +306,25 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
         known("sweep.report.metrics", m)?;
     }
     Ok(())
+}
+
+/// Number of levels of each swept parameter on a grid.
+pub fn grid_levels(sw: &SweepConfig) -> Result<Vec<usize>> {
+    swept_names(sw)
+        .iter()
+        .map(|n| match &sw.params.0[n] {
+            ParamSpec::List(v) => Ok(v.len()),
+            ParamSpec::Classes(v) => Ok(v.len()),
+            ParamSpec::Uniform {
+                levels: Some(l), ..
+            }
+            | ParamSpec::LogUniform {
+                levels: Some(l), ..
+            } => Ok(*l),
+            _ => Err(Error::param(
+                format!("sweep.params.{n}"),
+                "grid sampling needs a list, classes, or a range with `levels`",
+            )),
+        })
+        .collect()
 }

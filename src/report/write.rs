@@ -1,0 +1,24 @@
+//! Writing the report of a finished run folder: `report.md` and its SVG figures in
+//! `plots/`, derived from the folder's instance table and manifest alone — after `run`
+//! and `merge`, and by `ridesweep report DIR` without computing any instance.
+
+use std::path::{Path, PathBuf};
+
+use super::markdown::report;
+use crate::error::Result;
+use crate::sweep::finished::FinishedRun;
+use crate::sweep::fsio::{create_dir, write_atomic};
+use crate::sweep::output::derive;
+
+/// Writes `dir/report.md` and `dir/plots/` of the finished run in `dir`; returns the
+/// report's path.
+pub fn write_report(dir: &Path) -> Result<PathBuf> {
+    let run = FinishedRun::load(dir)?;
+    let d = derive(&run.cfg, &run.sw, &run.plan, &run.records)?;
+    let plots = dir.join("plots");
+    create_dir(&plots)?;
+    let text = report(&d, &run.info(), &run.manifest.git_commit, &plots)?;
+    let path = dir.join("report.md");
+    write_atomic(&path, text.as_bytes())?;
+    Ok(path)
+}

@@ -1,0 +1,37 @@
+//! A config file with a `[sweep]` section, read and checked (`ridesweep run`).
+
+use std::path::Path;
+
+use super::config::SweepConfig;
+use crate::config::{key_line, parse_config, Config};
+use crate::error::{Error, Result};
+
+/// Reads a config file with a `[sweep]` section, validates both, and returns them.
+/// `instances` overrides `sweep.instances` (the `--instances` option). Errors name the
+/// file, the dotted key and its line.
+pub fn load(path: &Path, instances: Option<u64>) -> Result<(Config, SweepConfig)> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let mut cfg = parse_config(&text, path)?;
+    let mut sw = cfg.sweep.clone().ok_or_else(|| Error::Config {
+        file: path.to_path_buf(),
+        key: "sweep".into(),
+        line: None,
+        message:
+            "no [sweep] section: nothing to sweep (see docs/slurm.md and configs/study_*.toml)"
+                .into(),
+    })?;
+    if let Some(n) = instances {
+        sw.instances = Some(n);
+    }
+    super::validate::validate_sweep(&cfg, &sw).map_err(|e| match e {
+        Error::InvalidParameter { key, message } => Error::Config {
+            file: path.to_path_buf(),
+            line: key_line(&text, &key),
+            key,
+            message,
+        },
+        other => other,
+    })?;
+    cfg.sweep = Some(sw.clone());
+    Ok((cfg, sw))
+}

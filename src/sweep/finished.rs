@@ -1,0 +1,125 @@
+//! A finished run folder read back: its config (from `run.json`), instance table
+//! (`instances.csv`) and manifest (`manifest.json`), for whatever is derived from a run
+//! after it was computed (the report, `ridesweep report DIR`). Reading integrates nothing.
+
+use std::path::{Path, PathBuf};
+
+use super::config::SweepConfig;
+use super::identity::{read_identity, Counts, Timings};
+use super::output::FinishInfo;
+use super::plan::Plan;
+use super::shard::Shard;
+use super::table::{read_table, Record};
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::sim::BackendInfo;
+
+/// What is read of `manifest.json`: everything but its config, which JSON cannot hold
+/// exactly (±∞ are written as null; the config is read from `run.json`).
+#[derive(Clone, Debug, serde::Deserialize)]
+pub struct ManifestFacts {
+    /// Git commit of the build that computed the run, or `unknown`.
+    pub git_commit: String,
+    /// Shards in the folder.
+    pub shards: Vec<Shard>,
+    /// Backends that computed the instances.
+    pub backends: Vec<BackendInfo>,
+    /// Counts.
+    pub counts: Counts,
+    /// Timings.
+    pub timings: Timings,
+}
+
+/// A finished run: everything its outputs are derived from.
+pub struct FinishedRun {
+    /// The folder.
+    pub dir: PathBuf,
+    /// The configuration the run was made from (`run.json`, exact TOML form).
+    pub cfg: Config,
+    /// Its sweep section.
+    pub sw: SweepConfig,
+    /// The instance list (a pure function of the config).
+    pub plan: Plan,
+    /// The instance table.
+    pub records: Vec<Record>,
+    /// The manifest written when the computation completed.
+    pub manifest: ManifestFacts,
+}
+
+fn input_err(file: &Path, msg: impl Into<String>) -> Error {
+    Error::Input {
+        file: file.to_path_buf(),
+        line: None,
+        message: msg.into(),
+    }
+}
+
+impl FinishedRun {
+    /// Reads the finished run in `dir`; refuses a folder that is not a ridesweep run, is
+    /// not finished (no `manifest.json`) or lacks its `instances.csv` (the committed
+    /// studies leave it out: regenerate them with the command in results/README).
+    pub fn load(dir: &Path) -> Result<Self> {
+        let id = read_identity(dir)?
+            .ok_or_else(|| input_err(dir, "not a ridesweep run folder (run.json missing)"))?;
+        let mpath = dir.join("manifest.json");
+        if !mpath.exists() {
+            return Err(input_err(
+                dir,
+                "the run is not finished (no manifest.json); finish it with `ridesweep run CONFIG --out DIR --resume`",
+            ));
+        }
+        let text = std::fs::read_to_string(&mpath).map_err(|e| Error::io(&mpath, e))?;
+        let manifest: ManifestFacts = serde_json::from_str(&text).map_err(|e| Error::Input {
+            file: mpath.clone(),
+            line: Some(e.line()),
+            message: format!("not a ridesweep manifest: {e}"),
+        })?;
+        let table = dir.join("instances.csv");
+        if !table.exists() {
+            return Err(input_err(
+                &table,
+                "missing: the report is derived from the instance table (committed studies \
+                 leave it out; regenerate the study with its command in README.md)",
+            ));
+        }
+        let records = read_table(&table)?;
+        let cfg = id.config()?;
+        let sw = cfg
+            .sweep
+            .clone()
+            .ok_or_else(|| input_err(&dir.join("run.json"), "its config has no [sweep] section"))?;
+        let plan = Plan::new(&cfg, &sw)?;
+        if records.len() as u64 != manifest.counts.here {
+            return Err(input_err(
+                &table,
+                format!(
+                    "holds {} instances, its manifest {}",
+                    records.len(),
+                    manifest.counts.here
+                ),
+            ));
+        }
+        Ok(FinishedRun {
+            dir: dir.to_path_buf(),
+            cfg,
+            sw,
+            plan,
+            records,
+            manifest,
+        })
+    }
+
+    /// What the run's commands knew about how the table came to be, from its manifest.
+    pub fn info(&self) -> FinishInfo {
+        let m = &self.manifest;
+        FinishInfo {
+            shards: m.shards.clone(),
+            backends: m.backends.clone(),
+            wall_s: m.timings.wall_s,
+            compute_s: m.timings.compute_s,
+            batches_computed: m.timings.batches_computed,
+            batches_resumed: m.timings.batches_resumed,
+            total_instances: m.counts.total,
+        }
+    }
+}
