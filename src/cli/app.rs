@@ -54,7 +54,8 @@ pub enum Command {
     /// One instance: time histories to CSV and rms per channel.
     Simulate(SimulateArgs),
     /// Run the same instances through the GPU and the f64 CPU path and compare every
-    /// metric; exits non-zero beyond the tolerance.
+    /// metric; exit 0 passed, 1 beyond the tolerance, 2 usage or input error (--junit,
+    /// --summary for CI).
     Validate(ValidateArgs),
     /// Instance-steps per second of the GPU and the CPU path on the same work, in one run.
     Bench(BenchArgs),
@@ -85,7 +86,9 @@ pub fn main_entry() -> std::process::ExitCode {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            std::process::ExitCode::from(2)
+            // A failed comparison is a result, not a usage or input error.
+            let failed = e.is::<validate_cmd::ValidationFailed>();
+            std::process::ExitCode::from(if failed { 1 } else { 2 })
         }
     }
 }

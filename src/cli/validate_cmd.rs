@@ -9,43 +9,153 @@
 //! channel's unweighted rms, because the 50–80 Hz bands of the occupant segments hold only
 //! 1e-4–1e-6 of it and sit at the f32 rounding level; other metrics: 1e-9 of their unit).
 
-use std::path::PathBuf;
-
-use anyhow::bail;
+use std::path::{Path, PathBuf};
 
 use crate::config::load_config;
 use crate::gpu::backend::GpuOptions;
 use crate::gpu::validation::{compare, run_both, sample_instances};
+use crate::gpu::validation_report::{junit_xml, summary_markdown, ValidationRun};
 use crate::sim::Scenario;
+use crate::sweep::fsio::write_atomic;
 
 /// Compare the GPU with the CPU reference on random instances around a config.
+///
+/// Exit status: 0 every metric family within the tolerance, 1 a difference beyond it (or
+/// an instance that diverged on one path only), 2 a usage or input error. For CI:
+/// `--junit FILE` (one test case per metric family) and `--summary FILE` (Markdown);
+/// `--instances` and `--duration` set the cost (see docs/ci.md for the cost per instance).
 #[derive(clap::Args, Debug)]
 pub struct ValidateArgs {
     /// Configuration file (TOML), e.g. configs/paper.toml.
     pub config: PathBuf,
-    /// Number of instances (half passive, half sliding-mode).
-    #[arg(long, default_value_t = 200)]
+    /// Number of instances (half passive, half sliding-mode), at least 1. The cost grows
+    /// linearly with it (docs/ci.md gives the cost per instance on llvmpipe).
+    #[arg(long, default_value_t = 200, value_parser = parse_count)]
     pub instances: usize,
+    /// Simulated time per instance, s, instead of the config's simulation.duration_s
+    /// (shorter is cheaper; it must leave time after the metrics window's start).
+    #[arg(long, value_name = "SECONDS", value_parser = parse_positive)]
+    pub duration: Option<f64>,
     /// Machine-readable output (`passed`, `instances`, `max_rel_diff`, `adapter`, …).
     #[arg(long)]
     pub json: bool,
     /// Seed of the instance sampling.
     #[arg(long, default_value_t = 1)]
     pub seed: u32,
-    /// Largest accepted relative difference.
-    #[arg(long, default_value_t = 1e-3)]
+    /// Largest accepted relative difference (a finite number > 0).
+    #[arg(long, default_value_t = 1e-3, value_parser = parse_positive)]
     pub tolerance: f64,
+    /// Write JUnit XML here: one test case per metric family with its worst relative
+    /// difference, the tolerance and the instance that set it (a <failure> beyond the
+    /// tolerance). An existing file is replaced only if an earlier validate wrote it.
+    #[arg(long, value_name = "FILE")]
+    pub junit: Option<PathBuf>,
+    /// Write a short Markdown table here (e.g. $GITHUB_STEP_SUMMARY's file). An existing
+    /// file is replaced only if an earlier validate wrote it.
+    #[arg(long, value_name = "FILE")]
+    pub summary: Option<PathBuf>,
 }
 
-/// Runs the command; an error (exit code ≠ 0) when a difference exceeds the tolerance.
+fn parse_count(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(e) => Err(format!("not a whole number: {e}")),
+    }
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|e| format!("not a number: {e}"))?;
+    if !v.is_finite() || v <= 0.0 {
+        return Err(format!("must be a finite number > 0, got {s}"));
+    }
+    Ok(v)
+}
+
+/// A comparison that did not pass: the error that makes `ridesweep` exit 1, not 2.
+#[derive(Debug, thiserror::Error)]
+#[error("validation failed: {0}")]
+pub struct ValidationFailed(pub String);
+
+/// The first bytes of the files validate writes: a file that starts otherwise is not
+/// replaced.
+const JUNIT_MARK: &str = "<testsuites name=\"ridesweep validate\"";
+const SUMMARY_MARK: &str = "### ridesweep validate:";
+
+/// Refuses `path` if it holds something validate did not write (an empty file is free).
+fn check_replaceable(path: &Path, mark: &str) -> anyhow::Result<()> {
+    if !path.exists() {
+        return Ok(());
+    }
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let ours = text.trim().is_empty()
+        || text
+            .lines()
+            .take(2)
+            .any(|l| l.trim_start().starts_with(mark));
+    if !ours {
+        anyhow::bail!(
+            "{}: exists and was not written by `ridesweep validate`; not overwritten (choose another file)",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+/// Runs the command; [`ValidationFailed`] when a difference exceeds the tolerance.
 pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
-    let scn = Scenario::new(load_config(&args.config)?)?;
-    let batch = sample_instances(&scn, args.instances.max(1), args.seed)?;
+    if let Some(p) = &args.junit {
+        check_replaceable(p, JUNIT_MARK)?;
+    }
+    if let Some(p) = &args.summary {
+        check_replaceable(p, SUMMARY_MARK)?;
+    }
+    let mut cfg = load_config(&args.config)?;
+    if let Some(d) = args.duration {
+        cfg.simulation.duration_s = d;
+        crate::config::validate(&cfg).map_err(|e| anyhow::anyhow!("--duration {d}: {e}"))?;
+    }
+    let duration_s = cfg.simulation.duration_s;
+    let scn = Scenario::new(cfg)?;
+    let batch = sample_instances(&scn, args.instances, args.seed)?;
+    // The metrics window starts after the road's ramp and the axle delay, later for the
+    // slower sampled speeds: a run that ends before it would judge nothing.
+    let start = batch
+        .iter()
+        .map(|p| scn.metrics_start(p.speed))
+        .fold(0.0, f64::max);
+    if start >= duration_s {
+        let what = match args.duration {
+            Some(d) => format!("--duration {d}"),
+            None => format!("simulation.duration_s = {duration_s}"),
+        };
+        anyhow::bail!(
+            "{what}: ends before the metrics window starts ({start:.3} s for the slowest \
+             sampled speed); give a longer duration"
+        );
+    }
     let both = run_both(&scn, &batch, GpuOptions::default())?;
     let cmp = compare(&both.gpu, &both.cpu)?;
     let (worst, worst_name) = cmp.worst();
-    let passed = worst <= args.tolerance && cmp.divergence_mismatches == 0;
     let adapter = both.backend.context().describe();
+    let report = ValidationRun {
+        config: args.config.display().to_string(),
+        batch: &batch,
+        steps: scn.steps,
+        duration_s,
+        tolerance: args.tolerance,
+        adapter: adapter.clone(),
+        gpu_s: both.gpu_s,
+        cpu_s: both.cpu_s,
+        cmp: &cmp,
+    };
+    let passed = report.passed();
+    if let Some(p) = &args.junit {
+        write_atomic(p, junit_xml(&report)?.as_bytes())?;
+    }
+    if let Some(p) = &args.summary {
+        write_atomic(p, summary_markdown(&report).as_bytes())?;
+    }
     if args.json {
         let max: serde_json::Map<String, serde_json::Value> = cmp
             .names
@@ -99,11 +209,11 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
         println!("{}", if passed { "PASSED" } else { "FAILED" });
     }
     if !passed {
-        bail!(
+        return Err(ValidationFailed(format!(
             "GPU and CPU differ beyond the tolerance: {worst:.3e} ({worst_name}) > {:e}, {} divergence mismatches",
-            args.tolerance,
-            cmp.divergence_mismatches
-        );
+            args.tolerance, cmp.divergence_mismatches
+        ))
+        .into());
     }
     Ok(())
 }

@@ -14,6 +14,7 @@ pub mod select;
 pub mod shader_source;
 pub mod validate;
 pub mod validation;
+pub mod validation_report;
 
 pub use backend::{GpuBackend, GpuOptions};
 pub use context::{list_adapters, GpuContext, NO_ADAPTER_HINT};

@@ -4,7 +4,7 @@
 use std::time::Instant;
 
 use super::backend::{GpuBackend, GpuOptions};
-use super::compare::{fold_max, relative_differences};
+use super::compare::relative_differences;
 use super::context::GpuContext;
 use crate::error::{Error, Result};
 use crate::road::rng::{hash32, unit_from_bits, Stream};
@@ -93,6 +93,11 @@ pub struct Comparison {
     pub names: Vec<String>,
     /// Largest relative difference per metric (see `compare`).
     pub max_rel_diff: Vec<f64>,
+    /// The instance (index into the batch) that set each largest difference; None where
+    /// no instance gave a number (every value NaN on both paths, or every instance 0).
+    pub worst_instance: Vec<Option<usize>>,
+    /// The instances where exactly one path diverged (indices into the batch).
+    pub mismatched: Vec<usize>,
     /// Instances where exactly one path diverged.
     pub divergence_mismatches: usize,
     /// Instances where both diverged.
@@ -124,18 +129,30 @@ pub fn compare(gpu: &[InstanceOutcome], cpu: &[InstanceOutcome]) -> Result<Compa
     }
     let names = metric_names();
     let mut max = vec![0.0; names.len()];
-    let (mut mismatches, mut both) = (0, 0);
-    for (g, c) in gpu.iter().zip(cpu) {
+    let mut worst = vec![None; names.len()];
+    let mut mismatched = Vec::new();
+    let mut both = 0;
+    for (i, (g, c)) in gpu.iter().zip(cpu).enumerate() {
         match (&g.metrics, &c.metrics) {
-            (Ok(gm), Ok(cm)) => fold_max(&mut max, &relative_differences(&names, gm, cm)),
+            (Ok(gm), Ok(cm)) => {
+                // NaN (neither path computed the metric) never replaces a number.
+                for (k, &d) in relative_differences(&names, gm, cm).iter().enumerate() {
+                    if !d.is_nan() && (worst[k].is_none() || d > max[k]) {
+                        max[k] = d;
+                        worst[k] = Some(i);
+                    }
+                }
+            }
             (Err(_), Err(_)) => both += 1,
-            _ => mismatches += 1,
+            _ => mismatched.push(i),
         }
     }
     Ok(Comparison {
         names,
         max_rel_diff: max,
-        divergence_mismatches: mismatches,
+        worst_instance: worst,
+        divergence_mismatches: mismatched.len(),
+        mismatched,
         both_diverged: both,
     })
 }
