@@ -29,7 +29,6 @@
 
 #generated rhs
 #generated accumulate
-const N_CHANNELS: u32 = 13u;
 
 @compute @workgroup_size(64)
 fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {

@@ -138,10 +138,29 @@ pub struct Iso2631Report {
 /// Runs the command: evaluates, then prints the tables or the JSON to stdout.
 pub fn run(args: &Iso2631Args) -> anyhow::Result<()> {
     let report = evaluate(args)?;
+    let eu = crate::iso2631::exposure::eu_channels(
+        report.channels.iter().map(|c| {
+            use crate::iso2631::exposure::{K_XY, K_Z};
+            let k = if c.weighting == Weighting::Wd {
+                K_XY
+            } else {
+                K_Z
+            };
+            (c.name.clone(), c.a_w, c.vdv, k)
+        }),
+        report.duration_s,
+        report.exposure_h,
+    );
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        let mut v = serde_json::to_value(&report)?;
+        v["eu_directive_2002_44"] = serde_json::to_value(&eu)?;
+        println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         print!("{}", render_text(&report));
+        print!(
+            "{}",
+            crate::iso2631::exposure::eu_table(&eu, report.exposure_h)
+        );
     }
     Ok(())
 }

@@ -8,8 +8,10 @@ use anyhow::Context;
 use crate::analysis::plots::{line_chart, Series};
 use crate::config::load_config;
 use crate::model::description::{DOF_BOUNCE, DOF_PELVIS, DOF_SEAT};
-use crate::model::DOF_NAMES;
-use crate::sim::{integrate_instance, road_grid, Scenario, CHANNELS};
+use crate::model::{DOF_NAMES, N_DOF};
+use crate::sim::metrics::FLOOR_CHANNEL;
+use crate::sim::road_columns::road_iri;
+use crate::sim::{integrate_instance, road_grid, ChannelAt, Scenario, CHANNELS};
 
 use super::common::ControllerChoice;
 
@@ -49,6 +51,8 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let mut header = vec!["t".to_string()];
     header.extend((1..=4).map(|c| format!("road_{c}")));
     header.extend(DOF_NAMES.iter().map(|n| format!("acc_{n}")));
+    // The floor beneath the seat (body at the seat mount), the SEAT value's reference.
+    header.push(format!("acc_{}", CHANNELS[FLOOR_CHANNEL].name));
     for q in ["travel", "tyre_force", "actuator_force"] {
         header.extend((1..=4).map(|c| format!("{q}_{c}")));
     }
@@ -57,6 +61,8 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let grid = road_grid(&scn, &p);
     let t0 = scn.metrics_start(p.speed);
     let mut sum_sq = vec![0.0; DOF_NAMES.len()];
+    let mut channel_sq = vec![0.0; CHANNELS.len()];
+    let floor = CHANNELS[FLOOR_CHANNEL];
     let mut n = 0u64;
     let every = args.every.max(1);
     let mut io_err = None;
@@ -75,6 +81,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             for (d, acc) in sum_sq.iter_mut().enumerate() {
                 *acc += s.accel(d).powi(2);
             }
+            for (acc, ch) in channel_sq.iter_mut().zip(&CHANNELS) {
+                *acc += ch.accel(&scn.model, &s.dx[N_DOF..]).powi(2);
+            }
             n += 1;
         }
         if s.step % plot_every == 0 {
@@ -92,6 +101,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             for d in 0..DOF_NAMES.len() {
                 row.push_str(&format!(",{:.6e}", s.accel(d)));
             }
+            row.push_str(&format!(",{:.6e}", floor.accel(&scn.model, &s.dx[N_DOF..])));
             for q in [&s.extras.travel, &s.extras.tyre_force, &s.extras.actuator] {
                 for v in q.iter() {
                     row.push_str(&format!(",{v:.6e}"));
@@ -156,14 +166,15 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         scn.dt
     );
     println!("rms over t ≥ {t0:.3} s ({n} samples):");
-    for (name, dof) in CHANNELS {
+    for (ch, sq) in CHANNELS.iter().zip(&channel_sq) {
         println!(
-            "  {name:<16} {:>12.5} m/s²",
-            (sum_sq[dof] / n.max(1) as f64).sqrt()
+            "  {:<16} {:>12.5} m/s²",
+            ch.name,
+            (sq / n.max(1) as f64).sqrt()
         );
     }
     for (d, name) in DOF_NAMES.iter().enumerate() {
-        if !CHANNELS.iter().any(|(_, c)| *c == d) {
+        if !CHANNELS.iter().any(|c| c.at == ChannelAt::Dof(d)) {
             let unit = if d == 1 || d == 2 { "rad/s²" } else { "m/s²" };
             println!(
                 "  {name:<16} {:>12.5} {unit}",
@@ -171,6 +182,12 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             );
         }
     }
+    let [iri_l, iri_r] = road_iri(&scn, &p);
+    println!(
+        "road: IRI {iri_l:.3} m/km (left track), {iri_r:.3} m/km (right track) over the {:.1} m \
+         driven (golden car at 80 km/h, 250 mm moving average)",
+        p.speed * scn.steps as f64 * scn.dt
+    );
     println!(
         "time histories: {}; plots: {}, {}",
         path.display(),

@@ -182,6 +182,14 @@ pub fn parse_config(text: &str, file: &Path) -> Result<Config> {
                 }
             })?
     };
+    let mut cfg = cfg;
+    if let Some(p) = cfg.road.profile.as_mut() {
+        // A profile path is relative to the file that names it (like `base`).
+        if p.is_relative() {
+            let (declared_in, _) = locate(&sources, "road.profile");
+            *p = declared_in.parent().unwrap_or(Path::new(".")).join(&*p);
+        }
+    }
     validate(&cfg).map_err(|e| match e {
         Error::InvalidParameter { key, message } => {
             let (path, line) = locate(&sources, &key);

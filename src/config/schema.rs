@@ -147,6 +147,13 @@ pub struct RoadConfig {
     /// amplitude at L_m and far below that where the road carries its energy.
     #[serde(default = "default_samples_per_wavelength")]
     pub samples_per_min_wavelength: u32,
+    /// A measured road profile to drive instead of the synthetic road: a CSV file of
+    /// `distance_m, left_m[, right_m]` rows (path relative to the config file that names
+    /// it; see `road::measured`). Default none (the synthetic road above). With a profile,
+    /// C, the spectrum and the harmonic no longer shape the road (C only labels the
+    /// instance); the grid spacing still comes from `l_min / samples_per_min_wavelength`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<std::path::PathBuf>,
 }
 
 fn default_harmonics() -> u32 {
@@ -233,8 +240,10 @@ fn default_ramp() -> f64 {
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct AssessmentConfig {
-    /// Daily exposure for the ISO 2631-1 health guidance caution zone, h. Default 8
-    /// (a working day, the standard's reference duration).
+    /// Daily exposure time T, h: for the ISO 2631-1 health guidance caution zone and for
+    /// the EU Directive 2002/44/EC daily exposure A(8) = a_w·√(T/8 h), VDV_exp and the
+    /// hours to its action and limit values. Default 8 (a working day, the reference
+    /// duration of both).
     pub daily_exposure_h: f64,
     /// Thresholds; every value the standard gives only as a figure reading or from memory
     /// is a documented default here (see `iso2631::AssessmentLimits`).

@@ -358,7 +358,15 @@ impl GpuBackend {
             let h = ctx.storage_buffer("harmonics", bytemuck::cast_slice(&harmonics));
             let inst = ctx.storage_buffer("instances", bytemuck::cast_slice(&instances));
             let phases = ctx.empty_storage("phases", 2 * n * harmonics.len() as u64 * 4);
-            let grid = ctx.empty_storage("road grid", 2 * n * stride * 4);
+            let grid = match &scn.measured {
+                Some(_) => ctx.storage_buffer(
+                    "road grid",
+                    bytemuck::cast_slice(&super::measured_road::measured_grid_rows(
+                        scn, batch, stride,
+                    )),
+                ),
+                None => ctx.empty_storage("road grid", 2 * n * stride * 4),
+            };
             let states = ctx.storage_buffer("states", bytemuck::cast_slice(&states0));
             let iso = ctx.empty_storage("iso states", n * ISO_STATE_PER_INSTANCE as u64 * 4);
             let acc = ctx.empty_storage(
@@ -435,19 +443,29 @@ impl GpuBackend {
         };
 
         let rows = (2 * n) as u32;
-        let t = run_pass(
-            "road_phases",
-            &k.road_phases,
-            &road_bg,
-            (workgroups(harmonics.len() as u64), rows),
-        )?;
+        // A measured profile's grid came from the host; otherwise synthesise it here.
+        let synthesise = scn.measured.is_none();
+        let t = if !synthesise {
+            None
+        } else {
+            run_pass(
+                "road_phases",
+                &k.road_phases,
+                &road_bg,
+                (workgroups(harmonics.len() as u64), rows),
+            )?
+        };
         add(&mut timing.road_gpu_s, t);
-        let t = run_pass(
-            "road_synth",
-            &k.road_synth,
-            &synth_bg,
-            (workgroups(stride.div_ceil(ROAD_SYNTH_BLOCK)), rows),
-        )?;
+        let t = if !synthesise {
+            None
+        } else {
+            run_pass(
+                "road_synth",
+                &k.road_synth,
+                &synth_bg,
+                (workgroups(stride.div_ceil(ROAD_SYNTH_BLOCK)), rows),
+            )?
+        };
         add(&mut timing.road_gpu_s, t);
 
         let chunk = self.options.steps_per_dispatch as u64;
@@ -521,7 +539,7 @@ fn outcome(
             return Err(Error::Gpu(format!(
                 "instance {index}, channel {}: the ISO stage took {taken} of {samples} samples: \
                  it was cut short, so no result is returned",
-                CHANNELS[ch].0
+                CHANNELS[ch].name
             )));
         }
         let state: Vec<f32> = rec[..STATE_LEN]
@@ -541,7 +559,7 @@ fn outcome(
         }
     }
     corners.count = samples.saturating_sub(design.start_index());
-    let values = finish_metrics(scn, &channels, &corners);
+    let values = finish_metrics(scn, p, &channels, &corners);
     if values.iter().any(|v| !v.is_finite()) {
         return Err(Error::Gpu(format!(
             "instance {index}: non-finite accumulator read back"
@@ -577,6 +595,9 @@ impl Backend for GpuBackend {
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<InstanceOutcome>> {
         self.check_scenario(scn)?;
+        for p in batch {
+            scn.check_road(p.speed)?;
+        }
         let t0 = Instant::now();
         let mut timing = GpuTiming::default();
         let out = self.with_kernels(scn, |k| {

@@ -455,7 +455,7 @@ fn generate_rhs(desc: &ModelDescription) -> (String, String) {
     (out, helpers)
 }
 
-fn generate_accumulate() -> String {
+fn generate_accumulate(desc: &ModelDescription) -> String {
     let mut s = String::new();
     let w = &mut s;
     writeln!(
@@ -500,17 +500,30 @@ fn generate_accumulate() -> String {
         w,
         "// The accelerations of the channels of sim::metrics::CHANNELS, for the ISO stage:\n\
          // channel c of the sample at `base` goes to acc_out[base + c·stride].\n\
+         // A channel is a linear combination of DOF accelerations (Channel::terms); a single\n\
+         // unit term is stored as is, bit for bit the DOF's acceleration.\n\
          fn store_accels(base: u32, stride: u32, r: RhsOut) {{"
     )
     .unwrap();
-    for (c, (name, dof)) in CHANNELS.iter().enumerate() {
+    for (c, ch) in CHANNELS.iter().enumerate() {
+        let terms = ch.terms(desc);
+        let expr = match terms.as_slice() {
+            [(dof, w)] if *w == 1.0 => format!("r.acc[{dof}]"),
+            _ => terms
+                .iter()
+                .map(|(dof, w)| format!("r.acc[{dof}] * {}", lit(*w)))
+                .collect::<Vec<_>>()
+                .join(" + "),
+        };
         writeln!(
             w,
-            "    acc_out[base + {c}u * stride] = r.acc[{dof}]; // {name}"
+            "    acc_out[base + {c}u * stride] = {expr}; // {}",
+            ch.name
         )
         .unwrap();
     }
     writeln!(w, "}}").unwrap();
+    writeln!(w, "const N_CHANNELS: u32 = {}u;", CHANNELS.len()).unwrap();
     s
 }
 
@@ -624,7 +637,7 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
 /// Generates the WGSL pieces for the model `desc` and the ISO evaluator `design`.
 pub fn generate(desc: &ModelDescription, design: &EvaluatorDesign) -> GeneratedWgsl {
     let (rhs, helpers) = generate_rhs(desc);
-    let accumulate = generate_accumulate();
+    let accumulate = generate_accumulate(desc);
     let (iso, iso_flops) = generate_iso(design);
     let rhs_body =
         &rhs[rhs.find("fn model_rhs").unwrap_or(0)..rhs.find("// a + s·b").unwrap_or(rhs.len())];

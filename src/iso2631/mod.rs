@@ -8,6 +8,7 @@ pub mod bands;
 pub mod biquad;
 pub mod csv_eval;
 pub mod evaluator;
+pub mod exposure;
 pub mod weighting;
 
 pub use assess::{

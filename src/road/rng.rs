@@ -25,6 +25,8 @@ pub enum Stream {
     RoadPhaseRight = 2,
     /// Phase of the harmonic undulation H1 (counter 0).
     HarmonicPhase = 3,
+    /// Start offset of an instance along a measured profile (counter 0).
+    ProfileOffset = 4,
     /// Road seeds of a sweep's instances, drawn from the master seed (counter = road index).
     RoadSeed = 16,
     /// Parameter sampling of a sweep (counter = instance·64 + parameter index, two draws each).

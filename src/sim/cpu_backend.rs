@@ -94,6 +94,9 @@ impl Backend for CpuBackend {
         batch: &[InstanceParams],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<InstanceOutcome>> {
+        for p in batch {
+            scn.check_road(p.speed)?;
+        }
         let done = AtomicU64::new(0);
         let work = || {
             batch

@@ -2,17 +2,17 @@
 //! with constant memory: the CPU twin of the metric accumulation inside the GPU kernel.
 //! Both paths end in [`finish_metrics`], so the columns are computed by one piece of code.
 
-use super::metrics::{metric_names, CornerAccumulators, CHANNELS};
+pub use super::metrics::SEAT_CHANNEL;
+use super::metrics::{metric_names, CornerAccumulators, CHANNELS, FLOOR_CHANNEL};
+use super::road_columns::road_iri;
 use super::scenario::{InstanceParams, Scenario};
 use super::vehicle_ode::Sample;
 use crate::error::Result;
+use crate::iso2631::exposure::{eu_exposure_of, seat_value_pct};
 use crate::iso2631::{
     fdp_allowed_exposure, fdp_boundary_ratio, health_zone, motion_sickness_percent, ChannelMetrics,
     Evaluator, EvaluatorConfig, EvaluatorDesign, FdpCriterion, HealthZone, Weighting,
 };
-
-/// Index of the seat in [`CHANNELS`].
-pub const SEAT_CHANNEL: usize = 1;
 
 /// The ISO 2631 evaluator design of an instance: Wk (seated, vertical) at the simulation's
 /// rate, metrics from the scenario's metrics start at this instance's speed.
@@ -30,6 +30,9 @@ pub struct InstanceEvaluator {
     channels: Vec<Evaluator<f64>>,
     start_step: u64,
     corners: CornerAccumulators,
+    params: InstanceParams,
+    /// Each channel's (dof, weight) terms ([`super::metrics::Channel::terms`]).
+    terms: Vec<Vec<(usize, f64)>>,
 }
 
 impl InstanceEvaluator {
@@ -43,14 +46,16 @@ impl InstanceEvaluator {
             start_step: design.start_index(),
             design,
             corners: CornerAccumulators::default(),
+            params: *p,
+            terms: CHANNELS.iter().map(|c| c.terms(&scn.model)).collect(),
         })
     }
 
     /// Consumes the sample at t_n (samples must arrive in step order from n = 0).
     #[inline]
     pub fn push(&mut self, s: &Sample) {
-        for (ev, &(_, dof)) in self.channels.iter_mut().zip(CHANNELS.iter()) {
-            ev.push(s.accel(dof));
+        for (ev, terms) in self.channels.iter_mut().zip(&self.terms) {
+            ev.push(terms.iter().map(|&(d, w)| w * s.accel(d)).sum());
         }
         if s.step >= self.start_step {
             self.corners
@@ -61,7 +66,7 @@ impl InstanceEvaluator {
     /// The metric columns.
     pub fn finish(&self, scn: &Scenario) -> Vec<f64> {
         let channels: Vec<ChannelMetrics> = self.channels.iter().map(|e| e.finish()).collect();
-        finish_metrics(scn, &channels, &self.corners)
+        finish_metrics(scn, &self.params, &channels, &self.corners)
     }
 
     /// The design (for callers that need the sample counts or rates).
@@ -80,6 +85,7 @@ pub fn comfort_index(a_w: f64, lower_bounds: &[[f64; 2]; 6]) -> f64 {
 /// Shared by the CPU and GPU paths.
 pub fn finish_metrics(
     scn: &Scenario,
+    p: &InstanceParams,
     channels: &[ChannelMetrics],
     corners: &CornerAccumulators,
 ) -> Vec<f64> {
@@ -122,12 +128,25 @@ pub fn finish_metrics(
     out.push(zone);
     out.push(comfort_index(seat.a_w, &limits.comfort_ranges_ms2));
     out.push(motion_sickness_percent(seat.msdv, limits));
+    let floor = &channels[FLOOR_CHANNEL];
+    out.push(seat_value_pct(seat.a_w, floor.a_w));
+    out.push(seat_value_pct(seat.vdv, floor.vdv));
+    let eu = eu_exposure_of(seat, scn.config.assessment.daily_exposure_h);
+    out.extend([
+        eu.a8,
+        eu.vdv_exp,
+        eu.hours_to_eav,
+        eu.hours_to_elv,
+        eu.eav_form.code(),
+        eu.elv_form.code(),
+    ]);
     for q in 0..3 {
         for c in 0..4 {
             out.push(corners.rms(q, c));
             out.push(corners.peak[q][c]);
         }
     }
+    out.extend(road_iri(scn, p));
     debug_assert_eq!(out.len(), metric_names().len());
     out
 }

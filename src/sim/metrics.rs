@@ -1,27 +1,109 @@
 //! Which signals an instance is judged by, and the streaming accumulators of the
 //! non-ISO quantities (suspension travel, tyre force, actuator force).
 
-use crate::model::description::{DOF_BOUNCE, DOF_PELVIS, DOF_SEAT};
+use crate::model::description::{
+    ModelDescription, DOF_BOUNCE, DOF_PELVIS, DOF_PITCH, DOF_ROLL, DOF_SEAT,
+};
 
-/// The acceleration channels evaluated per instance: (name, degree of freedom).
-/// The seat (the occupant's support) is where ISO 2631-1 health and comfort apply; the 11
-/// segments are judged band by band against the fatigue-decreased-proficiency boundary
-/// (the paper's Fig. 4); the body bounce is reported for reference.
-pub const CHANNELS: [(&str, usize); 13] = [
-    ("body_bounce", DOF_BOUNCE),
-    ("seat", DOF_SEAT),
-    ("pelvis", DOF_PELVIS),
-    ("lumbar_spine", DOF_PELVIS + 1),
-    ("thoracic_spine", DOF_PELVIS + 2),
-    ("neck", DOF_PELVIS + 3),
-    ("head", DOF_PELVIS + 4),
-    ("abdomen", DOF_PELVIS + 5),
-    ("diaphragm", DOF_PELVIS + 6),
-    ("thorax", DOF_PELVIS + 7),
-    ("torso", DOF_PELVIS + 8),
-    ("upper_arm", DOF_PELVIS + 9),
-    ("lower_arm", DOF_PELVIS + 10),
+/// Where a channel's acceleration is taken.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ChannelAt {
+    /// The vertical acceleration of one degree of freedom (seat, segment, body bounce).
+    Dof(usize),
+    /// The vehicle body at the seat's mounting point (the model's `seat_arm` lever arms):
+    /// the "floor beneath the seat" of ISO 10326-1, the denominator of the SEAT value.
+    SeatMount,
+}
+
+/// One acceleration channel evaluated per instance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Channel {
+    /// Column prefix, e.g. `seat`, `floor`.
+    pub name: &'static str,
+    /// Where it is measured.
+    pub at: ChannelAt,
+}
+
+const fn dof(name: &'static str, d: usize) -> Channel {
+    Channel {
+        name,
+        at: ChannelAt::Dof(d),
+    }
+}
+
+/// The acceleration channels evaluated per instance.
+/// The seat (the occupant's support) is where ISO 2631-1 health and comfort apply; the
+/// floor beneath it (the body at the seat mounting point) is the SEAT value's reference;
+/// the 11 segments are judged band by band against the fatigue-decreased-proficiency
+/// boundary (the paper's Fig. 4); the body bounce is reported for reference.
+/// Order: body, floor, seat, then the segments (`segment_channels` relies on it).
+pub const CHANNELS: [Channel; 14] = [
+    dof("body_bounce", DOF_BOUNCE),
+    Channel {
+        name: "floor",
+        at: ChannelAt::SeatMount,
+    },
+    dof("seat", DOF_SEAT),
+    dof("pelvis", DOF_PELVIS),
+    dof("lumbar_spine", DOF_PELVIS + 1),
+    dof("thoracic_spine", DOF_PELVIS + 2),
+    dof("neck", DOF_PELVIS + 3),
+    dof("head", DOF_PELVIS + 4),
+    dof("abdomen", DOF_PELVIS + 5),
+    dof("diaphragm", DOF_PELVIS + 6),
+    dof("thorax", DOF_PELVIS + 7),
+    dof("torso", DOF_PELVIS + 8),
+    dof("upper_arm", DOF_PELVIS + 9),
+    dof("lower_arm", DOF_PELVIS + 10),
 ];
+
+/// Index of the floor (seat mount) in [`CHANNELS`].
+pub const FLOOR_CHANNEL: usize = 1;
+/// Index of the seat in [`CHANNELS`].
+pub const SEAT_CHANNEL: usize = 2;
+
+impl Channel {
+    /// The channel's acceleration as a linear combination Σ w·q̈_dof of the degrees of
+    /// freedom's accelerations: (dof, weight) pairs, weights in m/m (m per rad for pitch
+    /// and roll).
+    ///
+    /// The seat mount at lever arms (p, r) moves z = y5 + p sin θ + r sin α (model.md), so
+    /// z̈ = ÿ5 + p (cos θ θ̈ − sin θ θ̇²) + r (cos α α̈ − sin α α̇²). The channel keeps the
+    /// linear part ÿ5 + p θ̈ + r α̈: at the body's angles on a road (|θ|, |α| ≲ 1e-2 rad,
+    /// rates ≲ 0.1 rad/s) the dropped terms are below 1e-4 of the signal, far under the
+    /// f32 path's own agreement tolerance, and the linear form is what both backends can
+    /// evaluate from the same accelerations.
+    pub fn terms(&self, desc: &ModelDescription) -> Vec<(usize, f64)> {
+        match self.at {
+            ChannelAt::Dof(d) => vec![(d, 1.0)],
+            ChannelAt::SeatMount => {
+                let (p, r) = desc.seat_arm;
+                vec![(DOF_BOUNCE, 1.0), (DOF_PITCH, p), (DOF_ROLL, r)]
+            }
+        }
+    }
+
+    /// The channel's acceleration from the DOF accelerations `acc` (q̈ in q order).
+    #[inline]
+    pub fn accel(&self, desc: &ModelDescription, acc: &[f64]) -> f64 {
+        match self.at {
+            ChannelAt::Dof(d) => acc[d],
+            ChannelAt::SeatMount => {
+                let (p, r) = desc.seat_arm;
+                acc[DOF_BOUNCE] + p * acc[DOF_PITCH] + r * acc[DOF_ROLL]
+            }
+        }
+    }
+}
+
+/// The 11 occupant segments' channel names (the channels on segment DOFs).
+pub fn segment_channels() -> Vec<&'static str> {
+    CHANNELS
+        .iter()
+        .filter(|c| matches!(c.at, ChannelAt::Dof(d) if d >= DOF_PELVIS))
+        .map(|c| c.name)
+        .collect()
+}
 
 /// Names of the per-corner quantities, in [`CornerAccumulators`] order.
 pub const CORNER_QUANTITIES: [&str; 3] = ["travel", "tyre_force", "actuator_force"];
@@ -81,18 +163,33 @@ pub const CHANNEL_SCALARS: [&str; 9] = [
 ];
 
 /// Seat-only assessment columns.
-pub const SEAT_ASSESSMENTS: [&str; 3] = [
+pub const SEAT_ASSESSMENTS: [&str; 11] = [
     "seat.health_zone",   // 0 below, 1 inside, 2 above the ISO 2631-1 caution zone
     "seat.comfort_index", // 0 not uncomfortable … 5 extremely uncomfortable
     "seat.motion_sickness_pct", // K_m · MSDV_z, % who may vomit
+    "seat.seat_pct",      // SEAT value, a_w form: 100 · a_w(seat) / a_w(floor), %
+    "seat.seat_vdv_pct",  // SEAT value, VDV form: 100 · VDV(seat) / VDV(floor), %
+    "seat.a8",            // EU 2002/44/EC daily exposure A(8) for the daily exposure time, m/s²
+    "seat.vdv_exp",       // VDV scaled to the daily exposure time, m/s^1.75
+    "seat.hours_to_eav",  // h until the exposure action value (shorter of a_w, VDV forms)
+    "seat.hours_to_elv",  // h until the exposure limit value (shorter of the two forms)
+    "seat.eav_form",      // which form governs hours_to_eav: 0 A(8) (a_w), 1 VDV
+    "seat.elv_form",      // which form governs hours_to_elv: 0 A(8) (a_w), 1 VDV
+];
+
+/// Road columns: properties of the road an instance drives, computed on the host in f64
+/// from its profile (the same for every backend).
+pub const ROAD_COLUMNS: [&str; 2] = [
+    "road.iri_left",  // International Roughness Index of the left track, m/km
+    "road.iri_right", // IRI of the right track, m/km
 ];
 
 /// Every metric column of an instance, in the order backends return them:
 /// per channel `{channel}.{scalar}` then `{channel}.band_{label}`; the seat assessments;
-/// per corner `{quantity}_{corner}.rms` and `.peak`.
+/// per corner `{quantity}_{corner}.rms` and `.peak`; the road columns.
 pub fn metric_names() -> Vec<String> {
     let mut names = Vec::new();
-    for (ch, _) in CHANNELS {
+    for ch in CHANNELS.iter().map(|c| c.name) {
         for s in CHANNEL_SCALARS {
             names.push(format!("{ch}.{s}"));
         }
@@ -107,5 +204,6 @@ pub fn metric_names() -> Vec<String> {
             names.push(format!("{q}_{c}.peak"));
         }
     }
+    names.extend(ROAD_COLUMNS.iter().map(|s| s.to_string()));
     names
 }

@@ -4,12 +4,13 @@ pub mod backend;
 pub mod cpu_backend;
 pub mod evaluate;
 pub mod metrics;
+pub mod road_columns;
 pub mod scenario;
 pub mod vehicle_ode;
 
 pub use backend::{Backend, BackendInfo, Divergence, InstanceOutcome};
 pub use cpu_backend::{run_instance_cpu, CpuBackend};
 pub use evaluate::InstanceEvaluator;
-pub use metrics::{metric_names, CornerAccumulators, CHANNELS};
+pub use metrics::{metric_names, Channel, ChannelAt, CornerAccumulators, CHANNELS};
 pub use scenario::{InstanceParams, Scenario};
 pub use vehicle_ode::{integrate_instance, road_grid, Sample, VehicleOde};

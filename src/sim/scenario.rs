@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::integrate::rk4_step_limit;
 use crate::model::{linearise, ControlParams, ModelDescription};
 use crate::road::spectrum::c_of_class;
-use crate::road::RoadModel;
+use crate::road::{MeasuredProfile, RoadModel};
 
 /// The parameters one instance of a sweep varies; everything else comes from the config.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -84,6 +84,9 @@ pub struct Scenario {
     pub ramp_s: f64,
     /// Explicit metrics start, s (None: ramp end + axle delay of each instance's speed).
     pub metrics_start_s: Option<f64>,
+    /// The measured profile of `road.profile`, when the config names one (it replaces
+    /// the synthetic road).
+    pub measured: Option<std::sync::Arc<MeasuredProfile>>,
 }
 
 impl Scenario {
@@ -94,15 +97,31 @@ impl Scenario {
         let road = RoadModel::from_config(&config.road)?;
         let s = &config.simulation;
         let steps = (s.duration_s / s.dt_s).round() as u64;
-        Ok(Scenario {
+        let measured = match &config.road.profile {
+            Some(path) => Some(std::sync::Arc::new(MeasuredProfile::load(path)?)),
+            None => None,
+        };
+        let scn = Scenario {
             model,
             road,
             dt: s.dt_s,
             steps,
             ramp_s: s.ramp_s,
             metrics_start_s: s.metrics_start_s,
+            measured,
             config,
-        })
+        };
+        let base_speed = scn.config.simulation.speed_mps;
+        scn.check_road(base_speed)?;
+        Ok(scn)
+    }
+
+    /// Refuses a speed whose drive a measured profile cannot hold (synthetic roads always can).
+    pub fn check_road(&self, speed: f64) -> Result<()> {
+        match &self.measured {
+            Some(m) => m.check_length(self.road_length(speed)),
+            None => Ok(()),
+        }
     }
 
     /// The config's unevenness C (given directly or from the class), m³.

@@ -69,8 +69,18 @@ impl Sample<'_> {
     }
 }
 
-/// Synthesises the instance's road grid (CPU, f64).
+/// Synthesises the instance's road grid (CPU, f64), or resamples its stretch of the
+/// measured profile (`Scenario::check_road` has refused speeds the profile cannot hold).
 pub fn road_grid(scn: &Scenario, p: &InstanceParams) -> RoadGrid {
+    if let Some(m) = &scn.measured {
+        let length = scn.road_length(p.speed);
+        return m.grid(
+            scn.road.dx,
+            m.offset(p.road_seed, length),
+            length,
+            p.speed * scn.ramp_s,
+        );
+    }
     let table = scn.road.phase_table(p.road_seed);
     RoadGrid::synthesize(
         &scn.road,

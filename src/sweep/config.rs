@@ -582,6 +582,8 @@ impl Default for ReportConfig {
                 "seat.vdv",
                 "seat.comfort_index",
                 "seat.health_zone",
+                "seat.seat_pct",
+                "seat.hours_to_eav",
                 "pelvis.fdp_hours",
                 "head.fdp_hours",
             ]

@@ -182,6 +182,7 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
     super::stability::stability_section(&mut s, d)?;
     sensitivity_section(&mut s, d, plots_dir)?;
     super::grid_report::grid_section(&mut s, d, plots_dir)?;
+    super::iri_report::iri_section(&mut s, d, plots_dir)?;
     if sw.report.paper {
         super::paper::paper_section(&mut s, d, plots_dir)?;
     }

@@ -12,7 +12,8 @@ use super::plan::Plan;
 use super::table::Record;
 use crate::config::Config;
 use crate::error::Result;
-use crate::sim::{metric_names, CHANNELS};
+use crate::sim::metric_names;
+use crate::sim::metrics::segment_channels;
 use crate::stats::{self, IntervalMethod, Proportion, Summary};
 
 /// Summary of one metric of one scenario.
@@ -45,7 +46,7 @@ pub struct Exceedance {
 
 /// The 11 occupant segments (the channels after the body and the seat).
 pub fn segments() -> Vec<&'static str> {
-    CHANNELS.iter().skip(2).map(|(n, _)| *n).collect()
+    segment_channels()
 }
 
 /// Records of scenario s (by name), in index order.
@@ -152,6 +153,18 @@ fn events(cfg: &Config, sw: &SweepConfig) -> Vec<Event> {
                 format!("{seg}.fdp_hours < {t}"),
                 t,
                 Box::new(move |m| test(m[k], m[k] < t)),
+            ));
+        }
+    }
+    // EU Directive 2002/44/EC: the daily exposure A(8) against its action and limit values.
+    {
+        use crate::iso2631::exposure::{EAV_A8, ELV_A8};
+        let k = col("seat.a8");
+        for (what, t) in [("EAV", EAV_A8), ("ELV", ELV_A8)] {
+            ev.push((
+                format!("seat.a8 > {t} (EU {what})"),
+                t,
+                Box::new(move |m| test(m[k], m[k] > t)),
             ));
         }
     }
