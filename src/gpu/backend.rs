@@ -485,12 +485,12 @@ impl GpuBackend {
         let out: Vec<GpuState> = ctx.read_buffer(states, batch.len())?;
         let iso_out: Vec<u32> = ctx.read_buffer(iso, batch.len() * ISO_STATE_PER_INSTANCE)?;
         timing.instance_steps += scn.steps * n;
-        batch
-            .iter()
-            .zip(&out)
-            .zip(iso_out.chunks_exact(ISO_STATE_PER_INSTANCE))
-            .enumerate()
-            .map(|(j, ((p, st), iso))| outcome(scn, p, st, iso, first_index + j as u64))
+        // Finished on all cores: each instance's host work includes its road's IRI (f64).
+        use rayon::prelude::*;
+        let iso_recs: Vec<&[u32]> = iso_out.chunks_exact(ISO_STATE_PER_INSTANCE).collect();
+        (0..batch.len())
+            .into_par_iter()
+            .map(|j| outcome(scn, &batch[j], &out[j], iso_recs[j], first_index + j as u64))
             .collect()
     }
 }
