@@ -155,3 +155,36 @@ fn instance_exposure_columns_follow_the_config() {
         assert!((h - by_a8.min(MAX_HOURS)).abs() < 1e-9);
     }
 }
+
+/// The floor channel's linear form ÿ5 + p θ̈ + r α̈ against the exact second derivative of
+/// z = y5 + p sin θ + r sin α on a paper instance (passive and the paper's controller): the
+/// rms of the difference is below 1e-4 of the floor's rms, as the channel's doc claims.
+#[test]
+fn floor_linear_form_matches_exact_kinematics() {
+    use ridesweep::model::N_DOF;
+    use ridesweep::sim::{integrate_instance, road_grid};
+    let scn = common::scenario_with(|c| c.simulation.duration_s = 3.0);
+    let (p_arm, r_arm) = scn.model.seat_arm;
+    for active in [false, true] {
+        let mut p = scn.base_instance(9).unwrap();
+        p.control.active = active;
+        let grid = road_grid(&scn, &p);
+        let ch = CHANNELS[FLOOR_CHANNEL];
+        let (mut sq, mut diff_sq) = (0.0, 0.0);
+        integrate_instance(&scn, &p, &grid, 0, |s| {
+            let acc = &s.dx[N_DOF..2 * N_DOF];
+            let lin = ch.accel(&scn.model, acc);
+            let (th, al) = (s.x[DOF_PITCH], s.x[DOF_ROLL]);
+            let (thd, ald) = (s.x[N_DOF + DOF_PITCH], s.x[N_DOF + DOF_ROLL]);
+            let exact = acc[DOF_BOUNCE]
+                + p_arm * (th.cos() * acc[DOF_PITCH] - th.sin() * thd * thd)
+                + r_arm * (al.cos() * acc[DOF_ROLL] - al.sin() * ald * ald);
+            sq += exact * exact;
+            diff_sq += (lin - exact).powi(2);
+        })
+        .unwrap();
+        let rel = (diff_sq / sq).sqrt();
+        println!("controller active {active}: rms(linear − exact)/rms(floor) = {rel:.2e}");
+        assert!(rel < 1e-4, "{rel}");
+    }
+}

@@ -47,7 +47,8 @@ pub enum Command {
     Run(RunArgs),
     /// Combine the shard folders of one sweep into exactly the unsharded result.
     Merge(MergeArgs),
-    /// One instance: time histories to CSV and rms per channel.
+    /// One instance: time histories to CSV (the floor beneath the seat included) and rms
+    /// per channel, and the IRI of the road it drives.
     Simulate(SimulateArgs),
     /// Run the same instances through the GPU and the f64 CPU path and compare every
     /// metric; exits non-zero beyond the tolerance.
@@ -58,7 +59,8 @@ pub enum Command {
     Devices(DevicesArgs),
     /// Evaluate measured accelerations (CSV: column `t` in s, one column per channel in
     /// m/s²) by ISO 2631: a_w, VDV, MTVV, MSDV, crest factor, 1/3-octave bands, comfort,
-    /// health caution zone and fatigue-decreased-proficiency exposure.
+    /// health caution zone and fatigue-decreased-proficiency exposure, and the EU Directive
+    /// 2002/44/EC daily exposure (A(8), VDV, hours to the action and limit values).
     Iso2631(Iso2631Args),
 }
 
