@@ -48,7 +48,7 @@ fn bad_profiles_are_refused_with_file_and_line() {
     let e = parse("# nothing\n").unwrap_err();
     assert!(e.contains("at least 2"), "{e}");
     let p = parse("0,0\n10,0\n").unwrap();
-    let e = p.check_length(20.0).unwrap_err().to_string();
+    let e = p.check_length(20.0, 4.0).unwrap_err().to_string();
     assert!(e.contains("shorter than"), "{e}");
 }
 

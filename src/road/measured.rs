@@ -161,15 +161,16 @@ impl MeasuredProfile {
         h[j - 1] + t * (h[j] - h[j - 1])
     }
 
-    /// Refuses a drive of `length` m that the profile cannot hold.
-    pub fn check_length(&self, length: f64) -> Result<()> {
+    /// Refuses a drive of `length` m (at `speed` m/s) that the profile cannot hold.
+    pub fn check_length(&self, length: f64, speed: f64) -> Result<()> {
         if self.length() < length {
             return Err(bad(
                 &self.source,
                 None,
                 format!(
                     "the profile covers {:.2} m, shorter than the {length:.2} m an instance \
-                     drives (speed × duration plus the interpolation margin)",
+                     at {speed} m/s drives (speed × duration plus the interpolation margin): \
+                     use a longer profile, a lower speed or a shorter simulation.duration_s",
                     self.length()
                 ),
             ));

@@ -119,7 +119,7 @@ impl Scenario {
     /// Refuses a speed whose drive a measured profile cannot hold (synthetic roads always can).
     pub fn check_road(&self, speed: f64) -> Result<()> {
         match &self.measured {
-            Some(m) => m.check_length(self.road_length(speed)),
+            Some(m) => m.check_length(self.road_length(speed), speed),
             None => Ok(()),
         }
     }
