@@ -118,3 +118,35 @@ fn config_paths_and_too_short_profiles() {
         "{e}"
     );
 }
+
+/// Sweeping C over a measured profile is refused (C does not shape it), naming the key.
+#[test]
+fn sweeping_c_over_a_profile_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let profile = common::repo().join("configs/profiles/example_class_c.csv");
+    let base = common::repo().join("configs/paper.toml");
+    let cfg = dir.path().join("c_sweep.toml");
+    std::fs::write(
+        &cfg,
+        format!(
+            "base = {base:?}\n[road]\nprofile = {profile:?}\n[sweep]\ninstances = 2\n\
+             [sweep.params]\nc = {{ dist = \"uniform\", lo = 1e-6, hi = 4e-6 }}\n"
+        ),
+    )
+    .unwrap();
+    let out_dir = dir.path().join("out");
+    let out = common::ridesweep(&[
+        "run",
+        cfg.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--backend",
+        "cpu",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("sweep.params.c") && err.contains("measured profile"),
+        "{err}"
+    );
+}

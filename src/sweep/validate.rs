@@ -111,6 +111,15 @@ fn check_spec(cfg: &Config, name: &str, spec: &ParamSpec, sampling: Sampling) ->
 
 /// Checks the sweep section `sw` of config `cfg`.
 pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
+    for key in ["c", "class"] {
+        if cfg.road.profile.is_some() && sw.params.0.contains_key(key) {
+            return Err(Error::param(
+                format!("sweep.params.{key}"),
+                "the road is the measured profile of `road.profile`, which C does not shape: \
+                 sweeping it would only relabel the same roads (sweep speed or gains instead)",
+            ));
+        }
+    }
     match (sw.sampling, sw.instances) {
         (Sampling::Grid, _) => {}
         (_, None) => {
