@@ -6,7 +6,7 @@ mod common;
 
 use ridesweep::road::iri::{iri_m_per_km, iri_of_sine, smooth, IRI_SPEED_MPS};
 use ridesweep::sim::metric_names;
-use ridesweep::sim::road_columns::road_iri;
+use ridesweep::sim::road_columns::{road_iri, road_iri_uncached};
 use ridesweep::sim::{run_instance_cpu, Scenario};
 
 fn sine(amp: f64, lambda: f64, dx: f64, length: f64) -> Vec<f64> {
@@ -84,9 +84,17 @@ fn moving_average_base_is_250_mm() {
 fn four_c_doubles_iri() {
     let scn = common::scenario_with(|_| {});
     let mut p = scn.base_instance(7).unwrap();
-    let a = road_iri(&scn, &p);
+    let a = road_iri_uncached(&scn, &p);
     p.c *= 4.0;
-    let b = road_iri(&scn, &p);
+    let b = road_iri_uncached(&scn, &p);
+    // The cached, √C-scaled values are the direct ones.
+    let cached = road_iri(&scn, &p);
+    for t in 0..2 {
+        assert!(
+            (cached[t] - b[t]).abs() < 1e-12 * b[t],
+            "{cached:?} vs {b:?}"
+        );
+    }
     println!("paper road seed 7: IRI {a:?} m/km; at 4·C {b:?} m/km");
     for t in 0..2 {
         assert!(a[t] > 0.0);

@@ -6,7 +6,7 @@ mod common;
 use std::path::Path;
 
 use ridesweep::road::measured::MeasuredProfile;
-use ridesweep::sim::road_columns::road_iri;
+use ridesweep::sim::road_columns::{road_iri, road_iri_uncached};
 use ridesweep::sim::{metric_names, road_grid, run_instance_cpu, Scenario};
 
 fn parse(text: &str) -> Result<MeasuredProfile, String> {
@@ -92,7 +92,11 @@ fn instances_drive_the_example_profile() {
     let mut p = scn.base_instance(2).unwrap();
     let iri = road_iri(&scn, &p);
     p.c *= 4.0;
-    assert_eq!(road_iri(&scn, &p), iri, "C does not shape a measured road");
+    assert_eq!(
+        road_iri_uncached(&scn, &p),
+        iri,
+        "C does not shape a measured road"
+    );
     println!("example profile, seed 2: IRI {iri:?} m/km");
     assert!(iri[0] > 0.5 && iri[0] < 20.0);
     let mut short = scn.clone();

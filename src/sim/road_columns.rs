@@ -1,6 +1,17 @@
 //! The road columns of an instance (`road.iri_left`, `road.iri_right`): properties of the
 //! road it drives, computed on the host in f64 from that road's profile, so they are the
 //! same whichever backend integrated the instance.
+//!
+//! The IRI costs a road synthesis (about as much as a fifth of a CPU instance), and sweeps
+//! drive every road in every scenario (common random roads) and often at several C: the
+//! values are cached per road (family, seed, driven length) at C = 1 m³, and scaled by √C,
+//! which is exact because a synthetic road's heights are √C times those at C = 1 and the
+//! IRI is linear in the heights (`tests/road_iri.rs` checks the cache against the direct
+//! computation).
+
+use std::collections::HashMap;
+use std::hash::{Hash, Hasher};
+use std::sync::Mutex;
 
 use super::scenario::{InstanceParams, Scenario};
 use crate::road::iri::iri_m_per_km;
@@ -24,10 +35,59 @@ pub fn unramped_road(scn: &Scenario, p: &InstanceParams) -> RoadGrid {
     }
 }
 
-/// IRI (m/km) of the left and right tracks the instance drives (`road::iri`).
-pub fn road_iri(scn: &Scenario, p: &InstanceParams) -> [f64; 2] {
+/// IRI (m/km) of the left and right tracks the instance drives (`road::iri`), computed
+/// from the road without the cache.
+pub fn road_iri_uncached(scn: &Scenario, p: &InstanceParams) -> [f64; 2] {
     let grid = unramped_road(scn, p);
     let driven = p.speed * scn.steps as f64 * scn.dt;
     let n = ((driven / grid.dx).floor() as usize + 1).min(grid.tracks[0].len());
     [0, 1].map(|t| iri_m_per_km(&grid.tracks[t][..n], grid.dx))
+}
+
+/// Cached IRIs at C = 1 (synthetic) or as measured, by road key.
+static CACHE: Mutex<Option<HashMap<u64, [f64; 2]>>> = Mutex::new(None);
+/// Entries kept before the cache starts afresh (about 3 MB).
+const CACHE_LIMIT: usize = 100_000;
+
+/// What determines the road an instance drives, apart from C: the road family (its model,
+/// or the measured file), the seed, the grid, speed and steps (the driven length).
+fn road_key(scn: &Scenario, p: &InstanceParams) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    format!("{:?}", scn.road).hash(&mut h);
+    if let Some(m) = &scn.measured {
+        m.source.hash(&mut h);
+        m.distance.len().hash(&mut h);
+    }
+    (p.road_seed, p.speed.to_bits(), scn.steps, scn.dt.to_bits()).hash(&mut h);
+    h.finish()
+}
+
+/// IRI (m/km) of the left and right tracks the instance drives (`road::iri`).
+pub fn road_iri(scn: &Scenario, p: &InstanceParams) -> [f64; 2] {
+    // A synthetic road scales with √C; a measured one does not depend on C.
+    let (scale, unit) = match scn.measured {
+        Some(_) => (1.0, *p),
+        None if p.c > 0.0 => (p.c.sqrt(), InstanceParams { c: 1.0, ..*p }),
+        None => return road_iri_uncached(scn, p),
+    };
+    let key = road_key(scn, &unit);
+    let hit = CACHE
+        .lock()
+        .ok()
+        .and_then(|c| c.as_ref().and_then(|m| m.get(&key).copied()));
+    let base = match hit {
+        Some(v) => v,
+        None => {
+            let v = road_iri_uncached(scn, &unit);
+            if let Ok(mut c) = CACHE.lock() {
+                let m = c.get_or_insert_with(HashMap::new);
+                if m.len() >= CACHE_LIMIT {
+                    m.clear();
+                }
+                m.insert(key, v);
+            }
+            v
+        }
+    };
+    base.map(|v| v * scale)
 }
