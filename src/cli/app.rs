@@ -51,7 +51,8 @@ pub enum Command {
     /// Write the report (report.md and plots/) of a finished run folder again from its
     /// results, computing nothing (e.g. after a change to the report code).
     Report(ReportArgs),
-    /// One instance: time histories to CSV and rms per channel.
+    /// One instance: time histories to CSV (the floor beneath the seat included) and rms
+    /// per channel, and the IRI of the road it drives.
     Simulate(SimulateArgs),
     /// Run the same instances through the GPU and the f64 CPU path and compare every
     /// metric; exit 0 passed, 1 beyond the tolerance, 2 usage or input error (--junit,
@@ -63,7 +64,8 @@ pub enum Command {
     Devices(DevicesArgs),
     /// Evaluate measured accelerations (CSV: column `t` in s, one column per channel in
     /// m/s²) by ISO 2631: a_w, VDV, MTVV, MSDV, crest factor, 1/3-octave bands, comfort,
-    /// health caution zone and fatigue-decreased-proficiency exposure.
+    /// health caution zone and fatigue-decreased-proficiency exposure, and the EU Directive
+    /// 2002/44/EC daily exposure (A(8), VDV, hours to the action and limit values).
     Iso2631(Iso2631Args),
 }
 
