@@ -27,7 +27,7 @@ pub fn family_of(name: &str) -> String {
     } else {
         quantity
     };
-    if CHANNELS.iter().any(|(ch, _)| *ch == owner) {
+    if CHANNELS.iter().any(|ch| ch.name == owner) {
         return quantity.to_string();
     }
     match owner.rsplit_once('_') {

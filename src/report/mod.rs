@@ -2,10 +2,11 @@
 //! and writes `report.md` with its SVG figures. Nothing in `src/sweep/` imports it.
 //!
 //! - [`markdown`]: `report.md`, its tables and the number format for people.
-//! - [`stability`], [`grid_report`], [`paper`]: report sections; [`plots`]: the SVG charts.
+//! - [`stability`], [`grid_report`], [`iri_report`], [`paper`]: report sections; [`plots`]: the SVG charts.
 //! - [`write`]: the report of a finished run folder ([`write_report`]).
 
 pub mod grid_report;
+pub mod iri_report;
 pub mod markdown;
 pub mod paper;
 pub mod plots;

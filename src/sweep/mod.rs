@@ -15,7 +15,6 @@ pub mod config_file;
 pub mod finished;
 pub mod fsio;
 pub mod identity;
-pub mod iri_report;
 pub mod merge;
 pub mod number;
 pub mod output;

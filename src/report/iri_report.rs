@@ -7,9 +7,9 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::output::Derived;
-use super::report::fmt;
-use super::table::Record;
+use crate::sweep::output::Derived;
+use crate::sweep::number::fmt;
+use crate::sweep::table::Record;
 use crate::error::Result;
 use crate::plot_style::{colour, draw_legend, plot_error};
 use crate::sim::metric_names;
