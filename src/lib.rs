@@ -5,6 +5,7 @@
 //! See `ARCHITECTURE.md` for how the folders fit together.
 
 pub mod analysis;
+pub mod calibrate;
 pub mod cli;
 pub mod config;
 pub mod error;

@@ -3,12 +3,17 @@
 //! ([`freq_response`]), 1/3-octave band integration ([`bands`]), the exact steady-state
 //! response to one seeded road ([`steady_state`]), the CSV/SVG files of `ridesweep freq`
 //! ([`freq_report`]) and the SVG charts ([`plots`]). The second-order matrices M, C, K come
-//! from the linearisation itself ([`mechanics`]).
+//! from the linearisation itself ([`mechanics`]). The occupant's biodynamic responses against
+//! the published references are in [`biodynamics`] (files: [`biodynamics_report`]).
 //!
 //! These are the fast, exact answers for a stationary road that the time-domain Monte Carlo
 //! sweep is checked against (`tests/analysis_crosscheck.rs`).
 
 pub mod bands;
+pub mod biodynamics;
+pub mod biodynamics_plots;
+pub mod biodynamics_refs;
+pub mod biodynamics_report;
 pub mod freq_report;
 pub mod freq_response;
 pub mod mechanics;

@@ -4,6 +4,8 @@
 use clap::{Parser, Subcommand};
 
 use super::bench_cmd::{self, BenchArgs};
+use super::biodynamics_cmd::{self, BiodynamicsArgs};
+use super::calibrate_cmd::{self, CalibrateArgs};
 use super::devices_cmd::{self, DevicesArgs};
 use super::freq_cmd::{self, FreqArgs};
 use super::iso2631_cmd::{self, Iso2631Args};
@@ -41,6 +43,13 @@ pub enum Command {
     /// Frequency-domain solution of the linearised model: transfer functions, response PSDs
     /// and rms for the configured road, transmissibility (CSV and SVG plots).
     Freq(FreqArgs),
+    /// The occupant's biodynamic responses (apparent mass, impedance, seat-to-head and
+    /// floor-to-seat transmissibility, static deflections) against ISO 5982 and Fairley &
+    /// Griffin.
+    Biodynamics(BiodynamicsArgs),
+    /// Fit occupant and seat-cushion stiffness/damping scales to the biodynamic references;
+    /// writes a config overlay.
+    Calibrate(CalibrateArgs),
     /// A Monte Carlo sweep: instances through the chosen backend, then instances.csv,
     /// summary.csv (quantiles, exceedance probabilities with 95 % intervals), sensitivity,
     /// manifest.json and report.md with SVG plots. Shardable and resumable.
@@ -68,6 +77,8 @@ pub fn main_entry() -> std::process::ExitCode {
     let result = match &cli.command {
         Command::Modes(a) => modes_cmd::run(a),
         Command::Freq(a) => freq_cmd::run(a),
+        Command::Biodynamics(a) => biodynamics_cmd::run(a),
+        Command::Calibrate(a) => calibrate_cmd::run(a),
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Run(a) => run_cmd::run(a),
         Command::Validate(a) => validate_cmd::run(a),

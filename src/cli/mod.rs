@@ -2,6 +2,8 @@
 
 pub mod app;
 pub mod bench_cmd;
+pub mod biodynamics_cmd;
+pub mod calibrate_cmd;
 pub mod common;
 pub mod devices_cmd;
 pub mod freq_cmd;
