@@ -572,6 +572,15 @@ pub struct ReportConfig {
     /// Exposure times (h) of the FDP boundary curves drawn in Fig. 4. Default
     /// [1, 2.5, 4, 8, 16, 24].
     pub fdp_curves_h: Vec<f64>,
+    /// A finished run of the same study on another parameter set, as a folder relative to
+    /// this config file (e.g. `"../results/study_paper"`, the printed occupant): with
+    /// `paper = true` the report then tabulates the paper's hour statements, that run's
+    /// allowed hours and this run's, per segment (`sweep/paper_hours.rs`). Default none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub compare_with: Option<String>,
+    /// `compare_with` resolved against the config file's folder (set by `sweep::load`).
+    #[serde(skip)]
+    pub compare_with_dir: Option<std::path::PathBuf>,
 }
 
 impl Default for ReportConfig {
@@ -589,6 +598,8 @@ impl Default for ReportConfig {
             .to_vec(),
             paper: false,
             fdp_curves_h: vec![1.0, 2.5, 4.0, 8.0, 16.0, 24.0],
+            compare_with: None,
+            compare_with_dir: None,
         }
     }
 }

@@ -15,6 +15,7 @@ pub mod identity;
 pub mod merge;
 pub mod output;
 pub mod paper;
+pub mod paper_hours;
 pub mod plan;
 pub mod plots;
 pub mod report;
@@ -53,6 +54,9 @@ pub fn load(path: &Path, instances: Option<u64>) -> Result<(Config, SweepConfig)
     })?;
     if let Some(n) = instances {
         sw.instances = Some(n);
+    }
+    if let Some(c) = &sw.report.compare_with {
+        sw.report.compare_with_dir = Some(path.parent().unwrap_or(Path::new(".")).join(c));
     }
     validate::validate_sweep(&cfg, &sw).map_err(|e| match e {
         Error::InvalidParameter { key, message } => Error::Config {

@@ -210,5 +210,8 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
     )?;
     w!(s, "\n![allowed hours](plots/fdp_hours.svg)\n");
     w!(s, "The paper states one number per segment from one road realisation; the sweep's spread shows how much of that statement is the particular road.");
+    if let Some(dir) = &d.sw.report.compare_with_dir {
+        super::paper_hours::hours_table(s, d, dir);
+    }
     Ok(())
 }
