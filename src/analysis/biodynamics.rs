@@ -522,3 +522,32 @@ pub fn rigid_seat_link_deflections(
         .map(|l| (l.name.clone(), z(l.lower) - z(l.upper)))
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_peak_at_either_end_is_no_peak_and_an_inner_one_is_refined() {
+        let fs = log_frequencies(0.5, 20.0, 200);
+        let falling: Vec<f64> = fs.iter().map(|f| 1.0 / f).collect();
+        assert_eq!(find_peak(&fs, &falling), None);
+        let rising: Vec<f64> = fs.to_vec();
+        assert_eq!(find_peak(&fs, &rising), None);
+        // A parabola in ln f with its vertex between grid points: found exactly.
+        let (x0, top) = (4.37f64.ln(), 1.5);
+        let ys: Vec<f64> = fs.iter().map(|f| top - (f.ln() - x0).powi(2)).collect();
+        let p = find_peak(&fs, &ys).unwrap();
+        assert!((p.freq_hz - 4.37).abs() < 1e-9, "{p:?}");
+        assert!((p.value - top).abs() < 1e-12, "{p:?}");
+    }
+
+    #[test]
+    fn phases_wrap_to_plus_minus_180_degrees() {
+        assert_eq!(wrap_deg(190.0), -170.0);
+        assert_eq!(wrap_deg(-190.0), 170.0);
+        assert_eq!(wrap_deg(180.0), 180.0);
+        assert_eq!(wrap_deg(-180.0), 180.0);
+        assert!((wrap_deg(-35.5) + 35.5).abs() < 1e-12);
+    }
+}

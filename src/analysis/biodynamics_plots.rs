@@ -18,6 +18,18 @@ pub struct Curve<'a> {
     pub reference: bool,
 }
 
+/// Labels a log-axis tick only at 1, 2 and 5 × 10ⁿ (plotters ticks every integer multiple,
+/// and those labels collide towards the top of each decade).
+fn one_two_five(x: &f64) -> String {
+    let m = x / 10f64.powf(x.log10().floor());
+    if [1.0, 2.0, 5.0, 10.0].iter().any(|t| (m - t).abs() < 0.02) {
+        let s = format!("{x:.1}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        String::new()
+    }
+}
+
 /// Draws `curves` over 0.5–20 Hz on a log frequency axis with a linear y axis.
 pub fn semilog_chart(path: &Path, title: &str, y_label: &str, curves: &[Curve]) -> Result<()> {
     let finite = |p: &&(f64, f64)| p.0 > 0.0 && p.0.is_finite() && p.1.is_finite();
@@ -49,10 +61,7 @@ pub fn semilog_chart(path: &Path, title: &str, y_label: &str, curves: &[Curve]) 
         .configure_mesh()
         .x_desc("frequency (Hz)")
         .y_desc(y_label)
-        .x_label_formatter(&|v| {
-            let s = format!("{v:.2}");
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        })
+        .x_label_formatter(&one_two_five)
         .draw()
         .map_err(plot_error(path))?;
     let mut k = 0;

@@ -175,6 +175,8 @@ pub struct Calibration {
     pub swapped: bool,
     /// Stage-1 cost ½‖r‖² of each assignment tried: (swapped?, cost).
     pub assignments_tried: Vec<(bool, f64)>,
+    /// Final ½‖r‖² of stage 1 (occupant) and stage 2 (cushion).
+    pub costs: (f64, f64),
     /// The fitted scales (relative to the start, after the swap if any).
     pub scales: Scales,
     /// The fitted model.
@@ -257,7 +259,7 @@ pub fn calibrate(start: &ModelConfig, swap: SwapChoice, from: Start) -> Calibrat
             }
         }
     }
-    let (_, swapped, x_occ) = best.expect("at least one assignment");
+    let (cost1, swapped, x_occ) = best.expect("at least one assignment");
     let base = if swapped {
         swap_k15_k159(start)
     } else {
@@ -286,12 +288,14 @@ pub fn calibrate(start: &ModelConfig, swap: SwapChoice, from: Start) -> Calibrat
             best_seat = Some(run);
         }
     }
-    let x_seat = best_seat.expect("one seat run").x;
+    let seat_run = best_seat.expect("one seat run");
+    let (cost2, x_seat) = (seat_run.cost, seat_run.x);
     let scales = scales_of(&x_occ, &x_seat);
     Calibration {
         start: start.clone(),
         swapped,
         assignments_tried: tried,
+        costs: (cost1, cost2),
         fitted: apply(&base, &scales),
         scales,
         evaluations,

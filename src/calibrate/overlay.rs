@@ -208,13 +208,14 @@ pub fn overlay_text(cal: &Calibration, ctx: &OverlayContext) -> String {
             };
             let _ = writeln!(
                 w,
-                "  {:<14} # {letter}{}: {} {unit}{exchanged} × {:.4} (group {}) = {:.1} {unit}",
+                "  {:<14} # {letter}{}: {} {unit}{exchanged} × {:.4} (group {}) = {:.1} {unit}; stage-1 residual ½‖r‖² = {:.5}",
                 format!("{},", num(vals[i])),
                 SEGMENT_LINKS[i],
                 from[i],
                 s,
                 g.name(),
-                vals[i]
+                vals[i],
+                cal.costs.0
             );
         }
         let _ = writeln!(w, "]");
@@ -224,7 +225,7 @@ pub fn overlay_text(cal: &Calibration, ctx: &OverlayContext) -> String {
     let (ks, cs) = cal.scales.of(Group::Torso);
     let _ = writeln!(
         w,
-        "k159 = {:<14} # N/m, torso–thoracic spine: {}{} × {:.4} (group torso)",
+        "k159 = {:<14} # N/m, torso–thoracic spine: {}{} × {:.4} (group torso) = {:.1} N/m; stage-1 residual ½‖r‖² = {:.5}",
         num(m.k159),
         start.k159,
         if cal.swapped {
@@ -232,22 +233,28 @@ pub fn overlay_text(cal: &Calibration, ctx: &OverlayContext) -> String {
         } else {
             ""
         },
-        ks
+        ks,
+        m.k159,
+        cal.costs.0
     );
     let _ = writeln!(
         w,
-        "b159 = {:<14} # N·s/m, torso–thoracic spine: {} × {:.4} (group torso)",
+        "b159 = {:<14} # N·s/m, torso–thoracic spine: {} × {:.4} (group torso) = {:.1} N·s/m; stage-1 residual ½‖r‖² = {:.5}",
         num(m.b159),
         start.b159,
-        cs
+        cs,
+        m.b159,
+        cal.costs.0
     );
     let (ks, cs) = cal.scales.of(Group::Cushion);
     let _ = writeln!(
         w,
-        "k_seat = {:<12} # N/m, seat cushion k6: {} × {:.4} (stage 2, floor-to-seat peak {})",
+        "k_seat = {:<12} # N/m, seat cushion k6: {} × {:.4} = {:.1} N/m; stage-2 residual ½‖r‖² = {:.5}, floor-to-seat peak {}",
         num(m.k_seat),
         start.k_seat,
         ks,
+        m.k_seat,
+        cal.costs.1,
         ctx.summary
             .floor_to_seat_peak
             .map_or("none".into(), |p| format!(
@@ -257,10 +264,12 @@ pub fn overlay_text(cal: &Calibration, ctx: &OverlayContext) -> String {
     );
     let _ = writeln!(
         w,
-        "b_seat = {:<12} # N·s/m, seat cushion b6: {} × {:.4} (stage 2)",
+        "b_seat = {:<12} # N·s/m, seat cushion b6: {} × {:.4} = {:.1} N·s/m; stage-2 residual ½‖r‖² = {:.5}",
         num(m.b_seat),
         start.b_seat,
-        cs
+        cs,
+        m.b_seat,
+        cal.costs.1
     );
     if let Some(dt) = ctx.new_dt_s {
         let _ = writeln!(w, "\n[simulation]");
