@@ -7,13 +7,13 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use crate::sweep::output::Derived;
-use crate::sweep::number::fmt;
-use crate::sweep::table::Record;
 use crate::error::Result;
 use crate::plot_style::{colour, draw_legend, plot_error};
 use crate::sim::metric_names;
 use crate::stats;
+use crate::sweep::number::fmt;
+use crate::sweep::output::Derived;
+use crate::sweep::table::Record;
 
 macro_rules! w {
     ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };

@@ -9,6 +9,7 @@ pub mod grid_report;
 pub mod iri_report;
 pub mod markdown;
 pub mod paper;
+pub mod paper_hours;
 pub mod plots;
 pub mod stability;
 pub mod write;

@@ -23,6 +23,9 @@ pub fn load(path: &Path, instances: Option<u64>) -> Result<(Config, SweepConfig)
     if let Some(n) = instances {
         sw.instances = Some(n);
     }
+    if let Some(c) = &sw.report.compare_with {
+        sw.report.compare_with_dir = Some(path.parent().unwrap_or(Path::new(".")).join(c));
+    }
     super::validate::validate_sweep(&cfg, &sw).map_err(|e| match e {
         Error::InvalidParameter { key, message } => Error::Config {
             file: path.to_path_buf(),
