@@ -8,7 +8,11 @@ use std::path::PathBuf;
 pub enum Error {
     /// A configuration file could not be parsed or holds an invalid value.
     /// `key` is the dotted path of the offending key, `line` its 1-based line when known.
-    #[error("{file}: {}{key}: {message}", line.map(|l| format!("line {l}: ")).unwrap_or_default())]
+    #[error(
+        "{file}: {}{}{message}",
+        line.map(|l| format!("line {l}: ")).unwrap_or_default(),
+        if key.is_empty() { String::new() } else { format!("{key}: ") }
+    )]
     Config {
         file: PathBuf,
         key: String,

@@ -118,7 +118,9 @@ fn simulate_writes_histories_and_prints_rms() {
     assert!(pelvis > 1e-3 && pelvis < 1.0, "pelvis rms {pelvis}");
     let csv = std::fs::read_to_string(dir.path().join("history.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 20_000 / 40 + 1);
-    assert!(csv.starts_with("t,road_1,road_2,road_3,road_4,acc_body_bounce"));
+    assert!(
+        csv.starts_with("t,road_1 [m],road_2 [m],road_3 [m],road_4 [m],acc_body_bounce [m/s^2]")
+    );
     for plot in ["accelerations.svg", "road.svg"] {
         let svg = std::fs::read_to_string(dir.path().join(plot)).unwrap();
         assert!(

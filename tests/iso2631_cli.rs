@@ -41,6 +41,7 @@ fn args(file: std::path::PathBuf) -> Iso2631Args {
         json: true,
         start: 0.0,
         limits: None,
+        columns: Vec::new(),
     }
 }
 

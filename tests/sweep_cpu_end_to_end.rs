@@ -30,11 +30,7 @@ fn tiny_cpu_sweep_is_reproducible_and_complete() {
     let t = tempfile::tempdir().unwrap();
     // 1.5 s: the metrics window opens after the 0.5 s ramp and the axle delay.
     let cfg = t.path().join("tiny.toml");
-    std::fs::write(
-        &cfg,
-        config_text(TINY).replace("duration_s = 0.5", "duration_s = 1.5"),
-    )
-    .unwrap();
+    std::fs::write(&cfg, config_text(TINY)).unwrap();
     let mut args = run_args(&cfg, &t.path().join("a"));
     args.backend = run_cmd::BackendArg::Cpu;
     run_cmd::run(&args).unwrap();

@@ -128,11 +128,11 @@ impl Backend for Fake {
 }
 
 /// The paper's model, road and simulation (configs/paper.toml) with a short duration
-/// (the fake does not integrate, but the scenario is still compiled and checked) and
-/// the given `[sweep]` text appended.
+/// (the fake does not integrate, but the scenario is still compiled and checked: 1.5 s
+/// leaves an evaluation window down to 5 m/s) and the given `[sweep]` text appended.
 pub fn config_text(sweep: &str) -> String {
     let base =
-        include_str!("../configs/paper.toml").replace("duration_s = 5.0", "duration_s = 0.5");
+        include_str!("../configs/paper.toml").replace("duration_s = 5.0", "duration_s = 1.5");
     format!("{base}\n{sweep}\n")
 }
 

@@ -223,23 +223,25 @@ pub fn write_all(res: &FreqResults, fm: &FreqModel, dir: &Path) -> Result<Vec<Pa
     let psd_of = |i: usize| res.psd.iter().map(|p| p[i]).collect::<Vec<_>>();
     let head = DOF_PELVIS + 4;
     let path = dir.join("response_psd.svg");
-    loglog_chart(
-        &path,
-        &format!(
-            "Acceleration PSD, road C = {:.3e} m³ at {speed} m/s (random part)",
-            fm.road.c
-        ),
-        "frequency (Hz)",
-        "PSD ((m/s²)²/Hz)",
-        &[
-            curve("body bounce", psd_of(DOF_BOUNCE)),
-            curve("seat attachment", psd_of(OUT_SEAT_ATTACHMENT)),
-            curve("seat", psd_of(DOF_SEAT)),
-            curve("pelvis", psd_of(DOF_PELVIS)),
-            curve("head", psd_of(head)),
-            curve("torso", psd_of(DOF_PELVIS + 8)),
-        ],
-    )?;
+    crate::sweep::fsio::write_atomic_with(&path, |tmp| {
+        loglog_chart(
+            tmp,
+            &format!(
+                "Acceleration PSD, road C = {:.3e} m³ at {speed} m/s (random part)",
+                fm.road.c
+            ),
+            "frequency (Hz)",
+            "PSD ((m/s²)²/Hz)",
+            &[
+                curve("body bounce", psd_of(DOF_BOUNCE)),
+                curve("seat attachment", psd_of(OUT_SEAT_ATTACHMENT)),
+                curve("seat", psd_of(DOF_SEAT)),
+                curve("pelvis", psd_of(DOF_PELVIS)),
+                curve("head", psd_of(head)),
+                curve("torso", psd_of(DOF_PELVIS + 8)),
+            ],
+        )
+    })?;
     written.push(path);
 
     let tr = |name: &str| {
@@ -250,20 +252,22 @@ pub fn write_all(res: &FreqResults, fm: &FreqModel, dir: &Path) -> Result<Vec<Pa
             .unwrap_or_default()
     };
     let path = dir.join("transmissibility.svg");
-    loglog_chart(
-        &path,
-        "Acceleration transmissibility",
-        "frequency (Hz)",
-        "|a_out / a_in| (-)",
-        &[
-            curve("seat → head", tr("seat_to_head")),
-            curve("seat → pelvis", tr("seat_to_pelvis")),
-            curve("seat → torso", tr("seat_to_torso")),
-            curve("seat → lower arm", tr("seat_to_lower_arm")),
-            curve("seat attachment → seat", tr("seat_attachment_to_seat")),
-            curve("body bounce → seat", tr("body_bounce_to_seat")),
-        ],
-    )?;
+    crate::sweep::fsio::write_atomic_with(&path, |tmp| {
+        loglog_chart(
+            tmp,
+            "Acceleration transmissibility",
+            "frequency (Hz)",
+            "|a_out / a_in| (-)",
+            &[
+                curve("seat → head", tr("seat_to_head")),
+                curve("seat → pelvis", tr("seat_to_pelvis")),
+                curve("seat → torso", tr("seat_to_torso")),
+                curve("seat → lower arm", tr("seat_to_lower_arm")),
+                curve("seat attachment → seat", tr("seat_attachment_to_seat")),
+                curve("body bounce → seat", tr("body_bounce_to_seat")),
+            ],
+        )
+    })?;
     written.push(path);
 
     let centres: Vec<f64> = (0..BAND_LABELS.len()).map(|n| band_edges(n).0).collect();
@@ -276,18 +280,20 @@ pub fn write_all(res: &FreqResults, fm: &FreqModel, dir: &Path) -> Result<Vec<Pa
             .collect(),
     };
     let path = dir.join("third_octave_rms.svg");
-    loglog_chart(
-        &path,
-        &format!("1/3-octave band rms acceleration at {speed} m/s (frequency domain)"),
-        "band centre frequency (Hz)",
-        "band rms (m/s²)",
-        &[
-            band_curve("body bounce", DOF_BOUNCE),
-            band_curve("seat", DOF_SEAT),
-            band_curve("pelvis", DOF_PELVIS),
-            band_curve("head", head),
-        ],
-    )?;
+    crate::sweep::fsio::write_atomic_with(&path, |tmp| {
+        loglog_chart(
+            tmp,
+            &format!("1/3-octave band rms acceleration at {speed} m/s (frequency domain)"),
+            "band centre frequency (Hz)",
+            "band rms (m/s²)",
+            &[
+                band_curve("body bounce", DOF_BOUNCE),
+                band_curve("seat", DOF_SEAT),
+                band_curve("pelvis", DOF_PELVIS),
+                band_curve("head", head),
+            ],
+        )
+    })?;
     written.push(path);
     Ok(written)
 }

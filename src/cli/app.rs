@@ -64,6 +64,7 @@ pub enum Command {
 
 /// Parses the command line and runs it; returns the process exit code.
 pub fn main_entry() -> std::process::ExitCode {
+    super::exit::install_print_panic_hook();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Modes(a) => modes_cmd::run(a),
@@ -76,11 +77,5 @@ pub fn main_entry() -> std::process::ExitCode {
         Command::Merge(a) => merge_cmd::run(a),
         Command::Iso2631(a) => iso2631_cmd::run(a),
     };
-    match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            std::process::ExitCode::from(2)
-        }
-    }
+    super::exit::exit_code(result)
 }

@@ -16,13 +16,13 @@ pub struct BenchArgs {
     /// Configuration file (TOML), e.g. configs/paper.toml.
     pub config: PathBuf,
     /// Number of instances (half passive, half sliding-mode).
-    #[arg(long, default_value_t = 256)]
+    #[arg(long, default_value_t = 256, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..))]
     pub instances: usize,
     /// Machine-readable output.
     #[arg(long)]
     pub json: bool,
     /// RK4 steps per instance (default: the config's duration / dt).
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub steps: Option<u64>,
 }
 

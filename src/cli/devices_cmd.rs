@@ -35,15 +35,13 @@ pub fn run(args: &DevicesArgs) -> anyhow::Result<()> {
         })
         .collect();
     if args.json {
-        println!(
+        crate::outln!(
             "{}",
             serde_json::to_string_pretty(&serde_json::json!({ "adapters": rows }))?
-        );
-    } else if rows.is_empty() {
-        println!("{NO_ADAPTER_HINT}");
+        )?;
     } else {
         for (i, r) in rows.iter().enumerate() {
-            println!(
+            crate::outln!(
                 "{i}: {}{}\n   storage binding ≤ {} MiB, buffer ≤ {} MiB, timestamps {}, f64 {}",
                 r["summary"].as_str().unwrap_or(""),
                 if i == 0 { "  [preferred]" } else { "" },
@@ -51,8 +49,12 @@ pub fn run(args: &DevicesArgs) -> anyhow::Result<()> {
                 r["max_buffer_size"].as_u64().unwrap_or(0) >> 20,
                 r["timestamp_query"],
                 r["shader_f64"],
-            );
+            )?;
         }
+    }
+    if rows.is_empty() {
+        // Scripts and CI ask `devices` whether a GPU is there: say no by the exit code too.
+        return Err(super::exit::CheckFailed(NO_ADAPTER_HINT.to_string()).into());
     }
     Ok(())
 }

@@ -16,8 +16,12 @@ pub struct FreqArgs {
     /// Configuration file (TOML).
     pub config: PathBuf,
     /// Output folder for transmissibility.csv, response_psd.csv, rms.csv and the SVG charts.
+    /// Created if missing; a folder holding anything but an earlier `freq`'s output is refused.
     #[arg(long, default_value = "results/freq")]
     pub out: PathBuf,
+    /// Overwrite the files of a folder that `freq` did not write (refused otherwise).
+    #[arg(long)]
+    pub force: bool,
     /// Lowest frequency of the tables and charts, Hz.
     #[arg(long, default_value_t = 0.1)]
     pub fmin: f64,
@@ -68,24 +72,33 @@ pub fn run(args: &FreqArgs) -> anyhow::Result<()> {
         points: args.points,
     };
     let res = compute(&fm, &setup);
+    crate::sweep::fsio::claim_output_dir(&args.out, "freq", args.force)?;
     let files = write_all(&res, &fm, &args.out)?;
-    println!(
+    crate::outln!(
         "road C = {:.4e} m³, q = {}, {:?} tracks, V = {speed} m/s",
-        fm.road.c, fm.road.q, fm.road.tracks
-    );
-    println!(
+        fm.road.c,
+        fm.road.q,
+        fm.road.tracks
+    )?;
+    crate::outln!(
         "{:<16} {:>12} {:>12} {:>10}",
-        "output", "rms (cont.)", "rms (disc.)", "unit"
-    );
+        "output",
+        "rms (cont.)",
+        "rms (disc.)",
+        "unit"
+    )?;
     for i in [0, DOF_SEAT, DOF_PELVIS, DOF_PELVIS + 4, DOF_PELVIS + 8] {
         let r = &res.rms[i];
-        println!(
+        crate::outln!(
             "{:<16} {:>12.4e} {:>12.4e} {:>10}",
-            r.output, r.rms_continuous, r.rms_discrete, r.unit
-        );
+            r.output,
+            r.rms_continuous,
+            r.rms_discrete,
+            r.unit
+        )?;
     }
     for f in files {
-        println!("wrote {}", f.display());
+        crate::outln!("wrote {}", f.display())?;
     }
     Ok(())
 }

@@ -3,7 +3,7 @@
 //! with `--json` one JSON object.
 
 use crate::iso2631::assess::{comfort_label, fdp_allowed_exposure, FdpCriterion, FdpRange};
-use crate::iso2631::csv_eval::{evaluate_csv, CsvEvaluation};
+use crate::iso2631::csv_eval::{evaluate_csv_columns, CsvEvaluation};
 use crate::iso2631::{
     health_zone, health_zone_vdv, motion_sickness_percent, AssessmentLimits, BasicMethodValidity,
     HealthZone, Weighting, BAND_LABELS, NUM_BANDS,
@@ -39,15 +39,22 @@ pub struct Iso2631Args {
     /// values of shared/spec/iso2631.md).
     #[arg(long)]
     pub limits: Option<PathBuf>,
+    /// Evaluate only these columns (comma-separated header names, e.g. `seat,head`).
+    /// Default: every column in m/s² — a header without a unit counts as one; a column whose
+    /// header gives another unit (`tyre_force_1 [N]`, as `simulate` writes) is skipped.
+    #[arg(long, value_delimiter = ',')]
+    pub columns: Vec<String>,
 }
 
 /// Parses "8h", "30min", "90s", "1.5 h" into seconds (positive, finite).
 pub fn parse_duration_s(text: &str) -> Result<f64, String> {
     let t = text.trim();
-    let split = t
-        .find(|c: char| c.is_ascii_alphabetic())
-        .ok_or_else(|| format!("`{text}`: give a unit, h, min or s (e.g. 8h)"))?;
-    let (num, unit) = t.split_at(split);
+    // The unit is the trailing letters, so that an exponent (`1e3h`) stays in the number.
+    let num = t.trim_end_matches(|c: char| c.is_ascii_alphabetic());
+    if num.len() == t.len() {
+        return Err(format!("`{text}`: give a unit, h, min or s (e.g. 8h)"));
+    }
+    let (num, unit) = t.split_at(num.len());
     let value: f64 = num
         .trim()
         .parse()
@@ -128,21 +135,29 @@ pub struct ChannelReport {
 pub struct Iso2631Report {
     pub file: PathBuf,
     pub channels: Vec<ChannelReport>,
+    /// Sampling rate used, Hz (least-squares fit of `t` over the whole file).
     pub sample_rate_hz: f64,
     /// Evaluated duration, s.
     pub duration_s: f64,
     /// Daily exposure used for the assessments, h.
     pub exposure_h: f64,
+    /// Columns not evaluated, each as `name (why)`: a unit other than m/s², or not asked for.
+    pub skipped_columns: Vec<String>,
 }
 
 /// Runs the command: evaluates, then prints the tables or the JSON to stdout.
 pub fn run(args: &Iso2631Args) -> anyhow::Result<()> {
     let report = evaluate(args)?;
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+    let text = if args.json {
+        serde_json::to_string_pretty(&report)? + "\n"
     } else {
-        print!("{}", render_text(&report));
-    }
+        render_text(&report)
+    };
+    // A failed write is an error, not a panic; the boundary ends a closed pipe quietly.
+    let mut out = std::io::stdout().lock();
+    std::io::Write::write_all(&mut out, text.as_bytes())
+        .and_then(|()| std::io::Write::flush(&mut out))
+        .context("writing to standard output")?;
     Ok(())
 }
 
@@ -157,7 +172,7 @@ pub fn evaluate(args: &Iso2631Args) -> anyhow::Result<Iso2631Report> {
         }
         None => AssessmentLimits::default(),
     };
-    let eval = evaluate_csv(&args.file, args.weighting, args.start)?;
+    let eval = evaluate_csv_columns(&args.file, args.weighting, args.start, &args.columns)?;
     Ok(assess(&args.file, &eval, args.exposure, &limits))
 }
 
@@ -219,6 +234,11 @@ pub fn assess(
         sample_rate_hz: eval.sample_rate_hz,
         duration_s,
         exposure_h,
+        skipped_columns: eval
+            .skipped
+            .iter()
+            .map(|c| format!("{} ({})", c.name, c.reason))
+            .collect(),
     }
 }
 
@@ -235,12 +255,15 @@ pub fn render_text(r: &Iso2631Report) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{}: {} Hz, {:.3} s evaluated, daily exposure {} h",
+        "{}: {:.6} Hz (fitted over the whole file), {:.3} s evaluated, daily exposure {} h",
         r.file.display(),
         r.sample_rate_hz,
         r.duration_s,
         r.exposure_h
     );
+    if !r.skipped_columns.is_empty() {
+        let _ = writeln!(s, "not evaluated: {}", r.skipped_columns.join(", "));
+    }
     let _ = writeln!(
         s,
         "{:<16} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6} {:>9} {:>7} {:>7} {:>8}  comfort",

@@ -4,6 +4,7 @@ pub mod app;
 pub mod bench_cmd;
 pub mod common;
 pub mod devices_cmd;
+pub mod exit;
 pub mod freq_cmd;
 pub mod iso2631_cmd;
 pub mod merge_cmd;

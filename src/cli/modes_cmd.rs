@@ -47,12 +47,12 @@ pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
     }
     let report = modal_report(&scn.model, &ctrl);
     if args.json {
-        println!(
+        crate::outln!(
             "{}",
             serde_json::to_string_pretty(&report).context("serialising the report")?
-        );
+        )?;
     } else {
-        print!("{}", report.to_text());
+        crate::out!("{}", report.to_text())?;
     }
     // Loudly, and on stderr too, so that a JSON consumer's terminal still shows it.
     for e in &report.unstable {

@@ -21,7 +21,7 @@ pub struct RunArgs {
     pub backend: BackendArg,
     /// Override sweep.instances (sample points, each run once per scenario; for a Saltelli
     /// design the base size n; for a grid a multiple of the number of cells).
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub instances: Option<u64>,
     /// Run only shard K of N: the instances i with i mod N = K − 1 (merge with `ridesweep merge`).
     #[arg(long, default_value = "1/1")]

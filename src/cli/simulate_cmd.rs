@@ -21,9 +21,13 @@ pub struct SimulateArgs {
     /// Road seed (rs-hash32 seed of the road's random phases).
     #[arg(long, default_value_t = 1)]
     pub seed: u32,
-    /// Output folder: `history.csv` is written there.
+    /// Output folder: `history.csv` and two SVG plots are written there. Created if missing;
+    /// a folder holding anything but an earlier `simulate`'s output is refused.
     #[arg(long, default_value = "results/simulate")]
     pub out: PathBuf,
+    /// Overwrite the files of a folder that `simulate` did not write (refused otherwise).
+    #[arg(long)]
+    pub force: bool,
     /// Controller: as in the config, or override it.
     #[arg(long, value_enum, default_value_t = ControllerChoice::Config)]
     pub controller: ControllerChoice,
@@ -39,18 +43,30 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let mut p = scn.base_instance(args.seed)?;
     args.controller.apply(&mut p.control);
     scn.check_step(&p.control)?;
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))?;
+    scn.check_window(p.speed)?;
+    if let Some(w) = scn.short_window_warning(p.speed) {
+        eprintln!("{w}");
+    }
+    crate::sweep::fsio::claim_output_dir(&args.out, "simulate", args.force)?;
     let path = args.out.join("history.csv");
     let tmp = args.out.join(".history.csv.partial");
     let file =
         std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
     let mut w = std::io::BufWriter::new(file);
+    // Every column but `t` (s) names its unit, so that `ridesweep iso2631` evaluates the
+    // accelerations in m/s² and leaves the rest (m, N, rad/s²) alone.
     let mut header = vec!["t".to_string()];
-    header.extend((1..=4).map(|c| format!("road_{c}")));
-    header.extend(DOF_NAMES.iter().map(|n| format!("acc_{n}")));
-    for q in ["travel", "tyre_force", "actuator_force"] {
-        header.extend((1..=4).map(|c| format!("{q}_{c}")));
+    header.extend((1..=4).map(|c| format!("road_{c} [m]")));
+    header.extend(DOF_NAMES.iter().enumerate().map(|(d, n)| {
+        let unit = if d == 1 || d == 2 { "rad/s^2" } else { "m/s^2" };
+        format!("acc_{n} [{unit}]")
+    }));
+    for (q, unit) in [
+        ("travel", "m"),
+        ("tyre_force", "N"),
+        ("actuator_force", "N"),
+    ] {
+        header.extend((1..=4).map(|c| format!("{q}_{c} [{unit}]")));
     }
     writeln!(w, "{}", header.join(","))?;
 
@@ -115,33 +131,37 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         .zip(acc_series)
         .map(|(&(name, _), points)| Series { name, points })
         .collect();
-    line_chart(
-        &acc_plot,
-        &format!("Vertical accelerations, road seed {}", p.road_seed),
-        "t (s)",
-        "acceleration (m/s²)",
-        &series,
-    )?;
+    crate::sweep::fsio::write_atomic_with(&acc_plot, |tmp| {
+        line_chart(
+            tmp,
+            &format!("Vertical accelerations, road seed {}", p.road_seed),
+            "t (s)",
+            "acceleration (m/s²)",
+            &series,
+        )
+    })?;
     let road_plot = args.out.join("road.svg");
     let [front, rear]: [Vec<(f64, f64)>; 2] = road_series.try_into().expect("two tracks");
-    line_chart(
-        &road_plot,
-        "Road under the driver-side wheels",
-        "t (s)",
-        "height (mm)",
-        &[
-            Series {
-                name: "front (corner 1)",
-                points: front,
-            },
-            Series {
-                name: "rear (corner 3)",
-                points: rear,
-            },
-        ],
-    )?;
+    crate::sweep::fsio::write_atomic_with(&road_plot, |tmp| {
+        line_chart(
+            tmp,
+            "Road under the driver-side wheels",
+            "t (s)",
+            "height (mm)",
+            &[
+                Series {
+                    name: "front (corner 1)",
+                    points: front,
+                },
+                Series {
+                    name: "rear (corner 3)",
+                    points: rear,
+                },
+            ],
+        )
+    })?;
 
-    println!(
+    crate::outln!(
         "{} — road seed {}, C = {:.4e} m³, V = {} m/s, {} controller, {} steps of {} s",
         args.config.display(),
         p.road_seed,
@@ -154,28 +174,28 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         },
         scn.steps,
         scn.dt
-    );
-    println!("rms over t ≥ {t0:.3} s ({n} samples):");
+    )?;
+    crate::outln!("rms over t ≥ {t0:.3} s ({n} samples):")?;
     for (name, dof) in CHANNELS {
-        println!(
+        crate::outln!(
             "  {name:<16} {:>12.5} m/s²",
             (sum_sq[dof] / n.max(1) as f64).sqrt()
-        );
+        )?;
     }
     for (d, name) in DOF_NAMES.iter().enumerate() {
         if !CHANNELS.iter().any(|(_, c)| *c == d) {
             let unit = if d == 1 || d == 2 { "rad/s²" } else { "m/s²" };
-            println!(
+            crate::outln!(
                 "  {name:<16} {:>12.5} {unit}",
                 (sum_sq[d] / n.max(1) as f64).sqrt()
-            );
+            )?;
         }
     }
-    println!(
+    crate::outln!(
         "time histories: {}; plots: {}, {}",
         path.display(),
         acc_plot.display(),
         road_plot.display()
-    );
+    )?;
     Ok(())
 }

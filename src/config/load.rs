@@ -46,34 +46,65 @@ pub fn key_line(text: &str, dotted: &str) -> Option<usize> {
     None
 }
 
+/// The dotted key a TOML error at byte offset `pos` of `text` concerns: the `key = …` of
+/// its line (or of the assignment a multi-line value continues), in the `[section]` in
+/// force there; a field named in the message (`missing field `x``) is appended.
+fn key_at(text: &str, pos: usize, message: &str) -> String {
+    let pos = pos.min(text.len());
+    let section = section_at(text, pos);
+    let join = |k: &str| match (section.is_empty(), k.is_empty()) {
+        (true, _) => k.to_string(),
+        (false, true) => section.clone(),
+        (false, false) => format!("{section}.{k}"),
+    };
+    let missing = message
+        .strip_prefix("missing field `")
+        .and_then(|m| m.split('`').next());
+    if let Some(field) = missing {
+        return join(field);
+    }
+    // The nearest line at or before `pos` that assigns a key (not a section header).
+    let upto = &text[..text[pos..].find('\n').map_or(text.len(), |i| pos + i)];
+    for line in upto.lines().rev() {
+        let t = line.trim();
+        if t.starts_with('[') && t.ends_with(']') {
+            break;
+        }
+        if let Some((k, _)) = t.split_once('=') {
+            let k = k.trim().trim_matches('"');
+            if !k.is_empty() && !k.contains(['[', ',', '{', '"']) {
+                return join(k);
+            }
+        }
+    }
+    section
+}
+
 /// Maps a TOML error with a span in `text` to an [`Error::Config`] naming key and line.
 fn toml_error(text: &str, file: &Path, e: toml::de::Error) -> Error {
+    let message = e.message().trim().to_string();
+    if text.trim().is_empty() {
+        return Error::Config {
+            file: file.to_path_buf(),
+            key: String::new(),
+            line: None,
+            message: "the file is empty: a config needs the sections [model], [road], \
+                      [controller] and [simulation], or a `base = \"…\"` to build on"
+                .into(),
+        };
+    }
     let (line, key) = match e.span() {
-        Some(span) => {
-            let section = section_at(text, span.start);
-            let token = text[span.clone()].trim().trim_matches('"').to_string();
-            let token = token
-                .split(['=', '\n'])
-                .next()
-                .unwrap_or("")
-                .trim()
-                .to_string();
-            let key = if section.is_empty() {
-                token
-            } else if token.is_empty() || token.starts_with('[') {
-                section
-            } else {
-                format!("{section}.{token}")
-            };
-            (Some(line_of(text, span.start)), key)
-        }
+        Some(span) => (
+            Some(line_of(text, span.start)),
+            key_at(text, span.start, &message),
+        ),
         None => (None, String::new()),
     };
     Error::Config {
         file: file.to_path_buf(),
         key,
         line,
-        message: e.message().trim().to_string(),
+        message,
     }
 }
 
@@ -100,15 +131,34 @@ fn config_sources(text: &str, file: &Path) -> Result<Vec<(PathBuf, String, toml:
         };
         sources.push((path.clone(), text, table));
         let Some(base) = base else { break };
-        if sources.len() > MAX_BASE_DEPTH {
+        let next = path.parent().unwrap_or(Path::new(".")).join(&base);
+        let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
+            (Ok(x), Ok(y)) => x == y,
+            _ => a == b,
+        };
+        if let Some(k) = sources.iter().position(|(p, _, _)| same(p, &next)) {
+            let chain: Vec<String> = sources[k..]
+                .iter()
+                .map(|(p, _, _)| p.display().to_string())
+                .chain([next.display().to_string()])
+                .collect();
             return Err(Error::Config {
-                file: path,
+                file: path.clone(),
                 key: "base".into(),
-                line: None,
-                message: format!("more than {MAX_BASE_DEPTH} nested `base` files (a cycle?)"),
+                line: key_line(&sources.last().unwrap().1, "base"),
+                message: format!("the `base` files form a cycle: {}", chain.join(" → ")),
             });
         }
-        let next = path.parent().unwrap_or(Path::new(".")).join(&base);
+        if sources.len() > MAX_BASE_DEPTH {
+            return Err(Error::Config {
+                file: path.clone(),
+                key: "base".into(),
+                line: key_line(&sources.last().unwrap().1, "base"),
+                message: format!(
+                    "more than {MAX_BASE_DEPTH} nested `base` files: flatten the chain"
+                ),
+            });
+        }
         text = std::fs::read_to_string(&next).map_err(|e| Error::Config {
             file: path.clone(),
             key: "base".into(),
@@ -127,6 +177,26 @@ fn merge_tables(under: &mut toml::Table, over: toml::Table) {
             (Some(toml::Value::Table(u)), toml::Value::Table(o)) => merge_tables(u, o),
             (_, v) => {
                 under.insert(k, v);
+            }
+        }
+    }
+}
+
+/// Keys that say the same thing in two ways (the road's unevenness as `c` or as an ISO
+/// 8608 `class`): a file that gives one replaces the other of the file it builds on.
+const ALTERNATIVES: [(&str, &str, &str); 1] = [("road", "c", "class")];
+
+/// Removes from `merged` (the bases so far) the alternatives of the keys `over` sets.
+fn drop_replaced_alternatives(merged: &mut toml::Table, over: &toml::Table) {
+    for (section, a, b) in ALTERNATIVES {
+        let (Some(toml::Value::Table(o)), Some(toml::Value::Table(m))) =
+            (over.get(section), merged.get_mut(section))
+        else {
+            continue;
+        };
+        for (set, other) in [(a, b), (b, a)] {
+            if o.contains_key(set) && !o.contains_key(other) {
+                m.remove(other);
             }
         }
     }
@@ -166,21 +236,28 @@ pub fn parse_config(text: &str, file: &Path) -> Result<Config> {
         for (_, _, table) in sources.iter().rev() {
             let mut table = table.clone();
             table.remove("base");
+            drop_replaced_alternatives(&mut merged, &table);
             merge_tables(&mut merged, table);
         }
-        toml::Value::Table(merged)
-            .try_into()
-            .map_err(|e: toml::de::Error| {
-                let message = e.message().trim().to_string();
-                let token = message.split('`').nth(1).unwrap_or("").to_string();
-                let (path, line) = locate(&sources, &token);
-                Error::Config {
-                    file: path,
-                    key: token,
-                    line,
-                    message,
-                }
-            })?
+        // Parsed from its TOML text, not from the table, so that an error has a place
+        // (a span) from which its dotted key follows; the key then leads to the file and
+        // line that set it.
+        let merged_text = toml::to_string(&toml::Value::Table(merged))
+            .map_err(|e| Error::Other(format!("{}: {e}", file.display())))?;
+        toml::from_str(&merged_text).map_err(|e: toml::de::Error| {
+            let message = e.message().trim().to_string();
+            let key = match e.span() {
+                Some(span) => key_at(&merged_text, span.start, &message),
+                None => message.split('`').nth(1).unwrap_or("").to_string(),
+            };
+            let (path, line) = locate(&sources, &key);
+            Error::Config {
+                file: path,
+                key,
+                line,
+                message,
+            }
+        })?
     };
     validate(&cfg).map_err(|e| match e {
         Error::InvalidParameter { key, message } => {
@@ -366,8 +443,13 @@ pub fn validate(cfg: &Config) -> Result<()> {
     }
     if s.duration_s / s.dt_s > 1e9 {
         return Err(Error::param(
-            "simulation.dt_s",
-            "more than 1e9 steps: refused",
+            "simulation.duration_s",
+            format!(
+                "{} s at dt_s = {} s is {:.3e} steps, more than 1e9: refused",
+                s.duration_s,
+                s.dt_s,
+                s.duration_s / s.dt_s
+            ),
         ));
     }
     Ok(())

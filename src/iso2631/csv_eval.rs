@@ -10,13 +10,38 @@ use super::evaluator::{
 };
 use super::weighting::Weighting;
 use crate::{Error, Result};
-use std::io::Read;
+use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
 
-/// Allowed deviation of each time step from the first one, as a fraction of the step.
-/// Default 1 %: generous for times printed with a few significant digits, tight enough to
-/// reject a dropped sample (100 %) or a rate change.
+/// Allowed deviation of each time step from the sampling interval, as a fraction of it.
+/// The interval is the least-squares slope of `t` against the row index over the whole
+/// file, so rounded timestamps (256 Hz printed with 6 decimals, Unix-epoch seconds at
+/// 1 kHz) are judged against the true rate. Default 1 %: generous for rounding and clock
+/// jitter, tight enough to reject a dropped sample (100 %) or a rate change.
 pub const SAMPLING_TOLERANCE: f64 = 0.01;
+
+/// Units of a header's `[unit]` or `(unit)` that mark an acceleration column in m/s².
+const ACCELERATION_UNITS: [&str; 4] = ["m/s²", "m/s^2", "m/s2", "m s-2"];
+
+/// Splits a header cell `name [unit]` or `name (unit)` into its name and unit.
+pub fn split_header(cell: &str) -> (&str, Option<&str>) {
+    let c = cell.trim();
+    for (open, close) in [('[', ']'), ('(', ')')] {
+        if let (Some(i), true) = (c.rfind(open), c.ends_with(close)) {
+            return (c[..i].trim(), Some(c[i + 1..c.len() - 1].trim()));
+        }
+    }
+    (c, None)
+}
+
+/// A column left out of the evaluation, with why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SkippedColumn {
+    /// Column header.
+    pub name: String,
+    /// Why it was not evaluated (e.g. "unit N, not m/s²").
+    pub reason: String,
+}
 
 /// One channel's result.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,7 +55,7 @@ pub struct CsvChannel {
 /// The result of [`evaluate_csv`].
 #[derive(Clone, Debug)]
 pub struct CsvEvaluation {
-    /// Sampling rate from the first time step, Hz.
+    /// Sampling rate used, Hz: the least-squares fit of `t` against the row index.
     pub sample_rate_hz: f64,
     /// Time of the first row, s.
     pub t0_s: f64,
@@ -42,6 +67,8 @@ pub struct CsvEvaluation {
     pub design: EvaluatorDesign,
     /// Per channel, in column order.
     pub channels: Vec<CsvChannel>,
+    /// Columns that were not evaluated (not in m/s², or not asked for).
+    pub skipped: Vec<SkippedColumn>,
 }
 
 impl CsvEvaluation {
@@ -53,17 +80,67 @@ impl CsvEvaluation {
 
 /// Evaluates the CSV file at `path`. `start_s` is a time on the file's `t` axis: rows before
 /// it only settle the filters (a start before the first row means the whole record).
+/// Columns whose header gives a unit other than m/s² (`tyre_force_1 [N]`) are skipped.
 pub fn evaluate_csv(path: &Path, weighting: Weighting, start_s: f64) -> Result<CsvEvaluation> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    evaluate_csv_reader(std::io::BufReader::new(file), path, weighting, start_s)
+    evaluate_csv_columns(path, weighting, start_s, &[])
 }
 
-/// [`evaluate_csv`] on any reader; `path` only names the input in errors.
-pub fn evaluate_csv_reader<R: Read>(
-    reader: R,
+/// [`evaluate_csv`] of the named columns only (all acceleration columns when empty).
+pub fn evaluate_csv_columns(
     path: &Path,
     weighting: Weighting,
     start_s: f64,
+    columns: &[String],
+) -> Result<CsvEvaluation> {
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    evaluate_csv_reader(
+        std::io::BufReader::new(file),
+        path,
+        weighting,
+        start_s,
+        columns,
+    )
+}
+
+/// Least-squares line t = a + k·Δt through the rows' times (k the 0-based row index),
+/// accumulated in one pass with the times taken relative to the first row.
+#[derive(Default)]
+struct RateFit {
+    n: f64,
+    t_first: f64,
+    sum_u: f64,
+    sum_ku: f64,
+}
+
+impl RateFit {
+    fn push(&mut self, t: f64) {
+        if self.n == 0.0 {
+            self.t_first = t;
+        }
+        let u = t - self.t_first;
+        self.sum_u += u;
+        self.sum_ku += self.n * u;
+        self.n += 1.0;
+    }
+
+    /// (a, Δt) of the fitted line; Σ(k − k̄)² = n(n² − 1)/12 exactly.
+    fn line(&self) -> (f64, f64) {
+        let n = self.n;
+        let k_mean = (n - 1.0) / 2.0;
+        let sxx = n * (n * n - 1.0) / 12.0;
+        let dt = (self.sum_ku - k_mean * self.sum_u) / sxx;
+        (self.t_first + self.sum_u / n - dt * k_mean, dt)
+    }
+}
+
+/// [`evaluate_csv_columns`] on any seekable reader (read twice: once for the sampling
+/// rate, once for the evaluation); `path` only names the input in errors.
+pub fn evaluate_csv_reader<R: Read + Seek>(
+    mut reader: R,
+    path: &Path,
+    weighting: Weighting,
+    start_s: f64,
+    columns: &[String],
 ) -> Result<CsvEvaluation> {
     let err = |line: Option<u64>, message: String| Error::Input {
         file: PathBuf::from(path),
@@ -87,147 +164,284 @@ pub fn evaluate_csv_reader<R: Read>(
     if !start_s.is_finite() {
         return Err(err(None, format!("start time {start_s} s is not finite")));
     }
-    let mut rdr = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(reader);
+    let builder = || {
+        let mut b = csv::ReaderBuilder::new();
+        b.trim(csv::Trim::All);
+        b
+    };
+    let mut rdr = builder().from_reader(&mut reader);
     let headers = rdr.headers().map_err(csv_err)?.clone();
     if headers.iter().all(|h| h.is_empty()) {
         return Err(err(Some(1), "empty file: no header row".into()));
     }
-    let t_col = headers.iter().position(|h| h == "t").ok_or_else(|| {
-        err(
+    if headers.len() == 1 && headers[0].contains(';') {
+        return Err(err(
             Some(1),
             format!(
-                "no `t` column (header: {})",
-                headers.iter().collect::<Vec<_>>().join(",")
+                "one column `{}`: the file seems to be separated by semicolons; ridesweep \
+                 reads comma-separated files (a header like `t,seat`, `.` as the decimal point)",
+                &headers[0]
             ),
-        )
-    })?;
-    let names: Vec<String> = headers
+        ));
+    }
+    // Names must be unique and non-empty, or the results could not be told apart.
+    for (i, h) in headers.iter().enumerate() {
+        if split_header(h).0.is_empty() {
+            return Err(err(Some(1), format!("column {} has no name", i + 1)));
+        }
+        if let Some(j) = headers.iter().take(i).position(|g| g == h) {
+            return Err(err(
+                Some(1),
+                format!(
+                    "column `{h}` appears twice (columns {} and {})",
+                    j + 1,
+                    i + 1
+                ),
+            ));
+        }
+    }
+    let t_col = headers
         .iter()
-        .enumerate()
-        .filter(|(i, _)| *i != t_col)
-        .map(|(_, h)| h.to_string())
-        .collect();
+        .position(|h| split_header(h).0 == "t")
+        .ok_or_else(|| {
+            err(
+                Some(1),
+                format!(
+                    "no `t` column (header: {})",
+                    headers.iter().collect::<Vec<_>>().join(",")
+                ),
+            )
+        })?;
+    if let Some(u) = split_header(&headers[t_col]).1 {
+        if u != "s" {
+            return Err(err(
+                Some(1),
+                format!("column `t` is in `{u}`: give it in s"),
+            ));
+        }
+    }
+    for c in columns {
+        if !headers.iter().any(|h| h == c || split_header(h).0 == c) {
+            return Err(err(
+                Some(1),
+                format!(
+                    "no column `{c}` (header: {})",
+                    headers.iter().collect::<Vec<_>>().join(",")
+                ),
+            ));
+        }
+    }
+    // The evaluated columns: accelerations in m/s² (a header without a unit is taken to
+    // be one, as the format says), optionally only those named.
+    let mut picked: Vec<usize> = Vec::new();
+    let mut skipped = Vec::new();
+    for (i, h) in headers.iter().enumerate() {
+        if i == t_col {
+            continue;
+        }
+        let (name, unit) = split_header(h);
+        let asked = columns.is_empty() || columns.iter().any(|c| c == h || c == name);
+        let is_acc = unit.is_none_or(|u| ACCELERATION_UNITS.contains(&u));
+        match (asked, is_acc) {
+            (true, true) => picked.push(i),
+            (true, false) if !columns.is_empty() => {
+                return Err(err(
+                    Some(1),
+                    format!(
+                        "column `{h}` is in `{}`, not an acceleration in m/s²",
+                        unit.unwrap_or("")
+                    ),
+                ))
+            }
+            (true, false) => skipped.push(SkippedColumn {
+                name: h.to_string(),
+                reason: format!("unit {}, not m/s²", unit.unwrap_or("")),
+            }),
+            (false, _) => skipped.push(SkippedColumn {
+                name: h.to_string(),
+                reason: "not in --columns".into(),
+            }),
+        }
+    }
+    let names: Vec<String> = picked.iter().map(|&i| headers[i].to_string()).collect();
     if names.is_empty() {
-        return Err(err(Some(1), "no acceleration column besides `t`".into()));
+        return Err(err(
+            Some(1),
+            format!(
+                "no acceleration column (m/s²) besides `t`{}",
+                if skipped.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        "; skipped: {}",
+                        skipped
+                            .iter()
+                            .map(|c| format!("`{}` ({})", c.name, c.reason))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    )
+                }
+            ),
+        ));
     }
 
     let mut record = csv::StringRecord::new();
-    let mut values = vec![0.0; names.len()];
-    // Parses one record into (t, values); errors name the line and column.
-    let parse = |record: &csv::StringRecord, values: &mut [f64]| -> Result<f64> {
+    // Parses one record's time; errors name the line.
+    let cell = |record: &csv::StringRecord, i: usize| -> Result<f64> {
         let line = record.position().map(|p| p.line());
-        let cell = |i: usize, name: &str| -> Result<f64> {
-            let text = record.get(i).unwrap_or("");
-            if text.is_empty() {
-                return Err(err(line, format!("missing value in column `{name}`")));
-            }
-            match text.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(err(
-                    line,
-                    format!("column `{name}`: `{text}` is not a finite number"),
-                )),
-            }
-        };
-        let t = cell(t_col, "t")?;
-        let mut k = 0;
-        for (i, name) in headers.iter().enumerate() {
-            if i != t_col {
-                values[k] = cell(i, name)?;
-                k += 1;
-            }
+        let name = &headers[i];
+        let text = record.get(i).unwrap_or("");
+        if text.is_empty() {
+            return Err(err(line, format!("missing value in column `{name}`")));
         }
-        Ok(t)
+        match text.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(v),
+            _ => Err(err(
+                line,
+                format!("column `{name}`: `{text}` is not a finite number"),
+            )),
+        }
     };
 
-    // The first two rows fix the sampling rate, which the filter design needs.
-    let mut first = vec![0.0; names.len()];
-    if !rdr.read_record(&mut record).map_err(csv_err)? {
+    // Pass 1: the sampling interval from the whole `t` column (the filters need it first).
+    let mut fit = RateFit::default();
+    let mut t_prev = f64::NEG_INFINITY;
+    while rdr.read_record(&mut record).map_err(csv_err)? {
+        let t = cell(&record, t_col)?;
+        if t <= t_prev {
+            return Err(err(
+                record.position().map(|p| p.line()),
+                format!(
+                    "time does not increase: t = {} s after {} s",
+                    short(t),
+                    short(t_prev)
+                ),
+            ));
+        }
+        fit.push(t);
+        t_prev = t;
+    }
+    drop(rdr);
+    if fit.n == 0.0 {
         return Err(err(Some(2), "empty file: no data rows".into()));
     }
-    let t0 = parse(&record, &mut first)?;
-    if !rdr.read_record(&mut record).map_err(csv_err)? {
+    if fit.n < 2.0 {
         return Err(err(
             Some(2),
             "fewer than 2 rows: the sampling rate is unknown".into(),
         ));
     }
-    let line2 = record.position().map(|p| p.line());
-    let t1 = parse(&record, &mut values)?;
-    let dt = t1 - t0;
-    if dt <= 0.0 {
-        return Err(err(
-            line2,
-            format!("time does not increase: t = {t1} s after {t0} s"),
-        ));
-    }
+    let (t0, dt) = fit.line();
+    let t_first = fit.t_first;
     if 1.0 / dt < MIN_SAMPLE_RATE_HZ {
         return Err(err(
-            line2,
+            Some(3),
             format!(
-                "sampling rate {} Hz (step {dt} s from the first rows): need at least \
+                "sampling rate {} Hz (step {} s over the whole file): need at least \
                  {MIN_SAMPLE_RATE_HZ} Hz for the 80 Hz band",
-                1.0 / dt
+                short(1.0 / dt),
+                short(dt)
             ),
         ));
     }
     let design = EvaluatorDesign::new(EvaluatorConfig {
         fs_hz: 1.0 / dt,
         weighting,
-        start_s: (start_s - t0).max(0.0),
+        start_s: (start_s - t_first).max(0.0),
     })
-    .map_err(|e| err(line2, e.to_string()))?;
+    .map_err(|e| err(None, e.to_string()))?;
     let mut evaluators: Vec<Evaluator<f64>> =
         names.iter().map(|_| Evaluator::new(&design)).collect();
-    for (e, (&a, &b)) in evaluators.iter_mut().zip(first.iter().zip(&values)) {
-        e.push(a);
-        e.push(b);
-    }
 
-    let (mut rows, mut t_prev) = (2u64, t1);
+    // Pass 2: every cell checked, the steps checked against the interval, the channels fed.
+    reader
+        .seek(SeekFrom::Start(0))
+        .map_err(|e| Error::io(path, e))?;
+    let mut rdr = builder().from_reader(&mut reader);
+    rdr.headers().map_err(csv_err)?;
+    let (mut rows, mut t_prev) = (0u64, f64::NAN);
     while rdr.read_record(&mut record).map_err(csv_err)? {
         let line = record.position().map(|p| p.line());
-        let t = parse(&record, &mut values)?;
+        let t = cell(&record, t_col)?;
         let expected = t0 + rows as f64 * dt;
-        if ((t - t_prev) - dt).abs() > SAMPLING_TOLERANCE * dt || (t - expected).abs() > 0.5 * dt {
+        let step_bad = rows > 0 && ((t - t_prev) - dt).abs() > SAMPLING_TOLERANCE * dt;
+        if step_bad || (t - expected).abs() > 0.5 * dt {
             return Err(err(
                 line,
                 format!(
-                    "non-uniform sampling: t = {t} s where {expected} s was expected \
-                     (step {dt} s from the first rows, tolerance {} %)",
+                    "non-uniform sampling: t = {} s where {} s was expected (step {} s, \
+                     {} Hz, from a fit over the whole file; tolerance {} % of a step)",
+                    short(t),
+                    short(expected),
+                    short(dt),
+                    short(1.0 / dt),
                     SAMPLING_TOLERANCE * 100.0
                 ),
             ));
         }
-        for (e, &v) in evaluators.iter_mut().zip(&values) {
-            e.push(v);
+        for (e, &i) in evaluators.iter_mut().zip(&picked) {
+            e.push(cell(&record, i)?);
         }
         rows += 1;
         t_prev = t;
     }
 
-    let channels: Vec<CsvChannel> = names
-        .into_iter()
-        .zip(&evaluators)
-        .map(|(name, e)| CsvChannel {
-            name,
-            metrics: e.finish(),
-        })
-        .collect();
+    let mut channels = Vec::with_capacity(names.len());
+    for (name, e) in names.into_iter().zip(&evaluators) {
+        let metrics = e.finish();
+        let m = &metrics;
+        for (what, v) in [
+            ("rms", m.rms),
+            ("a_w", m.a_w),
+            ("VDV", m.vdv),
+            ("MTVV", m.mtvv),
+            ("MSDV", m.msdv),
+            ("peak", m.peak),
+        ] {
+            if !v.is_finite() {
+                return Err(err(
+                    None,
+                    format!(
+                        "column `{name}`: {what} is {v}: the values are too large to evaluate \
+                         (are they in m/s²?)"
+                    ),
+                ));
+            }
+        }
+        channels.push(CsvChannel { name, metrics });
+    }
     if design.accumulated_counts(rows).weighted == 0 {
         return Err(err(
             None,
-            format!("start time {start_s} s leaves no samples (record {t0} s to {t_prev} s)"),
+            format!(
+                "start time {start_s} s leaves no samples (record {} s to {} s)",
+                short(t_first),
+                short(t_prev)
+            ),
         ));
     }
     Ok(CsvEvaluation {
         sample_rate_hz: 1.0 / dt,
-        t0_s: t0,
+        t0_s: t_first,
         rows,
         weighting,
         design,
         channels,
+        skipped,
     })
+}
+
+/// A number for a message: at most 10 significant digits, so that float noise
+/// (0.0019448572000000002) does not reach the reader.
+fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = (9 - x.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{x:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }

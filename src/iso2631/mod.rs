@@ -16,7 +16,10 @@ pub use assess::{
     FdpResult, HealthZone,
 };
 pub use bands::{band_centre_hz, band_edges_hz, BAND_LABELS, BAND_NOMINAL_HZ, NUM_BANDS};
-pub use csv_eval::{evaluate_csv, evaluate_csv_reader, CsvChannel, CsvEvaluation};
+pub use csv_eval::{
+    evaluate_csv, evaluate_csv_columns, evaluate_csv_reader, CsvChannel, CsvEvaluation,
+    SkippedColumn,
+};
 pub use evaluator::{
     state_len, AccumulatedCounts, ChannelAccumulators, ChannelMetrics, Evaluator, EvaluatorConfig,
     EvaluatorDesign,

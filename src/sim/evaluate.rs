@@ -17,6 +17,7 @@ pub const SEAT_CHANNEL: usize = 1;
 /// The ISO 2631 evaluator design of an instance: Wk (seated, vertical) at the simulation's
 /// rate, metrics from the scenario's metrics start at this instance's speed.
 pub fn evaluator_design(scn: &Scenario, p: &InstanceParams) -> Result<EvaluatorDesign> {
+    scn.check_window(p.speed)?;
     EvaluatorDesign::new(EvaluatorConfig {
         fs_hz: 1.0 / scn.dt,
         weighting: Weighting::Wk,

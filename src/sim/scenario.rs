@@ -145,6 +145,53 @@ impl Scenario {
             .min(self.config.simulation.duration_s)
     }
 
+    /// Length of the evaluation window at speed V, s: from the metrics start to the end
+    /// of the drive (negative when the drive ends before the metrics would start).
+    pub fn window_s(&self, speed: f64) -> f64 {
+        let start = self
+            .metrics_start_s
+            .unwrap_or(self.ramp_s + self.model.wheelbase / speed);
+        self.steps as f64 * self.dt - start
+    }
+
+    /// Refuses an evaluation window without samples at speed V (a drive that ends before
+    /// the metrics start): its metrics would be zeros that look like results.
+    pub fn check_window(&self, speed: f64) -> Result<()> {
+        let window = self.window_s(speed);
+        if window < self.dt {
+            let start = self.config.simulation.duration_s - window;
+            let why = match self.metrics_start_s {
+                Some(_) => "simulation.metrics_start_s".to_string(),
+                None => format!(
+                    "ramp_s {} s + wheelbase {:.3} m / speed {speed} m/s",
+                    self.ramp_s, self.model.wheelbase
+                ),
+            };
+            return Err(Error::param(
+                "simulation.duration_s",
+                format!(
+                    "the drive of {} s ends before the metrics start at {start:.3} s ({why}): \
+                     the evaluation window holds no samples; make duration_s longer than \
+                     {start:.3} s (at least 1 s more for MTVV and the 1 Hz band)",
+                    self.config.simulation.duration_s
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// A warning for an evaluation window shorter than 1 s at speed V: MTVV's 1 s running
+    /// window and the lowest (1 Hz) band need at least that.
+    pub fn short_window_warning(&self, speed: f64) -> Option<String> {
+        let window = self.window_s(speed);
+        (window < 1.0).then(|| {
+            format!(
+                "WARNING: the evaluation window is only {window:.3} s at {speed} m/s: MTVV's 1 s \
+                 running window and the 1 Hz band are not resolved (lengthen simulation.duration_s)"
+            )
+        })
+    }
+
     /// Road length an instance at speed V needs, m (front wheel's travel plus margin).
     pub fn road_length(&self, speed: f64) -> f64 {
         speed * (self.steps as f64 + 1.0) * self.dt + 4.0 * self.road.dx
@@ -178,7 +225,8 @@ impl Scenario {
                 "simulation.dt_s",
                 format!(
                     "{} s exceeds the RK4 stability limit {:.4e} s of the linearised {which} model \
-                     (fastest eigenvalue {:.4e} 1/s); choose dt_s ≤ {:.4e}",
+                     (fastest eigenvalue {:.4e} 1/s); choose dt_s below the limit, e.g. {:.3e} s \
+                     (10 % margin)",
                     self.dt,
                     limit,
                     self.eigenvalues(ctrl)

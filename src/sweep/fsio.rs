@@ -3,7 +3,7 @@
 //! A result file is written to a temporary file in the same folder, flushed to disk
 //! (fsync), then renamed over its final name, and the folder is synced: a crash leaves
 //! either the old file, the new one, or a stray `.tmp` — never a truncated CSV under the
-//! final name that looks complete.
+//! final name that looks complete. A write that fails removes its temporary file.
 
 use std::fs::{self, File};
 use std::io::Write;
@@ -21,14 +21,49 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         .file_name()
         .ok_or_else(|| Error::Other(format!("{}: not a file path", path.display())))?;
     let tmp = dir.join(format!(".{}.tmp", name.to_string_lossy()));
-    let io = |e| Error::io(&tmp, e);
-    {
-        let mut f = File::create(&tmp).map_err(io)?;
-        f.write_all(bytes).map_err(io)?;
-        f.sync_all().map_err(io)?;
+    let written = File::create(&tmp)
+        .and_then(|mut f| {
+            f.write_all(bytes)?;
+            f.sync_all()
+        })
+        .map_err(|e| Error::io(&tmp, e))
+        .and_then(|()| fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
+    if let Err(e) = written {
+        // A failed write (a full disk…) leaves nothing behind: the old file, if any, stays.
+        let _ = fs::remove_file(&tmp);
+        return Err(e);
     }
-    fs::rename(&tmp, path).map_err(|e| Error::io(path, e))?;
     // The rename is durable only once the folder's entry is on disk too.
+    if let Ok(d) = File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
+/// Writes the file `path` atomically with a writer that only takes a path (a plotting
+/// backend): `write` writes a temporary file in the same folder, which is then synced and
+/// renamed over `path`. On failure the temporary file is removed and `path` is untouched
+/// (a full disk leaves no half SVG under the final name, and no `.tmp` behind).
+pub fn write_atomic_with(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .ok_or_else(|| Error::Other(format!("{}: not a file path", path.display())))?;
+    let tmp = dir.join(format!(".{}.tmp", name.to_string_lossy()));
+    let done = write(&tmp)
+        .and_then(|()| {
+            File::open(&tmp)
+                .and_then(|f| f.sync_all())
+                .map_err(|e| Error::io(&tmp, e))
+        })
+        .and_then(|()| fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
+    if let Err(e) = done {
+        let _ = fs::remove_file(&tmp);
+        return Err(e);
+    }
     if let Ok(d) = File::open(dir) {
         let _ = d.sync_all();
     }
@@ -49,4 +84,53 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 /// Creates a folder and its parents.
 pub fn create_dir(path: &Path) -> Result<()> {
     fs::create_dir_all(path).map_err(|e| Error::io(path, e))
+}
+
+/// Name of the marker file that says which ridesweep command wrote a folder's files.
+pub const OUTPUT_MARKER: &str = ".ridesweep-output";
+
+/// Claims `dir` for the files of `command` (e.g. `simulate`), before anything is written.
+///
+/// A missing or empty folder is created and marked ([`OUTPUT_MARKER`] holds the command's
+/// name). A folder marked by the same command holds only what an earlier run of it wrote,
+/// and is reused: its files are replaced one by one. Anything else — an unrelated folder, a
+/// finished `run` folder, the output of another command — is refused, touching nothing,
+/// unless `force` (the user's explicit `--force`) says its files may be overwritten.
+pub fn claim_output_dir(dir: &Path, command: &str, force: bool) -> Result<()> {
+    let marker = dir.join(OUTPUT_MARKER);
+    if dir.exists() {
+        let mut others: Vec<String> = fs::read_dir(dir)
+            .map_err(|e| Error::io(dir, e))?
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n != OUTPUT_MARKER)
+            .collect();
+        others.sort();
+        let owner = fs::read_to_string(&marker).ok();
+        let ours = owner.as_deref().map(str::trim) == Some(command);
+        if !others.is_empty() && !ours && !force {
+            let shown: Vec<&str> = others.iter().take(3).map(String::as_str).collect();
+            let whose = match owner.as_deref().map(str::trim) {
+                Some(o) => format!("written by `ridesweep {o}`"),
+                None => "not written by ridesweep".to_string(),
+            };
+            return Err(Error::Other(format!(
+                "{}: holds files {whose} ({}{}); nothing was overwritten: choose another \
+                 --out, or pass --force to overwrite them",
+                dir.display(),
+                shown.join(", "),
+                if others.len() > shown.len() {
+                    format!(" and {} more", others.len() - shown.len())
+                } else {
+                    String::new()
+                }
+            )));
+        }
+        if ours {
+            return Ok(());
+        }
+    } else {
+        create_dir(dir)?;
+    }
+    write_atomic(&marker, format!("{command}\n").as_bytes())
 }

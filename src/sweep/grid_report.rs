@@ -154,15 +154,17 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
                 );
             }
             let file = format!("grid_{}_{stem}.svg", sc.name);
-            plots::heatmap(
-                &plots_dir.join(&file),
-                &format!("{}: {title}", sc.name),
-                &xname,
-                &yname,
-                &xl,
-                &yl,
-                &values,
-            )?;
+            crate::sweep::fsio::write_atomic_with(&plots_dir.join(&file), |tmp| {
+                plots::heatmap(
+                    tmp,
+                    &format!("{}: {title}", sc.name),
+                    &xname,
+                    &yname,
+                    &xl,
+                    &yl,
+                    &values,
+                )
+            })?;
             w!(s, "\n![{title}](plots/{file})");
         }
     }

@@ -27,10 +27,15 @@ pub struct RunIdentity {
     pub config_hash: String,
     /// This folder's shard.
     pub shard: Shard,
-    /// Instances per batch (part file).
+    /// Instances per batch (part file). Not part of the identity: a resumed run keeps the
+    /// batch size it started with, whatever the config now says.
     pub batch: usize,
     /// Instances of the whole run (all shards).
     pub total_instances: u64,
+    /// The backend that computes the run's batches (set when the first batch is computed;
+    /// a resume with another backend is refused rather than mixing their rows).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub backend: Option<BackendInfo>,
     /// The configuration as parsed (with any `--instances` override applied), as TOML:
     /// unlike JSON, TOML writes ±∞ (e.g. open-ended ISO ranges) and reads it back.
     pub config_toml: String,
@@ -45,6 +50,7 @@ impl RunIdentity {
             shard,
             batch: sw.batch,
             total_instances,
+            backend: None,
             config_toml: toml::to_string(cfg)
                 .map_err(|e| Error::Other(format!("config cannot be written as TOML: {e}")))?,
         })
@@ -57,24 +63,75 @@ impl RunIdentity {
     }
 }
 
-/// The parts of a config that decide the instance table: the model, road, controller and
-/// simulation sections and the sweep's instances, seed, sampling, batch, params and
+/// The parts of a config that decide the instance table, as JSON: the model, road,
+/// controller and simulation sections and the sweep's instances, seed, sampling, params and
 /// scenarios. The exceedance, sensitivity and report settings are left out on purpose:
-/// changing them and running `--resume` re-derives the reports without rerunning.
-pub fn config_hash(cfg: &Config, sw: &SweepConfig) -> String {
-    let key = serde_json::json!({
+/// changing them and running `--resume` re-derives the reports without rerunning. The
+/// batch size is left out too: the results do not depend on it (a resumed run keeps the
+/// batch size it started with, see [`RunIdentity::batch`]).
+pub fn identity_key(cfg: &Config, sw: &SweepConfig) -> serde_json::Value {
+    serde_json::json!({
         "model": cfg.model,
         "road": cfg.road,
         "controller": cfg.controller,
         "simulation": cfg.simulation,
-        "instances": sw.instances,
-        "seed": sw.seed,
-        "sampling": sw.sampling,
-        "batch": sw.batch,
-        "params": sw.params,
-        "scenario": sw.scenario,
-    });
-    format!("{:016x}", fnv1a64(key.to_string().as_bytes()))
+        "sweep": {
+            "instances": sw.instances,
+            "seed": sw.seed,
+            "sampling": sw.sampling,
+            "params": sw.params,
+            "scenario": sw.scenario,
+        },
+    })
+}
+
+/// Hash of [`identity_key`]: two runs with equal hashes compute the same instance table.
+pub fn config_hash(cfg: &Config, sw: &SweepConfig) -> String {
+    format!(
+        "{:016x}",
+        fnv1a64(identity_key(cfg, sw).to_string().as_bytes())
+    )
+}
+
+/// The dotted keys whose values differ between two identity keys (or configs as JSON),
+/// e.g. `["sweep.seed", "road.q"]`; a list that differs in length is named as a whole.
+pub fn differing_keys(old: &serde_json::Value, new: &serde_json::Value) -> Vec<String> {
+    fn walk(prefix: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
+        use serde_json::Value::{Array, Object};
+        let key = |k: &str| {
+            if prefix.is_empty() {
+                k.to_string()
+            } else {
+                format!("{prefix}.{k}")
+            }
+        };
+        match (a, b) {
+            (Object(x), Object(y)) => {
+                let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+                keys.sort();
+                keys.dedup();
+                for k in keys {
+                    let null = serde_json::Value::Null;
+                    walk(
+                        &key(k),
+                        x.get(k).unwrap_or(&null),
+                        y.get(k).unwrap_or(&null),
+                        out,
+                    );
+                }
+            }
+            (Array(x), Array(y)) if x.len() == y.len() && x.iter().all(|v| v.is_object()) => {
+                for (i, (u, v)) in x.iter().zip(y).enumerate() {
+                    walk(&format!("{prefix}[{i}]"), u, v, out);
+                }
+            }
+            _ if a != b => out.push(prefix.to_string()),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk("", old, new, &mut out);
+    out
 }
 
 /// Reads `dir/run.json`, if there is one.
@@ -108,32 +165,11 @@ pub fn write_identity(dir: &Path, id: &RunIdentity) -> Result<()> {
     write_atomic(&dir.join(RUN_FILE), text.as_bytes())
 }
 
-/// The commit the binary was built from, if git can tell (`unknown` otherwise), with
-/// `-dirty` when the working tree had changes.
+/// The commit the binary was built from (recorded by `build.rs` at build time), with
+/// `-dirty` when tracked files differed from it, or `unknown` when built outside a git
+/// checkout. No git call at run time: the user's current repository plays no part.
 pub fn git_commit() -> String {
-    let dir = env!("CARGO_MANIFEST_DIR");
-    let out = |args: &[&str]| {
-        std::process::Command::new("git")
-            .arg("-C")
-            .arg(dir)
-            .args(args)
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-    };
-    match out(&["rev-parse", "HEAD"]) {
-        Some(h) if !h.is_empty() => {
-            let dirty = out(&["status", "--porcelain", "--untracked-files=no"])
-                .is_some_and(|s| !s.is_empty());
-            if dirty {
-                format!("{h}-dirty")
-            } else {
-                h
-            }
-        }
-        _ => "unknown".into(),
-    }
+    env!("RIDESWEEP_GIT_COMMIT").to_string()
 }
 
 /// Timings of a run, s.

@@ -12,6 +12,7 @@ pub mod config;
 pub mod fsio;
 pub mod grid_report;
 pub mod identity;
+pub mod lock;
 pub mod merge;
 pub mod output;
 pub mod paper;

@@ -137,12 +137,9 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
                 (format!("{h} h"), curve.collect())
             })
             .collect();
-    plots::spectra(
-        &plots_dir.join("fig4_spectra.svg"),
-        &bands,
-        &panels,
-        &curves,
-    )?;
+    crate::sweep::fsio::write_atomic_with(&plots_dir.join("fig4_spectra.svg"), |tmp| {
+        plots::spectra(tmp, &bands, &panels, &curves)
+    })?;
     w!(s, "![Fig. 4](plots/fig4_spectra.svg)\n");
     w!(s, "Lines: median band rms over the roads; dots: 5 % and 95 %. Grey: FDP boundaries for the exposure times given (an instance's allowed hours for a segment are set by the band closest to its boundary).\n");
 
@@ -200,14 +197,16 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
         w!(s, "| {seg} | {} |", cells.join(" | "));
         cats.push(seg.replace('_', " "));
     }
-    plots::ranges(
-        &plots_dir.join("fdp_hours.svg"),
-        "Allowed exposure (FDP): 5–50–95 % across roads; light bands: the paper's statements",
-        "hours",
-        &cats,
-        &series,
-        &reference,
-    )?;
+    crate::sweep::fsio::write_atomic_with(&plots_dir.join("fdp_hours.svg"), |tmp| {
+        plots::ranges(
+            tmp,
+            "Allowed exposure (FDP): 5–50–95 % across roads; light bands: the paper's statements",
+            "hours",
+            &cats,
+            &series,
+            &reference,
+        )
+    })?;
     w!(s, "\n![allowed hours](plots/fdp_hours.svg)\n");
     w!(s, "The paper states one number per segment from one road realisation; the sweep's spread shows how much of that statement is the particular road.");
     Ok(())

@@ -204,12 +204,9 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
             })
             .collect();
         let file = format!("hist_{}.svg", m.replace(['.', '[', ']'], "_"));
-        plots::histograms(
-            &plots_dir.join(&file),
-            &format!("{m} across instances"),
-            m,
-            &series,
-        )?;
+        crate::sweep::fsio::write_atomic_with(&plots_dir.join(&file), |tmp| {
+            plots::histograms(tmp, &format!("{m} across instances"), m, &series)
+        })?;
         w!(s, "![{m}](plots/{file})\n");
     }
 
@@ -338,13 +335,15 @@ fn sensitivity_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<
                 sc.name,
                 out.replace(['.', '[', ']'], "_")
             );
-            plots::bars(
-                &plots_dir.join(&file),
-                &format!("{out}, {}", sc.name),
-                "index / coefficient",
-                &cats,
-                &series,
-            )?;
+            crate::sweep::fsio::write_atomic_with(&plots_dir.join(&file), |tmp| {
+                plots::bars(
+                    tmp,
+                    &format!("{out}, {}", sc.name),
+                    "index / coefficient",
+                    &cats,
+                    &series,
+                )
+            })?;
             w!(s, "\n![sensitivity of {out}, {}](plots/{file})", sc.name);
         }
     }

@@ -17,7 +17,10 @@ use rayon::prelude::*;
 
 use super::config::SweepConfig;
 use super::fsio::{create_dir, write_atomic};
-use super::identity::{read_identity, write_identity, RunIdentity, RUN_FILE};
+use super::identity::{
+    differing_keys, identity_key, read_identity, write_identity, RunIdentity, RUN_FILE,
+};
+use super::lock::{FolderLock, LOCK_FILE};
 use super::output::{finish, FinishInfo};
 use super::plan::Plan;
 use super::shard::Shard;
@@ -25,7 +28,7 @@ use super::table::{header, row};
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::model::ControlParams;
-use crate::sim::{metric_names, Backend, InstanceOutcome, InstanceParams, Scenario};
+use crate::sim::{metric_names, Backend, BackendInfo, InstanceOutcome, InstanceParams, Scenario};
 
 /// How to run.
 #[derive(Clone, Debug)]
@@ -53,23 +56,66 @@ pub struct RunReport {
     pub resumed_batches: usize,
 }
 
-/// Checks the output folder and claims it for this run (writes `run.json`).
-/// Refuses, touching nothing, a folder that holds another run, or this run without
-/// `--resume`, or files that are not a ridesweep run.
-fn claim(dir: &Path, id: &RunIdentity, resume: bool) -> Result<()> {
+/// Checks the output folder and claims it for this run: takes its lock (held until the
+/// returned guard drops) and writes `run.json`. Refuses, touching nothing, a folder that
+/// holds another run (naming the settings that differ), or this run without `--resume`,
+/// or this run computed by another backend, or files that are not a ridesweep run; a
+/// folder in use by another command is refused by the lock. Returns the lock and the
+/// identity in force (a resumed run keeps its batch size).
+fn claim(
+    dir: &Path,
+    id: &RunIdentity,
+    resume: bool,
+    backend: &BackendInfo,
+) -> Result<(FolderLock, RunIdentity)> {
     let refuse = |msg: String| {
         Err(Error::Other(format!(
             "{}: {msg}; nothing was overwritten",
             dir.display()
         )))
     };
+    if dir.exists() && !dir.join(RUN_FILE).exists() {
+        let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+        if entries
+            .filter_map(|e| e.ok())
+            .any(|e| e.file_name() != LOCK_FILE)
+        {
+            return refuse(format!(
+                "is not empty and holds no ridesweep run ({RUN_FILE} missing)"
+            ));
+        }
+    }
+    create_dir(dir)?;
+    let lock = FolderLock::acquire(dir)?;
     match read_identity(dir)? {
         Some(old) => {
             if old.config_hash != id.config_hash || old.shard != id.shard {
+                let mut what = Vec::new();
+                if old.shard != id.shard {
+                    what.push(format!("shard {} there, {} here", old.shard, id.shard));
+                }
+                if old.config_hash != id.config_hash {
+                    let keys = match (old.config(), id.config()) {
+                        (Ok(a), Ok(b)) => match (&a.sweep, &b.sweep) {
+                            (Some(sa), Some(sb)) => {
+                                differing_keys(&identity_key(&a, sa), &identity_key(&b, sb))
+                            }
+                            _ => Vec::new(),
+                        },
+                        _ => Vec::new(),
+                    };
+                    what.push(if keys.is_empty() {
+                        format!(
+                            "config hash {} there, {} here",
+                            old.config_hash, id.config_hash
+                        )
+                    } else {
+                        format!("different settings: {}", keys.join(", "))
+                    });
+                }
                 return refuse(format!(
-                    "holds another run (config hash {}, shard {}) than this one (config hash {}, \
-                     shard {}); choose another --out",
-                    old.config_hash, old.shard, id.config_hash, id.shard
+                    "holds another run ({}); choose another --out",
+                    what.join("; ")
                 ));
             }
             if !resume {
@@ -79,28 +125,43 @@ fn claim(dir: &Path, id: &RunIdentity, resume: bool) -> Result<()> {
                         .into(),
                 );
             }
-            // The report settings may have changed (they are not in the hash).
-            write_identity(dir, id)
-        }
-        None => {
-            if dir.exists() {
-                let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
-                if entries.count() > 0 {
+            if let Some(b) = &old.backend {
+                if b.kind != backend.kind {
                     return refuse(format!(
-                        "is not empty and holds no ridesweep run ({RUN_FILE} missing)"
+                        "its batches were computed by the {} backend ({}), this command uses \
+                         the {} backend ({}); resume with --backend {}, so that the table is \
+                         not a mix of both",
+                        b.kind, b.device, backend.kind, backend.device, b.kind
                     ));
                 }
             }
-            create_dir(dir)?;
-            write_identity(dir, id)
+            // The report settings may have changed (they are not in the hash); the batch
+            // size and backend stay those the run started with.
+            let kept = RunIdentity {
+                batch: old.batch,
+                backend: old.backend.clone().or_else(|| Some(backend.clone())),
+                ..id.clone()
+            };
+            write_identity(dir, &kept)?;
+            Ok((lock, kept))
+        }
+        None => {
+            let fresh = RunIdentity {
+                backend: Some(backend.clone()),
+                ..id.clone()
+            };
+            write_identity(dir, &fresh)?;
+            Ok((lock, fresh))
         }
     }
 }
 
 /// Refuses a time step beyond the RK4 limit of any controller setting of the shard,
-/// naming an instance that has it. Settings are checked once each (in parallel).
+/// saying how many instances break it, the first of them, and the range of the sampled
+/// gains among them. Settings are checked once each (in parallel).
 fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u64]) -> Result<()> {
-    let mut distinct: HashMap<Vec<u64>, (u64, ControlParams)> = HashMap::new();
+    // Per distinct setting: its first instance, the setting and how many instances have it.
+    let mut distinct: HashMap<Vec<u64>, (u64, ControlParams, u64)> = HashMap::new();
     for &i in instances {
         let c = plan.params(sw, i).control;
         let key: Vec<u64> = [c.tau, c.force_limit, if c.active { 1.0 } else { 0.0 }]
@@ -111,23 +172,71 @@ fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u
             .chain(&c.v_ref)
             .map(|x| x.to_bits())
             .collect();
-        distinct.entry(key).or_insert((i, c));
+        distinct.entry(key).or_insert((i, c, 0)).2 += 1;
     }
-    let mut settings: Vec<(u64, ControlParams)> = distinct.into_values().collect();
-    settings.sort_by_key(|(i, _)| *i);
-    settings
+    let mut settings: Vec<(u64, ControlParams, u64)> = distinct.into_values().collect();
+    settings.sort_by_key(|(i, _, _)| *i);
+    let failures: Vec<(u64, ControlParams, u64, Error)> = settings
         .par_iter()
-        .map(|(i, c)| {
-            scn.check_step(c).map_err(|e| {
-                let (p, s) = plan.split(*i);
-                Error::Other(format!(
-                    "instance {i} (point {p}, scenario `{}`, γ = {:?}, α = {:?}, τ = {} s): {e}",
-                    plan.scenarios[s].name, c.gamma, c.alpha, c.tau
-                ))
-            })
-        })
-        .collect::<Result<Vec<()>>>()
-        .map(|_| ())
+        .filter_map(|(i, c, n)| scn.check_step(c).err().map(|e| (*i, *c, *n, e)))
+        .collect();
+    let Some((i, c, _, e)) = failures.iter().min_by_key(|f| f.0) else {
+        return Ok(());
+    };
+    let (p, s) = plan.split(*i);
+    let describe = |c: &ControlParams| {
+        if c.active {
+            format!(
+                "sliding-mode, Γ = {:?} 1/s, α = {:?} 1/s, τ = {} s",
+                c.gamma, c.alpha, c.tau
+            )
+        } else {
+            "passive".to_string()
+        }
+    };
+    let broken: u64 = failures.iter().map(|f| f.2).sum();
+    let mut msg = format!(
+        "{broken} of {} instances break the RK4 step limit; the first is instance {i} (point \
+         {p}, scenario `{}`, {})",
+        instances.len(),
+        plan.scenarios[s].name,
+        describe(c)
+    );
+    let active: Vec<&ControlParams> = failures.iter().map(|f| &f.1).filter(|c| c.active).collect();
+    if active.len() > 1 {
+        let range = |f: &dyn Fn(&ControlParams) -> f64| {
+            let v = active.iter().map(|c| f(c));
+            let lo = v.clone().fold(f64::INFINITY, f64::min);
+            let hi = v.fold(f64::NEG_INFINITY, f64::max);
+            format!("[{lo}, {hi}]")
+        };
+        let g = |k: usize| range(&move |c: &ControlParams| c.gamma[k]);
+        msg.push_str(&format!(
+            "; among those, Γ1 ∈ {} 1/s, Γ2 ∈ {}, Γ3 ∈ {}, τ ∈ {} s",
+            g(0),
+            g(1),
+            g(2),
+            range(&|c: &ControlParams| c.tau)
+        ));
+    }
+    Err(Error::Other(format!("{msg}: {e}")))
+}
+
+/// Refuses a shard whose slowest instance would have an empty evaluation window (the
+/// metrics start is latest at the lowest speed), naming it; warns when it is short.
+fn check_window(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u64]) -> Result<()> {
+    let slowest = instances
+        .iter()
+        .map(|&i| (i, plan.params(sw, i).speed))
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    if let Some((i, speed)) = slowest {
+        scn.check_window(speed)
+            .map_err(|e| Error::Other(format!("instance {i} (the slowest, {speed} m/s): {e}")))?;
+        if let Some(w) = scn.short_window_warning(speed) {
+            eprintln!("{w}");
+        }
+    }
+    Ok(())
 }
 
 fn part_path(dir: &Path, k: usize) -> PathBuf {
@@ -203,15 +312,17 @@ pub fn run_sweep(
     let scn = Scenario::new(cfg.clone())?;
     let instances = opts.shard.instances(plan.len());
     check_stability(&scn, &plan, sw, &instances)?;
+    check_window(&scn, &plan, sw, &instances)?;
     let id = RunIdentity::new(cfg, sw, opts.shard, plan.len())?;
     let dir = &opts.out;
-    claim(dir, &id, opts.resume)?;
+    let (_lock, id) = claim(dir, &id, opts.resume, &backend.info())?;
     let table = dir.join("instances.csv");
     let journal_path = dir.join("journal.jsonl");
-    let batches: Vec<&[u64]> = instances.chunks(sw.batch).collect();
+    let batches: Vec<&[u64]> = instances.chunks(id.batch.max(1)).collect();
     let (mut computed, mut resumed) = (0, 0);
     if !table.exists() {
         create_dir(&dir.join("parts"))?;
+        verify_parts(dir, &batches)?;
         let pb = progress_bar(instances.len() as u64, opts.progress);
         let max = backend.max_batch(&scn).max(1);
         for (k, idx) in batches.iter().enumerate() {
@@ -246,6 +357,7 @@ pub fn run_sweep(
                 "instances": idx.len(),
                 "diverged": diverged,
                 "seconds": t0.elapsed().as_secs_f64(),
+                "backend": backend.info().kind,
             });
             // The journal is advisory (timings); the part file is what counts as done.
             let mut j = std::fs::OpenOptions::new()
@@ -300,6 +412,62 @@ pub fn run_sweep(
         computed_batches: computed,
         resumed_batches: resumed,
     })
+}
+
+/// Why a finished part file cannot be used, if it cannot: its rows must be those of its
+/// batch — one complete, parseable row per instance, in order.
+fn part_problem(path: &Path, text: &str, idx: &[u64]) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    if lines.len() != idx.len() {
+        return Some(format!(
+            "holds {} rows, expected {}",
+            lines.len(),
+            idx.len()
+        ));
+    }
+    if !text.ends_with('\n') {
+        return Some("its last row is cut short".into());
+    }
+    for (k, (line, &i)) in lines.iter().zip(idx).enumerate() {
+        match super::table::parse_row(path, k + 1, line) {
+            Err(e) => return Some(e.to_string()),
+            Ok(r) if r.index != i => {
+                return Some(format!(
+                    "row {} is instance {}, expected instance {i}",
+                    k + 1,
+                    r.index
+                ))
+            }
+            Ok(_) => {}
+        }
+    }
+    None
+}
+
+/// Checks every finished part file when a run starts (before any batch is computed), so
+/// that a damaged one is found at once: it is removed, said so, and its batch recomputed.
+fn verify_parts(dir: &Path, batches: &[&[u64]]) -> Result<()> {
+    for (k, idx) in batches.iter().enumerate() {
+        let path = part_path(dir, k);
+        if !path.exists() {
+            continue;
+        }
+        let text = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
+        let problem = match String::from_utf8(text) {
+            Ok(t) => part_problem(&path, &t, idx),
+            Err(_) => Some("is not UTF-8 text".into()),
+        };
+        if let Some(p) = problem {
+            eprintln!(
+                "{}: {p}; removing it, batch {k} (instances {}…{}) is computed again",
+                path.display(),
+                idx[0],
+                idx[idx.len() - 1]
+            );
+            std::fs::remove_file(&path).map_err(|e| Error::io(&path, e))?;
+        }
+    }
+    Ok(())
 }
 
 /// Sum of the `seconds` of the journal's lines (0 if it is missing or unreadable).

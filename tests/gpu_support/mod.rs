@@ -30,6 +30,11 @@ pub fn paper_config(duration_s: f64) -> Config {
     )))
     .unwrap();
     cfg.simulation.duration_s = duration_s;
+    // A drive shorter than the default metrics start (0.70 s at 20 m/s) has no evaluation
+    // window and is refused; short test drives evaluate their second half instead.
+    if duration_s < 1.0 {
+        cfg.simulation.metrics_start_s = Some(duration_s / 2.0);
+    }
     cfg
 }
 
