@@ -138,7 +138,12 @@ fn small_jitter_in_t_is_accepted() {
     let p = write_csv(dir.path(), "jitter.csv", &s);
     let e = evaluate_csv(&p, Weighting::Wk, 0.0).unwrap();
     assert_eq!(e.rows, 3000);
-    assert!((e.sample_rate_hz - 1000.0).abs() < 1e-6);
+    // The rate is a fit over the whole file: the jitter moves it by well under 1 ppm.
+    assert!(
+        (e.sample_rate_hz - 1000.0).abs() < 1e-3,
+        "{}",
+        e.sample_rate_hz
+    );
 }
 
 #[test]

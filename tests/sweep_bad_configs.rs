@@ -144,7 +144,7 @@ fn a_folder_holding_another_run_is_not_touched() {
             .unwrap_err()
             .to_string();
         assert!(
-            e.contains("holds another run") && e.contains("config hash"),
+            e.contains("holds another run") && e.contains("different settings: sweep.instances"),
             "{e}"
         );
         assert!(e.contains("nothing was overwritten"), "{e}");

@@ -118,7 +118,7 @@ fn scenarios_share_roads_and_parameters_and_divergence_is_excluded() {
         .unwrap();
     let p = over as f64 / 40.0;
     assert!(lo < p && p < hi, "{lo} < {p} < {hi}");
-    assert_eq!(summary_value(&out, "passive", name, "method"), "Wilson");
+    assert_eq!(summary_value(&out, "passive", name, "method"), "wilson");
 }
 
 #[test]
@@ -135,7 +135,7 @@ fn zero_counts_get_the_rule_of_three() {
     assert_eq!(summary_value(&out, "passive", name, "count"), "0");
     assert_eq!(
         summary_value(&out, "passive", name, "method"),
-        "RuleOfThree"
+        "rule_of_three"
     );
     let hi: f64 = summary_value(&out, "passive", name, "upper")
         .parse()

@@ -75,10 +75,10 @@ pub fn run(args: &FreqArgs) -> anyhow::Result<()> {
     crate::sweep::fsio::claim_output_dir(&args.out, "freq", args.force)?;
     let files = write_all(&res, &fm, &args.out)?;
     crate::outln!(
-        "road C = {:.4e} m³, q = {}, {:?} tracks, V = {speed} m/s",
+        "road C = {:.4e} m³, q = {}, {} tracks, V = {speed} m/s",
         fm.road.c,
         fm.road.q,
-        fm.road.tracks
+        crate::sweep::units::config_name(&fm.road.tracks)
     )?;
     crate::outln!(
         "{:<16} {:>12} {:>12} {:>10}",

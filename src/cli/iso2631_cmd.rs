@@ -35,8 +35,9 @@ pub struct Iso2631Args {
     /// filters, discarding a start transient.
     #[arg(long, default_value_t = 0.0)]
     pub start: f64,
-    /// TOML file overriding assessment thresholds (keys of `AssessmentLimits`; default: the
-    /// values of shared/spec/iso2631.md).
+    /// TOML file overriding assessment thresholds (keys of `AssessmentLimits`, e.g.
+    /// `health_lower_8h_ms2 = 0.43`; default: the built-in values, as in the `[assessment.limits]`
+    /// section a config's manifest lists).
     #[arg(long)]
     pub limits: Option<PathBuf>,
     /// Evaluate only these columns (comma-separated header names, e.g. `seat,head`).

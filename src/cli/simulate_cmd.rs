@@ -52,6 +52,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let tmp = args.out.join(".history.csv.partial");
     let file =
         std::fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
+    let mut guard = crate::sweep::fsio::TempFile::new(&tmp);
     let mut w = std::io::BufWriter::new(file);
     // Every column but `t` (s) names its unit, so that `ridesweep iso2631` evaluates the
     // accelerations in m/s² and leaves the rest (m, N, rad/s²) alone.
@@ -124,6 +125,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     w.flush()?;
     drop(w);
     std::fs::rename(&tmp, &path)?;
+    guard.keep();
 
     let acc_plot = args.out.join("accelerations.svg");
     let series: Vec<Series> = plot_dofs

@@ -104,19 +104,34 @@ pub fn evaluate_csv_columns(
 
 /// Least-squares line t = a + k·Δt through the rows' times (k the 0-based row index),
 /// accumulated in one pass with the times taken relative to the first row.
+/// The shortest and longest time steps are kept with their lines, to say where the
+/// sampling is not uniform.
 #[derive(Default)]
 struct RateFit {
     n: f64,
     t_first: f64,
+    t_last: f64,
     sum_u: f64,
     sum_ku: f64,
+    /// (step, its line) of the shortest and longest step.
+    min_step: Option<(f64, Option<u64>)>,
+    max_step: Option<(f64, Option<u64>)>,
 }
 
 impl RateFit {
-    fn push(&mut self, t: f64) {
+    fn push(&mut self, t: f64, line: Option<u64>) {
         if self.n == 0.0 {
             self.t_first = t;
+        } else {
+            let step = t - self.t_last;
+            if self.min_step.is_none_or(|(m, _)| step < m) {
+                self.min_step = Some((step, line));
+            }
+            if self.max_step.is_none_or(|(m, _)| step > m) {
+                self.max_step = Some((step, line));
+            }
         }
+        self.t_last = t;
         let u = t - self.t_first;
         self.sum_u += u;
         self.sum_ku += self.n * u;
@@ -318,7 +333,7 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
                 ),
             ));
         }
-        fit.push(t);
+        fit.push(t, record.position().map(|p| p.line()));
         t_prev = t;
     }
     drop(rdr);
@@ -343,6 +358,26 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
                 short(dt)
             ),
         ));
+    }
+    // The steps furthest from the interval: a dropped sample, a rate change.
+    let worst = [fit.max_step, fit.min_step]
+        .into_iter()
+        .flatten()
+        .max_by(|a, b| (a.0 - dt).abs().total_cmp(&(b.0 - dt).abs()));
+    if let Some((step, line)) = worst {
+        if (step - dt).abs() > SAMPLING_TOLERANCE * dt {
+            return Err(err(
+                line,
+                format!(
+                    "non-uniform sampling: a step of {} s where the file's interval is {} s \
+                     ({} Hz, a fit over the whole file; tolerance {} % of a step)",
+                    short(step),
+                    short(dt),
+                    short(1.0 / dt),
+                    SAMPLING_TOLERANCE * 100.0
+                ),
+            ));
+        }
     }
     let design = EvaluatorDesign::new(EvaluatorConfig {
         fs_hz: 1.0 / dt,

@@ -134,3 +134,28 @@ pub fn claim_output_dir(dir: &Path, command: &str, force: bool) -> Result<()> {
     }
     write_atomic(&marker, format!("{command}\n").as_bytes())
 }
+
+/// Removes a temporary file when dropped, unless [`TempFile::keep`] was called: a command
+/// that fails half-way (a full disk, a diverged integration) leaves nothing behind.
+#[derive(Debug)]
+pub struct TempFile(Option<std::path::PathBuf>);
+
+impl TempFile {
+    /// Guards `path`.
+    pub fn new(path: &Path) -> Self {
+        TempFile(Some(path.to_path_buf()))
+    }
+
+    /// The file was renamed into place (or is wanted): do not remove it.
+    pub fn keep(&mut self) {
+        self.0 = None;
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        if let Some(p) = self.0.take() {
+            let _ = fs::remove_file(p);
+        }
+    }
+}

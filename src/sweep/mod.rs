@@ -25,6 +25,7 @@ pub mod shard;
 pub mod stability;
 pub mod summary;
 pub mod table;
+pub mod units;
 pub mod validate;
 
 pub use config::{ParamSpec, Sampling, ScenarioSpec, SweepConfig};

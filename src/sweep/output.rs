@@ -14,6 +14,7 @@ use super::sensitivity::{sensitivity, Sensitivity};
 use super::shard::Shard;
 use super::summary::{exceedances, metric_summaries, Exceedance, MetricSummary};
 use super::table::{num, Record, LEAD_COLUMNS};
+use super::units;
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::sim::BackendInfo;
@@ -63,14 +64,52 @@ fn opt(x: Option<f64>) -> String {
 
 fn summary_csv(d: &Derived) -> String {
     let mut s = String::from(
-        "scenario,kind,name,n,excluded,mean,std,p05,p50,p95,threshold,count,probability,lower,upper,method\n",
+        "scenario,kind,name,unit,n,excluded,mean,std,p05,p50,p95,threshold,count,probability,lower,upper,method\n",
     );
+    let names = crate::sim::metric_names();
     for m in &d.summaries {
         let kind = if m.paired {
             "paired_difference"
         } else {
             "metric"
         };
+        let unit = units::metric_unit(&m.name);
+        let labels = units::categories(m.name.split(": ").next().unwrap_or(&m.name));
+        if let (Some(labels), false) = (labels, m.paired) {
+            // A category has counts, not a mean and interpolated quantiles: one row per
+            // category with its count and share of the instances with a value.
+            let k = names
+                .iter()
+                .position(|n| *n == m.name)
+                .expect("metric column");
+            let values: Vec<f64> = super::summary::of_scenario(d.records, &m.scenario)
+                .iter()
+                .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
+                .filter(|v| v.is_finite())
+                .collect();
+            let n = values.len();
+            writeln!(
+                s,
+                "{},category,{},{unit},{n},{},,,,,,,,,,,",
+                m.scenario, m.name, m.excluded
+            )
+            .expect("string");
+            for (c, label) in labels.iter().enumerate() {
+                let count = values.iter().filter(|v| v.round() as usize == c).count();
+                let share = if n > 0 {
+                    num(count as f64 / n as f64)
+                } else {
+                    String::new()
+                };
+                writeln!(
+                    s,
+                    "{},category_count,{}={label},count,{n},,,,,,,,{count},{share},,,",
+                    m.scenario, m.name
+                )
+                .expect("string");
+            }
+            continue;
+        }
         let (n, cols) = match &m.summary {
             Some(x) => (
                 x.n,
@@ -87,7 +126,7 @@ fn summary_csv(d: &Derived) -> String {
         };
         writeln!(
             s,
-            "{},{kind},{},{n},{},{cols},,,,,,",
+            "{},{kind},{},{unit},{n},{},{cols},,,,,,",
             m.scenario, m.name, m.excluded
         )
         .expect("string");
@@ -96,7 +135,7 @@ fn summary_csv(d: &Derived) -> String {
         match &e.proportion {
             Some(p) => writeln!(
                 s,
-                "{},exceedance,{},{},,,,,,,{},{},{},{},{},{:?}",
+                "{},exceedance,{},probability,{},,,,,,,{},{},{},{},{},{}",
                 e.scenario,
                 e.name,
                 p.trials,
@@ -105,11 +144,11 @@ fn summary_csv(d: &Derived) -> String {
                 num(p.estimate),
                 num(p.lower),
                 num(p.upper),
-                p.method
+                units::config_name(&p.method)
             ),
             None => writeln!(
                 s,
-                "{},exceedance,{},0,,,,,,,{},,,,,",
+                "{},exceedance,{},probability,0,,,,,,,{},,,,,",
                 e.scenario,
                 e.name,
                 num(e.threshold)

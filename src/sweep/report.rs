@@ -18,6 +18,9 @@ pub fn fmt(x: f64) -> String {
             "∞".into()
         };
     }
+    if x == 0.0 {
+        return "0".into(); // never "-0"
+    }
     let a = x.abs();
     if a != 0.0 && !(1e-3..1e5).contains(&a) {
         format!("{x:.3e}")
@@ -53,10 +56,10 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
     w!(s, "| sampling | {} |", sw.sampling.name());
     w!(
         s,
-        "| sample points | {} (× {} scenarios = {} instances) |",
+        "| sample points | {} (× {} = {}) |",
         d.plan.points.len(),
-        d.plan.scenarios.len(),
-        d.plan.len()
+        super::units::plural(d.plan.scenarios.len(), "scenario", "scenarios"),
+        super::units::plural(d.plan.len() as usize, "instance", "instances")
     );
     w!(
         s,
@@ -109,9 +112,9 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
     for sc in &d.plan.scenarios {
         w!(
             s,
-            "| {} | {:?} | {:?} | {:?} | {} | {} |",
+            "| {} | {} | {:?} | {:?} | {} | {} |",
             sc.name,
-            sc.kind,
+            super::units::config_name(&sc.kind),
             sc.gamma,
             sc.alpha,
             sc.tau,
@@ -124,24 +127,57 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
     );
 
     w!(s, "\n## Summary across instances\n");
-    w!(s, "Over the finite values of the non-diverged instances; `excl.` counts the instances left out (diverged, or a non-finite value such as an unlimited FDP allowance). Full table of every metric: `summary.csv`.\n");
-    w!(s, "| metric | scenario | n | excl. | mean | std | 5 % | 50 % | 95 % |\n|---|---|---|---|---|---|---|---|---|");
+    w!(s, "Over the finite values of the non-diverged instances; `excl.` counts the instances left out (diverged, or a non-finite value). An FDP allowance at the end of the boundary table is shown as `> {} h` (allowed at least that long; a mean over such values is a lower bound, `≥`). Categories are counted below, not averaged. Full table of every metric, with units: `summary.csv`.\n", super::units::FDP_TABLE_TOP_H);
+    w!(s, "| metric | unit | scenario | n | excl. | mean | std | 5 % | 50 % | 95 % |\n|---|---|---|---|---|---|---|---|---|---|");
     for m in &sw.report.metrics {
+        if super::units::categories(m).is_some() {
+            continue;
+        }
         for x in d.summaries.iter().filter(|x| !x.paired && &x.name == m) {
             row_summary(&mut s, m, &x.scenario, x);
+        }
+    }
+    let categorical: Vec<&String> = sw
+        .report
+        .metrics
+        .iter()
+        .filter(|m| super::units::categories(m).is_some())
+        .collect();
+    if !categorical.is_empty() {
+        w!(s, "\n### Categories\n");
+        w!(s, "Instances per category (non-diverged).\n");
+        w!(s, "| metric | scenario | n | counts |\n|---|---|---|---|");
+        let names_all = metric_names();
+        for m in categorical {
+            let labels = super::units::categories(m).expect("categorical");
+            let k = names_all.iter().position(|n| n == m).expect("validated");
+            for sc in &d.plan.scenarios {
+                let v: Vec<f64> = of_scenario(d.records, &sc.name)
+                    .iter()
+                    .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
+                    .filter(|x| x.is_finite())
+                    .collect();
+                w!(
+                    s,
+                    "| {m} | {} | {} | {} |",
+                    sc.name,
+                    v.len(),
+                    super::units::category_counts(labels, v.iter().copied())
+                );
+            }
         }
     }
     if d.plan.scenarios.len() > 1 {
         w!(s, "\n### Paired differences on common roads\n");
         w!(s, "Per sample point, the later scenario minus the first, on the same road and parameters.\n");
-        w!(s, "| difference | scenario | n | excl. | mean | std | 5 % | 50 % | 95 % |\n|---|---|---|---|---|---|---|---|---|");
+        w!(s, "| difference | unit | scenario | n | excl. | mean | std | 5 % | 50 % | 95 % |\n|---|---|---|---|---|---|---|---|---|---|");
         for x in d.summaries.iter().filter(|x| x.paired) {
             row_summary(&mut s, &x.name, &x.scenario, x);
         }
     }
 
     w!(s, "\n## Exceedance probabilities\n");
-    w!(s, "Share of non-diverged instances, with {} % intervals ({:?}; the rule of three where the count is 0 or all).\n", sw.exceedance.level * 100.0, sw.exceedance.method);
+    w!(s, "Share of non-diverged instances, with {} % intervals ({}; the rule of three where the count is 0 or all).\n", sw.exceedance.level * 100.0, super::units::config_name(&sw.exceedance.method));
     let scen: Vec<&str> = d.plan.scenarios.iter().map(|x| x.name.as_str()).collect();
     w!(
         s,
@@ -205,7 +241,12 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
             .collect();
         let file = format!("hist_{}.svg", m.replace(['.', '[', ']'], "_"));
         crate::sweep::fsio::write_atomic_with(&plots_dir.join(&file), |tmp| {
-            plots::histograms(tmp, &format!("{m} across instances"), m, &series)
+            plots::histograms(
+                tmp,
+                &format!("{m} across instances"),
+                &format!("{m} ({})", super::units::metric_unit(m)),
+                &series,
+            )
         })?;
         w!(s, "![{m}](plots/{file})\n");
     }
@@ -240,21 +281,33 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
 }
 
 fn row_summary(s: &mut String, name: &str, scenario: &str, x: &super::summary::MetricSummary) {
+    let unit = super::units::metric_unit(name);
+    // An FDP allowance at the table's end means "at least that long".
+    let top = super::units::FDP_TABLE_TOP_H;
+    let capped = !x.paired && super::units::is_fdp_hours(name);
+    let q = |v: f64| {
+        if capped && v >= top {
+            format!("> {top} h")
+        } else {
+            fmt(v)
+        }
+    };
     match &x.summary {
         Some(m) => w!(
             s,
-            "| {name} | {scenario} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {name} | {unit} | {scenario} | {} | {} | {}{} | {} | {} | {} | {} |",
             m.n,
             x.excluded,
+            if capped && m.p95 >= top { "≥ " } else { "" },
             fmt(m.mean),
             m.std.map(fmt).unwrap_or_else(|| "–".into()),
-            fmt(m.p05),
-            fmt(m.p50),
-            fmt(m.p95)
+            q(m.p05),
+            q(m.p50),
+            q(m.p95)
         ),
         None => w!(
             s,
-            "| {name} | {scenario} | 0 | {} | – | – | – | – | – |",
+            "| {name} | {unit} | {scenario} | 0 | {} | – | – | – | – | – |",
             x.excluded
         ),
     }
@@ -271,11 +324,29 @@ fn sensitivity_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<
     w!(s, "Spearman ρ (monotone association) and standardised regression coefficients (SRC, with the fit's R²: they describe the model only as far as R² is near 1) of each output on the swept parameters{}. Table: `sensitivity.csv`.\n",
         if d.plan.saltelli.is_some() { "; first-order S and total ST Sobol' indices (Saltelli 2010 / Jansen estimators, 95 % bootstrap intervals). The road is an input that the design does not swap: 1 − Σ ST is roughly its share of the variance" } else { "" });
     w!(s, "| scenario | output | parameter | ρ | SRC | R² | S [95 %] | ST [95 %] |\n|---|---|---|---|---|---|---|---|");
+    // Sobol' estimates from a small base sample scatter far outside [0, 1] (n = 8 gives
+    // S = 5.5): such a value is flagged, not presented as a result.
+    let few = d.plan.saltelli.is_some()
+        && d.sw
+            .instances
+            .is_some_and(|n| n < super::units::MIN_SOBOL_BASE);
+    let mut flagged = false;
     for r in &d.sensitivity.rows {
-        let idx = |x: &Option<(f64, [f64; 2])>| {
-            x.map(|(v, [a, b])| format!("{} [{}, {}]", fmt(v), fmt(a), fmt(b)))
-                .unwrap_or_else(|| "–".into())
+        let mut idx = |x: &Option<(f64, [f64; 2])>| {
+            x.map(|(v, [a, b])| {
+                let bad = few || !(-0.1..=1.1).contains(&v) || b - a > 0.5;
+                flagged |= bad;
+                format!(
+                    "{} [{}, {}]{}",
+                    fmt(v),
+                    fmt(a),
+                    fmt(b),
+                    if bad { " ⚠ unreliable" } else { "" }
+                )
+            })
+            .unwrap_or_else(|| "–".into())
         };
+        let (first, total) = (idx(&r.first), idx(&r.total));
         w!(
             s,
             "| {} | {} | {} | {} | {} | {} | {} | {} |",
@@ -285,9 +356,12 @@ fn sensitivity_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<
             r.spearman.map(fmt).unwrap_or("–".into()),
             r.src.map(fmt).unwrap_or("–".into()),
             r.src_r2.map(fmt).unwrap_or("–".into()),
-            idx(&r.first),
-            idx(&r.total)
+            first,
+            total
         );
+    }
+    if flagged {
+        w!(s, "\n⚠ unreliable: a Sobol' index from fewer than {} base samples (this design has n = {}), outside [−0.1, 1.1], or with a 95 % interval wider than 0.5 is not an estimate to act on; raise `sweep.instances`.", super::units::MIN_SOBOL_BASE, d.sw.instances.unwrap_or_default());
     }
     for n in &d.sensitivity.notes {
         w!(s, "\n- {n}");

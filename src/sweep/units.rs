@@ -1,0 +1,93 @@
+//! What a reader needs to read a metric: its unit, whether it is a category (and the
+//! categories' names), and how an FDP allowance beyond the boundary table is shown.
+
+use crate::iso2631::assess::COMFORT_LABELS;
+
+/// Names of the health-zone categories (`seat.health_zone` = 0, 1, 2).
+pub const HEALTH_ZONE_LABELS: [&str; 3] = [
+    "below the caution zone",
+    "inside the caution zone",
+    "above the caution zone",
+];
+
+/// The unit of metric column `name` (see [`crate::sim::metric_names`]); `-` for a ratio
+/// and `category` for a categorical column. A paired difference `m: s − s0` has m's unit.
+pub fn metric_unit(name: &str) -> &'static str {
+    let name = name.split(": ").next().unwrap_or(name);
+    if categories(name).is_some() {
+        return "category";
+    }
+    let (head, last) = name.rsplit_once('.').unwrap_or(("", name));
+    if head.starts_with("travel_") {
+        return "m";
+    }
+    if head.starts_with("tyre_force_") || head.starts_with("actuator_force_") {
+        return "N";
+    }
+    match last {
+        "rms" | "a_w" | "mtvv" | "peak" => "m/s²",
+        "vdv" => "m/s^1.75",
+        "msdv" => "m/s^1.5",
+        "crest_factor" | "fdp_ratio_24h" => "-",
+        "fdp_hours" => "h",
+        "motion_sickness_pct" => "%",
+        b if b.starts_with("band_") => "m/s²",
+        _ => "",
+    }
+}
+
+/// The category names of a categorical metric column (index = value), if it is one.
+pub fn categories(name: &str) -> Option<&'static [&'static str]> {
+    match name {
+        "seat.comfort_index" => Some(&COMFORT_LABELS),
+        "seat.health_zone" => Some(&HEALTH_ZONE_LABELS),
+        _ => None,
+    }
+}
+
+/// Counts per category of a categorical column's values (non-finite or out-of-range
+/// values are not counted), as `name n` pairs in category order, e.g.
+/// `not uncomfortable 12, a little uncomfortable 3`.
+pub fn category_counts(labels: &[&str], values: impl Iterator<Item = f64>) -> String {
+    let mut counts = vec![0u64; labels.len()];
+    for v in values.filter(|v| v.is_finite() && *v >= 0.0) {
+        if let Some(c) = counts.get_mut(v.round() as usize) {
+            *c += 1;
+        }
+    }
+    labels
+        .iter()
+        .zip(&counts)
+        .filter(|(_, &n)| n > 0)
+        .map(|(l, n)| format!("{l} {n}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The longest exposure of the FDP boundary table, h: an allowance at it means "at least
+/// this long" (the table ends there), shown as `> 24 h`, not as 24.00.
+pub const FDP_TABLE_TOP_H: f64 = 24.0;
+
+/// Whether `name` is an FDP allowance column (`….fdp_hours`).
+pub fn is_fdp_hours(name: &str) -> bool {
+    name.ends_with(".fdp_hours")
+}
+
+/// A count with its noun, singular or plural: `1 scenario`, `3 scenarios`.
+pub fn plural(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// Smallest Saltelli base size n whose Sobol' indices the report presents without a flag
+/// (below it the estimators' scatter is of the order of the indices themselves).
+pub const MIN_SOBOL_BASE: u64 = 64;
+
+/// The name a value has in the config (its serde name, e.g. `sliding_mode`, `wilson`),
+/// so that outputs spell settings as the user wrote them, not as Rust's `Debug` does.
+pub fn config_name<T: serde::Serialize>(v: &T) -> String {
+    match serde_json::to_value(v) {
+        Ok(serde_json::Value::String(s)) => s,
+        Ok(other) => other.to_string(),
+        Err(_) => String::new(),
+    }
+}
