@@ -344,6 +344,14 @@ fn nonsense_arguments_and_a_missing_adapter_are_refused() {
         ],
         vec!["bench", "configs/paper.toml", "--instances", "0"],
         vec!["bench", "configs/paper.toml", "--steps", "0"],
+        vec![
+            "simulate",
+            "configs/paper.toml",
+            "--every",
+            "0",
+            "--out",
+            "/nonexistent/x",
+        ],
     ] {
         let o = bin().args(&args).output().unwrap();
         let err = stderr_of(&o);

@@ -209,6 +209,18 @@ fn a_drive_shorter_than_the_metrics_start_is_refused_not_zeros() {
         "{e}"
     );
     assert!(!out.exists());
+    // A window under 1 s (MTVV's running window) runs, and the report says so loudly.
+    std::fs::write(
+        &p,
+        config_text(TWO_SCENARIOS).replace("duration_s = 1.5", "duration_s = 1.2"),
+    )
+    .unwrap();
+    run(&p, &Fake::new(), &out, false).unwrap();
+    let report = read(&out.join("report.md"));
+    assert!(
+        report.contains("WARNING: the evaluation window is only"),
+        "{report}"
+    );
     // The evaluator itself refuses too (the path validate and bench take).
     let mut cfg =
         ridesweep::config::load_config(&ridesweep_repo().join("configs/paper.toml")).unwrap();

@@ -31,8 +31,8 @@ pub struct SimulateArgs {
     /// Controller: as in the config, or override it.
     #[arg(long, value_enum, default_value_t = ControllerChoice::Config)]
     pub controller: ControllerChoice,
-    /// Write every N-th step only (1 = every step).
-    #[arg(long, default_value_t = 4)]
+    /// Write every N-th step only (1 = every step; 0 is refused).
+    #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u64).range(1..))]
     pub every: u64,
 }
 

@@ -94,6 +94,19 @@ pub fn report(d: &Derived, info: &FinishInfo, plots_dir: &Path) -> Result<String
             0.0
         })
     );
+    // A window too short for MTVV's 1 s and the 1 Hz band is said where the numbers are.
+    let slowest = d
+        .records
+        .iter()
+        .map(|r| r.speed)
+        .fold(f64::INFINITY, f64::min);
+    if slowest.is_finite() {
+        if let Ok(scn) = crate::sim::Scenario::new(d.cfg.clone()) {
+            if let Some(w) = scn.short_window_warning(slowest) {
+                w!(s, "\n**{w}**");
+            }
+        }
+    }
     if !d.complete {
         w!(s, "\n**This folder holds one shard.** Statistics below are of this shard only; `ridesweep merge` the shards for the sweep's.");
     }
