@@ -80,6 +80,7 @@ pub enum Command {
 
 /// Parses the command line and runs it; returns the process exit code.
 pub fn main_entry() -> std::process::ExitCode {
+    super::exit::install_print_panic_hook();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Modes(a) => modes_cmd::run(a),
@@ -95,13 +96,5 @@ pub fn main_entry() -> std::process::ExitCode {
         Command::Report(a) => report_cmd::run(a),
         Command::Iso2631(a) => iso2631_cmd::run(a),
     };
-    match result {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e:#}");
-            // A failed comparison is a result, not a usage or input error.
-            let failed = e.is::<validate_cmd::ValidationFailed>();
-            std::process::ExitCode::from(if failed { 1 } else { 2 })
-        }
-    }
+    super::exit::exit_code(result)
 }

@@ -6,6 +6,7 @@ pub mod biodynamics_cmd;
 pub mod calibrate_cmd;
 pub mod common;
 pub mod devices_cmd;
+pub mod exit;
 pub mod freq_cmd;
 pub mod iso2631_cmd;
 pub mod merge_cmd;

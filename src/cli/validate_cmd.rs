@@ -9,6 +9,7 @@
 //! channel's unweighted rms, because the 50–80 Hz bands of the occupant segments hold only
 //! 1e-4–1e-6 of it and sit at the f32 rounding level; other metrics: 1e-9 of their unit).
 
+use super::exit::CheckFailed;
 use std::path::{Path, PathBuf};
 
 use crate::config::load_config;
@@ -72,11 +73,6 @@ fn parse_positive(s: &str) -> Result<f64, String> {
     Ok(v)
 }
 
-/// A comparison that did not pass: the error that makes `ridesweep` exit 1, not 2.
-#[derive(Debug, thiserror::Error)]
-#[error("validation failed: {0}")]
-pub struct ValidationFailed(pub String);
-
 /// The first bytes of the files validate writes: a file that starts otherwise is not
 /// replaced.
 const JUNIT_MARK: &str = "<testsuites name=\"ridesweep validate\"";
@@ -102,7 +98,7 @@ fn check_replaceable(path: &Path, mark: &str) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Runs the command; [`ValidationFailed`] when a difference exceeds the tolerance.
+/// Runs the command; [`CheckFailed`] (exit 1) when a difference exceeds the tolerance.
 pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
     if let Some(p) = &args.junit {
         check_replaceable(p, JUNIT_MARK)?;
@@ -209,8 +205,8 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
         println!("{}", if passed { "PASSED" } else { "FAILED" });
     }
     if !passed {
-        return Err(ValidationFailed(format!(
-            "GPU and CPU differ beyond the tolerance: {worst:.3e} ({worst_name}) > {:e}, {} divergence mismatches",
+        return Err(CheckFailed(format!(
+            "validation failed: GPU and CPU differ beyond the tolerance: {worst:.3e} ({worst_name}) > {:e}, {} divergence mismatches",
             args.tolerance, cmp.divergence_mismatches
         ))
         .into());

@@ -15,6 +15,7 @@ pub mod config_file;
 pub mod finished;
 pub mod fsio;
 pub mod identity;
+pub mod lock;
 pub mod merge;
 pub mod number;
 pub mod output;
@@ -24,6 +25,7 @@ pub mod sensitivity;
 pub mod shard;
 pub mod summary;
 pub mod table;
+pub mod units;
 pub mod validate;
 
 pub use config::{ParamSpec, Sampling, ScenarioSpec, SweepConfig};

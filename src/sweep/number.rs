@@ -10,6 +10,9 @@ pub fn fmt(x: f64) -> String {
             "∞".into()
         };
     }
+    if x == 0.0 {
+        return "0".into(); // never "-0"
+    }
     let a = x.abs();
     if a != 0.0 && !(1e-3..1e5).contains(&a) {
         format!("{x:.3e}")
