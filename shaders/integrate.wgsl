@@ -29,11 +29,12 @@
 
 #generated rhs
 #generated accumulate
-const N_CHANNELS: u32 = 13u;
+#generated channels
 
 @compute @workgroup_size(64)
 fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let i = gid.x;
+    // Invocations folded into (x, y) workgroups by the host (`workgroups_2d`).
+    let i = gid.x + gid.y * (65535u * 64u);
     if (i >= globals.n_instances) {
         return;
     }
@@ -42,7 +43,7 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (st.diverged_at != NO_DIVERGENCE) {
         return;
     }
-    let row0 = 2u * i * globals.grid_stride;
+    let row0 = 2u * inst.road_row * globals.grid_stride;
     var x = st.x;
     var n = st.steps_done;
     let n_end = min(min(globals.steps, n + globals.chunk_steps), globals.debug_step_cap);

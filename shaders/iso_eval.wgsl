@@ -14,11 +14,13 @@
 @group(0) @binding(3) var<storage, read> acc_in: array<f32>;
 @group(0) @binding(4) var<storage, read_write> iso_channels: array<IsoChannel>;
 
+#generated channels
 #generated iso
 
 @compute @workgroup_size(64)
 fn iso_eval(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let idx = gid.x;
+    // Invocations folded into (x, y) workgroups by the host (`workgroups_2d`).
+    let idx = gid.x + gid.y * (65535u * 64u);
     let i = idx / N_CHANNELS;
     if (i >= globals.n_instances) {
         return;

@@ -2,7 +2,7 @@
 
 use std::mem::{offset_of, size_of};
 
-use ridesweep::gpu::layout::{GpuGlobals, GpuHarmonic, GpuInstance, GpuState};
+use ridesweep::gpu::layout::{GpuGlobals, GpuHarmonic, GpuInstance, GpuRoad, GpuState};
 use ridesweep::gpu::shader_source::file;
 
 /// (size, [(field, offset)]) of the WGSL struct `name` in `shared/types.wgsl`.
@@ -68,11 +68,12 @@ fn pod_structs_match_wgsl() {
             dx,
             h1_inc,
             debug_iso_cap,
-            pad1,
+            n_roads,
             pad2,
         ]
     );
     check!("Harmonic", GpuHarmonic, [inc, amp]);
+    check!("Road", GpuRoad, [seed, grid_len]);
     check!(
         "Instance",
         GpuInstance,
@@ -86,7 +87,7 @@ fn pod_structs_match_wgsl() {
             sqrt_c,
             ramp_len,
             speed_over_dx,
-            ramp_pad,
+            road_row,
             gamma,
             alpha,
             x_ref,

@@ -1,9 +1,9 @@
-//! The device's road grid equals the CPU's to f32 rounding.
+//! The device's unit road grid (C = 1 m³, no ramp-in: instances scale it at lookup) equals
+//! the CPU's to f32 rounding, also where instances share a road.
 //!
-//! Bound: each grid value is Σ_k A_k cos(φ_k) over n harmonics plus the undulation, times
-//! sqrt(C) and the ramp window. In f32 the phase-to-angle conversion (2^-24 relative of an
+//! Bound: each grid value is Σ_k A_k cos(φ_k) over n harmonics plus the undulation. In f32 the phase-to-angle conversion (2^-24 relative of an
 //! angle ≤ π), the cosine (a few ulp) and the n-term sum each add O(ε) per term, so
-//! |Δ| ≤ K·ε·Σ|A_k|·sqrt(C) with ε = 2^-24; we require K = 16 (n = 200 terms summed in
+//! |Δ| ≤ K·ε·Σ|A_k| with ε = 2^-24; we require K = 16 (n = 200 terms summed in
 //! sequence give at most about n·ε in the worst case, but rounding errors of a sum of
 //! terms of random sign grow like √n, and the measured K, 3.5 on llvmpipe, is printed).
 
@@ -19,7 +19,11 @@ use ridesweep::sim::road_grid;
 fn road_grid_matches_cpu_to_f32_rounding() {
     let Some(ctx) = context() else { return };
     let scn = scenario(paper_config(1.0));
-    let batch = sample_instances(&scn, 12, 3);
+    let mut batch = sample_instances(&scn, 12, 3);
+    // Instances 8..12 reuse the roads of 0..4 at other speeds (grid lengths) and C.
+    for i in 8..12 {
+        batch[i].road_seed = batch[i - 8].road_seed;
+    }
     let gpu = gpu_road_grids(&ctx, &scn, &batch).unwrap();
     let sum_amp: f64 = scn
         .road
@@ -32,7 +36,7 @@ fn road_grid_matches_cpu_to_f32_rounding() {
     let mut worst_k: f64 = 0.0;
     for (p, g) in batch.iter().zip(&gpu) {
         let cpu = road_grid(&scn, p);
-        let scale = sum_amp * p.c.sqrt();
+        let scale = sum_amp;
         for t in 0..2 {
             assert_eq!(cpu.tracks[t].len(), g[t].len(), "grid length");
             for (a, b) in cpu.tracks[t].iter().zip(&g[t]) {
@@ -40,9 +44,6 @@ fn road_grid_matches_cpu_to_f32_rounding() {
             }
         }
     }
-    println!("road grid: max |Δ| = {worst_k:.2} ε Σ|A_k| sqrt(C) (bound 16)");
-    assert!(
-        worst_k <= 16.0,
-        "road grid differs by {worst_k} ε Σ|A| sqrt(C)"
-    );
+    println!("road grid: max |Δ| = {worst_k:.2} ε Σ|A_k| (bound 16)");
+    assert!(worst_k <= 16.0, "road grid differs by {worst_k} ε Σ|A|");
 }

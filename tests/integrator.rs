@@ -62,6 +62,7 @@ fn nonlinear_free_response(h: f64, t_end: f64) -> [f64; N_STATE] {
         desc: &scn.model,
         ctrl,
         grid: &grid,
+        scale: ridesweep::road::grid::RoadScale::NONE,
         speed: 0.0,
     };
     let mut x = [0.0; N_STATE];
@@ -105,6 +106,7 @@ fn passive_free_response_decays() {
         desc: &scn.model,
         ctrl: ControlParams::passive(),
         grid: &grid,
+        scale: ridesweep::road::grid::RoadScale::NONE,
         speed: 0.0,
     };
     let mut x = [0.0; N_STATE];

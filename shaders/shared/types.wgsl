@@ -22,8 +22,14 @@ struct Globals {
     dx: f32,              // road grid spacing, m
     h1_inc: u32,          // phase increment of the undulation per sample, 2^-32 turn
     debug_iso_cap: u32,   // test knob: the ISO stage stops at this sample index (0xffffffff: off)
-    pad1: u32,
+    n_roads: u32,         // distinct roads of the batch (two grid rows each)
     pad2: u32,
+}
+
+// Twin: `GpuRoad`. One per distinct road of a batch, synthesised once at C = 1 m³.
+struct Road {
+    seed: u32,
+    grid_len: u32,        // samples per track: the longest any instance on it needs
 }
 
 // Twin: `GpuHarmonic`. One per harmonic of the random road part.
@@ -36,14 +42,14 @@ struct Harmonic {
 struct Instance {
     seed: u32,
     ctrl_on: u32,         // 1: sliding-mode controller on
-    grid_len: u32,        // road samples per track
+    grid_len: u32,        // samples per track of its road row
     start_index: u32,     // first sample of the metrics window
     pos_int: u32,         // road advance per half step, samples: integer part
     pos_frac: u32,        // and fraction, 2^-32 samples
-    sqrt_c: f32,          // sqrt(C), m^1.5
+    sqrt_c: f32,          // sqrt(C), m^1.5: scales the unit road at lookup
     ramp_len: f32,        // ramp-in length, m
     speed_over_dx: f32,   // V/dx, samples/s
-    ramp_pad: u32,
+    road_row: u32,        // its road in `roads` (grid rows 2·road_row, 2·road_row + 1)
     gamma: array<f32, 3>, // 1/s
     alpha: array<f32, 3>, // 1/s
     x_ref: array<f32, 3>, // m, rad, rad

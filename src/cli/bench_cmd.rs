@@ -1,29 +1,58 @@
 //! `ridesweep bench CONFIG`: the same instances through the GPU and the CPU path (all
-//! cores) in one run; instance-steps per second of each and their ratio, GPU-only time from
-//! timestamp queries where the adapter has them, and the achieved flop rate (flops of the
-//! generated code per step) against the adapter's assumed peak.
+//! cores) in one run; instance-steps per second of each and their ratio, the GPU's stage
+//! times from timestamp queries where the adapter has them, device bytes per instance, the
+//! adapter's f32 FMA throughput measured with a microkernel and the per-step kernels'
+//! fraction of it, and the GPU's throughput at several batch sizes.
 
 use std::path::PathBuf;
+use std::time::Instant;
 
 use crate::config::load_config;
-use crate::gpu::backend::GpuOptions;
-use crate::gpu::validation::{assumed_peak_flops, run_both, sample_instances};
-use crate::sim::Scenario;
+use crate::gpu::backend::{GpuBackend, GpuOptions, GpuTiming};
+use crate::gpu::peak::measure_fma_peak;
+use crate::gpu::validation::{run_both, sample_instances_on_roads};
+use crate::gpu::GpuContext;
+use crate::sim::{Backend, Scenario};
 
 /// Time the GPU against the CPU reference on the same work.
 #[derive(clap::Args, Debug)]
 pub struct BenchArgs {
     /// Configuration file (TOML), e.g. configs/paper.toml.
     pub config: PathBuf,
-    /// Number of instances (half passive, half sliding-mode).
+    /// Number of instances (half passive, half sliding-mode) run through both paths.
     #[arg(long, default_value_t = 256)]
     pub instances: usize,
+    /// Instances per road: consecutive instances share a road seed (common random roads,
+    /// each road carrying passive and sliding-mode instances at several C and speeds).
+    /// Default 10, the sharing of the road-class study's batches (each road in 5 grid cells
+    /// × 2 scenarios); 1 gives every instance a road of its own.
+    #[arg(long, default_value_t = 10)]
+    pub instances_per_road: usize,
+    /// GPU-only runs at these batch sizes (comma-separated instance counts, or `none`), to
+    /// show how the per-instance throughput scales with the batch.
+    #[arg(long, default_value = "256,1024,4096")]
+    pub scan: String,
+    /// RK4 steps per dispatch (default: the backend's).
+    #[arg(long)]
+    pub steps_per_dispatch: Option<u32>,
     /// Machine-readable output.
     #[arg(long)]
     pub json: bool,
     /// RK4 steps per instance (default: the config's duration / dt).
     #[arg(long)]
     pub steps: Option<u64>,
+}
+
+fn stage_json(t: &GpuTiming) -> serde_json::Value {
+    serde_json::json!({
+        "wall_s": t.wall_s,
+        "road_gpu_s": t.road_gpu_s,
+        "integrate_gpu_s": t.integrate_gpu_s,
+        "iso_gpu_s": t.iso_gpu_s,
+        "roads": t.roads,
+        "dispatches": t.dispatches,
+        "device_bytes_per_instance": t.device_bytes_per_instance,
+    })
 }
 
 /// Runs the command.
@@ -33,36 +62,76 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         cfg.simulation.duration_s = steps as f64 * cfg.simulation.dt_s;
     }
     let scn = Scenario::new(cfg)?;
-    let batch = sample_instances(&scn, args.instances.max(1), 7)?;
-    let options = GpuOptions {
+    let per_road = args.instances_per_road.max(1);
+    let batch = sample_instances_on_roads(&scn, args.instances.max(1), per_road, 7)?;
+    let mut options = GpuOptions {
         timestamps: true,
         ..GpuOptions::default()
     };
-    let both = run_both(&scn, &batch, options)?;
+    if let Some(c) = args.steps_per_dispatch {
+        options.steps_per_dispatch = c;
+    }
+    let both = run_both(&scn, &batch, options.clone())?;
     let work = (batch.len() as u64 * scn.steps) as f64;
     let gpu_rate = work / both.gpu_s;
     let cpu_rate = work / both.cpu_s;
     let timing = both.backend.last_timing();
     // GPU-only time of the per-step work: integrate and ISO passes.
-    let kernel_rate = timing
+    let per_step_s = timing
         .integrate_gpu_s
         .zip(timing.iso_gpu_s)
-        .map(|(a, b)| work / (a + b));
+        .map(|(a, b)| a + b);
+    let gpu_busy_s = per_step_s.zip(timing.road_gpu_s).map(|(a, b)| a + b);
+    let kernel_rate = per_step_s.map(|s| work / s);
     let (fp, fa) = both.backend.step_flops(&scn);
     let active = batch.iter().filter(|p| p.control.active).count() as f64;
     let flops_per_step =
         (fp as f64 * (batch.len() as f64 - active) + fa as f64 * active) / batch.len() as f64;
     let achieved = kernel_rate.unwrap_or(gpu_rate) * flops_per_step;
-    let info = &both.backend.context().adapter_info;
     let adapter = both.backend.context().describe();
-    let peak = assumed_peak_flops(&info.name);
+    let peak = measure_fma_peak(both.backend.context())?;
     let threads = rayon::current_num_threads();
+
+    let sizes: Vec<usize> = match args.scan.trim() {
+        "" | "none" => Vec::new(),
+        list => list
+            .split(',')
+            .map(|v| match v.trim().parse::<usize>() {
+                Ok(n) if n > 0 => Ok(n),
+                _ => Err(anyhow::anyhow!(
+                    "--scan: `{v}` is not a positive instance count (give e.g. 256,1024 or none)"
+                )),
+            })
+            .collect::<anyhow::Result<_>>()?,
+    };
+    // The scan: GPU only, pipelines already built by a warm-up instance.
+    let mut scan = Vec::new();
+    if !sizes.is_empty() {
+        let gpu = GpuBackend::new(GpuContext::new()?, options.clone());
+        gpu.run_batch(&scn, &batch[..1], &|_| {})?;
+        for &n in &sizes {
+            let b = sample_instances_on_roads(&scn, n.max(1), per_road, 11)?;
+            let t0 = Instant::now();
+            gpu.run_batch(&scn, &b, &|_| {})?;
+            let wall = t0.elapsed().as_secs_f64();
+            let t = gpu.last_timing();
+            scan.push(serde_json::json!({
+                "instances": b.len(),
+                "gpu_s": wall,
+                "instance_steps_per_s": (b.len() as u64 * scn.steps) as f64 / wall,
+                "stages": stage_json(&t),
+            }));
+        }
+    }
+
     let json = serde_json::json!({
         "adapter": adapter,
         "cpu": crate::sim::cpu_backend::cpu_model_name(),
         "cpu_threads": threads,
         "instances": batch.len(),
+        "instances_per_road": per_road,
         "steps": scn.steps,
+        "steps_per_dispatch": options.steps_per_dispatch,
         "gpu_s": both.gpu_s,
         "cpu_s": both.cpu_s,
         "gpu_instance_steps_per_s": gpu_rate,
@@ -70,41 +139,72 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "gpu_integrate_s": timing.integrate_gpu_s,
         "gpu_road_s": timing.road_gpu_s,
         "gpu_iso_s": timing.iso_gpu_s,
+        "integrate_share_of_gpu_time": timing.integrate_gpu_s.zip(gpu_busy_s).map(|(a, b)| a / b),
+        "roads_synthesised": timing.roads,
+        "device_bytes_per_instance": timing.device_bytes_per_instance,
         "cpu_instance_steps_per_s": cpu_rate,
         "ratio": gpu_rate / cpu_rate,
         "flops_per_instance_step": flops_per_step,
         "achieved_flops": achieved,
-        "assumed_peak_flops": peak.as_ref().map(|p| p.0),
-        "peak_assumption": peak.as_ref().map(|p| p.1.clone()),
-        "fraction_of_peak": peak.as_ref().map(|p| achieved / p.0),
+        "measured_peak_flops": peak.flops,
+        "peak_measurement": format!(
+            "fma_peak.wgsl: {} invocations × {} iterations × {} flops in {:.4} s ({})",
+            peak.invocations,
+            crate::gpu::peak::PEAK_ITERATIONS,
+            crate::gpu::peak::PEAK_FLOPS_PER_ITERATION,
+            peak.seconds,
+            if peak.timestamps { "timestamps" } else { "wall clock" }
+        ),
+        "fraction_of_measured_peak": achieved / peak.flops,
+        "scan": scan,
     });
     if args.json {
         println!("{}", serde_json::to_string_pretty(&json)?);
-    } else {
-        println!("adapter: {adapter}");
-        println!("{} instances × {} steps", batch.len(), scn.steps);
+        return Ok(());
+    }
+    println!("adapter: {adapter}");
+    println!(
+        "{} instances × {} steps, {per_road} instances per road ({} roads synthesised)",
+        batch.len(),
+        scn.steps,
+        timing.roads
+    );
+    println!(
+        "GPU: {gpu_rate:.3e} instance-steps/s ({:.2} s wall)",
+        both.gpu_s
+    );
+    let s = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{v:.3} s"));
+    println!(
+        "GPU stages (timestamps): road {}, integrate {}, ISO {}",
+        s(timing.road_gpu_s),
+        s(timing.integrate_gpu_s),
+        s(timing.iso_gpu_s)
+    );
+    if let Some(k) = kernel_rate {
+        println!("GPU per-step kernels only (integrate + ISO): {k:.3e} instance-steps/s");
+    }
+    println!(
+        "device memory: {:.0} bytes per instance",
+        timing.device_bytes_per_instance
+    );
+    println!(
+        "CPU ({threads} threads): {cpu_rate:.3e} instance-steps/s ({:.2} s)",
+        both.cpu_s
+    );
+    println!("ratio GPU/CPU (wall): {:.2}", gpu_rate / cpu_rate);
+    println!("flops per instance-step: {flops_per_step:.0}; achieved {achieved:.3e} flop/s");
+    println!(
+        "measured f32 FMA peak: {:.3e} flop/s; per-step kernels at {:.1} % of it",
+        peak.flops,
+        100.0 * achieved / peak.flops
+    );
+    for row in &scan {
         println!(
-            "GPU: {gpu_rate:.3e} instance-steps/s ({:.2} s wall)",
-            both.gpu_s
+            "scan: {} instances: {:.3e} instance-steps/s ({:.2} s)",
+            row["instances"],
+            row["instance_steps_per_s"].as_f64().unwrap_or(f64::NAN),
+            row["gpu_s"].as_f64().unwrap_or(f64::NAN)
         );
-        if let Some(k) = kernel_rate {
-            println!("GPU integrate kernels only (timestamps): {k:.3e} instance-steps/s");
-        }
-        println!(
-            "CPU ({threads} threads): {cpu_rate:.3e} instance-steps/s ({:.2} s)",
-            both.cpu_s
-        );
-        println!("ratio GPU/CPU: {:.2}", gpu_rate / cpu_rate);
-        println!(
-            "flops per instance-step: {flops_per_step:.0}; achieved {:.3e} flop/s",
-            achieved
-        );
-        if let Some((p, why)) = &peak {
-            println!(
-                "fraction of assumed peak {p:.3e} flop/s ({why}): {:.2} %",
-                100.0 * achieved / p
-            );
-        }
     }
     Ok(())
 }

@@ -1,5 +1,7 @@
-//! The GPU backend: a batch of instances becomes per-instance Pod records, a road grid
-//! synthesised on the device (`road_phases`, `road_synth`), and a series of chunks, each an
+//! The GPU backend: a batch of instances becomes per-instance Pod records, one road grid per
+//! distinct road seed of the batch synthesised on the device at unit roughness
+//! (`road_phases`, `road_synth`; instances scale it by √C and ramp it in at lookup, so a
+//! batch on common random roads synthesises each road once), and a series of chunks, each an
 //! RK4 dispatch of bounded length (`integrate`, one invocation per instance) followed by
 //! the ISO 2631 evaluation of that chunk's samples (`iso_eval`, one invocation per instance
 //! and channel); the per-instance accumulators come back and are finished on the host with
@@ -16,7 +18,7 @@ use std::time::Instant;
 
 use super::context::GpuContext;
 use super::kernels::Kernels;
-use super::layout::{GpuGlobals, GpuHarmonic, GpuInstance, GpuState, NO_DIVERGENCE};
+use super::layout::{GpuGlobals, GpuHarmonic, GpuInstance, GpuRoad, GpuState, NO_DIVERGENCE};
 use crate::config::TrackRelation;
 use crate::error::{Error, Result};
 use crate::iso2631::evaluator::STATE_LEN;
@@ -94,6 +96,10 @@ pub struct GpuTiming {
     pub instance_steps: u64,
     /// Dispatches of the integrate stage.
     pub dispatches: u64,
+    /// Road grids synthesised (distinct roads summed over sub-batches).
+    pub roads: u64,
+    /// Device bytes allocated per instance by the largest sub-batch (all buffers / n).
+    pub device_bytes_per_instance: f64,
 }
 
 /// The GPU backend.
@@ -133,7 +139,7 @@ pub fn gpu_instance(scn: &Scenario, p: &InstanceParams) -> Result<GpuInstance> {
         sqrt_c: p.c.sqrt() as f32,
         ramp_len: (p.speed * scn.ramp_s) as f32,
         speed_over_dx: (p.speed / dx) as f32,
-        ramp_pad: 0,
+        road_row: 0,
         gamma: f3(c.gamma),
         alpha: f3(c.alpha),
         x_ref: f3(c.x_ref),
@@ -172,7 +178,7 @@ pub fn gpu_globals(scn: &Scenario) -> GpuGlobals {
         dx: road.dx as f32,
         h1_inc: table.inc_h1,
         debug_iso_cap: u32::MAX,
-        pad1: 0,
+        n_roads: 0,
         pad2: 0,
     }
 }
@@ -191,11 +197,44 @@ pub fn gpu_harmonics(scn: &Scenario) -> Vec<GpuHarmonic> {
         .collect()
 }
 
+/// The distinct roads of `instances` (records from [`gpu_instance`]) in order of first
+/// appearance, each as long as the longest road any of its instances needs; sets every
+/// instance's `road_row` and `grid_len` to its road's.
+pub fn distinct_roads(instances: &mut [GpuInstance]) -> Vec<GpuRoad> {
+    let mut roads: Vec<GpuRoad> = Vec::new();
+    let mut row_of: std::collections::HashMap<u32, usize> = std::collections::HashMap::new();
+    for inst in instances.iter_mut() {
+        let r = *row_of.entry(inst.seed).or_insert_with(|| {
+            roads.push(GpuRoad {
+                seed: inst.seed,
+                grid_len: 0,
+            });
+            roads.len() - 1
+        });
+        roads[r].grid_len = roads[r].grid_len.max(inst.grid_len);
+        inst.road_row = r as u32;
+    }
+    for inst in instances.iter_mut() {
+        inst.grid_len = roads[inst.road_row as usize].grid_len;
+    }
+    roads
+}
+
 /// Grid samples per `road_synth` invocation (twin: `ROAD_BLOCK` in road_synth.wgsl).
 pub const ROAD_SYNTH_BLOCK: u64 = 16;
 
 fn workgroups(n: u64) -> u32 {
     n.div_ceil(WORKGROUP as u64) as u32
+}
+
+/// Workgroups (x, y) covering `n` invocations in one dimension: x ≤ 65 535, and y > 1 only
+/// with x = 65 535, so the kernels' index gid.x + gid.y·65 535·64 is contiguous.
+pub fn workgroups_2d(n: u64) -> (u32, u32) {
+    let groups = n.div_ceil(WORKGROUP as u64).max(1);
+    (
+        groups.min(MAX_WORKGROUPS) as u32,
+        groups.div_ceil(MAX_WORKGROUPS) as u32,
+    )
 }
 
 impl GpuBackend {
@@ -254,12 +293,9 @@ impl GpuBackend {
             .min(max / per_state)
             .min(max / per_iso)
             .min(max / per_acc);
-        // The ISO stage runs one invocation per (instance, channel).
-        n = n.min(MAX_WORKGROUPS * WORKGROUP as u64 / CHANNELS.len() as u64);
-        // Dispatch dimensions: integrate x = n/64 ≤ 65 535; road stages y = 2n ≤ 65 535.
-        n = n
-            .min(MAX_WORKGROUPS * WORKGROUP as u64)
-            .min(MAX_WORKGROUPS / 2);
+        // Dispatch dimensions: every stage folds its invocations into (x, y) workgroups
+        // (`workgroups_2d`; the road stages into (y, z) rows), up to 65 535² groups.
+        n = n.min(u32::MAX as u64 / CHANNELS.len() as u64 / 2);
         let n = n.max(1) as usize;
         match self.options.max_batch {
             Some(cap) => n.min(cap.max(1)),
@@ -327,14 +363,17 @@ impl GpuBackend {
     ) -> Result<Vec<InstanceOutcome>> {
         let ctx = &self.ctx;
         let n = batch.len() as u64;
-        let instances: Vec<GpuInstance> = batch
+        let mut instances: Vec<GpuInstance> = batch
             .iter()
             .map(|p| gpu_instance(scn, p))
             .collect::<Result<_>>()?;
-        let stride = instances.iter().map(|i| i.grid_len).max().unwrap_or(1) as u64;
+        let roads = distinct_roads(&mut instances);
+        let n_roads = roads.len() as u64;
+        let stride = roads.iter().map(|r| r.grid_len).max().unwrap_or(1) as u64;
         let harmonics = gpu_harmonics(scn);
         let mut globals = gpu_globals(scn);
         globals.n_instances = n as u32;
+        globals.n_roads = n_roads as u32;
         globals.chunk_steps = self.options.steps_per_dispatch;
         globals.grid_stride = stride as u32;
         if let Some(cap) = self.options.debug_step_cap {
@@ -357,8 +396,9 @@ impl GpuBackend {
                 });
             let h = ctx.storage_buffer("harmonics", bytemuck::cast_slice(&harmonics));
             let inst = ctx.storage_buffer("instances", bytemuck::cast_slice(&instances));
-            let phases = ctx.empty_storage("phases", 2 * n * harmonics.len() as u64 * 4);
-            let grid = ctx.empty_storage("road grid", 2 * n * stride * 4);
+            let road = ctx.storage_buffer("roads", bytemuck::cast_slice(&roads));
+            let phases = ctx.empty_storage("phases", 2 * n_roads * harmonics.len() as u64 * 4);
+            let grid = ctx.empty_storage("road grid", 2 * n_roads * stride * 4);
             let states = ctx.storage_buffer("states", bytemuck::cast_slice(&states0));
             let iso = ctx.empty_storage("iso states", n * ISO_STATE_PER_INSTANCE as u64 * 4);
             let acc = ctx.empty_storage(
@@ -379,11 +419,20 @@ impl GpuBackend {
                 });
                 (set, resolve)
             });
-            ((g, h, inst, phases, grid, states, iso, acc), ts)
+            ((g, h, inst, road, phases, grid, states, iso, acc), ts)
         })?;
-        let (g, h, inst, phases, grid, states, iso, acc) = &buffers;
-        let road_bg = ctx.bind(&k.road_phases, &[g, h, inst, phases, grid], &[1, 4])?;
-        let synth_bg = ctx.bind(&k.road_synth, &[g, h, inst, phases, grid], &[])?;
+        let (g, h, inst, road, phases, grid, states, iso, acc) = &buffers;
+        timing.roads += n_roads;
+        let bytes: u64 = [h, inst, road, phases, grid, states, iso, acc]
+            .iter()
+            .map(|b| b.size())
+            .sum::<u64>()
+            + g.size();
+        timing.device_bytes_per_instance = timing
+            .device_bytes_per_instance
+            .max(bytes as f64 / n as f64);
+        let road_bg = ctx.bind(&k.road_phases, &[g, h, road, phases, grid], &[1, 4])?;
+        let synth_bg = ctx.bind(&k.road_synth, &[g, h, road, phases, grid], &[])?;
         let int_bg = ctx.bind(&k.integrate, &[g, inst, grid, states, acc], &[])?;
         let iso_bg = ctx.bind(&k.iso, &[g, inst, states, acc, iso], &[])?;
 
@@ -391,7 +440,7 @@ impl GpuBackend {
         let run_pass = |label: &str,
                         pipeline: &wgpu::ComputePipeline,
                         bg: &wgpu::BindGroup,
-                        wg: (u32, u32)|
+                        wg: (u32, u32, u32)|
          -> Result<Option<f64>> {
             ctx.scoped(label, || {
                 let mut enc = ctx
@@ -411,7 +460,7 @@ impl GpuBackend {
                     });
                     pass.set_pipeline(pipeline);
                     pass.set_bind_group(0, bg, &[]);
-                    pass.dispatch_workgroups(wg.0, wg.1, 1);
+                    pass.dispatch_workgroups(wg.0, wg.1, wg.2);
                 }
                 if let Some((set, resolve)) = &ts {
                     enc.resolve_query_set(set, 0..2, resolve, 0);
@@ -434,19 +483,24 @@ impl GpuBackend {
             }
         };
 
-        let rows = (2 * n) as u32;
+        // Rows (two per road) along y and z: row = gid.y + 65 535·gid.z.
+        let rows = 2 * n_roads;
+        let (ry, rz) = (
+            rows.min(MAX_WORKGROUPS) as u32,
+            rows.div_ceil(MAX_WORKGROUPS) as u32,
+        );
         let t = run_pass(
             "road_phases",
             &k.road_phases,
             &road_bg,
-            (workgroups(harmonics.len() as u64), rows),
+            (workgroups(harmonics.len() as u64), ry, rz),
         )?;
         add(&mut timing.road_gpu_s, t);
         let t = run_pass(
             "road_synth",
             &k.road_synth,
             &synth_bg,
-            (workgroups(stride.div_ceil(ROAD_SYNTH_BLOCK)), rows),
+            (workgroups(stride.div_ceil(ROAD_SYNTH_BLOCK)), ry, rz),
         )?;
         add(&mut timing.road_gpu_s, t);
 
@@ -454,10 +508,11 @@ impl GpuBackend {
         let dispatches = scn.steps.div_ceil(chunk).max(1);
         let mut steps_dispatched = 0u64;
         for _ in 0..dispatches {
-            let t = run_pass("integrate", &k.integrate, &int_bg, (workgroups(n), 1))?;
+            let (x, y) = workgroups_2d(n);
+            let t = run_pass("integrate", &k.integrate, &int_bg, (x, y, 1))?;
             add(&mut timing.integrate_gpu_s, t);
-            let channels = n * CHANNELS.len() as u64;
-            let t = run_pass("iso_eval", &k.iso, &iso_bg, (workgroups(channels), 1))?;
+            let (x, y) = workgroups_2d(n * CHANNELS.len() as u64);
+            let t = run_pass("iso_eval", &k.iso, &iso_bg, (x, y, 1))?;
             add(&mut timing.iso_gpu_s, t);
             timing.dispatches += 1;
             steps_dispatched = (steps_dispatched + chunk).min(scn.steps);

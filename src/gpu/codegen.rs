@@ -32,8 +32,10 @@ pub const CONTROLLER_FLOPS: usize = 80;
 
 /// Floating-point operations of one `corner_inputs` call (road lookup of four corners:
 /// two Catmull–Rom height and slope evaluations of about 14 and 12 operations each, per
-/// corner, and the velocity scaling), counted by hand. RK4 calls it twice per step.
-pub const ROAD_LOOKUP_FLOPS: usize = 4 * (14 + 12 + 2) + 4;
+/// corner, the position in metres and the √C scaling (4), and the velocity scaling),
+/// counted by hand; the ramp-in branch (first ramp length of road only) is not counted.
+/// RK4 calls it twice per step.
+pub const ROAD_LOOKUP_FLOPS: usize = 4 * (14 + 12 + 2 + 4) + 4;
 
 /// The generated pieces spliced into the stage templates.
 #[derive(Clone, Debug)]
@@ -44,6 +46,9 @@ pub struct GeneratedWgsl {
     pub accumulate: String,
     /// `channel_accels`, `iso_push` (the ISO 2631 evaluator of every channel).
     pub iso: String,
+    /// `N_CHANNELS`, the number of acceleration channels (`sim::metrics::CHANNELS`), shared by
+    /// the integrate and ISO stages.
+    pub channels: String,
     /// Flop count of one `model_rhs` evaluation without the controller (sin/cos count 1).
     pub rhs_flops: usize,
     /// Flops of the ISO evaluator per input sample of one channel (averaged over the
@@ -528,7 +533,6 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
     let mut s = String::new();
     let w = &mut s;
     let mut ticks = [0usize; 3]; // every sample, weighting instants, band instants
-    writeln!(w, "const N_CHANNELS: u32 = {}u;", CHANNELS.len()).unwrap();
     writeln!(w, "const ISO_STATE_LEN: u32 = {STATE_LEN}u;").unwrap();
     writeln!(
         w,
@@ -649,6 +653,10 @@ pub fn generate(desc: &ModelDescription, design: &EvaluatorDesign) -> GeneratedW
         rhs,
         accumulate,
         iso,
+        channels: format!(
+            "// Acceleration channels (sim::metrics::CHANNELS).\nconst N_CHANNELS: u32 = {}u;\n",
+            CHANNELS.len()
+        ),
         rhs_flops,
         iso_flops_per_channel_sample: iso_flops,
         step_flops_passive,

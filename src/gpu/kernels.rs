@@ -33,6 +33,7 @@ impl ComposedShaders {
             ("rhs", generated.rhs.as_str()),
             ("accumulate", generated.accumulate.as_str()),
             ("iso", generated.iso.as_str()),
+            ("channels", generated.channels.as_str()),
         ];
         Ok(ComposedShaders {
             road: compose("road_synth.wgsl", &pieces)?,

@@ -54,10 +54,20 @@ pub struct GpuGlobals {
     pub h1_inc: u32,
     /// Test knob: the ISO stage stops at this sample index (`u32::MAX`: off).
     pub debug_iso_cap: u32,
+    /// Distinct roads of the batch (rows of the road grid: two per road).
+    pub n_roads: u32,
     /// Padding to a multiple of 16 bytes (uniform layout).
-    pub pad1: u32,
-    /// Padding.
     pub pad2: u32,
+}
+
+/// One distinct road of a batch, synthesised once at unit roughness. WGSL twin: `Road`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuRoad {
+    /// Road seed.
+    pub seed: u32,
+    /// Samples per track: the longest any instance on this road needs.
+    pub grid_len: u32,
 }
 
 /// One harmonic of the random road part. WGSL twin: `Harmonic`.
@@ -78,7 +88,7 @@ pub struct GpuInstance {
     pub seed: u32,
     /// 1: sliding-mode controller on.
     pub ctrl_on: u32,
-    /// Road samples per track.
+    /// Samples per track of the instance's road row (its road's `grid_len`).
     pub grid_len: u32,
     /// First sample index of the metrics window.
     pub start_index: u32,
@@ -86,14 +96,14 @@ pub struct GpuInstance {
     pub pos_int: u32,
     /// Road advance per half step: fraction, 2^-32 samples.
     pub pos_frac: u32,
-    /// sqrt(C), m^1.5.
+    /// sqrt(C), m^1.5: the unit road's heights are scaled by it at lookup.
     pub sqrt_c: f32,
     /// Ramp-in length, m.
     pub ramp_len: f32,
     /// V/dx, samples/s.
     pub speed_over_dx: f32,
-    /// Padding.
-    pub ramp_pad: u32,
+    /// Index of the instance's road in the batch's `roads` (grid rows 2r, 2r + 1).
+    pub road_row: u32,
     /// Γ1..Γ3, 1/s.
     pub gamma: [f32; 3],
     /// α1..α3, 1/s.

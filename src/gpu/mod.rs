@@ -9,6 +9,7 @@ pub mod compare;
 pub mod context;
 pub mod kernels;
 pub mod layout;
+pub mod peak;
 pub mod probes;
 pub mod select;
 pub mod shader_source;

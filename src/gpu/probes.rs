@@ -1,7 +1,7 @@
 //! Small kernels and entry points that expose intermediate results for tests: the random
 //! stream, the generated right-hand side, the synthesised road grid.
 
-use super::backend::{gpu_globals, gpu_harmonics, gpu_instance};
+use super::backend::{distinct_roads, gpu_globals, gpu_harmonics, gpu_instance};
 use super::context::GpuContext;
 use super::kernels::{ComposedShaders, Kernels};
 use super::layout::GpuInstance;
@@ -101,24 +101,28 @@ pub fn gpu_rhs(ctx: &GpuContext, scn: &Scenario, probes: &[RhsProbe]) -> Result<
         .collect())
 }
 
-/// The road grids (left, right track) the device synthesises for `batch`, each of the
-/// instance's own length.
+/// The unit road grids (left, right track; C = 1 m³, no ramp-in) the device synthesises
+/// for `batch`, one per instance of the instance's own length (the device synthesises each
+/// distinct road once; instances on one road get copies of its row).
 pub fn gpu_road_grids(
     ctx: &GpuContext,
     scn: &Scenario,
     batch: &[InstanceParams],
 ) -> Result<Vec<[Vec<f32>; 2]>> {
     let k = Kernels::new(ctx, scn)?;
-    let insts: Vec<GpuInstance> = batch
+    let mut insts: Vec<GpuInstance> = batch
         .iter()
         .map(|p| gpu_instance(scn, p))
         .collect::<Result<_>>()?;
-    let stride = insts.iter().map(|i| i.grid_len).max().unwrap_or(1);
+    let own_len: Vec<u32> = insts.iter().map(|i| i.grid_len).collect();
+    let roads = distinct_roads(&mut insts);
+    let stride = roads.iter().map(|r| r.grid_len).max().unwrap_or(1);
     let harm = gpu_harmonics(scn);
     let mut g = gpu_globals(scn);
     g.n_instances = batch.len() as u32;
+    g.n_roads = roads.len() as u32;
     g.grid_stride = stride;
-    let n = batch.len() as u64;
+    let n = roads.len() as u64;
     let gb = {
         use wgpu::util::DeviceExt;
         ctx.device
@@ -129,7 +133,7 @@ pub fn gpu_road_grids(
             })
     };
     let hb = ctx.storage_buffer("harmonics", bytemuck::cast_slice(&harm));
-    let ib = ctx.storage_buffer("instances", bytemuck::cast_slice(&insts));
+    let ib = ctx.storage_buffer("roads", bytemuck::cast_slice(&roads));
     let phb = ctx.empty_storage("phases", 2 * n * harm.len() as u64 * 4);
     let grb = ctx.empty_storage("grid", 2 * n * stride as u64 * 4);
     let bg1 = ctx.bind(&k.road_phases, &[&gb, &hb, &ib, &phb, &grb], &[1, 4])?;
@@ -156,11 +160,11 @@ pub fn gpu_road_grids(
     let flat: Vec<f32> = ctx.read_buffer(&grb, (2 * n * stride as u64) as usize)?;
     Ok(insts
         .iter()
-        .enumerate()
-        .map(|(i, inst)| {
+        .zip(&own_len)
+        .map(|(inst, &len)| {
             let row = |t: usize| {
-                let b = (2 * i + t) * stride as usize;
-                flat[b..b + inst.grid_len as usize].to_vec()
+                let b = (2 * inst.road_row as usize + t) * stride as usize;
+                flat[b..b + len as usize].to_vec()
             };
             [row(0), row(1)]
         })

@@ -11,7 +11,7 @@
 use crate::error::{Error, Result};
 
 /// Every embedded WGSL file, by its path under `shaders/`.
-pub const FILES: [(&str, &str); 12] = [
+pub const FILES: [(&str, &str); 13] = [
     ("iso_eval.wgsl", include_str!("../../shaders/iso_eval.wgsl")),
     (
         "road_synth.wgsl",
@@ -29,6 +29,7 @@ pub const FILES: [(&str, &str); 12] = [
         "probe_rhs.wgsl",
         include_str!("../../shaders/probe_rhs.wgsl"),
     ),
+    ("fma_peak.wgsl", include_str!("../../shaders/fma_peak.wgsl")),
     (
         "shared/types.wgsl",
         include_str!("../../shaders/shared/types.wgsl"),
@@ -60,7 +61,8 @@ pub const FILES: [(&str, &str); 12] = [
 ];
 
 /// The stage files (entry points live there), for tests that compose every shader.
-pub const STAGES: [&str; 5] = [
+pub const STAGES: [&str; 6] = [
+    "fma_peak.wgsl",
     "iso_eval.wgsl",
     "road_synth.wgsl",
     "integrate.wgsl",

@@ -22,13 +22,26 @@ fn uniform(seed: u32, counter: u32, lo: f64, hi: f64) -> f64 {
 /// wheel-hop mode, Re λ ≈ +0.6 /s at 8.9 Hz, which makes f32/f64 comparisons
 /// ill-conditioned over long runs).
 pub fn sample_instances(scn: &Scenario, n: usize, seed: u32) -> Result<Vec<InstanceParams>> {
+    sample_instances_on_roads(scn, n, 1, seed)
+}
+
+/// [`sample_instances`] on common random roads: instances i share road i / `per_road`
+/// (so each road carries passive and sliding-mode instances at several C and speeds, as a
+/// study's grid cells and scenarios do). `per_road` = 1: a road per instance.
+pub fn sample_instances_on_roads(
+    scn: &Scenario,
+    n: usize,
+    per_road: usize,
+    seed: u32,
+) -> Result<Vec<InstanceParams>> {
+    let per_road = per_road.max(1);
     let base = scn.base_instance(0)?;
     let ctrl = scn.base_control();
     Ok((0..n)
         .map(|i| {
             let c = |k: u32| (i as u32).wrapping_mul(64).wrapping_add(k);
             let mut p = base;
-            p.road_seed = hash32(seed, Stream::RoadSeed as u32, i as u32);
+            p.road_seed = hash32(seed, Stream::RoadSeed as u32, (i / per_road) as u32);
             p.c = base.c * uniform(seed, c(0), 0.5, 2.0);
             p.speed = base.speed * uniform(seed, c(1), 0.5, 1.5);
             p.control = ctrl;
@@ -138,32 +151,4 @@ pub fn compare(gpu: &[InstanceOutcome], cpu: &[InstanceOutcome]) -> Result<Compa
         divergence_mismatches: mismatches,
         both_diverged: both,
     })
-}
-
-/// Peak f32 throughput assumed for an adapter, flop/s, and the assumption in words; None
-/// where it is not known. llvmpipe compiles shaders to 256-bit (8 × f32) SIMD code on the
-/// host's cores: peak = cores × clock × 8 lanes × 2 (FMA) × 2 FMA units per core.
-pub fn assumed_peak_flops(adapter_name: &str) -> Option<(f64, String)> {
-    if !adapter_name.contains("llvmpipe") {
-        return None;
-    }
-    let cores = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(1) as f64;
-    let mhz = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("cpu MHz"))
-                .and_then(|l| l.split_once(':'))
-                .and_then(|(_, v)| v.trim().parse::<f64>().ok())
-        })
-        .unwrap_or(2000.0);
-    let peak = cores * mhz * 1e6 * 8.0 * 2.0 * 2.0;
-    Some((
-        peak,
-        format!(
-            "llvmpipe: {cores} cores × {mhz:.0} MHz × 8 f32 lanes (256-bit) × 2 (FMA) × 2 FMA units"
-        ),
-    ))
 }

@@ -1,13 +1,20 @@
 //! The CPU reference backend: f64 RK4 on all cores (rayon), one instance per task.
 
 use rayon::prelude::*;
+use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::backend::{Backend, BackendInfo, Divergence, InstanceOutcome};
 use super::evaluate::InstanceEvaluator;
 use super::scenario::{InstanceParams, Scenario};
-use super::vehicle_ode::{integrate_instance, road_grid};
+use super::vehicle_ode::{integrate_instance, road_grid, unit_road};
 use crate::error::{Error, Result};
+use crate::road::RoadGrid;
+
+/// Distinct roads whose grids the CPU backend holds at once (about 0.25 MB each for the
+/// paper's 100 m at dx ≈ 1 cm, both tracks, f64): bounds the host memory of a batch of
+/// distinct roads to ≈ 64 MB while a batch on common roads still synthesises each once.
+pub const ROAD_GROUP: usize = 256;
 
 /// The f64 reference path.
 #[derive(Clone, Debug, Default)]
@@ -18,7 +25,16 @@ pub struct CpuBackend {
 
 /// Runs one instance on the CPU and evaluates it: the reference every other path is checked against.
 pub fn run_instance_cpu(scn: &Scenario, p: &InstanceParams, index: u64) -> InstanceOutcome {
-    let grid = road_grid(scn, p);
+    run_instance_on(scn, p, &road_grid(scn, p), index)
+}
+
+/// [`run_instance_cpu`] on the unit road `grid` of the instance's seed (shared by a batch).
+pub fn run_instance_on(
+    scn: &Scenario,
+    p: &InstanceParams,
+    grid: &RoadGrid,
+    index: u64,
+) -> InstanceOutcome {
     let mut eval = match InstanceEvaluator::new(scn, p) {
         Ok(e) => e,
         Err(e) => {
@@ -34,7 +50,7 @@ pub fn run_instance_cpu(scn: &Scenario, p: &InstanceParams, index: u64) -> Insta
         }
     };
     let mut samples = 0u64;
-    let result = integrate_instance(scn, p, &grid, index, |s| {
+    let result = integrate_instance(scn, p, grid, index, |s| {
         eval.push(s);
         samples += 1;
     });
@@ -96,15 +112,40 @@ impl Backend for CpuBackend {
     ) -> Result<Vec<InstanceOutcome>> {
         let done = AtomicU64::new(0);
         let work = || {
-            batch
-                .par_iter()
-                .enumerate()
-                .map(|(i, p)| {
-                    let out = run_instance_cpu(scn, p, i as u64);
-                    let d = done.fetch_add(scn.steps, Ordering::Relaxed) + scn.steps;
-                    progress(d);
-                    out
-                })
+            // Distinct roads in order of first appearance, synthesised ROAD_GROUP at a time:
+            // the host holds at most that many grids whatever the batch size.
+            let mut order: Vec<u32> = Vec::new();
+            let mut users: HashMap<u32, Vec<usize>> = HashMap::new();
+            for (i, p) in batch.iter().enumerate() {
+                users
+                    .entry(p.road_seed)
+                    .or_insert_with(|| {
+                        order.push(p.road_seed);
+                        Vec::new()
+                    })
+                    .push(i);
+            }
+            let mut out: Vec<Option<InstanceOutcome>> = vec![None; batch.len()];
+            for seeds in order.chunks(ROAD_GROUP) {
+                let members: Vec<usize> = seeds.iter().flat_map(|s| users[s].clone()).collect();
+                let group: Vec<InstanceParams> = members.iter().map(|&i| batch[i]).collect();
+                let roads = unit_roads(scn, &group);
+                let results: Vec<(usize, InstanceOutcome)> = members
+                    .par_iter()
+                    .map(|&i| {
+                        let p = &batch[i];
+                        let o = run_instance_on(scn, p, &roads[&p.road_seed], i as u64);
+                        let d = done.fetch_add(scn.steps, Ordering::Relaxed) + scn.steps;
+                        progress(d);
+                        (i, o)
+                    })
+                    .collect();
+                for (i, o) in results {
+                    out[i] = Some(o);
+                }
+            }
+            out.into_iter()
+                .map(|o| o.expect("every instance belongs to one road group"))
                 .collect()
         };
         if self.threads == 0 {
@@ -117,6 +158,25 @@ impl Backend for CpuBackend {
             Ok(pool.install(work))
         }
     }
+}
+
+/// Each distinct road of `batch` synthesised once (in parallel), at unit roughness and as
+/// long as the longest road any of its instances needs: a batch on common random roads
+/// (scenarios, grid cells, speeds, C levels on one road index) pays one synthesis per road.
+/// The samples do not depend on the grid's length, so an instance reads the same values as
+/// from a grid of its own (`tests/shared_roads.rs`).
+pub fn unit_roads(scn: &Scenario, batch: &[InstanceParams]) -> HashMap<u32, RoadGrid> {
+    let mut lengths: HashMap<u32, f64> = HashMap::new();
+    for p in batch {
+        let l = lengths.entry(p.road_seed).or_insert(0.0);
+        *l = l.max(scn.road_length(p.speed));
+    }
+    let mut seeds: Vec<(u32, f64)> = lengths.into_iter().collect();
+    seeds.sort_by_key(|s| s.0);
+    seeds
+        .into_par_iter()
+        .map(|(seed, length)| (seed, unit_road(scn, seed, length)))
+        .collect()
 }
 
 /// The CPU's model name from /proc/cpuinfo, or "unknown CPU".

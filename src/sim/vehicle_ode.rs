@@ -4,7 +4,8 @@
 use crate::error::{Error, Result};
 use crate::integrate::{OdeModel, Rk4};
 use crate::model::{rhs, ControlParams, ModelDescription, RhsExtras, N_DOF, N_STATE};
-use crate::road::{corner_inputs, RoadGrid};
+use crate::road::grid::{scaled_corner_inputs, RoadScale};
+use crate::road::RoadGrid;
 
 use super::scenario::{InstanceParams, Scenario};
 
@@ -14,8 +15,11 @@ pub struct VehicleOde<'a> {
     pub desc: &'a ModelDescription,
     /// Controller setting.
     pub ctrl: ControlParams,
-    /// Sampled road.
+    /// Sampled road (a unit road shared by the instances on its seed, or an instance's own).
     pub grid: &'a RoadGrid,
+    /// How this instance reads `grid`: √C and ramp-in ([`RoadScale::NONE`] for a grid that
+    /// already holds the instance's road).
+    pub scale: RoadScale,
     /// Forward speed, m/s.
     pub speed: f64,
 }
@@ -29,7 +33,8 @@ impl VehicleOde<'_> {
         x: &[f64; N_STATE],
         dx: &mut [f64; N_STATE],
     ) -> (RhsExtras, [f64; 4]) {
-        let (z, zd) = corner_inputs(self.grid, self.speed, self.desc.wheelbase, t);
+        let (z, zd) =
+            scaled_corner_inputs(self.grid, &self.scale, self.speed, self.desc.wheelbase, t);
         (rhs(self.desc, &self.ctrl, x, &z, &zd, dx), z)
     }
 }
@@ -69,20 +74,30 @@ impl Sample<'_> {
     }
 }
 
-/// Synthesises the instance's road grid (CPU, f64).
+/// Synthesises the unit road (C = 1 m³, no ramp-in) of the instance's seed over the
+/// instance's road length (CPU, f64): what [`integrate_instance`] reads through the
+/// instance's [`road_scale`]. Instances on the same seed can share one grid of the longest
+/// length any of them needs ([`unit_road`]).
 pub fn road_grid(scn: &Scenario, p: &InstanceParams) -> RoadGrid {
-    let table = scn.road.phase_table(p.road_seed);
-    RoadGrid::synthesize(
-        &scn.road,
-        &table,
-        p.c,
-        p.speed * scn.ramp_s,
-        scn.road_length(p.speed),
-    )
+    unit_road(scn, p.road_seed, scn.road_length(p.speed))
 }
 
-/// Integrates one instance from rest, calling `sink` with the sample at every t_n,
-/// n = 0..steps. Returns the final state. A non-finite state is an error naming the step.
+/// The unit road of `seed` over [0, length] m.
+pub fn unit_road(scn: &Scenario, seed: u32, length: f64) -> RoadGrid {
+    RoadGrid::synthesize_unit(&scn.road, &scn.road.phase_table(seed), length)
+}
+
+/// How instance `p` reads its unit road: √C and the ramp-in over speed × ramp time.
+pub fn road_scale(scn: &Scenario, p: &InstanceParams) -> RoadScale {
+    RoadScale {
+        sqrt_c: p.c.sqrt(),
+        ramp_length: p.speed * scn.ramp_s,
+    }
+}
+
+/// Integrates one instance from rest on the unit road `grid` of its seed (at least its
+/// road length long), calling `sink` with the sample at every t_n, n = 0..steps. Returns the
+/// final state. A non-finite state is an error naming the step.
 pub fn integrate_instance(
     scn: &Scenario,
     p: &InstanceParams,
@@ -94,6 +109,7 @@ pub fn integrate_instance(
         desc: &scn.model,
         ctrl: p.control,
         grid,
+        scale: road_scale(scn, p),
         speed: p.speed,
     };
     let mut x = [0.0; N_STATE];
