@@ -1,12 +1,11 @@
 // The ISO 2631 evaluation stage: one invocation per (instance, channel). After each
 // integrate dispatch it feeds that dispatch's samples of its channel (written by the
-// integrate stage to `acc_in`) through the channel's evaluator (`shared/iso_eval.wgsl`,
-// generated `iso_push`), whose state it holds in private memory for the dispatch. Splitting
+// integrate stage to `acc_in`) through the channel's evaluator (generated `iso_run`, the
+// twin of `src/iso2631/evaluator.rs`), whose state it holds in scalar locals for the dispatch. Splitting
 // this off the integrate stage gives 13× more invocations and keeps the 142 filter states
-// out of storage-buffer traffic. Its one loop runs at most chunk_steps + 1 iterations.
+// out of storage-buffer traffic. Its one loop (in `iso_run`) runs at most chunk_steps + 1 iterations.
 
 #include "shared/types.wgsl"
-#include "shared/iso_eval.wgsl"
 
 @group(0) @binding(0) var<uniform> globals: Globals;
 @group(0) @binding(1) var<storage, read> instances: array<Instance>;
@@ -29,17 +28,7 @@ fn iso_eval(@builtin(global_invocation_id) gid: vec3<u32>) {
     let count = states[i].chunk_count;
     let start = instances[i].start_index;
     let base = idx * (globals.chunk_steps + 1u);
-    var s = iso_channels[idx].s;
-    var k = 0u;
-    for (var it = 0u; it <= globals.chunk_steps; it = it + 1u) {
-        if (k >= count || first + k >= globals.debug_iso_cap) {
-            break;
-        }
-        let n = first + k;
-        iso_push(&s, acc_in[base + k], n, n >= start);
-        k = k + 1u;
-    }
-    iso_channels[idx].s = s;
+    let k = iso_run(idx, base, first, count, start);
     // The samples really taken: a loop cut short leaves the count behind.
     iso_channels[idx].count = iso_channels[idx].count + k;
 }

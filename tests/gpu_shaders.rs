@@ -54,6 +54,9 @@ fn generated_rhs_is_straight_line_and_drops_zero_terms() {
         let loops = src.matches("for (").count() + src.matches("loop {").count();
         assert_eq!(loops, 1, "{name}: only its time/sample loop may loop");
     }
+    // The ISO stage's one loop is the sample loop of the generated `iso_run`: the sections
+    // inside it are straight-line.
     let iso = &s.generated.iso;
-    assert!(!iso.contains("for ("), "iso_push must be straight-line");
+    assert_eq!(iso.matches("for (").count(), 1, "iso_run: one sample loop");
+    assert!(!iso.contains("loop {"), "iso_run: no other loop");
 }

@@ -147,8 +147,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "flops_per_instance_step": flops_per_step,
         "achieved_flops": achieved,
         "measured_peak_flops": peak.flops,
+        "peak_fma_builtin_flops": peak.by_kernel.0,
+        "peak_mul_add_flops": peak.by_kernel.1,
         "peak_measurement": format!(
-            "fma_peak.wgsl: {} invocations × {} iterations × {} flops in {:.4} s ({})",
+            "fma_peak.wgsl `{}`: {} invocations × {} iterations × {} flops in {:.4} s ({})",
+            peak.kernel,
             peak.invocations,
             crate::gpu::peak::PEAK_ITERATIONS,
             crate::gpu::peak::PEAK_FLOPS_PER_ITERATION,
@@ -194,8 +197,11 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     println!("ratio GPU/CPU (wall): {:.2}", gpu_rate / cpu_rate);
     println!("flops per instance-step: {flops_per_step:.0}; achieved {achieved:.3e} flop/s");
     println!(
-        "measured f32 FMA peak: {:.3e} flop/s; per-step kernels at {:.1} % of it",
+        "measured f32 peak: {:.3e} flop/s (fma(): {:.3e}, a·m + c: {:.3e}); per-step kernels \
+         at {:.1} % of it",
         peak.flops,
+        peak.by_kernel.0,
+        peak.by_kernel.1,
         100.0 * achieved / peak.flops
     );
     for row in &scan {

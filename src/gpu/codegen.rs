@@ -525,14 +525,255 @@ fn is_pass_through(c: &[f64]) -> bool {
     c[3] == 1.0 && c[4] == 0.0 && c[5] == 0.0
 }
 
-/// The ISO evaluator's per-sample update for `design`: `iso_push(base, x, n, on)`, the
-/// module docs of `iso2631::evaluator` transcribed with constant section indices.
+/// Writes the WGSL generator of one channel's evaluator: the sections as straight-line code
+/// on scalar state locals `st_K` (index K of the `iso2631::evaluator` state layout).
+struct IsoWriter<'a> {
+    table: &'a [f64],
+    dw: u32,
+    db: u32,
+    /// State indices the code touches (loaded and stored by `iso_run`).
+    used: Vec<usize>,
+}
+
+impl IsoWriter<'_> {
+    /// One sample through section `sec` on variable `var` (`Svf::tick`, transcribed
+    /// literally: coefficients [g, g + k, h, m0, m1, m2]); false for a dropped pass-through.
+    fn tick(&mut self, w: &mut String, var: &str, sec: usize, ind: &str) -> bool {
+        let c = &self.table[SVF_COEFFS * sec..SVF_COEFFS * sec + SVF_COEFFS];
+        if is_pass_through(c) {
+            writeln!(w, "{ind}// section {sec}: pass-through, dropped").unwrap();
+            return false;
+        }
+        let (a, b) = (2 * sec, 2 * sec + 1);
+        self.used.extend([a, b]);
+        writeln!(
+            w,
+            "{ind}{{ // section {sec}\n\
+             {ind}    let v3 = {var} - st_{b};\n\
+             {ind}    let v1 = st_{a} + {h} * (v3 - {gk} * st_{a});\n\
+             {ind}    let v2 = st_{b} + {g} * v1;\n\
+             {ind}    st_{a} = 2.0 * v1 - st_{a};\n\
+             {ind}    st_{b} = 2.0 * v2 - st_{b};\n\
+             {ind}    {var} = {m0} * {var} + {m1} * v1 + {m2} * v2;\n\
+             {ind}}}",
+            g = lit(c[0]),
+            gk = lit(c[1]),
+            h = lit(c[2]),
+            m0 = lit(c[3]),
+            m1 = lit(c[4]),
+            m2 = lit(c[5]),
+        )
+        .unwrap();
+        true
+    }
+
+    /// Steps 1–3 of the update for input `x` (index `n`, flag `on`) into `u` (anti-alias
+    /// output). `at`: the sample's position in a band block (weighting instants known at
+    /// generation time), or None: decided at run time from n. Returns the ticks
+    /// (every sample, at weighting instants).
+    fn front(
+        &mut self,
+        w: &mut String,
+        x: &str,
+        n: &str,
+        on: &str,
+        u: &str,
+        at: Option<u32>,
+        ind: &str,
+    ) -> (usize, usize) {
+        let mut t = (0, 0);
+        writeln!(
+            w,
+            "{ind}if ({on}) {{\n{ind}    st_{ST_SUM_X2} = st_{ST_SUM_X2} + {x} * {x};\n{ind}}}"
+        )
+        .unwrap();
+        writeln!(w, "{ind}var {u} = {x};").unwrap();
+        for sec in 0..AA_SECTIONS {
+            t.0 += self.tick(w, u, sec, ind) as usize;
+        }
+        let dw = self.dw;
+        let inner = format!("{ind}    ");
+        match at {
+            Some(j) if j % dw != dw - 1 => return t,
+            Some(_) => writeln!(w, "{ind}{{\n{inner}var v = {u};").unwrap(),
+            None => writeln!(
+                w,
+                "{ind}if ({n} % {dw}u == {}u) {{\n{inner}var v = {u};",
+                dw - 1
+            )
+            .unwrap(),
+        }
+        for sec in SEC_WEIGHTING..SEC_WEIGHTING + WEIGHTING_SECTIONS {
+            t.1 += self.tick(w, "v", sec, &inner) as usize;
+        }
+        let run = lit(self.table[COEFF_RUN]);
+        writeln!(
+            w,
+            "{inner}let v2 = v * v;\n\
+             {inner}let ms = st_{ST_MS} + {run} * (v2 - st_{ST_MS});\n\
+             {inner}st_{ST_MS} = ms;\n\
+             {inner}if ({on}) {{\n\
+             {inner}    st_{ST_SUM_W2} = st_{ST_SUM_W2} + v2;\n\
+             {inner}    st_{ST_SUM_W4} = st_{ST_SUM_W4} + v2 * v2;\n\
+             {inner}    st_{ST_MAX_MS} = max(st_{ST_MAX_MS}, ms);\n\
+             {inner}    st_{ST_PEAK} = max(st_{ST_PEAK}, abs(v));\n\
+             {inner}}}\n{ind}}}"
+        )
+        .unwrap();
+        t
+    }
+
+    /// Step 4 (a band instant) on the anti-alias output `u`; returns its ticks.
+    fn bands(&mut self, w: &mut String, u: &str, on: &str, ind: &str) -> usize {
+        let mut t = 0;
+        writeln!(w, "{ind}var f = {u};").unwrap();
+        for sec in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
+            t += self.tick(w, "f", sec, ind) as usize;
+        }
+        writeln!(
+            w,
+            "{ind}if ({on}) {{\n{ind}    st_{ST_SUM_WF2} = st_{ST_SUM_WF2} + f * f;\n{ind}}}"
+        )
+        .unwrap();
+        for band in 0..NUM_BANDS {
+            writeln!(w, "{ind}var b{band} = {u};").unwrap();
+            for j in 0..BAND_SECTIONS {
+                t += self.tick(
+                    w,
+                    &format!("b{band}"),
+                    SEC_BANDS + BAND_SECTIONS * band + j,
+                    ind,
+                ) as usize;
+            }
+            let k = ST_BANDS + band;
+            writeln!(
+                w,
+                "{ind}if ({on}) {{\n{ind}    st_{k} = st_{k} + b{band} * b{band};\n{ind}}}"
+            )
+            .unwrap();
+        }
+        t
+    }
+
+    /// One sample, every decision at run time (heads and tails of a chunk).
+    fn sample(&mut self, w: &mut String, ind: &str) -> (usize, usize, usize) {
+        writeln!(
+            w,
+            "{ind}let x = acc_in[base + k];\n{ind}let n = first + k;\n{ind}let on = n >= start;"
+        )
+        .unwrap();
+        let (a, b) = self.front(w, "x", "n", "on", "u", None, ind);
+        let db = self.db;
+        writeln!(w, "{ind}if (n % {db}u == {}u) {{", db - 1).unwrap();
+        let c = self.bands(w, "u", "on", &format!("{ind}    "));
+        writeln!(w, "{ind}}}").unwrap();
+        (a, b, c)
+    }
+}
+
+/// The ISO evaluator of one channel for `design`, as `iso_run(idx, base, first, count,
+/// start)`: the channel's state loaded from `iso_channels[idx]` into scalar locals, the
+/// chunk's samples fed through the update of the module docs of `iso2631::evaluator`
+/// (sections written out with their coefficients as literals, pass-through sections dropped),
+/// the state stored back; returns the samples taken. Scalar locals rather than a private
+/// array indexed through a pointer: every state is a named value.
+///
+/// Decimation that saves work on every device: a SIMD implementation (llvmpipe; a GPU warp
+/// whose lanes disagree) executes an `if` body under a mask whenever it cannot prove all
+/// lanes skip it, so `if (n % D_b == D_b − 1)` would run the 64 band-path sections on every
+/// sample. Where D_w divides D_b, the samples are therefore fed in blocks of D_b aligned on
+/// band instants, written out straight-line: the weighting path after every D_w-th sample
+/// and the band path once, at the block's end, with no run-time test. The chunk's ragged head
+/// (up to the first band instant) and tail (a partial block, the final sample, a debug cap)
+/// go through the per-sample form. Same operations in the same order as the CPU evaluator.
 fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
     let table = design.coefficient_table_f64();
     let (dw, db) = (design.weighting_decimation(), design.band_decimation());
+    let mut g = IsoWriter {
+        table: &table,
+        dw,
+        db,
+        used: Vec::new(),
+    };
+    let blocks = db > 1 && db % dw == 0;
+    let ind = "        ";
+    let mut body = String::new();
+    let w = &mut body;
+    // Head: per sample until the next block boundary (n % D_b == 0); without blocks, the
+    // whole chunk.
+    let head_limit = if blocks {
+        format!("{db}u")
+    } else {
+        "globals.chunk_steps + 1u".into()
+    };
+    let stop_at_block = if blocks {
+        format!(" || (k > 0u && (first + k) % {db}u == 0u) || (k == 0u && first % {db}u == 0u)")
+    } else {
+        String::new()
+    };
+    writeln!(
+        w,
+        "    // Head: sample by sample up to the first band-block boundary.\n\
+         \x20   for (var it = 0u; it < {head_limit}; it = it + 1u) {{\n\
+         \x20       if (k >= count || first + k >= globals.debug_iso_cap{stop_at_block}) {{\n\
+         \x20           break;\n\
+         \x20       }}\n\
+         \x20       {{"
+    )
+    .unwrap();
+    let ticks = g.sample(w, &format!("{ind}    "));
+    writeln!(w, "        }}\n        k = k + 1u;\n    }}").unwrap();
+    if blocks {
+        writeln!(
+            w,
+            "    // Blocks of D_b = {db} samples ending on a band instant, straight-line.\n\
+             \x20   for (var it = 0u; it <= globals.chunk_steps / {db}u + 1u; it = it + 1u) {{\n\
+             \x20       if (k + {db}u > count || first + k + {db}u > globals.debug_iso_cap) {{\n\
+             \x20           break;\n\
+             \x20       }}\n\
+             \x20       {{"
+        )
+        .unwrap();
+        let ind2 = "            ";
+        for j in 0..db {
+            writeln!(
+                w,
+                "{ind2}let x{j} = acc_in[base + k + {j}u];\n{ind2}let on{j} = first + k + {j}u >= start;"
+            )
+            .unwrap();
+            g.front(
+                w,
+                &format!("x{j}"),
+                "",
+                &format!("on{j}"),
+                &format!("u{j}"),
+                Some(j),
+                ind2,
+            );
+        }
+        g.bands(w, &format!("u{}", db - 1), &format!("on{}", db - 1), ind2);
+        writeln!(w, "        }}\n        k = k + {db}u;\n    }}").unwrap();
+        writeln!(
+            w,
+            "    // Tail: the rest of the chunk sample by sample (fewer than D_b samples).\n\
+             \x20   for (var it = 0u; it < {db}u; it = it + 1u) {{\n\
+             \x20       if (k >= count || first + k >= globals.debug_iso_cap) {{\n\
+             \x20           break;\n\
+             \x20       }}\n\
+             \x20       {{"
+        )
+        .unwrap();
+        g.sample(w, &format!("{ind}    "));
+        writeln!(w, "        }}\n        k = k + 1u;\n    }}").unwrap();
+    }
+    debug_assert_eq!(NUM_SECTIONS, SEC_BANDS + NUM_BANDS * BAND_SECTIONS);
+    let mut used = std::mem::take(&mut g.used);
+    used.extend(ST_MS..STATE_LEN);
+    used.sort_unstable();
+    used.dedup();
+
     let mut s = String::new();
     let w = &mut s;
-    let mut ticks = [0usize; 3]; // every sample, weighting instants, band instants
     writeln!(w, "const ISO_STATE_LEN: u32 = {STATE_LEN}u;").unwrap();
     writeln!(
         w,
@@ -541,87 +782,29 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
          struct IsoChannel {{\n    s: array<f32, ISO_STATE_LEN>,\n    count: u32,\n}}\n"
     )
     .unwrap();
-    let tick = |w: &mut String, var: &str, sec: usize, indent: &str, count: &mut usize| {
-        let c = &table[SVF_COEFFS * sec..SVF_COEFFS * sec + SVF_COEFFS];
-        if is_pass_through(c) {
-            writeln!(w, "{indent}// section {sec}: pass-through, dropped").unwrap();
-            return;
-        }
-        *count += 1;
-        writeln!(
-            w,
-            "{indent}{var} = svf_tick(st, {}u, {}, {}, {}, {}, {}, {}, {var});",
-            2 * sec,
-            lit(c[0]),
-            lit(c[1]),
-            lit(c[2]),
-            lit(c[3]),
-            lit(c[4]),
-            lit(c[5])
-        )
-        .unwrap();
-    };
     writeln!(
         w,
-        "// Sample x (m/s²) with index n into the channel evaluator at `base` (D_w = {dw}, D_b = {db}).\n\
-         fn iso_push(st: ptr<function, array<f32, ISO_STATE_LEN>>, x: f32, n: u32, on: bool) {{"
+        "// The chunk's samples of channel record `idx` (inputs at acc_in[base + k], sample\n\
+         // indices first + k, k < count; metrics from `start`) through its evaluator\n\
+         // (D_w = {dw}, D_b = {db}; {} live state values). Returns the samples taken.\n\
+         fn iso_run(idx: u32, base: u32, first: u32, count: u32, start: u32) -> u32 {{",
+        used.len()
     )
     .unwrap();
-    writeln!(
-        w,
-        "    if (on) {{\n        (*st)[{ST_SUM_X2}] = (*st)[{ST_SUM_X2}] + x * x;\n    }}"
-    )
-    .unwrap();
-    writeln!(w, "    var u = x;").unwrap();
-    for sec in 0..AA_SECTIONS {
-        tick(w, "u", sec, "    ", &mut ticks[0]);
+    for &k in &used {
+        writeln!(w, "    var st_{k} = iso_channels[idx].s[{k}];").unwrap();
     }
-    writeln!(
-        w,
-        "    if (n % {dw}u == {}u) {{\n        var v = u;",
-        dw - 1
-    )
-    .unwrap();
-    for sec in SEC_WEIGHTING..SEC_WEIGHTING + WEIGHTING_SECTIONS {
-        tick(w, "v", sec, "        ", &mut ticks[1]);
+    writeln!(w, "    var k = 0u;").unwrap();
+    w.push_str(&body);
+    for &k in &used {
+        writeln!(w, "    iso_channels[idx].s[{k}] = st_{k};").unwrap();
     }
-    writeln!(
-        w,
-        "        let v2 = v * v;\n        let ms = (*st)[{ST_MS}] + {} * (v2 - (*st)[{ST_MS}]);\n        (*st)[{ST_MS}] = ms;\n        if (on) {{\n            (*st)[{ST_SUM_W2}] = (*st)[{ST_SUM_W2}] + v2;\n            (*st)[{ST_SUM_W4}] = (*st)[{ST_SUM_W4}] + v2 * v2;\n            (*st)[{ST_MAX_MS}] = max((*st)[{ST_MAX_MS}], ms);\n            (*st)[{ST_PEAK}] = max((*st)[{ST_PEAK}], abs(v));\n        }}\n    }}",
-        lit(table[COEFF_RUN])
-    )
-    .unwrap();
-    writeln!(
-        w,
-        "    if (n % {db}u == {}u) {{\n        var f = u;",
-        db - 1
-    )
-    .unwrap();
-    for sec in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
-        tick(w, "f", sec, "        ", &mut ticks[2]);
-    }
-    writeln!(w, "        if (on) {{\n            (*st)[{ST_SUM_WF2}] = (*st)[{ST_SUM_WF2}] + f * f;\n        }}").unwrap();
-    for band in 0..NUM_BANDS {
-        writeln!(w, "        var b{band} = u;").unwrap();
-        for j in 0..BAND_SECTIONS {
-            tick(
-                w,
-                &format!("b{band}"),
-                SEC_BANDS + BAND_SECTIONS * band + j,
-                "        ",
-                &mut ticks[2],
-            );
-        }
-        let k = ST_BANDS + band;
-        writeln!(w, "        if (on) {{\n            (*st)[{k}] = (*st)[{k}] + b{band} * b{band};\n        }}").unwrap();
-    }
-    writeln!(w, "    }}\n}}").unwrap();
-    debug_assert_eq!(NUM_SECTIONS, SEC_BANDS + NUM_BANDS * BAND_SECTIONS);
+    writeln!(w, "    return k;\n}}").unwrap();
     // Flops per input sample of one channel: a section tick is 11 operations.
     let per_sample = 2
-        + 11 * ticks[0]
-        + (11 * ticks[1] + 8) / dw as usize
-        + (11 * ticks[2] + 2 + 2 * NUM_BANDS) / db as usize;
+        + 11 * ticks.0
+        + (11 * ticks.1 + 8) / dw as usize
+        + (11 * ticks.2 + 2 + 2 * NUM_BANDS) / db as usize;
     (s, per_sample)
 }
 

@@ -36,6 +36,10 @@ pub struct MeasuredPeak {
     pub seconds: f64,
     /// Whether the seconds come from timestamp queries.
     pub timestamps: bool,
+    /// Entry point of the best run: `fma_peak` (fma builtin) or `mad_peak` (a·m + c).
+    pub kernel: &'static str,
+    /// Best throughput of each entry point, flop/s: (fma_peak, mad_peak).
+    pub by_kernel: (f64, f64),
 }
 
 /// Runs the microkernel with doubling invocation counts until one run takes ≥ 0.2 s (or
@@ -43,27 +47,41 @@ pub struct MeasuredPeak {
 /// is checked, so a kernel cut short cannot pass for a fast one.
 pub fn measure_fma_peak(ctx: &GpuContext) -> Result<MeasuredPeak> {
     let src = compose("fma_peak.wgsl", &[])?;
-    let pipeline = ctx.pipeline("fma_peak.wgsl", &src, "fma_peak")?;
     let use_ts = ctx.has_timestamps();
     let mut best: Option<MeasuredPeak> = None;
-    let mut n: u64 = 4096;
-    loop {
-        let (secs, ts) = run_once(ctx, &pipeline, n, use_ts)?;
-        let flops = n as f64 * PEAK_ITERATIONS as f64 * PEAK_FLOPS_PER_ITERATION as f64 / secs;
-        if best.map(|b| flops > b.flops).unwrap_or(true) {
-            best = Some(MeasuredPeak {
-                flops,
-                invocations: n,
-                seconds: secs,
-                timestamps: ts,
-            });
+    let mut by_kernel = (0.0, 0.0);
+    for kernel in ["fma_peak", "mad_peak"] {
+        let pipeline = ctx.pipeline("fma_peak.wgsl", &src, kernel)?;
+        let mut n: u64 = 4096;
+        loop {
+            let (secs, ts) = run_once(ctx, &pipeline, n, use_ts)?;
+            let flops = n as f64 * PEAK_ITERATIONS as f64 * PEAK_FLOPS_PER_ITERATION as f64 / secs;
+            let slot = if kernel == "fma_peak" {
+                &mut by_kernel.0
+            } else {
+                &mut by_kernel.1
+            };
+            *slot = flops.max(*slot);
+            if best.map(|b| flops > b.flops).unwrap_or(true) {
+                best = Some(MeasuredPeak {
+                    flops,
+                    invocations: n,
+                    seconds: secs,
+                    timestamps: ts,
+                    kernel,
+                    by_kernel: (0.0, 0.0),
+                });
+            }
+            // At least two sizes, until one run takes 0.2 s (launch overhead amortised).
+            if (secs >= 0.2 && n > 4096) || n >= 1 << 24 {
+                break;
+            }
+            n *= 2;
         }
-        if secs >= 0.2 || n >= 1 << 24 {
-            break;
-        }
-        n *= 2;
     }
-    best.ok_or_else(|| Error::Gpu("FMA microkernel: no run".into()))
+    let mut best = best.ok_or_else(|| Error::Gpu("FMA microkernel: no run".into()))?;
+    best.by_kernel = by_kernel;
+    Ok(best)
 }
 
 fn run_once(

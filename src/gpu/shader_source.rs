@@ -11,7 +11,7 @@
 use crate::error::{Error, Result};
 
 /// Every embedded WGSL file, by its path under `shaders/`.
-pub const FILES: [(&str, &str); 13] = [
+pub const FILES: [(&str, &str); 12] = [
     ("iso_eval.wgsl", include_str!("../../shaders/iso_eval.wgsl")),
     (
         "road_synth.wgsl",
@@ -53,10 +53,6 @@ pub const FILES: [(&str, &str); 13] = [
     (
         "shared/numerics.wgsl",
         include_str!("../../shaders/shared/numerics.wgsl"),
-    ),
-    (
-        "shared/iso_eval.wgsl",
-        include_str!("../../shaders/shared/iso_eval.wgsl"),
     ),
 ];
 
