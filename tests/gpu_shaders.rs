@@ -49,14 +49,20 @@ fn generated_rhs_is_straight_line_and_drops_zero_terms() {
         "generated model_rhs: {} flops; RK4 step: {} flops passive, {} active",
         s.generated.rhs_flops, s.generated.step_flops_passive, s.generated.step_flops_active
     );
-    // The integrate and ISO stages have exactly one loop each (time, samples).
-    for (name, src) in [("integrate", &s.integrate), ("iso_eval", &s.iso)] {
+    // The integrate stage has exactly one loop (time); the ISO stage three sample loops
+    // (head, band-aligned blocks, tail: D_w = 4 divides D_b = 8 at 4 kHz), each bounded by
+    // the chunk length.
+    for (name, src, want) in [("integrate", &s.integrate, 1), ("iso_eval", &s.iso, 3)] {
         let loops = src.matches("for (").count() + src.matches("loop {").count();
-        assert_eq!(loops, 1, "{name}: only its time/sample loop may loop");
+        assert_eq!(loops, want, "{name}: only its time/sample loops may loop");
     }
     // The ISO stage's one loop is the sample loop of the generated `iso_run`: the sections
     // inside it are straight-line.
     let iso = &s.generated.iso;
-    assert_eq!(iso.matches("for (").count(), 1, "iso_run: one sample loop");
+    assert_eq!(
+        iso.matches("for (").count(),
+        3,
+        "iso_run: head, block, tail loops"
+    );
     assert!(!iso.contains("loop {"), "iso_run: no other loop");
 }

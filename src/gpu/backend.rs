@@ -507,13 +507,40 @@ impl GpuBackend {
         let chunk = self.options.steps_per_dispatch as u64;
         let dispatches = scn.steps.div_ceil(chunk).max(1);
         let mut steps_dispatched = 0u64;
+        let wg_int = workgroups_2d(n);
+        let wg_iso = workgroups_2d(n * CHANNELS.len() as u64);
         for _ in 0..dispatches {
-            let (x, y) = workgroups_2d(n);
-            let t = run_pass("integrate", &k.integrate, &int_bg, (x, y, 1))?;
-            add(&mut timing.integrate_gpu_s, t);
-            let (x, y) = workgroups_2d(n * CHANNELS.len() as u64);
-            let t = run_pass("iso_eval", &k.iso, &iso_bg, (x, y, 1))?;
-            add(&mut timing.iso_gpu_s, t);
+            if ts.is_some() {
+                // Timed: one pass per submission, each read back (the bench's stage times).
+                let t = run_pass("integrate", &k.integrate, &int_bg, (wg_int.0, wg_int.1, 1))?;
+                add(&mut timing.integrate_gpu_s, t);
+                let t = run_pass("iso_eval", &k.iso, &iso_bg, (wg_iso.0, wg_iso.1, 1))?;
+                add(&mut timing.iso_gpu_s, t);
+            } else {
+                // Untimed: both passes of the chunk in one submission, one wait per chunk
+                // (a pass boundary orders the ISO stage after the integrate stage).
+                ctx.scoped("chunk", || {
+                    let mut enc =
+                        ctx.device
+                            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                                label: Some("chunk"),
+                            });
+                    for (label, pipeline, bg, wg) in [
+                        ("integrate", &k.integrate, &int_bg, wg_int),
+                        ("iso_eval", &k.iso, &iso_bg, wg_iso),
+                    ] {
+                        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                            label: Some(label),
+                            timestamp_writes: None,
+                        });
+                        pass.set_pipeline(pipeline);
+                        pass.set_bind_group(0, bg, &[]);
+                        pass.dispatch_workgroups(wg.0, wg.1, 1);
+                    }
+                    ctx.queue.submit([enc.finish()]);
+                })?;
+                ctx.wait()?;
+            }
             timing.dispatches += 1;
             steps_dispatched = (steps_dispatched + chunk).min(scn.steps);
             progress(done + steps_dispatched * n);

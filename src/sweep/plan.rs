@@ -181,6 +181,34 @@ impl Plan {
         let st = |e: stats::StatsError| Error::param("sweep.sampling", e.to_string());
         let mut saltelli = None;
         let mut grid = None;
+        // The plan is held in memory (≈ size_of::<Point>() + the design row per point): find
+        // out before building it whether that memory can be had, so a sweep too large for
+        // the machine (or for a memory limit) is an error naming the key, not an abort.
+        let n_points = match sw.sampling {
+            Sampling::Random | Sampling::LatinHypercube | Sampling::Sobol => {
+                sw.instances.unwrap_or(1) as usize
+            }
+            Sampling::Saltelli => (sw.instances.unwrap_or(2) as usize).saturating_mul(d + 2),
+            Sampling::Grid => {
+                let cells = grid_levels(sw)?.iter().product::<usize>().max(1);
+                cells.max(sw.instances.map_or(1, |n| n as usize))
+            }
+        };
+        let per_point =
+            std::mem::size_of::<Point>() + std::mem::size_of::<(Vec<f64>, u64)>() + 8 * d;
+        let bytes = n_points.saturating_mul(per_point).saturating_mul(2);
+        let mut probe: Vec<u8> = Vec::new();
+        probe.try_reserve_exact(bytes).map_err(|e| {
+            Error::param(
+                "sweep.instances",
+                format!(
+                    "{n_points} sample points: the plan needs about {:.0} MB of memory, which \
+                     could not be allocated ({e}); sample fewer points or shard the sweep",
+                    bytes as f64 / 1e6
+                ),
+            )
+        })?;
+        drop(probe);
         // (unit coordinates, road index) of every point.
         let design: Vec<(Vec<f64>, u64)> = match sw.sampling {
             Sampling::Random | Sampling::LatinHypercube | Sampling::Sobol => {
