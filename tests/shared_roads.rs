@@ -66,7 +66,7 @@ fn gpu_shared_roads_give_the_metrics_of_own_roads() {
         "3 roads synthesised for 12 instances"
     );
     let mut worst: f64 = 0.0;
-    for (i, (p, o)) in batch.iter().zip(&shared).enumerate() {
+    for (p, o) in batch.iter().zip(&shared) {
         let alone = gpu
             .run_batch(&scn, std::slice::from_ref(p), &|_| {})
             .unwrap();
