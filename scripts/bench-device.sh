@@ -36,7 +36,7 @@ scan=${SCAN:-16384,65536,262144,1048576}
 bench_n=${BENCH_N:-4096}
 validate_n=${VALIDATE_N:-1000}
 per_road=${PER_ROAD:-10}
-export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp/xdg-$USER}
+export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp/xdg-$(id -un)}
 mkdir -p "$XDG_RUNTIME_DIR"
 
 echo "== build (release)" >&2
