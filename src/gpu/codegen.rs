@@ -571,6 +571,7 @@ impl IsoWriter<'_> {
     /// output). `at`: the sample's position in a band block (weighting instants known at
     /// generation time), or None: decided at run time from n. Returns the ticks
     /// (every sample, at weighting instants).
+    #[allow(clippy::too_many_arguments)] // private: each argument is a distinct input
     fn front(
         &mut self,
         w: &mut String,
