@@ -10,6 +10,7 @@ pub mod context;
 pub mod kernels;
 pub mod layout;
 pub mod measured_road;
+pub mod peak;
 pub mod probes;
 pub mod select;
 pub mod shader_source;

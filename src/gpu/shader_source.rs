@@ -29,6 +29,7 @@ pub const FILES: [(&str, &str); 12] = [
         "probe_rhs.wgsl",
         include_str!("../../shaders/probe_rhs.wgsl"),
     ),
+    ("fma_peak.wgsl", include_str!("../../shaders/fma_peak.wgsl")),
     (
         "shared/types.wgsl",
         include_str!("../../shaders/shared/types.wgsl"),
@@ -53,14 +54,11 @@ pub const FILES: [(&str, &str); 12] = [
         "shared/numerics.wgsl",
         include_str!("../../shaders/shared/numerics.wgsl"),
     ),
-    (
-        "shared/iso_eval.wgsl",
-        include_str!("../../shaders/shared/iso_eval.wgsl"),
-    ),
 ];
 
 /// The stage files (entry points live there), for tests that compose every shader.
-pub const STAGES: [&str; 5] = [
+pub const STAGES: [&str; 6] = [
+    "fma_peak.wgsl",
     "iso_eval.wgsl",
     "road_synth.wgsl",
     "integrate.wgsl",
