@@ -33,7 +33,7 @@ fn floor_wgsl_uses_the_seat_arm() {
         "missing `{want}` in:\n{}",
         g.accumulate
     );
-    assert!(g.accumulate.contains("const N_CHANNELS: u32 = 14u;"));
+    assert!(g.channels.contains("const N_CHANNELS: u32 = 14u;"));
 }
 
 #[test]

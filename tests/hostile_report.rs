@@ -39,6 +39,7 @@ fn the_report_carries_units_counts_and_flags() {
         progress: false,
     };
     sweep::run_sweep(&c, &sw, &Fake::new(), &opts).unwrap();
+    ridesweep::report::write_report(&out).unwrap();
 
     // summary.csv: a unit column, one value per header column, categories counted.
     let summary = read(&out.join("summary.csv"));

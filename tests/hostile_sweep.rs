@@ -27,7 +27,10 @@ fn run(
     resume: bool,
 ) -> ridesweep::Result<sweep::RunReport> {
     let (c, sw) = sweep::load(cfg, None)?;
-    sweep::run_sweep(&c, &sw, backend, &opts(out, resume))
+    let r = sweep::run_sweep(&c, &sw, backend, &opts(out, resume))?;
+    // The report layer writes report.md and plots/ from the finished folder, as `run` does.
+    ridesweep::report::write_report(out)?;
+    Ok(r)
 }
 
 /// The fake under another name: what a GPU would be to a CPU run.

@@ -10,6 +10,7 @@ pub mod iri_report;
 pub mod markdown;
 pub mod paper;
 pub mod paper_hours;
+pub mod paper_statements;
 pub mod plots;
 pub mod stability;
 pub mod write;

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::paper_statements::paper_hours;
 use super::plots;
 use crate::config::ControllerKind;
 use crate::error::Result;
@@ -38,18 +39,6 @@ pub fn fdp_boundary_at(band: usize, hours: f64, limits: &AssessmentLimits) -> f6
     let row = (0..last).find(|&r| hours <= d[r + 1]).unwrap_or(last - 1);
     let t = (hours / d[row]).ln() / (d[row + 1] / d[row]).ln();
     (at(row).ln() + t * (at(row + 1) / at(row)).ln()).exp()
-}
-
-/// The paper's statements (section 5): allowed exposure without symptoms, hours, per
-/// segment: (passive, controlled), each (lower, upper).
-pub fn paper_hours(segment: &str) -> ((f64, f64), (f64, f64)) {
-    const OVER_12: (f64, f64) = (12.0, f64::INFINITY);
-    match segment {
-        "pelvis" => ((0.0, 4.0), (6.0, 12.0)),
-        "lumbar_spine" => ((4.0, 6.0), (6.0, 12.0)),
-        "head" | "neck" | "thoracic_spine" | "abdomen" => ((4.0, 6.0), OVER_12),
-        _ => ((6.0, 12.0), OVER_12),
-    }
 }
 
 fn range_text((a, b): (f64, f64)) -> String {
@@ -209,8 +198,16 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
     })?;
     w!(s, "\n![allowed hours](plots/fdp_hours.svg)\n");
     w!(s, "The paper states one number per segment from one road realisation; the sweep's spread shows how much of that statement is the particular road.");
-    if let Some(dir) = &d.sw.report.compare_with_dir {
-        super::paper_hours::hours_table(s, d, dir);
+    // Resolved by `sweep::load` when the run started; a report regenerated from the run
+    // folder alone (`ridesweep report DIR`) reads the resolved path from run.json.
+    let dir = (d.sw.report.compare_with_dir.clone()).or_else(|| {
+        d.sw.report
+            .compare_with
+            .as_ref()
+            .map(std::path::PathBuf::from)
+    });
+    if let Some(dir) = dir {
+        super::paper_hours::hours_table(s, d, &dir);
     }
     Ok(())
 }

@@ -11,7 +11,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::paper::paper_hours;
+use super::paper_statements::paper_hours;
 use crate::config::ControllerKind;
 use crate::sweep::identity::read_identity;
 use crate::sweep::output::Derived;

@@ -24,7 +24,11 @@ pub fn load(path: &Path, instances: Option<u64>) -> Result<(Config, SweepConfig)
         sw.instances = Some(n);
     }
     if let Some(c) = &sw.report.compare_with {
-        sw.report.compare_with_dir = Some(path.parent().unwrap_or(Path::new(".")).join(c));
+        // Relative to the config file; stored resolved, so that the report of the finished
+        // run folder (written from run.json) finds it too.
+        let dir = path.parent().unwrap_or(Path::new(".")).join(c);
+        sw.report.compare_with = Some(dir.to_string_lossy().into_owned());
+        sw.report.compare_with_dir = Some(dir);
     }
     super::validate::validate_sweep(&cfg, &sw).map_err(|e| match e {
         Error::InvalidParameter { key, message } => Error::Config {

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Regenerates the six committed studies under results/ (three on the printed occupant, three
+# on the calibrated one) with the release binary, in the order their reports need:
+# study_paper before study_paper_calibrated (whose report compares the allowed hours with it).
+# Run it from a clean commit, so that every manifest names a commit without `-dirty`.
+# Usage: scripts/regenerate-studies.sh [study …]   (default: all six)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --locked
+studies=("$@")
+[ ${#studies[@]} -gt 0 ] || studies=(paper gains road_classes paper_calibrated gains_calibrated road_classes_calibrated)
+for s in "${studies[@]}"; do
+  out="results/study_$s"
+  rm -rf "$out"
+  echo "== study_$s"
+  start=$(date +%s)
+  target/release/ridesweep run "configs/study_$s.toml" --out "$out" --backend auto
+  echo "== study_$s: $(( $(date +%s) - start )) s"
+done
