@@ -17,6 +17,10 @@ pub fn metric_unit(name: &str) -> &'static str {
     if categories(name).is_some() {
         return "category";
     }
+    // A band label may hold a decimal point itself (`seat.band_1.25`).
+    if name.contains(".band_") {
+        return "m/s²";
+    }
     let (head, last) = name.rsplit_once('.').unwrap_or(("", name));
     if head.starts_with("travel_") {
         return "m";
@@ -30,17 +34,26 @@ pub fn metric_unit(name: &str) -> &'static str {
         "msdv" => "m/s^1.5",
         "crest_factor" | "fdp_ratio_24h" => "-",
         "fdp_hours" => "h",
-        "motion_sickness_pct" => "%",
+        "motion_sickness_pct" | "seat_pct" | "seat_vdv_pct" => "%",
+        "a8" => "m/s²",
+        "vdv_exp" => "m/s^1.75",
+        "hours_to_eav" | "hours_to_elv" => "h",
+        "iri_left" | "iri_right" => "m/km",
         b if b.starts_with("band_") => "m/s²",
         _ => "",
     }
 }
+
+/// Which form of the Directive 2002/44/EC exposure reaches a value first
+/// (`seat.eav_form`, `seat.elv_form`: 0 the A(8) form, 1 the VDV form).
+pub const GOVERNING_FORM_LABELS: [&str; 2] = ["A(8) governs", "VDV governs"];
 
 /// The category names of a categorical metric column (index = value), if it is one.
 pub fn categories(name: &str) -> Option<&'static [&'static str]> {
     match name {
         "seat.comfort_index" => Some(&COMFORT_LABELS),
         "seat.health_zone" => Some(&HEALTH_ZONE_LABELS),
+        "seat.eav_form" | "seat.elv_form" => Some(&GOVERNING_FORM_LABELS),
         _ => None,
     }
 }
@@ -89,5 +102,19 @@ pub fn config_name<T: serde::Serialize>(v: &T) -> String {
         Ok(serde_json::Value::String(s)) => s,
         Ok(other) => other.to_string(),
         Err(_) => String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every column a sweep writes names its unit (or is a category), so that no number
+    /// in summary.csv or a report table goes out without one.
+    #[test]
+    fn every_metric_column_has_a_unit() {
+        for name in crate::sim::metric_names() {
+            assert_ne!(metric_unit(&name), "", "{name} has no unit");
+        }
     }
 }
