@@ -66,6 +66,20 @@ fn read_other(dir: &Path) -> Result<Table, String> {
         .unwrap_or_default();
     let path = dir.join("summary.csv");
     let mut rd = csv::Reader::from_path(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    // Columns by their header names, so that a column added to summary.csv (the unit)
+    // cannot shift what is read.
+    let headers = rd
+        .headers()
+        .map_err(|e| format!("{}: {e}", path.display()))?
+        .clone();
+    let col = |h: &str| {
+        headers
+            .iter()
+            .position(|x| x == h)
+            .ok_or_else(|| format!("{}: no column `{h}`", path.display()))
+    };
+    let (c_scn, c_kind, c_name) = (col("scenario")?, col("kind")?, col("name")?);
+    let quantiles = [col("p05")?, col("p50")?, col("p95")?];
     let mut table: Table = scenarios
         .iter()
         .map(|s| {
@@ -75,7 +89,7 @@ fn read_other(dir: &Path) -> Result<Table, String> {
         .collect();
     for row in rd.records() {
         let row = row.map_err(|e| format!("{}: {e}", path.display()))?;
-        let (scenario, kind, name) = (&row[0], &row[1], &row[2]);
+        let (scenario, kind, name) = (&row[c_scn], &row[c_kind], &row[c_name]);
         let Some(seg) = name.strip_suffix(".fdp_hours") else {
             continue;
         };
@@ -84,7 +98,7 @@ fn read_other(dir: &Path) -> Result<Table, String> {
         }
         let num = |i: usize| row[i].parse::<f64>().unwrap_or(f64::NAN);
         if let Some(t) = table.iter_mut().find(|t| t.0 == scenario) {
-            t.2.insert(seg.to_string(), [num(7), num(8), num(9)]);
+            t.2.insert(seg.to_string(), quantiles.map(num));
         }
     }
     Ok(table)

@@ -13,31 +13,11 @@ use crate::error::{Error, Result};
 
 /// Writes `bytes` to `path` atomically (temp file in the same folder, fsync, rename).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .ok_or_else(|| Error::Other(format!("{}: not a file path", path.display())))?;
-    let tmp = dir.join(format!(".{}.tmp", name.to_string_lossy()));
-    let written = File::create(&tmp)
-        .and_then(|mut f| {
-            f.write_all(bytes)?;
-            f.sync_all()
-        })
-        .map_err(|e| Error::io(&tmp, e))
-        .and_then(|()| fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
-    if let Err(e) = written {
-        // A failed write (a full disk…) leaves nothing behind: the old file, if any, stays.
-        let _ = fs::remove_file(&tmp);
-        return Err(e);
-    }
-    // The rename is durable only once the folder's entry is on disk too.
-    if let Ok(d) = File::open(dir) {
-        let _ = d.sync_all();
-    }
-    Ok(())
+    write_atomic_with(path, |tmp| {
+        File::create(tmp)
+            .and_then(|mut f| f.write_all(bytes))
+            .map_err(|e| Error::io(tmp, e))
+    })
 }
 
 /// Writes the file `path` atomically with a writer that only takes a path (a plotting
@@ -61,9 +41,11 @@ pub fn write_atomic_with(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -
         })
         .and_then(|()| fs::rename(&tmp, path).map_err(|e| Error::io(path, e)));
     if let Err(e) = done {
+        // A failed write (a full disk…) leaves nothing behind: the old file, if any, stays.
         let _ = fs::remove_file(&tmp);
         return Err(e);
     }
+    // The rename is durable only once the folder's entry is on disk too.
     if let Ok(d) = File::open(dir) {
         let _ = d.sync_all();
     }
