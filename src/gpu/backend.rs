@@ -426,20 +426,7 @@ impl GpuBackend {
                 "channel accelerations",
                 n * CHANNELS.len() as u64 * (self.options.steps_per_dispatch as u64 + 1) * 4,
             );
-            let ts = use_ts.then(|| {
-                let set = ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
-                    label: Some("timestamps"),
-                    ty: wgpu::QueryType::Timestamp,
-                    count: 2,
-                });
-                let resolve = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("timestamp resolve"),
-                    size: 16,
-                    usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-                    mapped_at_creation: false,
-                });
-                (set, resolve)
-            });
+            let ts = use_ts.then(|| ctx.timestamp_queries("timestamps"));
             ((g, h, inst, road, phases, grid, states, iso, acc), ts)
         })?;
         let (g, h, inst, road, phases, grid, states, iso, acc) = &buffers;

@@ -237,6 +237,23 @@ impl GpuContext {
             })
     }
 
+    /// A two-entry timestamp query set (start and end of one compute pass) and the buffer
+    /// its ticks resolve into.
+    pub fn timestamp_queries(&self, label: &str) -> (wgpu::QuerySet, wgpu::Buffer) {
+        let set = self.device.create_query_set(&wgpu::QuerySetDescriptor {
+            label: Some(label),
+            ty: wgpu::QueryType::Timestamp,
+            count: 2,
+        });
+        let resolve = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: 16,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        (set, resolve)
+    }
+
     /// An uninitialised-looking (zeroed by wgpu) storage buffer of `size` bytes.
     pub fn empty_storage(&self, label: &str, size: u64) -> wgpu::Buffer {
         self.device.create_buffer(&wgpu::BufferDescriptor {

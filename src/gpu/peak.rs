@@ -108,20 +108,7 @@ fn run_once(
     let bg = ctx.bind(pipeline, &[&pb, &sink, &counts], &[])?;
     let groups = n.div_ceil(64);
     let (gx, gy) = (groups.min(65_535) as u32, groups.div_ceil(65_535) as u32);
-    let ts = use_ts.then(|| {
-        let set = ctx.device.create_query_set(&wgpu::QuerySetDescriptor {
-            label: Some("peak timestamps"),
-            ty: wgpu::QueryType::Timestamp,
-            count: 2,
-        });
-        let resolve = ctx.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("peak resolve"),
-            size: 16,
-            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        (set, resolve)
-    });
+    let ts = use_ts.then(|| ctx.timestamp_queries("peak timestamps"));
     let t0 = std::time::Instant::now();
     ctx.scoped("fma_peak", || {
         let mut enc = ctx
