@@ -16,6 +16,21 @@ fn tiny_config(dir: &std::path::Path, compare_with: &str) -> std::path::PathBuf 
     path
 }
 
+/// Runs the tiny sweep into `out` on the CPU backend with `roads` instances; the output.
+fn run_tiny(cfg: &std::path::Path, out: &std::path::Path, roads: &str) -> std::process::Output {
+    common::ridesweep(&[
+        "run",
+        cfg.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--backend",
+        "cpu",
+        "--instances",
+        roads,
+        "--quiet",
+    ])
+}
+
 #[test]
 fn the_report_tabulates_paper_printed_and_calibrated_hours_per_segment() {
     let printed = common::repo().join("results/study_paper");
@@ -25,17 +40,7 @@ fn the_report_tabulates_paper_printed_and_calibrated_hours_per_segment() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = tiny_config(dir.path(), printed.to_str().unwrap());
     let out = dir.path().join("run");
-    let o = common::ridesweep(&[
-        "run",
-        cfg.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--backend",
-        "cpu",
-        "--instances",
-        "2",
-        "--quiet",
-    ]);
+    let o = run_tiny(&cfg, &out, "2");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     let table = report
@@ -66,17 +71,7 @@ fn a_missing_comparison_run_is_reported_not_fatal() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = tiny_config(dir.path(), "no_such_run");
     let out = dir.path().join("run");
-    let o = common::ridesweep(&[
-        "run",
-        cfg.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--backend",
-        "cpu",
-        "--instances",
-        "1",
-        "--quiet",
-    ]);
+    let o = run_tiny(&cfg, &out, "1");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stderr).contains("compare_with"));
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();

@@ -448,42 +448,8 @@ impl GpuBackend {
         let run_pass = |label: &str,
                         pipeline: &wgpu::ComputePipeline,
                         bg: &wgpu::BindGroup,
-                        wg: (u32, u32, u32)|
-         -> Result<Option<f64>> {
-            ctx.scoped(label, || {
-                let mut enc = ctx
-                    .device
-                    .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
-                {
-                    let tw = ts
-                        .as_ref()
-                        .map(|(set, _)| wgpu::ComputePassTimestampWrites {
-                            query_set: set,
-                            beginning_of_pass_write_index: Some(0),
-                            end_of_pass_write_index: Some(1),
-                        });
-                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                        label: Some(label),
-                        timestamp_writes: tw,
-                    });
-                    pass.set_pipeline(pipeline);
-                    pass.set_bind_group(0, bg, &[]);
-                    pass.dispatch_workgroups(wg.0, wg.1, wg.2);
-                }
-                if let Some((set, resolve)) = &ts {
-                    enc.resolve_query_set(set, 0..2, resolve, 0);
-                }
-                ctx.queue.submit([enc.finish()]);
-            })?;
-            ctx.wait()?;
-            match &ts {
-                Some((_, resolve)) => {
-                    let t: Vec<u64> = ctx.read_buffer(resolve, 2)?;
-                    let period = ctx.queue.get_timestamp_period() as f64;
-                    Ok(Some(t[1].saturating_sub(t[0]) as f64 * period * 1e-9))
-                }
-                None => Ok(None),
-            }
+                        wg: (u32, u32, u32)| {
+            ctx.run_pass(label, pipeline, bg, wg, ts.as_ref())
         };
         let add = |acc: &mut Option<f64>, v: Option<f64>| {
             if let Some(v) = v {

@@ -237,6 +237,51 @@ impl GpuContext {
             })
     }
 
+    /// Runs one compute pass in its own submission and waits for it. With `timestamps`
+    /// (a pair from [`GpuContext::timestamp_queries`]) the pass's start and end ticks are
+    /// written and read back: the pass's GPU time in seconds; without, `None`.
+    pub fn run_pass(
+        &self,
+        label: &str,
+        pipeline: &wgpu::ComputePipeline,
+        bg: &wgpu::BindGroup,
+        wg: (u32, u32, u32),
+        timestamps: Option<&(wgpu::QuerySet, wgpu::Buffer)>,
+    ) -> Result<Option<f64>> {
+        self.scoped(label, || {
+            let mut enc = self
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
+            {
+                let tw = timestamps.map(|(set, _)| wgpu::ComputePassTimestampWrites {
+                    query_set: set,
+                    beginning_of_pass_write_index: Some(0),
+                    end_of_pass_write_index: Some(1),
+                });
+                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some(label),
+                    timestamp_writes: tw,
+                });
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, bg, &[]);
+                pass.dispatch_workgroups(wg.0, wg.1, wg.2);
+            }
+            if let Some((set, resolve)) = timestamps {
+                enc.resolve_query_set(set, 0..2, resolve, 0);
+            }
+            self.queue.submit([enc.finish()]);
+        })?;
+        self.wait()?;
+        match timestamps {
+            Some((_, resolve)) => {
+                let t: Vec<u64> = self.read_buffer(resolve, 2)?;
+                let period = self.queue.get_timestamp_period() as f64;
+                Ok(Some(t[1].saturating_sub(t[0]) as f64 * period * 1e-9))
+            }
+            None => Ok(None),
+        }
+    }
+
     /// A two-entry timestamp query set (start and end of one compute pass) and the buffer
     /// its ticks resolve into.
     pub fn timestamp_queries(&self, label: &str) -> (wgpu::QuerySet, wgpu::Buffer) {

@@ -110,34 +110,7 @@ fn run_once(
     let (gx, gy) = (groups.min(65_535) as u32, groups.div_ceil(65_535) as u32);
     let ts = use_ts.then(|| ctx.timestamp_queries("peak timestamps"));
     let t0 = std::time::Instant::now();
-    ctx.scoped("fma_peak", || {
-        let mut enc = ctx
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("fma_peak"),
-            });
-        {
-            let tw = ts
-                .as_ref()
-                .map(|(set, _)| wgpu::ComputePassTimestampWrites {
-                    query_set: set,
-                    beginning_of_pass_write_index: Some(0),
-                    end_of_pass_write_index: Some(1),
-                });
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some("fma_peak"),
-                timestamp_writes: tw,
-            });
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, &bg, &[]);
-            pass.dispatch_workgroups(gx, gy, 1);
-        }
-        if let Some((set, resolve)) = &ts {
-            enc.resolve_query_set(set, 0..2, resolve, 0);
-        }
-        ctx.queue.submit([enc.finish()]);
-    })?;
-    ctx.wait()?;
+    let gpu_s = ctx.run_pass("fma_peak", pipeline, &bg, (gx, gy, 1), ts.as_ref())?;
     let wall = t0.elapsed().as_secs_f64();
     let got: Vec<u32> = ctx.read_buffer(&counts, n as usize)?;
     if let Some(i) = got.iter().position(|&c| c != PEAK_ITERATIONS) {
@@ -146,13 +119,8 @@ fn run_once(
             got[i]
         )));
     }
-    match &ts {
-        Some((_, resolve)) => {
-            let t: Vec<u64> = ctx.read_buffer(resolve, 2)?;
-            let period = ctx.queue.get_timestamp_period() as f64;
-            let s = t[1].saturating_sub(t[0]) as f64 * period * 1e-9;
-            Ok(if s > 0.0 { (s, true) } else { (wall, false) })
-        }
-        None => Ok((wall, false)),
-    }
+    Ok(match gpu_s {
+        Some(s) if s > 0.0 => (s, true),
+        _ => (wall, false),
+    })
 }

@@ -16,22 +16,8 @@ fn run(
     bg: &wgpu::BindGroup,
     wg: (u32, u32),
 ) -> Result<()> {
-    ctx.scoped(label, || {
-        let mut enc = ctx
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(label) });
-        {
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                label: Some(label),
-                timestamp_writes: None,
-            });
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, bg, &[]);
-            pass.dispatch_workgroups(wg.0, wg.1, 1);
-        }
-        ctx.queue.submit([enc.finish()]);
-    })?;
-    ctx.wait()
+    ctx.run_pass(label, pipeline, bg, (wg.0, wg.1, 1), None)?;
+    Ok(())
 }
 
 /// hash32 of every (seed, stream, counter) triple, computed on the device.
