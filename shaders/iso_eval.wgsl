@@ -1,9 +1,13 @@
-// The ISO 2631 evaluation stage: one invocation per (instance, channel). After each
-// integrate dispatch it feeds that dispatch's samples of its channel (written by the
-// integrate stage to `acc_in`) through the channel's evaluator (generated `iso_run`, the
-// twin of `src/iso2631/evaluator.rs`), whose state it holds in scalar locals for the dispatch. Splitting
-// this off the integrate stage gives 13× more invocations and keeps the 142 filter states
-// out of storage-buffer traffic. Its one loop (in `iso_run`) runs at most chunk_steps + 1 iterations.
+// The ISO 2631 evaluation stage, front half: one invocation per (instance, channel). After
+// each integrate dispatch it feeds that dispatch's samples of its channel (written by the
+// integrate stage to `acc_in`) through the front of the channel's evaluator (generated
+// `iso_run`, the twin of steps 1–3 of `src/iso2631/evaluator.rs`): the anti-alias filter, the
+// weighting path and its accumulators, whose state it holds in scalar locals for the dispatch.
+// The anti-alias output of every band instant goes to level 0 of the channel's band pyramid
+// (`pyr`), which `iso_octave.wgsl` takes down octave by octave. Splitting the evaluator so
+// keeps every invocation's state small (the generated code says how many values) and gives
+// the band path 7× more invocations. Its one loop (in `iso_run`) runs at most
+// chunk_steps + 1 iterations.
 
 #include "shared/types.wgsl"
 
@@ -12,8 +16,10 @@
 @group(0) @binding(2) var<storage, read> states: array<State>;
 @group(0) @binding(3) var<storage, read> acc_in: array<f32>;
 @group(0) @binding(4) var<storage, read_write> iso_channels: array<IsoChannel>;
+@group(0) @binding(5) var<storage, read_write> pyr: array<f32>;
 
 #generated channels
+#generated iso_types
 #generated iso
 
 @compute @workgroup_size(64)

@@ -316,9 +316,20 @@ fn design_layout_is_what_the_docs_say() {
     let d = design(4000.0, Weighting::Wk, 0.0);
     assert_eq!(d.weighting_decimation(), 4);
     assert_eq!(d.band_decimation(), 8);
-    assert_eq!(NUM_SECTIONS, 71);
-    assert_eq!(STATE_LEN, 169);
-    assert_eq!(ridesweep::iso2631::state_len(), 169);
+    // 3 anti-alias + 4 weighting + 4 Wf + 60 band + 18 decimator sections.
+    assert_eq!(NUM_SECTIONS, 89);
+    assert_eq!(STATE_LEN, 205);
+    assert_eq!(ridesweep::iso2631::state_len(), 205);
+    assert_eq!(d.level_rate_hz(6), 4000.0 / 8.0 / 64.0);
+    // The split of the state across the GPU's invocations covers it once, and each part is
+    // small (≤ 64 f32: no spill on discrete GPUs).
+    let parts = d.invocation_states();
+    let mut all: Vec<usize> = parts.iter().flatten().copied().collect();
+    all.sort_unstable();
+    assert_eq!(all, (0..STATE_LEN).collect::<Vec<_>>());
+    let sizes: Vec<usize> = parts.iter().map(Vec::len).collect();
+    println!("state values per ISO invocation (front, levels 0–6): {sizes:?}");
+    assert!(sizes.iter().all(|&n| n <= 64), "{sizes:?}");
     let t = d.coefficient_table();
     assert_eq!(t.len(), COEFF_LEN);
     assert!((t[COEFF_LEN - 1] as f64 - (1.0 - (-1.0f64 / 1000.0).exp())).abs() < 1e-9);
@@ -338,7 +349,7 @@ fn design_layout_is_what_the_docs_say() {
 #[test]
 fn svf_beats_direct_form_in_f32() {
     use ridesweep::iso2631::biquad::{Biquad, Svf};
-    use ridesweep::iso2631::evaluator::{SEC_BANDS, SEC_WEIGHTING};
+    use ridesweep::iso2631::evaluator::SEC_WEIGHTING;
     let fs = 4000.0;
     let d = design(fs, Weighting::Wk, 0.0);
     let fb = d.band_rate_hz();
@@ -346,12 +357,11 @@ fn svf_beats_direct_form_in_f32() {
     let x = broadband((fs * 30.0) as usize, fs);
     // Cascades at their own rate, fed with every D-th input sample (the filters' behaviour
     // in f32 is what is compared, not the anti-aliasing).
+    // The 1 Hz band as a single-rate bank would run it, at fb (the octave pyramid runs it
+    // at fb/64, where its poles are far from z = 1 and either form would do).
+    let single_rate_band = ridesweep::iso2631::bands::design_band(0, fb);
     let cases: [(&str, &[Biquad], usize); 2] = [
-        (
-            "1 Hz band @ fb",
-            &d.sections()[SEC_BANDS..SEC_BANDS + 3],
-            (fs / fb) as usize,
-        ),
+        ("1 Hz band @ fb", &single_rate_band, (fs / fb) as usize),
         (
             "Wk @ fw",
             &d.sections()[SEC_WEIGHTING..SEC_WEIGHTING + 4],

@@ -22,6 +22,7 @@ use super::layout::{GpuGlobals, GpuHarmonic, GpuInstance, GpuRoad, GpuState, NO_
 use crate::config::TrackRelation;
 use crate::error::{Error, Result};
 use crate::iso2631::evaluator::STATE_LEN;
+use crate::iso2631::octaves::{level_period, PyramidLayout, NUM_LEVELS};
 use crate::iso2631::{ChannelAccumulators, ChannelMetrics};
 use crate::road::grid::grid_len;
 use crate::sim::evaluate::{evaluator_design, finish_metrics};
@@ -37,9 +38,9 @@ pub const MAX_LOOP_ITERATIONS: u64 = 60_000;
 /// and the ISO stage's sample loop (one iteration per sample; everything inside both is
 /// straight-line generated code).
 pub const LOOP_ITERATIONS_PER_STEP: u64 = 1;
-/// 32-bit words of one channel's ISO record (`IsoChannel`: the evaluator state, then the
-/// count of samples taken).
-pub const ISO_CHANNEL_WORDS: usize = STATE_LEN + 1;
+/// 32-bit words of one channel's ISO record (`IsoChannel`: the evaluator state, the count of
+/// samples the front took, then the samples each level of the band pyramid took).
+pub const ISO_CHANNEL_WORDS: usize = STATE_LEN + 1 + NUM_LEVELS;
 /// 32-bit words of ISO records per instance.
 pub const ISO_STATE_PER_INSTANCE: usize = CHANNELS.len() * ISO_CHANNEL_WORDS;
 /// Workgroup size of every stage.
@@ -299,11 +300,13 @@ impl GpuBackend {
         let per_state = std::mem::size_of::<GpuState>() as u64;
         let per_iso = ISO_STATE_PER_INSTANCE as u64 * 4;
         let per_acc = CHANNELS.len() as u64 * (self.options.steps_per_dispatch as u64 + 1) * 4;
+        let per_pyr = CHANNELS.len() as u64 * self.pyramid(scn).record_len() * 4;
         let mut n = (max / per_grid)
             .min(max / per_phase)
             .min(max / per_state)
             .min(max / per_iso)
-            .min(max / per_acc);
+            .min(max / per_acc)
+            .min(max / per_pyr.max(1));
         // Dispatch dimensions: every stage folds its invocations into (x, y) workgroups
         // (`workgroups_2d`; the road stages into (y, z) rows), up to 65 535² groups.
         n = n.min(u32::MAX as u64 / CHANNELS.len() as u64 / 2);
@@ -311,6 +314,20 @@ impl GpuBackend {
         match self.options.max_batch {
             Some(cap) => n.min(cap.max(1)),
             None => n,
+        }
+    }
+
+    /// The band pyramid's layout for scenario `scn` (its D_b; one dispatch's samples).
+    fn pyramid(&self, scn: &Scenario) -> PyramidLayout {
+        // An unusable rate fails later with its own error; D_b = 1 is the largest layout.
+        let decim_b = scn
+            .base_instance(0)
+            .ok()
+            .and_then(|p| evaluator_design(scn, &p).ok())
+            .map_or(1, |d| d.band_decimation());
+        PyramidLayout {
+            decim_b,
+            chunk_samples: self.options.steps_per_dispatch + 1,
         }
     }
 
@@ -426,12 +443,16 @@ impl GpuBackend {
                 "channel accelerations",
                 n * CHANNELS.len() as u64 * (self.options.steps_per_dispatch as u64 + 1) * 4,
             );
+            let pyr = ctx.empty_storage(
+                "band pyramid",
+                n * CHANNELS.len() as u64 * self.pyramid(scn).record_len() * 4,
+            );
             let ts = use_ts.then(|| ctx.timestamp_queries("timestamps"));
-            ((g, h, inst, road, phases, grid, states, iso, acc), ts)
+            ((g, h, inst, road, phases, grid, states, iso, acc, pyr), ts)
         })?;
-        let (g, h, inst, road, phases, grid, states, iso, acc) = &buffers;
+        let (g, h, inst, road, phases, grid, states, iso, acc, pyr) = &buffers;
         timing.roads += n_roads;
-        let bytes: u64 = [h, inst, road, phases, grid, states, iso, acc]
+        let bytes: u64 = [h, inst, road, phases, grid, states, iso, acc, pyr]
             .iter()
             .map(|b| b.size())
             .sum::<u64>()
@@ -442,7 +463,12 @@ impl GpuBackend {
         let road_bg = ctx.bind(&k.road_phases, &[g, h, road, phases, grid], &[1, 4])?;
         let synth_bg = ctx.bind(&k.road_synth, &[g, h, road, phases, grid], &[])?;
         let int_bg = ctx.bind(&k.integrate, &[g, inst, grid, states, acc], &[])?;
-        let iso_bg = ctx.bind(&k.iso, &[g, inst, states, acc, iso], &[])?;
+        let iso_bg = ctx.bind(&k.iso, &[g, inst, states, acc, iso, pyr], &[])?;
+        let level_bgs = k
+            .iso_levels
+            .iter()
+            .map(|p| ctx.bind(p, &[g, inst, states, pyr, iso], &[]))
+            .collect::<Result<Vec<_>>>()?;
 
         // One pass per submission; with timestamps its GPU time is read back right after.
         let run_pass = |label: &str,
@@ -493,6 +519,10 @@ impl GpuBackend {
                 add(&mut timing.integrate_gpu_s, t);
                 let t = run_pass("iso_eval", &k.iso, &iso_bg, (wg_iso.0, wg_iso.1, 1))?;
                 add(&mut timing.iso_gpu_s, t);
+                for (pl, bg) in k.iso_levels.iter().zip(&level_bgs) {
+                    let t = run_pass("iso_level", pl, bg, (wg_iso.0, wg_iso.1, 1))?;
+                    add(&mut timing.iso_gpu_s, t);
+                }
             } else {
                 // Untimed: both passes of the chunk in one submission, one wait per chunk
                 // (a pass boundary orders the ISO stage after the integrate stage).
@@ -502,10 +532,20 @@ impl GpuBackend {
                             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                                 label: Some("chunk"),
                             });
-                    for (label, pipeline, bg, wg) in [
+                    // Integrate, the ISO front, then the pyramid's levels top down: each pass
+                    // reads what the one before it wrote.
+                    let passes = [
                         ("integrate", &k.integrate, &int_bg, wg_int),
                         ("iso_eval", &k.iso, &iso_bg, wg_iso),
-                    ] {
+                    ]
+                    .into_iter()
+                    .chain(
+                        k.iso_levels
+                            .iter()
+                            .zip(&level_bgs)
+                            .map(|(pl, bg)| ("iso_level", pl, bg, wg_iso)),
+                    );
+                    for (label, pipeline, bg, wg) in passes {
                         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                             label: Some(label),
                             timestamp_writes: None,
@@ -582,6 +622,19 @@ fn outcome(
                  it was cut short, so no result is returned",
                 CHANNELS[ch].name
             )));
+        }
+        for k in 0..NUM_LEVELS {
+            let (taken, expected) = (
+                rec[STATE_LEN + 1 + k] as u64,
+                samples / level_period(design.band_decimation(), k),
+            );
+            if taken != expected {
+                return Err(Error::Gpu(format!(
+                    "instance {index}, channel {}: level {k} of the band pyramid took {taken} of \
+                     {expected} samples: it was cut short, so no result is returned",
+                    CHANNELS[ch].name
+                )));
+            }
         }
         let state: Vec<f32> = rec[..STATE_LEN]
             .iter()

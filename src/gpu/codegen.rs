@@ -14,11 +14,14 @@
 
 use std::fmt::Write;
 
-use crate::iso2631::bands::{BAND_SECTIONS, NUM_BANDS};
+use crate::iso2631::bands::BAND_SECTIONS;
 use crate::iso2631::biquad::SVF_COEFFS;
 use crate::iso2631::evaluator::{
-    EvaluatorDesign, AA_SECTIONS, COEFF_RUN, NUM_SECTIONS, SEC_BANDS, SEC_WEIGHTING, SEC_WF,
+    EvaluatorDesign, AA_SECTIONS, COEFF_RUN, SEC_BANDS, SEC_DECIMATORS, SEC_WEIGHTING, SEC_WF,
     STATE_LEN, ST_BANDS, ST_MAX_MS, ST_MS, ST_PEAK, ST_SUM_W2, ST_SUM_W4, ST_SUM_WF2, ST_SUM_X2,
+};
+use crate::iso2631::octaves::{
+    level_bands, level_period, DECIMATOR_SECTIONS, NUM_DECIMATORS, NUM_LEVELS, WF_LEVEL,
 };
 use crate::iso2631::weighting::WEIGHTING_SECTIONS;
 use crate::model::description::{Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL};
@@ -44,8 +47,16 @@ pub struct GeneratedWgsl {
     pub rhs: String,
     /// `Partial`, `accumulate`, `add_partial` (the corner accumulators of the integrate stage).
     pub accumulate: String,
-    /// `channel_accels`, `iso_push` (the ISO 2631 evaluator of every channel).
+    /// `IsoChannel` and the pyramid layout, shared by both halves of the ISO stage.
+    pub iso_types: String,
+    /// `iso_run` (steps 1–3 of the ISO 2631 evaluator of a channel: the front,
+    /// `iso_eval.wgsl`).
     pub iso: String,
+    /// The entry points `iso_level_0` … `iso_level_6` (step 4, one octave of the band
+    /// pyramid each: `iso_octave.wgsl`).
+    pub iso_levels: String,
+    /// Most state values one ISO invocation holds (the front or one level).
+    pub iso_max_invocation_states: usize,
     /// `N_CHANNELS`, the number of acceleration channels (`sim::metrics::CHANNELS`), shared by
     /// the integrate and ISO stages.
     pub channels: String,
@@ -636,40 +647,19 @@ impl IsoWriter<'_> {
         t
     }
 
-    /// Step 4 (a band instant) on the anti-alias output `u`; returns its ticks.
-    fn bands(&mut self, w: &mut String, u: &str, on: &str, ind: &str) -> usize {
-        let mut t = 0;
-        writeln!(w, "{ind}var f = {u};").unwrap();
-        for sec in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
-            t += self.tick(w, "f", sec, ind) as usize;
-        }
+    /// A band instant of the front: the anti-alias output `u` of input index `n` stored as
+    /// level 0's sample (n + 1)/D_b − 1 in the channel's pyramid record.
+    fn store_level0(&self, w: &mut String, u: &str, n: &str, ind: &str) {
+        let db = self.db;
         writeln!(
             w,
-            "{ind}if ({on}) {{\n{ind}    st_{ST_SUM_WF2} = st_{ST_SUM_WF2} + f * f;\n{ind}}}"
+            "{ind}pyr[pbase + ({n} + 1u) / {db}u - 1u - first / {db}u] = {u};"
         )
         .unwrap();
-        for band in 0..NUM_BANDS {
-            writeln!(w, "{ind}var b{band} = {u};").unwrap();
-            for j in 0..BAND_SECTIONS {
-                t += self.tick(
-                    w,
-                    &format!("b{band}"),
-                    SEC_BANDS + BAND_SECTIONS * band + j,
-                    ind,
-                ) as usize;
-            }
-            let k = ST_BANDS + band;
-            writeln!(
-                w,
-                "{ind}if ({on}) {{\n{ind}    st_{k} = st_{k} + b{band} * b{band};\n{ind}}}"
-            )
-            .unwrap();
-        }
-        t
     }
 
     /// One sample, every decision at run time (heads and tails of a chunk).
-    fn sample(&mut self, w: &mut String, ind: &str) -> (usize, usize, usize) {
+    fn sample(&mut self, w: &mut String, ind: &str) -> (usize, usize) {
         writeln!(
             w,
             "{ind}let x = acc_in[base + k];\n{ind}let n = first + k;\n{ind}let on = n >= start;"
@@ -678,9 +668,45 @@ impl IsoWriter<'_> {
         let (a, b) = self.front(w, "x", "n", "on", "u", None, ind);
         let db = self.db;
         writeln!(w, "{ind}if (n % {db}u == {}u) {{", db - 1).unwrap();
-        let c = self.bands(w, "u", "on", &format!("{ind}    "));
+        self.store_level0(w, "u", "n", &format!("{ind}    "));
         writeln!(w, "{ind}}}").unwrap();
-        (a, b, c)
+        (a, b)
+    }
+
+    /// One level-k sample `y` through octave k's bands (and Wf at its level), accumulated
+    /// when `on`; then through decimator k into `y`. Returns the ticks.
+    fn level(&mut self, w: &mut String, k: usize, ind: &str) -> usize {
+        let mut t = 0;
+        for band in level_bands(k) {
+            writeln!(w, "{ind}var b{band} = y;").unwrap();
+            for j in 0..BAND_SECTIONS {
+                let sec = SEC_BANDS + BAND_SECTIONS * band + j;
+                t += self.tick(w, &format!("b{band}"), sec, ind) as usize;
+            }
+            let st = ST_BANDS + band;
+            writeln!(
+                w,
+                "{ind}if (on) {{\n{ind}    st_{st} = st_{st} + b{band} * b{band};\n{ind}}}"
+            )
+            .unwrap();
+        }
+        if k == WF_LEVEL {
+            writeln!(w, "{ind}var f = y;").unwrap();
+            for sec in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
+                t += self.tick(w, "f", sec, ind) as usize;
+            }
+            writeln!(
+                w,
+                "{ind}if (on) {{\n{ind}    st_{ST_SUM_WF2} = st_{ST_SUM_WF2} + f * f;\n{ind}}}"
+            )
+            .unwrap();
+        }
+        if k < NUM_DECIMATORS {
+            for j in 0..DECIMATOR_SECTIONS {
+                t += self.tick(w, "y", SEC_DECIMATORS + DECIMATOR_SECTIONS * k + j, ind) as usize;
+            }
+        }
+        t
     }
 }
 
@@ -699,7 +725,7 @@ impl IsoWriter<'_> {
 /// and the band path once, at the block's end, with no run-time test. The chunk's ragged head
 /// (up to the first band instant) and tail (a partial block, the final sample, a debug cap)
 /// go through the per-sample form. Same operations in the same order as the CPU evaluator.
-fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
+fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
     let table = design.coefficient_table_f64();
     let (dw, db) = (design.weighting_decimation(), design.band_decimation());
     let mut g = IsoWriter {
@@ -764,7 +790,8 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
                 ind2,
             );
         }
-        g.bands(w, &format!("u{}", db - 1), &format!("on{}", db - 1), ind2);
+        let n_end = format!("(first + k + {}u)", db - 1);
+        g.store_level0(w, &format!("u{}", db - 1), &n_end, ind2);
         writeln!(w, "        }}\n        k = k + {db}u;\n    }}").unwrap();
         writeln!(
             w,
@@ -779,31 +806,50 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
         g.sample(w, &format!("{ind}    "));
         writeln!(w, "        }}\n        k = k + 1u;\n    }}").unwrap();
     }
-    debug_assert_eq!(NUM_SECTIONS, SEC_BANDS + NUM_BANDS * BAND_SECTIONS);
     let mut used = std::mem::take(&mut g.used);
-    used.extend(ST_MS..STATE_LEN);
+    used.extend([ST_MS, ST_SUM_X2, ST_SUM_W2, ST_SUM_W4, ST_MAX_MS, ST_PEAK]);
     used.sort_unstable();
     used.dedup();
 
     let mut s = String::new();
     let w = &mut s;
     writeln!(w, "const ISO_STATE_LEN: u32 = {STATE_LEN}u;").unwrap();
+    writeln!(w, "const ISO_LEVELS: u32 = {NUM_LEVELS}u;").unwrap();
     writeln!(
         w,
-        "// One channel's evaluator state and the number of samples it has taken (the host\n\
-         // checks the count, so an ISO dispatch cut short is caught like an integrate one).\n\
-         struct IsoChannel {{\n    s: array<f32, ISO_STATE_LEN>,\n    count: u32,\n}}\n"
+        "// One channel's evaluator state, the number of samples its front has taken and the\n\
+         // samples each level of its band pyramid has taken (the host checks the counts, so an\n\
+         // ISO dispatch cut short is caught like an integrate one).\n\
+         struct IsoChannel {{\n    s: array<f32, ISO_STATE_LEN>,\n    count: u32,\n    \
+         level_count: array<u32, ISO_LEVELS>,\n}}\n"
     )
     .unwrap();
+    // The pyramid layout (`iso2631::octaves::PyramidLayout`, chunk_samples = chunk_steps + 1).
+    writeln!(
+        w,
+        "// f32 slots of one channel record of the band pyramid (iso2631::octaves::PyramidLayout):\n\
+         // level k at pyr_offset(k), capacity (chunk_steps + 1) / (D_b·2^k) + 2.\n\
+         fn pyr_capacity(k: u32) -> u32 {{\n    return (globals.chunk_steps + 1u) / ({db}u << k) + 2u;\n}}\n\
+         fn pyr_offset(k: u32) -> u32 {{\n    var o = 0u;\n    \
+         for (var j = 0u; j < k; j = j + 1u) {{\n        o = o + pyr_capacity(j);\n    }}\n    \
+         return o;\n}}\n\
+         fn pyr_record() -> u32 {{\n    return pyr_offset(ISO_LEVELS);\n}}\n"
+    )
+    .unwrap();
+    let types = std::mem::take(&mut s);
+    let w = &mut s;
     writeln!(
         w,
         "// The chunk's samples of channel record `idx` (inputs at acc_in[base + k], sample\n\
-         // indices first + k, k < count; metrics from `start`) through its evaluator\n\
-         // (D_w = {dw}, D_b = {db}; {} live state values). Returns the samples taken.\n\
+         // indices first + k, k < count; metrics from `start`) through the front of its\n\
+         // evaluator (D_w = {dw}, D_b = {db}; {} live state values): the weighting path, and the\n\
+         // anti-alias output of every band instant into level 0 of the pyramid. Returns the\n\
+         // samples taken.\n\
          fn iso_run(idx: u32, base: u32, first: u32, count: u32, start: u32) -> u32 {{",
         used.len()
     )
     .unwrap();
+    writeln!(w, "    let pbase = idx * pyr_record();").unwrap();
     for &k in &used {
         writeln!(w, "    var st_{k} = iso_channels[idx].s[{k}];").unwrap();
     }
@@ -813,19 +859,117 @@ fn generate_iso(design: &EvaluatorDesign) -> (String, usize) {
         writeln!(w, "    iso_channels[idx].s[{k}] = st_{k};").unwrap();
     }
     writeln!(w, "    return k;\n}}").unwrap();
+    let front_states = used.len();
+
+    // The levels: one entry point each.
+    let mut levels = String::new();
+    let mut level_flops = 0.0;
+    let mut max_states = front_states;
+    for k in 0..NUM_LEVELS {
+        let mut body = String::new();
+        let ticks = g.level(&mut body, k, "            ");
+        let mut lu = std::mem::take(&mut g.used);
+        for band in level_bands(k) {
+            lu.push(ST_BANDS + band);
+        }
+        if k == WF_LEVEL {
+            lu.push(ST_SUM_WF2);
+        }
+        lu.sort_unstable();
+        lu.dedup();
+        max_states = max_states.max(lu.len());
+        let p = level_period(db, k);
+        level_flops += (11 * ticks + 2 * level_bands(k).len()) as f64 / p as f64;
+        let w = &mut levels;
+        writeln!(
+            w,
+            "// Level {k} of the band pyramid (octave {k}: bands {:?}, one sample every {p} input\n\
+             // samples; {} live state values): the chunk's level-{k} samples of every channel\n\
+             // record through their bands{}{}.\n\
+             @compute @workgroup_size(64)\n\
+             fn iso_level_{k}(@builtin(global_invocation_id) gid: vec3<u32>) {{\n    \
+             let idx = gid.x + gid.y * (65535u * 64u);\n    \
+             let i = idx / N_CHANNELS;\n    \
+             if (i >= globals.n_instances) {{\n        return;\n    }}\n    \
+             let first = states[i].chunk_first;\n    \
+             let end = min(first + states[i].chunk_count, globals.debug_iso_cap);\n    \
+             let start = instances[i].start_index;\n    \
+             // Level samples ⌊first/P⌋ … ⌊end/P⌋ − 1 were produced by this chunk.\n    \
+             let m_lo = first / {p}u;\n    \
+             let m_hi = end / {p}u;\n    \
+             let rec = idx * pyr_record();",
+            level_bands(k).collect::<Vec<_>>(),
+            lu.len(),
+            if k == WF_LEVEL { " and Wf" } else { "" },
+            if k < NUM_DECIMATORS {
+                format!(", and through decimator {k}, every second output of which is level {}'s sample", k + 1)
+            } else {
+                String::new()
+            }
+        )
+        .unwrap();
+        for &s in &lu {
+            writeln!(w, "    var st_{s} = iso_channels[idx].s[{s}];").unwrap();
+        }
+        writeln!(
+            w,
+            "    var j = 0u;\n    \
+             for (var it = 0u; it < pyr_capacity({k}u); it = it + 1u) {{\n        \
+             if (m_lo + j >= m_hi) {{\n            break;\n        }}\n        {{\n            \
+             let m = m_lo + j;\n            \
+             var y = pyr[rec + pyr_offset({k}u) + j];\n            \
+             let on = (m + 1u) * {p}u - 1u >= start;"
+        )
+        .unwrap();
+        w.push_str(&body);
+        if k < NUM_DECIMATORS {
+            writeln!(
+                w,
+                "            if (m % 2u == 1u) {{\n                \
+                 pyr[rec + pyr_offset({}u) + m / 2u - m_lo / 2u] = y;\n            }}",
+                k + 1
+            )
+            .unwrap();
+        }
+        writeln!(w, "        }}\n        j = j + 1u;\n    }}").unwrap();
+        for &s in &lu {
+            writeln!(w, "    iso_channels[idx].s[{s}] = st_{s};").unwrap();
+        }
+        writeln!(
+            w,
+            "    // The samples really taken: a loop cut short leaves the count behind.\n    \
+             iso_channels[idx].level_count[{k}] = iso_channels[idx].level_count[{k}] + j;\n}}\n"
+        )
+        .unwrap();
+    }
     // Flops per input sample of one channel: a section tick is 11 operations.
-    let per_sample = 2
-        + 11 * ticks.0
-        + (11 * ticks.1 + 8) / dw as usize
-        + (11 * ticks.2 + 2 + 2 * NUM_BANDS) / db as usize;
-    (s, per_sample)
+    let per_sample =
+        2 + 11 * ticks.0 + (11 * ticks.1 + 8) / dw as usize + level_flops.round() as usize;
+    IsoPieces {
+        types,
+        front: s,
+        levels,
+        flops_per_sample: per_sample,
+        max_invocation_states: max_states,
+    }
+}
+
+/// The generated ISO stage: the front (`iso_eval.wgsl`) and the pyramid levels
+/// (`iso_octave.wgsl`).
+struct IsoPieces {
+    types: String,
+    front: String,
+    levels: String,
+    flops_per_sample: usize,
+    max_invocation_states: usize,
 }
 
 /// Generates the WGSL pieces for the model `desc` and the ISO evaluator `design`.
 pub fn generate(desc: &ModelDescription, design: &EvaluatorDesign) -> GeneratedWgsl {
     let (rhs, helpers) = generate_rhs(desc);
     let accumulate = generate_accumulate(desc);
-    let (iso, iso_flops) = generate_iso(design);
+    let iso = generate_iso(design);
+    let iso_flops = iso.flops_per_sample;
     let rhs_body =
         &rhs[rhs.find("fn model_rhs").unwrap_or(0)..rhs.find("// a + s·b").unwrap_or(rhs.len())];
     // sin and cos: one flop each.
@@ -848,7 +992,10 @@ pub fn generate(desc: &ModelDescription, design: &EvaluatorDesign) -> GeneratedW
     GeneratedWgsl {
         rhs,
         accumulate,
-        iso,
+        iso_types: iso.types,
+        iso: iso.front,
+        iso_levels: iso.levels,
+        iso_max_invocation_states: iso.max_invocation_states,
         channels: format!(
             "// Acceleration channels (sim::metrics::CHANNELS).\nconst N_CHANNELS: u32 = {}u;\n",
             CHANNELS.len()

@@ -4,25 +4,23 @@
 //!
 //! # Multirate scheme
 //! The input at fs (2–10 kHz in the simulation) passes a 6th-order Butterworth anti-alias
-//! low-pass at [`AA_CUTOFF_HZ`], then is decimated twice, by plain sample dropping:
+//! low-pass at [`AA_CUTOFF_HZ`], then is decimated by plain sample dropping:
 //! - the weighting path (a_w, VDV, running rms, peak) runs every D_w = ⌊fs/1000 Hz⌋ samples,
 //!   at fw = fs/D_w ∈ [1000, 2000) Hz: the magnitude-matched weighting (`weighting.rs`) is
 //!   within 0.8 % of the analog Wk up to 80 Hz there, but 3 % off at 500 Hz;
-//! - the band path (20 one-third-octave bands and Wf for MSDV) runs every D_b = ⌊fs/500 Hz⌋
-//!   samples, at fb ∈ [500, 1000) Hz, which halves the cost of its 64 sections and keeps the
-//!   1 Hz band's poles (and Wf's 0.08 Hz ones) far enough from z = 1 for f32.
+//! - the band path takes every D_b = ⌊fs/500 Hz⌋-th sample, at fb ∈ [500, 1000) Hz, into an
+//!   octave pyramid (`octaves.rs`, the structure of IEC 61260 / ANSI S1.11 analysers): level k
+//!   runs at fb/2^k, holds the three one-third-octave bands of octave k (80–50 Hz at level 0 …
+//!   1.25–1 Hz at level 6) and feeds level k + 1 through a decimating 6th-order low-pass whose
+//!   every second output is kept; Wf (MSDV) runs at level [`WF_LEVEL`].
 //!
 //! (D_w = 1 below 2 kHz, D_b = 1 below 1 kHz; the anti-alias filter is a pass-through when
-//! D_b = 1.) At 4 kHz D_w = 4 and D_b = 8: per input sample 3 + 4/4 + 64/8 = 12 section
-//! updates per channel (measured on the CPU: about 30 ns per sample per channel in f32, dev
-//! profile).
+//! D_b = 1.) At 4 kHz D_w = 4 and D_b = 8: per input sample 3 + 4/4 + (9 + 3)·(1 + ½ + ¼ + …)/8
+//! + 4/64 ≈ 7 section updates per channel, against 12 with every band at fb.
 //! Content that aliases onto ≤ 89 Hz (≥ fb − 89 ≥ 411 Hz) is attenuated ≥ 49 dB by the
-//! anti-alias filter, whose droop is 1.2e-4 at 80 Hz. In f32 the evaluator stays within 1.2e-5
-//! of f64 on every metric (a_w 4e-7, VDV 3e-6, bands 3e-6, on 30 s of broadband signal at
-//! 2, 4 and 10 kHz; printed by `cargo test --test iso2631_evaluator f32 -- --nocapture`),
-//! thanks to the state-variable sections (`biquad.rs`). The f32 accumulators are plain sums;
-//! the largest error, 1.2e-5 on the unweighted rms (120 000 input-rate terms), is theirs: for
-//! records much longer than 10⁶ samples, flush them into f64 on the host per dispatch chunk.
+//! anti-alias filter, whose droop is 1.2e-4 at 80 Hz; each decimator leaves ≥ 80 dB on what
+//! would alias onto its next octave. The f32 accumulators are plain sums; for records much
+//! longer than 10⁶ samples, flush them into f64 on the host per dispatch chunk.
 //!
 //! # Per-sample update (transcribe in this order)
 //! Input: sample x (m/s²) with index n = 0, 1, 2 … counted from the first sample; `on` = (n ≥
@@ -37,15 +35,24 @@
 //!      if on { st[SUM_W2] += w*w; st[SUM_W4] += (w*w)*(w*w);
 //!              st[MAX_MS] = max(st[MAX_MS], st[MS]); st[PEAK] = max(st[PEAK], abs(w)) }
 //!    }
-//! 4. if n % Db == Db - 1 {                                       // band instant
-//!      f = u; for s in 7..11 { f = tick(s, f) }                 // Wf, for MSDV
-//!      if on { st[SUM_WF2] += f*f }
-//!      for i in 0..20 { b = u; for j in 0..3 { b = tick(11 + 3i + j, b) }
-//!                       if on { st[BANDS + i] += b*b } }
+//! 4. y = u; for k in 0..7 {                                      // the octave pyramid
+//!      P = Db·2^k; if n % P != P - 1 { break }                  // not a level-k instant
+//!      for i in bands of octave k (ascending) {
+//!        b = y; for j in 0..3 { b = tick(SEC_BANDS + 3i + j, b) }
+//!        if on { st[BANDS + i] += b*b } }
+//!      if k == WF_LEVEL { f = y; for s in 7..11 { f = tick(s, f) }   // Wf, for MSDV
+//!                         if on { st[SUM_WF2] += f*f } }
+//!      if k < 6 { for j in 0..3 { y = tick(SEC_DECIMATORS + 3k + j, y) } }  // feeds level k+1
 //!    }
 //! ```
-//! Control flow depends only on n, Dw, Db, `start_index` and fixed counts; c_run is the last
-//! entry of the coefficient table. In WGSL write the section and band loops out with constant
+//! (Level k + 1's instants are every second instant of level k, so step 4 is the pyramid with
+//! every second decimator output kept.) Control flow depends only on n, Dw, Db, `start_index`
+//! and fixed counts; c_run is the last entry of the coefficient table. The GPU splits the
+//! update across invocations (`gpu::codegen`): one per channel for steps 1–3, which stores y
+//! of each band instant in a pyramid buffer, then one per channel and level for step 4's
+//! level-k body, reading level k's samples and storing level k + 1's; no invocation holds more
+//! than its own sections' states and accumulators ([`EvaluatorDesign::invocation_states`]).
+//! In WGSL write the section and band loops out with constant
 //! indices: llvmpipe silently stops a shader's loops after 65 535 iterations in all
 //! (`shared/spec/platform.md`), and unrolled code keeps indices static on real GPUs. Samples before `start_index` move every filter and the
 //! running mean square (the simulation's start transient settles them) but no accumulator.
@@ -56,12 +63,15 @@
 
 use super::bands::{design_band, BAND_SECTIONS, NUM_BANDS};
 use super::biquad::{cascade_response, Biquad, Svf, SVF_COEFFS, SVF_STATES};
+use super::octaves::{
+    band_level, butterworth_lowpass6, decimator, level_bands, level_period, DECIMATOR_SECTIONS,
+    NUM_DECIMATORS, NUM_LEVELS, WF_LEVEL,
+};
 use super::weighting::{Weighting, WEIGHTING_SECTIONS};
 use crate::{Error, Result};
 use num_complex::Complex64;
 use num_traits::Float;
 use serde::Serialize;
-use std::f64::consts::PI;
 
 /// Lowest weighting-path rate in Hz: D_w = ⌊fs / this⌋. At ≥ 1 kHz the matched weightings are
 /// within 0.8 % of the analog ones up to 80 Hz.
@@ -82,15 +92,18 @@ pub const MIN_SAMPLE_RATE_HZ: f64 = 250.0;
 pub const AA_SECTIONS: usize = 3;
 /// First section of the selected weighting (weighting rate).
 pub const SEC_WEIGHTING: usize = AA_SECTIONS;
-/// First section of the Wf cascade for MSDV (band rate).
+/// First section of the Wf cascade for MSDV (level [`WF_LEVEL`]).
 pub const SEC_WF: usize = SEC_WEIGHTING + WEIGHTING_SECTIONS;
-/// First section of band 0 (band rate); band i section j is `SEC_BANDS + 3i + j`.
+/// First section of band 0 (its level's rate); band i section j is `SEC_BANDS + 3i + j`.
 pub const SEC_BANDS: usize = SEC_WF + WEIGHTING_SECTIONS;
-/// Total number of sections (71).
-pub const NUM_SECTIONS: usize = SEC_BANDS + NUM_BANDS * BAND_SECTIONS;
-/// Index of c_run in the coefficient table (426).
+/// First section of the decimator that feeds level 1 (runs at level 0's rate); decimator k
+/// section j is `SEC_DECIMATORS + 3k + j`.
+pub const SEC_DECIMATORS: usize = SEC_BANDS + NUM_BANDS * BAND_SECTIONS;
+/// Total number of sections (89).
+pub const NUM_SECTIONS: usize = SEC_DECIMATORS + NUM_DECIMATORS * DECIMATOR_SECTIONS;
+/// Index of c_run in the coefficient table (534).
 pub const COEFF_RUN: usize = NUM_SECTIONS * SVF_COEFFS;
-/// Length of the flat coefficient table: 6 per section, then c_run (427).
+/// Length of the flat coefficient table: 6 per section, then c_run (535).
 pub const COEFF_LEN: usize = COEFF_RUN + 1;
 
 /// State index of the running mean square (m²/s⁴); section s owns `2s .. 2s+2` before it.
@@ -101,15 +114,15 @@ pub const ST_SUM_X2: usize = ST_MS + 1;
 pub const ST_SUM_W2: usize = ST_MS + 2;
 /// Σ a_w⁴.
 pub const ST_SUM_W4: usize = ST_MS + 3;
-/// Σ a_wf² (Wf-weighted) over accumulated band instants.
+/// Σ a_wf² (Wf-weighted) over accumulated instants of level [`WF_LEVEL`].
 pub const ST_SUM_WF2: usize = ST_MS + 4;
 /// Maximum running mean square.
 pub const ST_MAX_MS: usize = ST_MS + 5;
 /// Peak |a_w|.
 pub const ST_PEAK: usize = ST_MS + 6;
-/// First of the 20 band Σ b² (band instants).
+/// First of the 20 band Σ b² (instants of each band's level).
 pub const ST_BANDS: usize = ST_MS + 7;
-/// State length per channel (169): section states, running ms, accumulators.
+/// State length per channel (205): section states, running ms, accumulators.
 pub const STATE_LEN: usize = ST_BANDS + NUM_BANDS;
 
 /// The length of one channel's state array, for the shader's buffer layout.
@@ -148,8 +161,16 @@ pub struct AccumulatedCounts {
     pub input: u64,
     /// Weighting instants (a_w, VDV).
     pub weighted: u64,
-    /// Band instants (bands, MSDV).
-    pub band: u64,
+    /// Instants of each level of the band pyramid (level k: the bands of octave k; level
+    /// [`WF_LEVEL`]: MSDV).
+    pub levels: [u64; NUM_LEVELS],
+}
+
+impl AccumulatedCounts {
+    /// Instants that entered band `i`'s sum.
+    pub fn band(&self, i: usize) -> u64 {
+        self.levels[band_level(i)]
+    }
 }
 
 /// Number of indices m in [start, n_total) with m % d == d − 1.
@@ -184,9 +205,13 @@ impl EvaluatorDesign {
             sections.extend([Biquad::IDENTITY; AA_SECTIONS]);
         }
         sections.extend(config.weighting.design(fw));
-        sections.extend(Weighting::Wf.design(fb));
+        let level_rate = |k: usize| fb / (1u64 << k) as f64;
+        sections.extend(Weighting::Wf.design(level_rate(WF_LEVEL)));
         for i in 0..NUM_BANDS {
-            sections.extend(design_band(i, fb));
+            sections.extend(design_band(i, level_rate(band_level(i))));
+        }
+        for k in 0..NUM_DECIMATORS {
+            sections.extend(decimator(level_rate(k)));
         }
         debug_assert_eq!(sections.len(), NUM_SECTIONS);
         let svf = sections.iter().map(Svf::from_biquad).collect();
@@ -222,9 +247,41 @@ impl EvaluatorDesign {
         self.config.fs_hz / self.decim_w as f64
     }
 
-    /// Band-path rate fs/D_b, Hz.
+    /// Band-path rate fs/D_b (level 0 of the pyramid), Hz.
     pub fn band_rate_hz(&self) -> f64 {
         self.config.fs_hz / self.decim_b as f64
+    }
+
+    /// Rate of pyramid level k, fs/(D_b·2^k), Hz.
+    pub fn level_rate_hz(&self, k: usize) -> f64 {
+        self.config.fs_hz / level_period(self.decim_b, k) as f64
+    }
+
+    /// The state indices each GPU invocation of the split update holds (module docs): the
+    /// front (steps 1–3), then levels 0 … 6 (step 4's body for one level). Every index of the
+    /// state array is in exactly one of them.
+    pub fn invocation_states(&self) -> Vec<Vec<usize>> {
+        let sec = |s: usize| [SVF_STATES * s, SVF_STATES * s + 1];
+        let mut front: Vec<usize> = (0..SEC_WF).flat_map(sec).collect();
+        front.extend([ST_MS, ST_SUM_X2, ST_SUM_W2, ST_SUM_W4, ST_MAX_MS, ST_PEAK]);
+        let mut out = vec![front];
+        for k in 0..NUM_LEVELS {
+            let mut v = Vec::new();
+            for i in level_bands(k) {
+                v.extend((0..BAND_SECTIONS).flat_map(|j| sec(SEC_BANDS + BAND_SECTIONS * i + j)));
+                v.push(ST_BANDS + i);
+            }
+            if k == WF_LEVEL {
+                v.extend((SEC_WF..SEC_BANDS).flat_map(sec));
+                v.push(ST_SUM_WF2);
+            }
+            if k < NUM_DECIMATORS {
+                let first = SEC_DECIMATORS + DECIMATOR_SECTIONS * k;
+                v.extend((first..first + DECIMATOR_SECTIONS).flat_map(sec));
+            }
+            out.push(v);
+        }
+        out
     }
 
     /// Index of the first sample that enters the accumulators: ⌈start_s·fs⌉.
@@ -260,7 +317,7 @@ impl EvaluatorDesign {
         AccumulatedCounts {
             input: n_total.saturating_sub(s),
             weighted: instants(n_total, s, self.decim_w as u64),
-            band: instants(n_total, s, self.decim_b as u64),
+            levels: std::array::from_fn(|k| instants(n_total, s, level_period(self.decim_b, k))),
         }
     }
 
@@ -271,16 +328,28 @@ impl EvaluatorDesign {
         self.aa_response(f_hz) * self.cascade(SEC_WEIGHTING, WEIGHTING_SECTIONS, f_hz, fw)
     }
 
-    /// Response of anti-alias × Wf at `f_hz`.
+    /// Response of anti-alias × decimators × Wf at `f_hz` (below its level's Nyquist
+    /// frequency).
     pub fn wf_response(&self, f_hz: f64) -> Complex64 {
-        let fb = self.band_rate_hz();
-        self.aa_response(f_hz) * self.cascade(SEC_WF, WEIGHTING_SECTIONS, f_hz, fb)
+        let r = self.level_rate_hz(WF_LEVEL);
+        self.path_response(WF_LEVEL, f_hz) * self.cascade(SEC_WF, WEIGHTING_SECTIONS, f_hz, r)
     }
 
-    /// Response of anti-alias × band `i` at `f_hz`.
+    /// Response of anti-alias × decimators × band `i` at `f_hz` (below its level's Nyquist
+    /// frequency).
     pub fn band_response(&self, i: usize, f_hz: f64) -> Complex64 {
         let first = SEC_BANDS + BAND_SECTIONS * i;
-        self.aa_response(f_hz) * self.cascade(first, BAND_SECTIONS, f_hz, self.band_rate_hz())
+        let k = band_level(i);
+        self.path_response(k, f_hz)
+            * self.cascade(first, BAND_SECTIONS, f_hz, self.level_rate_hz(k))
+    }
+
+    /// Response from the input to the samples of level `k`: anti-alias × decimators 0 … k−1.
+    pub fn path_response(&self, k: usize, f_hz: f64) -> Complex64 {
+        (0..k).fold(self.aa_response(f_hz), |h, j| {
+            let first = SEC_DECIMATORS + DECIMATOR_SECTIONS * j;
+            h * self.cascade(first, DECIMATOR_SECTIONS, f_hz, self.level_rate_hz(j))
+        })
     }
 
     fn aa_response(&self, f_hz: f64) -> Complex64 {
@@ -290,17 +359,6 @@ impl EvaluatorDesign {
     fn cascade(&self, first: usize, len: usize, f_hz: f64, rate: f64) -> Complex64 {
         cascade_response(&self.sections[first..first + len], f_hz, rate)
     }
-}
-
-/// 6th-order Butterworth low-pass at `fc_hz`, bilinear with pre-warping, three sections.
-fn butterworth_lowpass6(fc_hz: f64, fs_hz: f64) -> [Biquad; AA_SECTIONS] {
-    let c = 2.0 * fs_hz;
-    let wc = c * (PI * fc_hz / fs_hz).tan();
-    std::array::from_fn(|k| {
-        // Butterworth pole pairs of order 6: s² + 2 sin(π(2k+1)/12)·ωc·s + ωc².
-        let damping = 2.0 * (PI * (2 * k + 1) as f64 / 12.0).sin();
-        Biquad::bilinear([0.0, 0.0, wc * wc], [1.0, damping * wc, wc * wc], c)
-    })
 }
 
 /// The per-channel streaming evaluator, generic over f32/f64 (the f32 instance is the shader's
@@ -356,22 +414,36 @@ impl<T: Float> Evaluator<T> {
                 st[ST_PEAK] = st[ST_PEAK].max(w.abs());
             }
         }
-        if n % db == db - 1 {
-            let mut f = u;
-            for s in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
-                f = Svf::tick(&c[s], &mut st[2 * s..2 * s + 2], f);
+        // The octave pyramid: level k's instants are every 2^k-th band instant.
+        let mut y = u;
+        for k in 0..NUM_LEVELS {
+            let p = db << k;
+            if n % p != p - 1 {
+                break;
             }
-            if on {
-                st[ST_SUM_WF2] = st[ST_SUM_WF2] + f * f;
-            }
-            for i in 0..NUM_BANDS {
-                let mut b = u;
+            for i in level_bands(k) {
+                let mut b = y;
                 for j in 0..BAND_SECTIONS {
                     let s = SEC_BANDS + BAND_SECTIONS * i + j;
                     b = Svf::tick(&c[s], &mut st[2 * s..2 * s + 2], b);
                 }
                 if on {
                     st[ST_BANDS + i] = st[ST_BANDS + i] + b * b;
+                }
+            }
+            if k == WF_LEVEL {
+                let mut f = y;
+                for s in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
+                    f = Svf::tick(&c[s], &mut st[2 * s..2 * s + 2], f);
+                }
+                if on {
+                    st[ST_SUM_WF2] = st[ST_SUM_WF2] + f * f;
+                }
+            }
+            if k < NUM_DECIMATORS {
+                for j in 0..DECIMATOR_SECTIONS {
+                    let s = SEC_DECIMATORS + DECIMATOR_SECTIONS * k + j;
+                    y = Svf::tick(&c[s], &mut st[2 * s..2 * s + 2], y);
                 }
             }
         }
@@ -416,13 +488,13 @@ pub struct ChannelAccumulators {
     pub sum_w2: f64,
     /// Σ a_w⁴ (weighting rate), m⁴/s⁸.
     pub sum_w4: f64,
-    /// Σ a_wf² with Wf (band rate), m²/s⁴.
+    /// Σ a_wf² with Wf (level [`WF_LEVEL`]), m²/s⁴.
     pub sum_wf2: f64,
     /// Largest running mean square (τ = 1 s), m²/s⁴.
     pub max_ms: f64,
     /// Largest |a_w| (weighting rate), m/s².
     pub peak: f64,
-    /// Σ b² per one-third-octave band of the unweighted signal (band rate), m²/s⁴.
+    /// Σ b² per one-third-octave band of the unweighted signal (its level's rate), m²/s⁴.
     pub band_sum2: [f64; NUM_BANDS],
 }
 
@@ -472,7 +544,7 @@ impl ChannelMetrics {
     pub fn from_accumulators(acc: &ChannelAccumulators, design: &EvaluatorDesign) -> Self {
         let mean = |sum: f64, n: u64| if n == 0 { 0.0 } else { sum / n as f64 };
         let dt_w = 1.0 / design.weighting_rate_hz();
-        let dt_b = 1.0 / design.band_rate_hz();
+        let dt_wf = 1.0 / design.level_rate_hz(WF_LEVEL);
         let c = acc.counts;
         let a_w = mean(acc.sum_w2, c.weighted).sqrt();
         ChannelMetrics {
@@ -481,10 +553,10 @@ impl ChannelMetrics {
             a_w,
             vdv: (acc.sum_w4 * dt_w).powf(0.25),
             mtvv: acc.max_ms.sqrt(),
-            msdv: (acc.sum_wf2 * dt_b).sqrt(),
+            msdv: (acc.sum_wf2 * dt_wf).sqrt(),
             peak: acc.peak,
             crest_factor: if a_w > 0.0 { acc.peak / a_w } else { 0.0 },
-            band_rms: acc.band_sum2.map(|s| mean(s, c.band).sqrt()),
+            band_rms: std::array::from_fn(|i| mean(acc.band_sum2[i], c.band(i)).sqrt()),
         }
     }
 }

@@ -9,6 +9,7 @@ pub mod biquad;
 pub mod csv_eval;
 pub mod evaluator;
 pub mod exposure;
+pub mod octaves;
 pub mod weighting;
 
 pub use assess::{
