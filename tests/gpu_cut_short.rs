@@ -45,6 +45,26 @@ fn iso_stage_stopping_early_is_an_error() {
     }
 }
 
+/// The band pyramid's levels count their samples too: levels stopped early (the front
+/// complete) are an error naming the level.
+#[test]
+fn band_pyramid_stopping_early_is_an_error() {
+    let Some(ctx) = context() else { return };
+    let scn = scenario(paper_config(0.5));
+    let batch = sample_instances(&scn, 3, 1);
+    let opts = GpuOptions {
+        debug_level_cap: Some(1500),
+        ..GpuOptions::default()
+    };
+    match GpuBackend::new(ctx, opts).run_batch(&scn, &batch, &|_| {}) {
+        Err(Error::Gpu(msg)) => {
+            println!("caught: {msg}");
+            assert!(msg.contains("level 0 of the band pyramid"), "{msg}");
+        }
+        other => panic!("a cut-short band pyramid must be an Error::Gpu, got {other:?}"),
+    }
+}
+
 #[test]
 fn dispatch_above_the_loop_limit_is_refused() {
     let Some(ctx) = context() else { return };

@@ -69,7 +69,7 @@ fn pod_structs_match_wgsl() {
             h1_inc,
             debug_iso_cap,
             n_roads,
-            pad2,
+            debug_level_cap,
         ]
     );
     check!("Harmonic", GpuHarmonic, [inc, amp]);

@@ -52,7 +52,12 @@ fn generated_rhs_is_straight_line_and_drops_zero_terms() {
     // The integrate stage has exactly one loop (time); the ISO stage three sample loops
     // (head, band-aligned blocks, tail: D_w = 4 divides D_b = 8 at 4 kHz), each bounded by
     // the chunk length.
-    for (name, src, want) in [("integrate", &s.integrate, 1), ("iso_eval", &s.iso, 3)] {
+    // The band pyramid: one sample loop per level.
+    for (name, src, want) in [
+        ("integrate", &s.integrate, 1),
+        ("iso_eval", &s.iso, 3),
+        ("iso_octave", &s.iso_octave, 7),
+    ] {
         let loops = src.matches("for (").count() + src.matches("loop {").count();
         assert_eq!(loops, want, "{name}: only its time/sample loops may loop");
     }

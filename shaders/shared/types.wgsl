@@ -23,7 +23,7 @@ struct Globals {
     h1_inc: u32,          // phase increment of the undulation per sample, 2^-32 turn
     debug_iso_cap: u32,   // test knob: the ISO stage stops at this sample index (0xffffffff: off)
     n_roads: u32,         // distinct roads of the batch (two grid rows each)
-    pad2: u32,
+    debug_level_cap: u32, // test knob: the band pyramid's levels stop at this sample index (0xffffffff: off)
 }
 
 // Twin: `GpuRoad`. One per distinct road of a batch, synthesised once at C = 1 m³.

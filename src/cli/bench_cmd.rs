@@ -142,6 +142,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "integrate_share_of_gpu_time": timing.integrate_gpu_s.zip(gpu_busy_s).map(|(a, b)| a / b),
         "roads_synthesised": timing.roads,
         "device_bytes_per_instance": timing.device_bytes_per_instance,
+        "iso_state_values_per_invocation": both.backend.iso_invocation_states(&scn),
         "cpu_instance_steps_per_s": cpu_rate,
         "ratio": gpu_rate / cpu_rate,
         "flops_per_instance_step": flops_per_step,
@@ -187,8 +188,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         println!("GPU per-step kernels only (integrate + ISO): {k:.3e} instance-steps/s");
     }
     println!(
-        "device memory: {:.0} bytes per instance",
-        timing.device_bytes_per_instance
+        "device memory: {:.0} bytes per instance; ISO stage: at most {} f32 state values per \
+         invocation",
+        timing.device_bytes_per_instance,
+        both.backend.iso_invocation_states(&scn)
     );
     println!(
         "CPU ({threads} threads): {cpu_rate:.3e} instance-steps/s ({:.2} s)",

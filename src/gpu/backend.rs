@@ -62,6 +62,8 @@ pub struct GpuOptions {
     pub debug_step_cap: Option<u32>,
     /// Test knob: the ISO stage stops at this sample index, as if cut short.
     pub debug_iso_cap: Option<u32>,
+    /// Test knob: the band pyramid's levels (not the ISO front) stop at this sample index.
+    pub debug_level_cap: Option<u32>,
     /// Test knob: skip the host's loop-limit check on `steps_per_dispatch` (to show that a
     /// dispatch the driver cuts short is still caught by the step counts).
     pub allow_long_dispatch: bool,
@@ -76,6 +78,7 @@ impl Default for GpuOptions {
             max_batch: None,
             debug_step_cap: None,
             debug_iso_cap: None,
+            debug_level_cap: None,
             allow_long_dispatch: false,
             timestamps: false,
         }
@@ -185,7 +188,7 @@ pub fn gpu_globals(scn: &Scenario) -> GpuGlobals {
         h1_inc: table.inc_h1,
         debug_iso_cap: u32::MAX,
         n_roads: 0,
-        pad2: 0,
+        debug_level_cap: u32::MAX,
     }
 }
 
@@ -284,6 +287,13 @@ impl GpuBackend {
             ),
             Err(_) => (0, 0),
         }
+    }
+
+    /// Most f32 state values one ISO invocation holds (the front or one pyramid level), from
+    /// the generated code: what must fit in registers on a discrete GPU.
+    pub fn iso_invocation_states(&self, scn: &Scenario) -> usize {
+        super::kernels::ComposedShaders::for_scenario(scn)
+            .map_or(0, |s| s.generated.iso_max_invocation_states)
     }
 
     /// Largest buffer a binding may have, bytes.
@@ -409,6 +419,9 @@ impl GpuBackend {
         }
         if let Some(cap) = self.options.debug_iso_cap {
             globals.debug_iso_cap = cap;
+        }
+        if let Some(cap) = self.options.debug_level_cap {
+            globals.debug_level_cap = cap;
         }
         let states0 = vec![GpuState::initial(); batch.len()];
         let use_ts = self.options.timestamps && ctx.has_timestamps();

@@ -830,10 +830,8 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
         "// f32 slots of one channel record of the band pyramid (iso2631::octaves::PyramidLayout):\n\
          // level k at pyr_offset(k), capacity (chunk_steps + 1) / (D_b·2^k) + 2.\n\
          fn pyr_capacity(k: u32) -> u32 {{\n    return (globals.chunk_steps + 1u) / ({db}u << k) + 2u;\n}}\n\
-         fn pyr_offset(k: u32) -> u32 {{\n    var o = 0u;\n    \
-         for (var j = 0u; j < k; j = j + 1u) {{\n        o = o + pyr_capacity(j);\n    }}\n    \
-         return o;\n}}\n\
-         fn pyr_record() -> u32 {{\n    return pyr_offset(ISO_LEVELS);\n}}\n"
+         fn pyr_record() -> u32 {{\n    return {};\n}}\n",
+        pyr_offset(NUM_LEVELS)
     )
     .unwrap();
     let types = std::mem::take(&mut s);
@@ -892,20 +890,29 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
              let i = idx / N_CHANNELS;\n    \
              if (i >= globals.n_instances) {{\n        return;\n    }}\n    \
              let first = states[i].chunk_first;\n    \
-             let end = min(first + states[i].chunk_count, globals.debug_iso_cap);\n    \
+             let end = min(min(first + states[i].chunk_count, globals.debug_iso_cap), \
+             globals.debug_level_cap);\n    \
              let start = instances[i].start_index;\n    \
              // Level samples ⌊first/P⌋ … ⌊end/P⌋ − 1 were produced by this chunk.\n    \
              let m_lo = first / {p}u;\n    \
              let m_hi = end / {p}u;\n    \
-             let rec = idx * pyr_record();",
+             let rec = idx * pyr_record();\n    \
+             let off_in = {};\n    \
+             let off_out = {};",
             level_bands(k).collect::<Vec<_>>(),
             lu.len(),
             if k == WF_LEVEL { " and Wf" } else { "" },
             if k < NUM_DECIMATORS {
-                format!(", and through decimator {k}, every second output of which is level {}'s sample", k + 1)
+                format!(
+                    ", and through decimator {k}, every second output of which is level {}'s \
+                     sample",
+                    k + 1
+                )
             } else {
                 String::new()
-            }
+            },
+            pyr_offset(k),
+            pyr_offset(k + 1),
         )
         .unwrap();
         for &s in &lu {
@@ -917,7 +924,7 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
              for (var it = 0u; it < pyr_capacity({k}u); it = it + 1u) {{\n        \
              if (m_lo + j >= m_hi) {{\n            break;\n        }}\n        {{\n            \
              let m = m_lo + j;\n            \
-             var y = pyr[rec + pyr_offset({k}u) + j];\n            \
+             var y = pyr[rec + off_in + j];\n            \
              let on = (m + 1u) * {p}u - 1u >= start;"
         )
         .unwrap();
@@ -926,8 +933,7 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
             writeln!(
                 w,
                 "            if (m % 2u == 1u) {{\n                \
-                 pyr[rec + pyr_offset({}u) + m / 2u - m_lo / 2u] = y;\n            }}",
-                k + 1
+                 pyr[rec + off_out + m / 2u - m_lo / 2u] = y;\n            }}"
             )
             .unwrap();
         }
@@ -952,6 +958,16 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
         flops_per_sample: per_sample,
         max_invocation_states: max_states,
     }
+}
+
+/// WGSL expression of the first slot of level `k` in a pyramid record
+/// (`iso2631::octaves::PyramidLayout::offset`), straight-line.
+fn pyr_offset(k: usize) -> String {
+    if k == 0 {
+        return "0u".into();
+    }
+    let terms: Vec<String> = (0..k).map(|j| format!("pyr_capacity({j}u)")).collect();
+    format!("({})", terms.join(" + "))
 }
 
 /// The generated ISO stage: the front (`iso_eval.wgsl`) and the pyramid levels

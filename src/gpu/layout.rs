@@ -56,8 +56,9 @@ pub struct GpuGlobals {
     pub debug_iso_cap: u32,
     /// Distinct roads of the batch (rows of the road grid: two per road).
     pub n_roads: u32,
-    /// Padding to a multiple of 16 bytes (uniform layout).
-    pub pad2: u32,
+    /// Test knob: the band pyramid's levels stop at this input sample index (`u32::MAX`:
+    /// off); it also keeps the struct a multiple of 16 bytes (uniform layout).
+    pub debug_level_cap: u32,
 }
 
 /// One distinct road of a batch, synthesised once at unit roughness. WGSL twin: `Road`.

@@ -2,15 +2,16 @@
 //!
 //! Each band is a 6th-order Butterworth band-pass (order-3 low-pass prototype, three biquads)
 //! whose edges centre·10^(∓1/20) are pre-warped, so the digital filter has its −3 dB points
-//! exactly at the nominal band edges and unit gain at the (warped) geometric centre. The bands
-//! run at the evaluator's decimated rate (≥ 500 Hz for input rates ≥ 500 Hz), which keeps the
-//! 80 Hz band well inside Nyquist and the 1 Hz band's poles far enough from z = 1 for f32 in the
-//! state-variable form (`biquad.rs`).
+//! exactly at the nominal band edges and unit gain at the (warped) geometric centre. Each band
+//! runs at the rate of its octave in the evaluator's pyramid (`octaves.rs`): 80–50 Hz at the band
+//! rate fb ∈ [500, 1000) Hz, each lower octave at half the rate of the one above, so every
+//! band sees the same ratio of rate to centre frequency (≈ 6.3 at the top of an octave) and the
+//! 1 Hz band's poles are as far from z = 1 as the 80 Hz band's.
 //!
 //! Achieved (printed by `cargo test --test iso2631_bands -- --nocapture`, 4 kHz input): a sine
-//! at an exact centre 10^(n/10) Hz reads its own band within 1.3e-4 (the worst is 80 Hz, the
-//! anti-alias droop); the adjacent bands read it at 0.113–0.131 of its rms (−18.9 to −17.7 dB),
-//! the inherent skirt of a 6th-order Butterworth one-third-octave filter, the usual
+//! at an exact centre 10^(n/10) Hz reads its own band within 1.1e-4 (the worst is 80 Hz, the
+//! anti-alias droop; every other band within 8.4e-6); the adjacent bands read it at
+//! 0.107–0.131 of its rms (−19.4 to −17.7 dB), the inherent skirt of a 6th-order Butterworth one-third-octave filter, the usual
 //! realisation of a class-1 band filter (the IEC 61260 mask itself was not checked point by
 //! point); bands two away read < 2 %.
 //! The −3 dB points sit on the nominal edges within 2e-3.
@@ -18,8 +19,8 @@
 //! Settling: the 1 Hz band's least damped poles (Q ≈ 8.7) decay as e^{−0.36 t}, so its reading
 //! needs about 20 s after a start transient to settle to 1e-3, and its 0.23 Hz bandwidth needs
 //! records much longer than 1/B ≈ 4 s for a stable rms of a random signal. Bands 0.5–0.8 Hz are
-//! not provided: they would need a second decimation stage to stay f32-accurate and still
-//! longer records.
+//! not provided: an eighth level of the pyramid would hold them, but they need records of
+//! minutes to settle and to average.
 
 use super::biquad::Biquad;
 use num_complex::Complex64;

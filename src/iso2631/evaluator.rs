@@ -18,7 +18,7 @@
 //! D_b = 1.) At 4 kHz D_w = 4 and D_b = 8: per input sample 3 + 4/4 + (9 + 3)·(1 + ½ + ¼ + …)/8
 //! + 4/64 ≈ 7 section updates per channel, against 12 with every band at fb.
 //! Content that aliases onto ≤ 89 Hz (≥ fb − 89 ≥ 411 Hz) is attenuated ≥ 49 dB by the
-//! anti-alias filter, whose droop is 1.2e-4 at 80 Hz; each decimator leaves ≥ 80 dB on what
+//! anti-alias filter, whose droop is 1.2e-4 at 80 Hz; each decimator leaves ≥ 81 dB on what
 //! would alias onto its next octave. The f32 accumulators are plain sums; for records much
 //! longer than 10⁶ samples, flush them into f64 on the host per dispatch chunk.
 //!

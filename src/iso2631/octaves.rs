@@ -14,8 +14,8 @@
 //! filters), bilinear and pre-warped. What it must do at r ≥ 500/2^k Hz (worst case D_b·fb =
 //! fs at the 500 Hz floor): pass the next octave's bands (top edge 0.0898·r) and remove what
 //! would alias onto them after dropping every second sample (0.41·r and up). Achieved:
-//! amplitude droop 1.6e-5 at 0.0898·r and 4e-6 at the next octave's top centre 0.0796·r;
-//! attenuation ≥ 80 dB from 0.41·r to r/2. A band's reading carries the droop of the
+//! amplitude droop 8.1e-6 at 0.0898·r and 1.8e-6 at the next octave's top centre 0.0796·r;
+//! attenuation ≥ 81 dB from 0.41·r to r/2 (the test below). A band's reading carries the droop of the
 //! decimators above it (the one right above dominates; the others see it an octave or more
 //! lower), well inside the band tests' 1.3e-4.
 //!
@@ -38,7 +38,7 @@ pub const DECIMATOR_SECTIONS: usize = 3;
 /// Decimators: one above every level but the top (level k + 1 is fed by decimator k).
 pub const NUM_DECIMATORS: usize = NUM_LEVELS - 1;
 /// Decimator cutoff as a fraction of the rate it runs at: 0.2 passes the next octave flat
-/// (droop ≤ 1.6e-5) and leaves ≥ 80 dB from 0.41 of the rate (see module docs).
+/// (droop ≤ 8.1e-6) and leaves ≥ 81 dB from 0.41 of the rate (see module docs).
 pub const DECIMATOR_CUTOFF: f64 = 0.2;
 /// Level at which Wf runs (fb/8).
 pub const WF_LEVEL: usize = 3;
@@ -103,5 +103,51 @@ impl PyramidLayout {
     /// f32 values per channel record.
     pub fn record_len(&self) -> u64 {
         self.offset(NUM_LEVELS)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::iso2631::biquad::cascade_response;
+
+    /// The figures of the module docs: pass band flat to the next octave's top edge, stop
+    /// band from 0.41 of the rate.
+    #[test]
+    fn decimator_passes_the_next_octave_and_stops_its_images() {
+        for r in [500.0, 731.0, 999.0] {
+            let d = decimator(r);
+            let g = |f: f64| cascade_response(&d, f, r).norm();
+            let edge = 1.0 - g(0.0898 * r);
+            let centre = 1.0 - g(0.0796 * r);
+            let stop = (0..=90)
+                .map(|j| g((0.41 + j as f64 * 0.001) * r))
+                .fold(0.0, f64::max);
+            println!("rate {r} Hz: droop {edge:.2e} at the edge, {centre:.2e} at the centre, stop {:.1} dB", 20.0 * stop.log10());
+            assert!(edge.abs() < 2e-5 && centre.abs() < 5e-6, "{edge} {centre}");
+            assert!(stop < 1e-4, "{stop}");
+        }
+    }
+
+    #[test]
+    fn octaves_cover_every_band_once() {
+        let mut seen = [0; NUM_BANDS];
+        for k in 0..NUM_LEVELS {
+            for i in level_bands(k) {
+                assert_eq!(band_level(i), k);
+                seen[i] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&n| n == 1), "{seen:?}");
+        let layout = PyramidLayout {
+            decim_b: 8,
+            chunk_samples: 1001,
+        };
+        assert_eq!(layout.capacity(0), 127);
+        assert_eq!(layout.offset(1), 127);
+        assert_eq!(
+            layout.record_len(),
+            (0..7).map(|k| 1001 / (8 << k) + 2).sum::<u64>()
+        );
     }
 }

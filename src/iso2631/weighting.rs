@@ -19,12 +19,13 @@
 //! design has no axis compression; its residual error comes from the transition stage Ht,
 //! whose 1/f slope a biquad numerator follows only approximately: measured 3 % at 80 Hz at
 //! fs = 500 Hz, 0.8 % at 1 kHz, 0.2 % at 2 kHz. Hence the evaluator runs the weightings at
-//! ≥ 1 kHz (`evaluator.rs`), and Wf (nothing above 2 Hz) at the band rate ≥ 500 Hz.
+//! ≥ 1 kHz (`evaluator.rs`), and Wf (nothing above 2 Hz) at level 3 of the band pyramid,
+//! fb/8 ≥ 62.5 Hz (`octaves.rs`).
 //!
 //! Measured |H_digital|/|H_analog| − 1 at the 1/3-octave centres 0.5–80 Hz (Wf 0.1–2 Hz),
 //! whole evaluator chain (anti-alias low-pass, decimation, weighting), printed by
 //! `cargo test --test iso2631_weighting -- --nocapture`: at most 0.80 % (We, 80 Hz) for input
-//! rates 1, 2, 3, 4 and 10 kHz; Wk 0.76 %, Wj 0.016 %, Wf 2e-8. ISO 8041 allows about
+//! rates 1, 2, 3, 4 and 10 kHz; Wk 0.76 %, Wj 0.016 %, Wf 1.5e-5 (at level 3 of the band pyramid). ISO 8041 allows about
 //! +12 %/−11 % in the pass band.
 
 use super::biquad::Biquad;
