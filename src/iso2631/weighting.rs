@@ -25,8 +25,8 @@
 //! Measured |H_digital|/|H_analog| − 1 at the 1/3-octave centres 0.5–80 Hz (Wf 0.1–2 Hz),
 //! whole evaluator chain (anti-alias low-pass, decimation, weighting), printed by
 //! `cargo test --test iso2631_weighting -- --nocapture`: at most 0.80 % (We, 80 Hz) for input
-//! rates 1, 2, 3, 4 and 10 kHz; Wk 0.76 %, Wj 0.016 %, Wf 1.5e-5 (at level 3 of the band pyramid). ISO 8041 allows about
-//! +12 %/−11 % in the pass band.
+//! rates 1, 2, 3, 4 and 10 kHz; Wk 0.76 %, Wj 0.016 %, Wf 1.5e-5 (at level 3 of the band
+//! pyramid). ISO 8041 allows about +12 %/−11 % in the pass band.
 
 use super::biquad::Biquad;
 use num_complex::Complex64;
