@@ -1,13 +1,17 @@
-// The ISO 2631 evaluation stage, front half: one invocation per (instance, channel). After
-// each integrate dispatch it feeds that dispatch's samples of its channel (written by the
-// integrate stage to `acc_in`) through the front of the channel's evaluator (generated
-// `iso_run`, the twin of steps 1–3 of `src/iso2631/evaluator.rs`): the anti-alias filter, the
-// weighting path and its accumulators, whose state it holds in scalar locals for the dispatch.
-// The anti-alias output of every band instant goes to level 0 of the channel's band pyramid
-// (`pyr`), which `iso_octave.wgsl` takes down octave by octave. Splitting the evaluator so
-// keeps every invocation's state small (the generated code says how many values) and gives
-// the band path 7× more invocations. Its one loop (in `iso_run`) runs at most
-// chunk_steps + 1 iterations.
+// The ISO 2631 evaluation stage: one invocation per (instance, channel). After each integrate
+// dispatch it feeds that dispatch's samples of its channel (written by the integrate stage to
+// `acc_in`) through the channel's evaluator (the twin of `src/iso2631/evaluator.rs`), in
+// phases that each hold only their own state in scalar locals:
+// 1. `iso_run` (generated), the front: the anti-alias filter, the weighting path and its
+//    accumulators, and at every band instant octave 0 of the band pyramid (80–50 Hz) and the
+//    decimator below it, whose every second output goes to the channel's pyramid record
+//    (`pyr`) as a level-1 sample;
+// 2. `iso_levels` (generated, twin of `src/iso2631/octaves.rs`): levels 1 … 6 one after the
+//    other, each reading its samples from `pyr`, running its octave's bands (and Wf at its
+//    level) and storing its decimator's every second output for the next level.
+// No phase holds more than a few dozen values (the generated code says how many), so nothing
+// spills on a discrete GPU. The front's loops run at most chunk_steps + 1 iterations, each
+// level's at most (chunk_steps + 1)/(D_b·2^k) + 2.
 
 #include "shared/types.wgsl"
 
@@ -21,6 +25,7 @@
 #generated channels
 #generated iso_types
 #generated iso
+#generated iso_levels
 
 @compute @workgroup_size(64)
 fn iso_eval(@builtin(global_invocation_id) gid: vec3<u32>) {
@@ -37,4 +42,6 @@ fn iso_eval(@builtin(global_invocation_id) gid: vec3<u32>) {
     let k = iso_run(idx, base, first, count, start);
     // The samples really taken: a loop cut short leaves the count behind.
     iso_channels[idx].count = iso_channels[idx].count + k;
+    iso_levels(idx, first, iso_level_end(i), start);
 }
+

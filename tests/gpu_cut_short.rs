@@ -59,7 +59,7 @@ fn band_pyramid_stopping_early_is_an_error() {
     match GpuBackend::new(ctx, opts).run_batch(&scn, &batch, &|_| {}) {
         Err(Error::Gpu(msg)) => {
             println!("caught: {msg}");
-            assert!(msg.contains("level 0 of the band pyramid"), "{msg}");
+            assert!(msg.contains("level 1 of the band pyramid"), "{msg}");
         }
         other => panic!("a cut-short band pyramid must be an Error::Gpu, got {other:?}"),
     }

@@ -49,15 +49,10 @@ fn generated_rhs_is_straight_line_and_drops_zero_terms() {
         "generated model_rhs: {} flops; RK4 step: {} flops passive, {} active",
         s.generated.rhs_flops, s.generated.step_flops_passive, s.generated.step_flops_active
     );
-    // The integrate stage has exactly one loop (time); the ISO stage three sample loops
-    // (head, band-aligned blocks, tail: D_w = 4 divides D_b = 8 at 4 kHz), each bounded by
-    // the chunk length.
-    // The band pyramid: one sample loop per level.
-    for (name, src, want) in [
-        ("integrate", &s.integrate, 1),
-        ("iso_eval", &s.iso, 3),
-        ("iso_octave", &s.iso_octave, 7),
-    ] {
+    // The integrate stage has exactly one loop (time); the ISO stage three sample loops in
+    // its front (head, band-aligned blocks, tail: D_w = 4 divides D_b = 8 at 4 kHz), each
+    // bounded by the chunk length, and one per level 1 … 6 of the band pyramid.
+    for (name, src, want) in [("integrate", &s.integrate, 1), ("iso_eval", &s.iso, 9)] {
         let loops = src.matches("for (").count() + src.matches("loop {").count();
         assert_eq!(loops, want, "{name}: only its time/sample loops may loop");
     }
@@ -70,4 +65,10 @@ fn generated_rhs_is_straight_line_and_drops_zero_terms() {
         "iso_run: head, block, tail loops"
     );
     assert!(!iso.contains("loop {"), "iso_run: no other loop");
+    let levels = &s.generated.iso_levels;
+    assert_eq!(
+        levels.matches("for (").count(),
+        6,
+        "one loop per level 1 … 6"
+    );
 }

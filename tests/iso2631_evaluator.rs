@@ -328,7 +328,9 @@ fn design_layout_is_what_the_docs_say() {
     all.sort_unstable();
     assert_eq!(all, (0..STATE_LEN).collect::<Vec<_>>());
     let sizes: Vec<usize> = parts.iter().map(Vec::len).collect();
-    println!("state values per ISO invocation (front, levels 0–6): {sizes:?}");
+    println!(
+        "state values per phase of an ISO invocation (front with level 0, levels 1–6): {sizes:?}"
+    );
     assert!(sizes.iter().all(|&n| n <= 64), "{sizes:?}");
     let t = d.coefficient_table();
     assert_eq!(t.len(), COEFF_LEN);

@@ -477,11 +477,6 @@ impl GpuBackend {
         let synth_bg = ctx.bind(&k.road_synth, &[g, h, road, phases, grid], &[])?;
         let int_bg = ctx.bind(&k.integrate, &[g, inst, grid, states, acc], &[])?;
         let iso_bg = ctx.bind(&k.iso, &[g, inst, states, acc, iso, pyr], &[])?;
-        let level_bgs = k
-            .iso_levels
-            .iter()
-            .map(|p| ctx.bind(p, &[g, inst, states, pyr, iso], &[]))
-            .collect::<Result<Vec<_>>>()?;
 
         // One pass per submission; with timestamps its GPU time is read back right after.
         let run_pass = |label: &str,
@@ -532,10 +527,6 @@ impl GpuBackend {
                 add(&mut timing.integrate_gpu_s, t);
                 let t = run_pass("iso_eval", &k.iso, &iso_bg, (wg_iso.0, wg_iso.1, 1))?;
                 add(&mut timing.iso_gpu_s, t);
-                for (pl, bg) in k.iso_levels.iter().zip(&level_bgs) {
-                    let t = run_pass("iso_level", pl, bg, (wg_iso.0, wg_iso.1, 1))?;
-                    add(&mut timing.iso_gpu_s, t);
-                }
             } else {
                 // Untimed: both passes of the chunk in one submission, one wait per chunk
                 // (a pass boundary orders the ISO stage after the integrate stage).
@@ -545,20 +536,10 @@ impl GpuBackend {
                             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                                 label: Some("chunk"),
                             });
-                    // Integrate, the ISO front, then the pyramid's levels top down: each pass
-                    // reads what the one before it wrote.
-                    let passes = [
+                    for (label, pipeline, bg, wg) in [
                         ("integrate", &k.integrate, &int_bg, wg_int),
                         ("iso_eval", &k.iso, &iso_bg, wg_iso),
-                    ]
-                    .into_iter()
-                    .chain(
-                        k.iso_levels
-                            .iter()
-                            .zip(&level_bgs)
-                            .map(|(pl, bg)| ("iso_level", pl, bg, wg_iso)),
-                    );
-                    for (label, pipeline, bg, wg) in passes {
+                    ] {
                         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                             label: Some(label),
                             timestamp_writes: None,

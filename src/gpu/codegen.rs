@@ -47,15 +47,15 @@ pub struct GeneratedWgsl {
     pub rhs: String,
     /// `Partial`, `accumulate`, `add_partial` (the corner accumulators of the integrate stage).
     pub accumulate: String,
-    /// `IsoChannel` and the pyramid layout, shared by both halves of the ISO stage.
+    /// `IsoChannel` and the pyramid layout (`iso_eval.wgsl`).
     pub iso_types: String,
-    /// `iso_run` (steps 1–3 of the ISO 2631 evaluator of a channel: the front,
-    /// `iso_eval.wgsl`).
+    /// `iso_run`: the front of the ISO 2631 evaluator of a channel (steps 1–3 and octave 0 of
+    /// the band pyramid).
     pub iso: String,
-    /// The entry points `iso_level_0` … `iso_level_6` (step 4, one octave of the band
-    /// pyramid each: `iso_octave.wgsl`).
+    /// `iso_levels`: levels 1 … 6 of the band pyramid, one after the other.
     pub iso_levels: String,
-    /// Most state values one ISO invocation holds (the front or one level).
+    /// Most state values live at once in one ISO invocation (its largest phase: the front or
+    /// one level).
     pub iso_max_invocation_states: usize,
     /// `N_CHANNELS`, the number of acceleration channels (`sim::metrics::CHANNELS`), shared by
     /// the integrate and ISO stages.
@@ -647,19 +647,30 @@ impl IsoWriter<'_> {
         t
     }
 
-    /// A band instant of the front: the anti-alias output `u` of input index `n` stored as
-    /// level 0's sample (n + 1)/D_b − 1 in the channel's pyramid record.
-    fn store_level0(&self, w: &mut String, u: &str, n: &str, ind: &str) {
+    /// A band instant of the front: the anti-alias output `u` of input index `n` (flag `on`)
+    /// is level 0's sample m0 = (n + 1)/D_b − 1, run through octave 0 (straight-line, inside
+    /// the front's block: the top octave has the most samples) and decimator 0, whose output
+    /// at odd m0 is level 1's sample m0/2, stored in the channel's pyramid record. Returns
+    /// the ticks.
+    fn level0(&mut self, w: &mut String, u: &str, n: &str, on: &str, ind: &str) -> usize {
         let db = self.db;
+        let inner = format!("{ind}    ");
+        writeln!(w, "{ind}{{\n{inner}var y = {u};\n{inner}let on = {on};").unwrap();
+        let t = self.level(w, 0, &inner);
         writeln!(
             w,
-            "{ind}pyr[pbase + ({n} + 1u) / {db}u - 1u - first / {db}u] = {u};"
+            "{inner}if ((({n} + 1u) / {db}u) % 2u == 0u) {{\n\
+             {inner}    pyr[pbase + ({n} + 1u) / {} - 1u - first / {}] = y;\n\
+             {inner}}}\n{ind}}}",
+            2 * db,
+            2 * db
         )
         .unwrap();
+        t
     }
 
     /// One sample, every decision at run time (heads and tails of a chunk).
-    fn sample(&mut self, w: &mut String, ind: &str) -> (usize, usize) {
+    fn sample(&mut self, w: &mut String, ind: &str) -> (usize, usize, usize) {
         writeln!(
             w,
             "{ind}let x = acc_in[base + k];\n{ind}let n = first + k;\n{ind}let on = n >= start;"
@@ -668,9 +679,9 @@ impl IsoWriter<'_> {
         let (a, b) = self.front(w, "x", "n", "on", "u", None, ind);
         let db = self.db;
         writeln!(w, "{ind}if (n % {db}u == {}u) {{", db - 1).unwrap();
-        self.store_level0(w, "u", "n", &format!("{ind}    "));
+        let c = self.level0(w, "u", "n", "on", &format!("{ind}    "));
         writeln!(w, "{ind}}}").unwrap();
-        (a, b)
+        (a, b, c)
     }
 
     /// One level-k sample `y` through octave k's bands (and Wf at its level), accumulated
@@ -791,7 +802,13 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
             );
         }
         let n_end = format!("(first + k + {}u)", db - 1);
-        g.store_level0(w, &format!("u{}", db - 1), &n_end, ind2);
+        g.level0(
+            w,
+            &format!("u{}", db - 1),
+            &n_end,
+            &format!("on{}", db - 1),
+            ind2,
+        );
         writeln!(w, "        }}\n        k = k + {db}u;\n    }}").unwrap();
         writeln!(
             w,
@@ -808,6 +825,7 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
     }
     let mut used = std::mem::take(&mut g.used);
     used.extend([ST_MS, ST_SUM_X2, ST_SUM_W2, ST_SUM_W4, ST_MAX_MS, ST_PEAK]);
+    used.extend(level_bands(0).map(|b| ST_BANDS + b));
     used.sort_unstable();
     used.dedup();
 
@@ -828,7 +846,8 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
     writeln!(
         w,
         "// f32 slots of one channel record of the band pyramid (iso2631::octaves::PyramidLayout):\n\
-         // level k at pyr_offset(k), capacity (chunk_steps + 1) / (D_b·2^k) + 2.\n\
+         // levels 1 … 6 (level 0 never leaves the front), level k capacity\n\
+         // (chunk_steps + 1) / (D_b·2^k) + 2.\n\
          fn pyr_capacity(k: u32) -> u32 {{\n    return (globals.chunk_steps + 1u) / ({db}u << k) + 2u;\n}}\n\
          fn pyr_record() -> u32 {{\n    return {};\n}}\n",
         pyr_offset(NUM_LEVELS)
@@ -856,14 +875,21 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
     for &k in &used {
         writeln!(w, "    iso_channels[idx].s[{k}] = st_{k};").unwrap();
     }
-    writeln!(w, "    return k;\n}}").unwrap();
+    writeln!(
+        w,
+        "    // Level 0's samples, taken here: the band instants among the samples taken.\n    \
+         iso_channels[idx].level_count[0] = iso_channels[idx].level_count[0] + \
+         (first + k) / {db}u - first / {db}u;\n    \
+         return k;\n}}"
+    )
+    .unwrap();
     let front_states = used.len();
 
     // The levels: one entry point each.
     let mut levels = String::new();
     let mut level_flops = 0.0;
     let mut max_states = front_states;
-    for k in 0..NUM_LEVELS {
+    for k in 1..NUM_LEVELS {
         let mut body = String::new();
         let ticks = g.level(&mut body, k, "            ");
         let mut lu = std::mem::take(&mut g.used);
@@ -883,16 +909,8 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
             w,
             "// Level {k} of the band pyramid (octave {k}: bands {:?}, one sample every {p} input\n\
              // samples; {} live state values): the chunk's level-{k} samples of every channel\n\
-             // record through their bands{}{}.\n\
-             @compute @workgroup_size(64)\n\
-             fn iso_level_{k}(@builtin(global_invocation_id) gid: vec3<u32>) {{\n    \
-             let idx = gid.x + gid.y * (65535u * 64u);\n    \
-             let i = idx / N_CHANNELS;\n    \
-             if (i >= globals.n_instances) {{\n        return;\n    }}\n    \
-             let first = states[i].chunk_first;\n    \
-             let end = min(min(first + states[i].chunk_count, globals.debug_iso_cap), \
-             globals.debug_level_cap);\n    \
-             let start = instances[i].start_index;\n    \
+             // record through their bands{}{}. Input indices first … end − 1.\n\
+             fn iso_level_body_{k}(idx: u32, first: u32, end: u32, start: u32) {{\n    \
              // Level samples ⌊first/P⌋ … ⌊end/P⌋ − 1 were produced by this chunk.\n    \
              let m_lo = first / {p}u;\n    \
              let m_hi = end / {p}u;\n    \
@@ -948,9 +966,24 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
         )
         .unwrap();
     }
+    // Every level in one invocation, one after the other (each holds only its own states).
+    let calls: String = (1..NUM_LEVELS)
+        .map(|k| format!("    iso_level_body_{k}(idx, first, end, start);\n"))
+        .collect();
+    let levels = format!(
+        "// The end of the chunk's input indices for the pyramid's levels (test knobs applied).\n\
+         fn iso_level_end(i: u32) -> u32 {{\n    \
+         return min(min(states[i].chunk_first + states[i].chunk_count, globals.debug_iso_cap), \
+         globals.debug_level_cap);\n}}\n\n{levels}\n\
+         // Levels 1 … 6 of channel record `idx` (level 0 is the front's), top down.\n\
+         fn iso_levels(idx: u32, first: u32, end: u32, start: u32) {{\n{calls}}}\n"
+    );
     // Flops per input sample of one channel: a section tick is 11 operations.
-    let per_sample =
-        2 + 11 * ticks.0 + (11 * ticks.1 + 8) / dw as usize + level_flops.round() as usize;
+    let level0 = (11 * ticks.2 + 2 * level_bands(0).len()) as f64 / db as f64;
+    let per_sample = 2
+        + 11 * ticks.0
+        + (11 * ticks.1 + 8) / dw as usize
+        + (level0 + level_flops).round() as usize;
     IsoPieces {
         types,
         front: s,
@@ -963,15 +996,14 @@ fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
 /// WGSL expression of the first slot of level `k` in a pyramid record
 /// (`iso2631::octaves::PyramidLayout::offset`), straight-line.
 fn pyr_offset(k: usize) -> String {
-    if k == 0 {
+    if k <= 1 {
         return "0u".into();
     }
-    let terms: Vec<String> = (0..k).map(|j| format!("pyr_capacity({j}u)")).collect();
+    let terms: Vec<String> = (1..k).map(|j| format!("pyr_capacity({j}u)")).collect();
     format!("({})", terms.join(" + "))
 }
 
-/// The generated ISO stage: the front (`iso_eval.wgsl`) and the pyramid levels
-/// (`iso_octave.wgsl`).
+/// The generated ISO stage (`iso_eval.wgsl`): its types, the front and the pyramid levels.
 struct IsoPieces {
     types: String,
     front: String,

@@ -8,18 +8,6 @@ use crate::iso2631::EvaluatorDesign;
 use crate::model::ModelDescription;
 use crate::sim::Scenario;
 
-/// The entry points of `iso_octave.wgsl`, one per level of the band pyramid
-/// (`iso2631::octaves::NUM_LEVELS`).
-pub const LEVEL_ENTRY_POINTS: [&str; crate::iso2631::octaves::NUM_LEVELS] = [
-    "iso_level_0",
-    "iso_level_1",
-    "iso_level_2",
-    "iso_level_3",
-    "iso_level_4",
-    "iso_level_5",
-    "iso_level_6",
-];
-
 /// Every stage's WGSL for one model, generated pieces spliced in.
 #[derive(Clone, Debug)]
 pub struct ComposedShaders {
@@ -27,10 +15,8 @@ pub struct ComposedShaders {
     pub road: String,
     /// `integrate.wgsl` (entry point `integrate`).
     pub integrate: String,
-    /// `iso_eval.wgsl` (entry point `iso_eval`: the front of the ISO stage).
+    /// `iso_eval.wgsl` (entry point `iso_eval`: the ISO stage, front and band pyramid).
     pub iso: String,
-    /// `iso_octave.wgsl` (entry points `iso_level_0` … `iso_level_6`: the band pyramid).
-    pub iso_octave: String,
     /// `probe_rng.wgsl` (entry point `probe_rng`).
     pub probe_rng: String,
     /// `probe_rhs.wgsl` (entry point `probe_rhs`).
@@ -55,7 +41,6 @@ impl ComposedShaders {
             road: compose("road_synth.wgsl", &pieces)?,
             integrate: compose("integrate.wgsl", &pieces)?,
             iso: compose("iso_eval.wgsl", &pieces)?,
-            iso_octave: compose("iso_octave.wgsl", &pieces)?,
             probe_rng: compose("probe_rng.wgsl", &pieces)?,
             probe_rhs: compose("probe_rhs.wgsl", &pieces)?,
             generated,
@@ -82,11 +67,6 @@ impl ComposedShaders {
             ),
             ("integrate.wgsl", &self.integrate, vec!["integrate"]),
             ("iso_eval.wgsl", &self.iso, vec!["iso_eval"]),
-            (
-                "iso_octave.wgsl",
-                &self.iso_octave,
-                LEVEL_ENTRY_POINTS.to_vec(),
-            ),
             ("probe_rng.wgsl", &self.probe_rng, vec!["probe_rng"]),
             ("probe_rhs.wgsl", &self.probe_rhs, vec!["probe_rhs"]),
         ]
@@ -105,10 +85,8 @@ pub struct Kernels {
     pub road_synth: wgpu::ComputePipeline,
     /// RK4 chunk.
     pub integrate: wgpu::ComputePipeline,
-    /// ISO 2631 evaluation of a chunk's samples: the front (weighting path, level 0).
+    /// ISO 2631 evaluation of a chunk's samples (front, then the band pyramid's levels).
     pub iso: wgpu::ComputePipeline,
-    /// The band pyramid's levels 0 … 6, dispatched in this order after the front.
-    pub iso_levels: Vec<wgpu::ComputePipeline>,
     /// The generated pieces (flop counts for the bench).
     pub generated: GeneratedWgsl,
 }
@@ -124,10 +102,6 @@ impl Kernels {
             road_synth: ctx.pipeline("road_synth.wgsl", &s.road, "road_synth")?,
             integrate: ctx.pipeline("integrate.wgsl", &s.integrate, "integrate")?,
             iso: ctx.pipeline("iso_eval.wgsl", &s.iso, "iso_eval")?,
-            iso_levels: LEVEL_ENTRY_POINTS
-                .iter()
-                .map(|e| ctx.pipeline("iso_octave.wgsl", &s.iso_octave, e))
-                .collect::<Result<_>>()?,
             generated: s.generated,
         })
     }

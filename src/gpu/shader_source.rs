@@ -11,12 +11,8 @@
 use crate::error::{Error, Result};
 
 /// Every embedded WGSL file, by its path under `shaders/`.
-pub const FILES: [(&str, &str); 13] = [
+pub const FILES: [(&str, &str); 12] = [
     ("iso_eval.wgsl", include_str!("../../shaders/iso_eval.wgsl")),
-    (
-        "iso_octave.wgsl",
-        include_str!("../../shaders/iso_octave.wgsl"),
-    ),
     (
         "road_synth.wgsl",
         include_str!("../../shaders/road_synth.wgsl"),
@@ -61,10 +57,9 @@ pub const FILES: [(&str, &str); 13] = [
 ];
 
 /// The stage files (entry points live there), for tests that compose every shader.
-pub const STAGES: [&str; 7] = [
+pub const STAGES: [&str; 6] = [
     "fma_peak.wgsl",
     "iso_eval.wgsl",
-    "iso_octave.wgsl",
     "road_synth.wgsl",
     "integrate.wgsl",
     "probe_rng.wgsl",

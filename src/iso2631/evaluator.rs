@@ -47,11 +47,13 @@
 //! ```
 //! (Level k + 1's instants are every second instant of level k, so step 4 is the pyramid with
 //! every second decimator output kept.) Control flow depends only on n, Dw, Db, `start_index`
-//! and fixed counts; c_run is the last entry of the coefficient table. The GPU splits the
-//! update across invocations (`gpu::codegen`): one per channel for steps 1–3, which stores y
-//! of each band instant in a pyramid buffer, then one per channel and level for step 4's
-//! level-k body, reading level k's samples and storing level k + 1's; no invocation holds more
-//! than its own sections' states and accumulators ([`EvaluatorDesign::invocation_states`]).
+//! and fixed counts; c_run is the last entry of the coefficient table. The GPU runs the update
+//! in phases (`gpu::codegen`, one invocation per channel): steps 1–3 with level 0 of step 4
+//! sample by sample, storing decimator 0's kept outputs in a pyramid buffer; then levels
+//! 1 … 6 one after the other over the chunk's samples of each, each storing its decimator's
+//! kept outputs for the next. A phase loads and stores only its own sections' states and
+//! accumulators ([`EvaluatorDesign::invocation_states`]), so no more than 47 values are live
+//! at once.
 //! In WGSL write the section and band loops out with constant
 //! indices: llvmpipe silently stops a shader's loops after 65 535 iterations in all
 //! (`shared/spec/platform.md`), and unrolled code keeps indices static on real GPUs. Samples before `start_index` move every filter and the
@@ -257,15 +259,17 @@ impl EvaluatorDesign {
         self.config.fs_hz / level_period(self.decim_b, k) as f64
     }
 
-    /// The state indices each GPU invocation of the split update holds (module docs): the
-    /// front (steps 1–3), then levels 0 … 6 (step 4's body for one level). Every index of the
-    /// state array is in exactly one of them.
+    /// The state indices each phase of the GPU's update holds (module docs): the front
+    /// (steps 1–3 and level 0 of step 4), then levels 1 … 6. Every index of the state array
+    /// is in exactly one of them.
     pub fn invocation_states(&self) -> Vec<Vec<usize>> {
         let sec = |s: usize| [SVF_STATES * s, SVF_STATES * s + 1];
         let mut front: Vec<usize> = (0..SEC_WF).flat_map(sec).collect();
         front.extend([ST_MS, ST_SUM_X2, ST_SUM_W2, ST_SUM_W4, ST_MAX_MS, ST_PEAK]);
         let mut out = vec![front];
         for k in 0..NUM_LEVELS {
+            // Level 0 runs in the front.
+            let target = if k == 0 { 0 } else { out.len() };
             let mut v = Vec::new();
             for i in level_bands(k) {
                 v.extend((0..BAND_SECTIONS).flat_map(|j| sec(SEC_BANDS + BAND_SECTIONS * i + j)));
@@ -279,7 +283,11 @@ impl EvaluatorDesign {
                 let first = SEC_DECIMATORS + DECIMATOR_SECTIONS * k;
                 v.extend((first..first + DECIMATOR_SECTIONS).flat_map(sec));
             }
-            out.push(v);
+            if target == 0 {
+                out[0].extend(v);
+            } else {
+                out.push(v);
+            }
         }
         out
     }

@@ -76,7 +76,8 @@ pub fn butterworth_lowpass6(fc_hz: f64, fs_hz: f64) -> [Biquad; 3] {
 }
 
 /// Where a chunk's level samples lie in the GPU's pyramid buffer: one record per channel,
-/// level k's samples of the chunk at `offset(k) ..`, slot j holding the level's sample
+/// levels 1 … 6 (level 0's samples are taken through octave 0 where they are made, in the
+/// front), level k's samples of the chunk at `offset(k) ..`, slot j holding the level's sample
 /// ⌊first/P_k⌋ + j (P_k = D_b·2^k) of a chunk whose first input index is `first`. The
 /// capacity of level k is ⌊(chunk + 1)/P_k⌋ + 2 (a chunk of at most chunk + 1 input samples
 /// produces at most ⌈(chunk + 1)/P_k⌉ level samples). The WGSL twin is generated from this
@@ -95,9 +96,9 @@ impl PyramidLayout {
         self.chunk_samples as u64 / level_period(self.decim_b, k) + 2
     }
 
-    /// First slot of level k in a record.
+    /// First slot of level k ≥ 1 in a record.
     pub fn offset(&self, k: usize) -> u64 {
-        (0..k).map(|j| self.capacity(j)).sum()
+        (1..k).map(|j| self.capacity(j)).sum()
     }
 
     /// f32 values per channel record.
