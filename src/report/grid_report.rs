@@ -31,7 +31,7 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
         return Ok(());
     }
     let cells: usize = levels.iter().product();
-    let reps = (d.plan.points.len() / cells).max(1);
+    let reps = (d.plan.n_points() / cells).max(1);
     let cell_of = |r: &Record| r.point / reps;
     // Level labels from the records (class letters for a class list).
     let label = |dim: usize, r: &Record| -> String {

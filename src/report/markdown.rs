@@ -35,7 +35,7 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
     w!(
         s,
         "| sample points | {} (× {} = {}) |",
-        d.plan.points.len(),
+        d.plan.n_points(),
         crate::sweep::units::plural(d.plan.scenarios.len(), "scenario", "scenarios"),
         crate::sweep::units::plural(d.plan.len() as usize, "instance", "instances")
     );

@@ -58,6 +58,16 @@ pub enum StatsError {
     #[error("sobol: points {skip}..{skip}+{n} exceed the 2^32 points of the sequence")]
     SobolLength { n: usize, skip: u64 },
     /// A full grid with more points than memory can index.
+    /// A design asked for more points than its construction can index.
+    #[error("{what}: {found} points requested, at most {max} supported")]
+    TooMany {
+        /// Which design.
+        what: &'static str,
+        /// Most points.
+        max: u64,
+        /// Points asked for.
+        found: u64,
+    },
     #[error("full grid: the product of the levels overflows")]
     GridTooLarge,
     /// A grid dimension with zero levels.

@@ -21,9 +21,14 @@ pub use error::{StatsError, StatsResult};
 pub use intervals::{
     clopper_pearson, proportion, rule_of_three, wilson, IntervalMethod, Proportion, DEFAULT_LEVEL,
 };
-pub use saltelli::{saltelli, SaltelliDesign, SaltelliOutputs, MAX_SALTELLI_DIM};
-pub use sampling::{full_grid, full_grid_ends, latin_hypercube, random, Design, MAX_RANDOM_DIM};
+pub use saltelli::{
+    saltelli, SaltelliDesign, SaltelliLayout, SaltelliOutputs, SaltelliSampler, MAX_SALTELLI_DIM,
+};
+pub use sampling::{
+    full_grid, full_grid_ends, grid_cells, grid_point_ends, latin_hypercube, random, random_point,
+    Design, KeyedPermutation, LatinHypercube, MAX_RANDOM_DIM,
+};
 pub use sobol_indices::{sobol_indices, SobolIndices, SobolOptions, DEFAULT_RESAMPLES};
-pub use sobol_seq::{sobol, sobol_scrambled, MAX_SOBOL_DIM};
+pub use sobol_seq::{sobol, sobol_scrambled, SobolSequence, MAX_SOBOL_DIM};
 pub use summary::{mean, quantile, quantile_sorted, std_dev, summarize, variance, Summary};
 pub use transform::{log_uniform, normal, pick, pick_index, uniform, Transform};

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::error::{StatsError, StatsResult};
 use super::sampling::Design;
-use super::sobol_seq::{sobol_scrambled, MAX_SOBOL_DIM};
+use super::sobol_seq::{sobol_scrambled, SobolSequence, MAX_SOBOL_DIM};
 
 /// Most inputs of a Saltelli design: its base sequence has 2d dimensions.
 pub const MAX_SALTELLI_DIM: usize = MAX_SOBOL_DIM / 2;
@@ -40,6 +40,117 @@ pub struct SaltelliOutputs {
     pub fb: Vec<f64>,
     /// f(AB_i) for i = 0..d, n values each.
     pub fab: Vec<Vec<f64>>,
+}
+
+/// The shape of a Saltelli design (base size and inputs) without its matrices: what a
+/// sweep keeps to order and split the outputs, and what [`SaltelliSampler`] computes a
+/// row from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct SaltelliLayout {
+    /// Base sample size (rows of each matrix).
+    pub n: usize,
+    /// Number of inputs.
+    pub d: usize,
+}
+
+impl SaltelliLayout {
+    /// The layout of base size `n` for `d` inputs: 1 ≤ d ≤ [`MAX_SALTELLI_DIM`], 2 ≤ n ≤ 2^32
+    /// (the base sequence's length), the checks of [`saltelli()`] in its order.
+    pub fn new(n: usize, d: usize) -> StatsResult<Self> {
+        if d > MAX_SALTELLI_DIM {
+            return Err(StatsError::Dimensions {
+                what: "saltelli",
+                d,
+                max: MAX_SALTELLI_DIM,
+            });
+        }
+        if n < 2 {
+            return Err(StatsError::TooFew {
+                what: "saltelli",
+                needed: 2,
+                found: n,
+            });
+        }
+        if d == 0 {
+            return Err(StatsError::EmptyDesign { n, d: 0 });
+        }
+        if n as u64 > 1 << 32 {
+            return Err(StatsError::SobolLength { n, skip: 0 });
+        }
+        Ok(SaltelliLayout { n, d })
+    }
+
+    /// Number of model runs, n·(d + 2).
+    pub fn runs(&self) -> usize {
+        self.n * (self.d + 2)
+    }
+
+    /// (block, row) of run r: block 0 is A, 1 is B, 2 + i is AB_i.
+    pub fn block_row(&self, r: usize) -> (usize, usize) {
+        (r / self.n, r % self.n)
+    }
+
+    /// Splits outputs given in the order of [`SaltelliDesign::points`]; errors on a wrong
+    /// length.
+    pub fn split_outputs(&self, y: &[f64]) -> StatsResult<SaltelliOutputs> {
+        if y.len() != self.runs() {
+            return Err(StatsError::LengthMismatch {
+                what: "saltelli outputs",
+                expected: self.runs(),
+                found: y.len(),
+            });
+        }
+        let mut blocks = y.chunks(self.n).map(<[f64]>::to_vec);
+        let fa = blocks.next().expect("runs() ≥ 2n");
+        let fb = blocks.next().expect("runs() ≥ 2n");
+        Ok(SaltelliOutputs {
+            fa,
+            fb,
+            fab: blocks.collect(),
+        })
+    }
+}
+
+/// Run r of a Saltelli design computed on its own (row r of [`SaltelliDesign::points`],
+/// bit-identical): the base point of its row from the 2d-dimensional scrambled Sobol'
+/// sequence by index, then A, B or AB_i cut from it. Holds only the layout and the
+/// sequence's direction integers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SaltelliSampler {
+    layout: SaltelliLayout,
+    seq: SobolSequence,
+}
+
+impl SaltelliSampler {
+    /// The sampler of [`saltelli`]`(n, d, seed)`.
+    pub fn new(n: usize, d: usize, seed: u32) -> StatsResult<Self> {
+        let layout = SaltelliLayout::new(n, d)?;
+        Ok(SaltelliSampler {
+            layout,
+            seq: SobolSequence::scrambled(2 * d, seed)?,
+        })
+    }
+
+    /// The layout.
+    pub fn layout(&self) -> SaltelliLayout {
+        self.layout
+    }
+
+    /// Run `r` (< runs()).
+    pub fn point(&self, r: usize) -> Vec<f64> {
+        let d = self.layout.d;
+        let (block, k) = self.layout.block_row(r);
+        let base = self.seq.point(k as u32);
+        match block {
+            0 => base[..d].to_vec(),
+            1 => base[d..].to_vec(),
+            b => {
+                let mut row = base[..d].to_vec();
+                row[b - 2] = base[d + b - 2];
+                row
+            }
+        }
+    }
 }
 
 /// Saltelli design of base size `n` for `d` inputs (d ≤ [`MAX_SALTELLI_DIM`]) from the
@@ -80,9 +191,17 @@ pub fn saltelli(n: usize, d: usize, seed: u32) -> StatsResult<SaltelliDesign> {
 }
 
 impl SaltelliDesign {
+    /// The layout (n, d).
+    pub fn layout(&self) -> SaltelliLayout {
+        SaltelliLayout {
+            n: self.n,
+            d: self.d,
+        }
+    }
+
     /// Number of model runs, n·(d + 2).
     pub fn runs(&self) -> usize {
-        self.n * (self.d + 2)
+        self.layout().runs()
     }
 
     /// All rows to evaluate, in blocks of n: A, then B, then AB_0, AB_1, … AB_{d−1}.
@@ -99,20 +218,33 @@ impl SaltelliDesign {
 
     /// Splits outputs given in the order of [`Self::points`]; errors on a wrong length.
     pub fn split_outputs(&self, y: &[f64]) -> StatsResult<SaltelliOutputs> {
-        if y.len() != self.runs() {
-            return Err(StatsError::LengthMismatch {
-                what: "saltelli outputs",
-                expected: self.runs(),
-                found: y.len(),
-            });
+        self.layout().split_outputs(y)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_by_its_index_is_the_row_of_the_design() {
+        for (n, d) in [(2, 1), (16, 3), (33, 5)] {
+            let whole = saltelli(n, d, 9).unwrap().points();
+            let s = SaltelliSampler::new(n, d, 9).unwrap();
+            assert_eq!(s.layout().runs(), whole.len());
+            for (r, row) in whole.iter().enumerate() {
+                assert_eq!(&s.point(r), row, "n {n} d {d} run {r}");
+            }
         }
-        let mut blocks = y.chunks(self.n).map(<[f64]>::to_vec);
-        let fa = blocks.next().expect("runs() ≥ 2n");
-        let fb = blocks.next().expect("runs() ≥ 2n");
-        Ok(SaltelliOutputs {
-            fa,
-            fb,
-            fab: blocks.collect(),
-        })
+        assert_eq!(
+            SaltelliLayout::new(1, 3),
+            Err(StatsError::TooFew {
+                what: "saltelli",
+                needed: 2,
+                found: 1
+            })
+        );
+        assert!(SaltelliLayout::new(4, 0).is_err());
+        assert!(SaltelliLayout::new(4, MAX_SALTELLI_DIM + 1).is_err());
     }
 }

@@ -39,36 +39,128 @@ const BELOW_ONE: f64 = 1.0 - f64::EPSILON / 2.0;
 /// `uniform_f64_hi(seed, Stream::Sampling, i·64 + j)` (48 random bits). d ≤ 64.
 pub fn random(n: usize, d: usize, seed: u32) -> StatsResult<Design> {
     check_nd(n, d, MAX_RANDOM_DIM, "random design")?;
-    Ok((0..n)
-        .map(|i| (0..d).map(|j| coordinate_draw(seed, i, j)).collect())
-        .collect())
+    Ok((0..n).map(|i| random_point(i, d, seed)).collect())
 }
 
 /// Latin hypercube of `n` points in [0, 1)^d (McKay, Beckman & Conover 1979): along every
-/// dimension each of the n strata [k/n, (k+1)/n) holds exactly one point. Column j is an
-/// independent random permutation of the strata (Fisher–Yates, keyed by a sub-seed of
-/// `seed` and j); inside its stratum a point sits at the [`random`] draw of the same
-/// (seed, i, j), so the design is that random design stratified. d ≤ 64.
+/// dimension each of the n strata [k/n, (k+1)/n) holds exactly one point. The points are
+/// those of [`LatinHypercube::point`] for i = 0..n (see there). d ≤ 64.
 pub fn latin_hypercube(n: usize, d: usize, seed: u32) -> StatsResult<Design> {
-    check_nd(n, d, MAX_RANDOM_DIM, "latin hypercube")?;
-    let mut x = vec![vec![0.0; d]; n];
-    let nf = n as f64;
-    for j in 0..d {
-        let key = sub_seed(seed, TAG_LHS_PERMUTATION + j as u32);
-        let mut strata: Vec<usize> = (0..n).collect();
-        for k in (1..n).rev() {
-            // 48-bit uniform times k+1 ≤ n: the bias of the floor is below n·2^-48.
-            let r = (uniform_f64_hi(key, SAMPLING, k as u64) * (k + 1) as f64) as usize;
-            strata.swap(k, r.min(k));
+    let lhs = LatinHypercube::new(n, d, seed)?;
+    Ok((0..n).map(|i| lhs.point(i)).collect())
+}
+
+/// A Latin hypercube of n points in d dimensions whose point i is computed on its own, in
+/// O(d) time and memory, so that a sweep of 10⁷ points never holds the design.
+///
+/// Column j is a keyed bijective permutation π_j of the strata 0..n (a balanced Feistel
+/// network, [`KeyedPermutation`], keyed by a sub-seed of `seed` and j): point i lies in
+/// stratum π_j(i), at the [`random`] draw of the same (seed, i, j) inside it, so the
+/// design is that random design stratified.
+///
+/// Before the plan became lazy (2026-12) the permutation was a Fisher–Yates shuffle of a
+/// held list of strata; the keyed permutation gives other (equally stratified) points
+/// for the same seed. Only `configs/measured_profile.toml` samples a Latin hypercube and
+/// no committed result was made from one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LatinHypercube {
+    n: usize,
+    perms: Vec<KeyedPermutation>,
+    seed: u32,
+}
+
+impl LatinHypercube {
+    /// The design of `n` points in `d` dimensions from `seed` (1 ≤ d ≤ 64, 1 ≤ n ≤ 2^32).
+    pub fn new(n: usize, d: usize, seed: u32) -> StatsResult<Self> {
+        check_nd(n, d, MAX_RANDOM_DIM, "latin hypercube")?;
+        let perms = (0..d)
+            .map(|j| {
+                KeyedPermutation::new(n as u64, sub_seed(seed, TAG_LHS_PERMUTATION + j as u32))
+            })
+            .collect::<StatsResult<_>>()?;
+        Ok(LatinHypercube { n, perms, seed })
+    }
+
+    /// Point `i` (< n): coordinate j is (π_j(i) + u_ij)/n, u_ij the random draw of (i, j).
+    pub fn point(&self, i: usize) -> Vec<f64> {
+        let nf = self.n as f64;
+        self.perms
+            .iter()
+            .enumerate()
+            .map(|(j, perm)| {
+                let s = perm.apply(i as u64) as f64;
+                let v = (s + coordinate_draw(self.seed, i, j)) / nf;
+                // A jitter within 2^-48 of 1 can round onto the next stratum's edge.
+                let top = (s + 1.0) / nf;
+                if v >= top { top.next_down() } else { v }.min(BELOW_ONE)
+            })
+            .collect()
+    }
+}
+
+/// A keyed bijection of 0..n computed per index in O(1) memory: a balanced Feistel
+/// network of [`FEISTEL_ROUNDS`] rounds on the 2h-bit numbers (2^(2h) the smallest even
+/// power of two ≥ n, so at most 4n), with cycle walking (apply again while the image is
+/// ≥ n; it ends, since the cycle through an index below n comes back below n, after
+/// fewer than 4 steps on average). The round function is the project hash of (key,
+/// round, half).
+#[derive(Clone, Debug, PartialEq)]
+pub struct KeyedPermutation {
+    n: u64,
+    half_bits: u32,
+    key: u32,
+}
+
+/// Rounds of [`KeyedPermutation`]: any number gives a bijection; Luby & Rackoff (1988)
+/// need 4 for a pseudo-random one, 6 leave a margin at the cost of 2 more hashes.
+pub const FEISTEL_ROUNDS: u32 = 6;
+
+impl KeyedPermutation {
+    /// The permutation of 0..n keyed by `key` (1 ≤ n ≤ 2^32: each half fits the hash's
+    /// 16-bit counter field).
+    pub fn new(n: u64, key: u32) -> StatsResult<Self> {
+        if n == 0 {
+            return Err(StatsError::EmptyDesign { n: 0, d: 1 });
         }
-        for (i, (row, &s)) in x.iter_mut().zip(&strata).enumerate() {
-            let v = (s as f64 + coordinate_draw(seed, i, j)) / nf;
-            // A jitter within 2^-48 of 1 can round onto the next stratum's edge.
-            let top = (s + 1) as f64 / nf;
-            row[j] = if v >= top { top.next_down() } else { v }.min(BELOW_ONE);
+        if n > 1 << 32 {
+            return Err(StatsError::TooMany {
+                what: "latin hypercube",
+                max: 1 << 32,
+                found: n,
+            });
+        }
+        let bits = 64 - (n - 1).leading_zeros();
+        Ok(KeyedPermutation {
+            n,
+            half_bits: bits.div_ceil(2),
+            key,
+        })
+    }
+
+    /// The image of `i` (< n), in 0..n.
+    pub fn apply(&self, i: u64) -> u64 {
+        let mut x = i;
+        loop {
+            x = self.feistel(x);
+            if x < self.n {
+                return x;
+            }
         }
     }
-    Ok(x)
+
+    fn feistel(&self, x: u64) -> u64 {
+        let h = self.half_bits;
+        if h == 0 {
+            return x;
+        }
+        let mask = (1u64 << h) - 1;
+        let (mut l, mut r) = (x >> h, x & mask);
+        for round in 0..FEISTEL_ROUNDS {
+            let f = hash32(self.key, SAMPLING, round << 16 | r as u32) as u64 & mask;
+            (l, r) = (r, l ^ f);
+        }
+        l << h | r
+    }
 }
 
 /// Full factorial grid with `levels[j]` levels along dimension j, at the level centres
@@ -87,36 +179,55 @@ pub fn full_grid(levels: &[usize]) -> StatsResult<Design> {
 /// (what one wants to tabulate, e.g., speeds 10, 20, 30 m/s). A single level sits at ½.
 /// Coordinates equal to 1 are accepted by every transform in [`super::transform`].
 pub fn full_grid_ends(levels: &[usize]) -> StatsResult<Design> {
-    grid(levels, |k, l| {
-        if l == 1 {
-            0.5
-        } else {
-            k as f64 / (l - 1) as f64
-        }
-    })
+    grid(levels, ends_level)
 }
 
-fn grid(levels: &[usize], at: impl Fn(usize, usize) -> f64) -> StatsResult<Design> {
+/// Number of cells of a full grid with `levels[j]` levels along dimension j; an empty
+/// list, a dimension with 0 levels or an overflowing product is an error.
+pub fn grid_cells(levels: &[usize]) -> StatsResult<usize> {
     if levels.is_empty() {
         return Err(StatsError::EmptyDesign { n: 0, d: 0 });
     }
     if let Some(dim) = levels.iter().position(|&l| l == 0) {
         return Err(StatsError::GridLevels { dim });
     }
-    let total = levels
+    levels
         .iter()
         .try_fold(1usize, |acc, &l| acc.checked_mul(l))
-        .ok_or(StatsError::GridTooLarge)?;
-    Ok((0..total)
-        .map(|mut i| {
-            let mut p = vec![0.0; levels.len()];
-            for (j, &l) in levels.iter().enumerate().rev() {
-                p[j] = at(i % l, l);
-                i /= l;
-            }
-            p
-        })
-        .collect())
+        .ok_or(StatsError::GridTooLarge)
+}
+
+/// Point `cell` (< [`grid_cells`]) of [`full_grid_ends`], decoded from the cell index
+/// alone (last dimension fastest), so a grid of many cells is never held.
+pub fn grid_point_ends(levels: &[usize], cell: usize) -> Vec<f64> {
+    grid_point(levels, cell, ends_level)
+}
+
+fn ends_level(k: usize, l: usize) -> f64 {
+    if l == 1 {
+        0.5
+    } else {
+        k as f64 / (l - 1) as f64
+    }
+}
+
+fn grid_point(levels: &[usize], mut i: usize, at: impl Fn(usize, usize) -> f64) -> Vec<f64> {
+    let mut p = vec![0.0; levels.len()];
+    for (j, &l) in levels.iter().enumerate().rev() {
+        p[j] = at(i % l, l);
+        i /= l;
+    }
+    p
+}
+
+fn grid(levels: &[usize], at: impl Fn(usize, usize) -> f64 + Copy) -> StatsResult<Design> {
+    let total = grid_cells(levels)?;
+    Ok((0..total).map(|i| grid_point(levels, i, at)).collect())
+}
+
+/// Point `i` of [`random`] (any i: the design is never held). d ≤ 64.
+pub fn random_point(i: usize, d: usize, seed: u32) -> Vec<f64> {
+    (0..d).map(|j| coordinate_draw(seed, i, j)).collect()
 }
 
 #[inline]
@@ -161,5 +272,66 @@ mod tests {
             random(1, 65, 0),
             Err(StatsError::Dimensions { d: 65, .. })
         ));
+    }
+
+    #[test]
+    fn per_point_twins_give_the_whole_designs_points() {
+        let r = random(50, 7, 3).unwrap();
+        for (i, row) in r.iter().enumerate() {
+            assert_eq!(&random_point(i, 7, 3), row);
+        }
+        let levels = [3, 1, 4, 2];
+        let g = full_grid_ends(&levels).unwrap();
+        assert_eq!(grid_cells(&levels).unwrap(), g.len());
+        for (i, row) in g.iter().enumerate() {
+            assert_eq!(&grid_point_ends(&levels, i), row, "cell {i}");
+        }
+        let lhs = LatinHypercube::new(37, 5, 8).unwrap();
+        let whole = latin_hypercube(37, 5, 8).unwrap();
+        for (i, row) in whole.iter().enumerate() {
+            assert_eq!(&lhs.point(i), row);
+        }
+    }
+
+    #[test]
+    fn keyed_permutations_are_bijections() {
+        for n in [1u64, 2, 3, 5, 16, 17, 100, 1000, 1024, 1025, 4099] {
+            for key in [0, 1, 0xdead_beef] {
+                let p = KeyedPermutation::new(n, key).unwrap();
+                let mut hit = vec![false; n as usize];
+                for i in 0..n {
+                    let y = p.apply(i);
+                    assert!(y < n && !hit[y as usize], "n {n} key {key} i {i} -> {y}");
+                    hit[y as usize] = true;
+                }
+            }
+        }
+        // Not the identity (nor the same for two keys).
+        let (a, b) = (
+            KeyedPermutation::new(1000, 1).unwrap(),
+            KeyedPermutation::new(1000, 2).unwrap(),
+        );
+        assert!((0..1000).filter(|&i| a.apply(i) == i).count() < 20);
+        assert!((0..1000).filter(|&i| a.apply(i) == b.apply(i)).count() < 20);
+        assert!(KeyedPermutation::new(0, 1).is_err());
+        assert!(KeyedPermutation::new((1 << 32) + 1, 1).is_err());
+        // The largest domain still works (each half 16 bits).
+        let big = KeyedPermutation::new(1 << 32, 5).unwrap();
+        assert!(big.apply((1 << 32) - 1) < 1 << 32);
+    }
+
+    #[test]
+    fn latin_hypercube_by_index_has_one_point_per_stratum() {
+        for n in [1usize, 2, 3, 7, 64, 100, 1000, 1025] {
+            let lhs = LatinHypercube::new(n, 4, 11).unwrap();
+            let mut count = vec![[0u32; 4]; n];
+            for i in 0..n {
+                for (j, u) in lhs.point(i).into_iter().enumerate() {
+                    assert!((0.0..1.0).contains(&u));
+                    count[(u * n as f64) as usize][j] += 1;
+                }
+            }
+            assert!(count.iter().all(|c| c == &[1; 4]), "n {n}");
+        }
     }
 }

@@ -46,6 +46,64 @@ pub fn sobol_scrambled(n: usize, d: usize, skip: u64, seed: u32) -> StatsResult<
     Ok(to_unit(ints))
 }
 
+/// The d-dimensional Sobol' sequence (optionally Owen-scrambled) as a function of the
+/// index: point k is computed on its own from gray(k) (the XOR of the direction integers
+/// of its set bits), so any point of a long sequence costs O(32·d) and nothing is held
+/// but the d × 32 direction integers. Bit-identical to [`sobol`] / [`sobol_scrambled`]
+/// (which build the points in Gray-code order, one XOR per coordinate per point).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SobolSequence {
+    v: Vec<[u32; BITS]>,
+    /// Owen-scramble key per dimension; none: the unscrambled sequence.
+    keys: Option<Vec<u32>>,
+}
+
+impl SobolSequence {
+    /// The unscrambled sequence in `d` dimensions (1 ≤ d ≤ [`MAX_SOBOL_DIM`]).
+    pub fn new(d: usize) -> StatsResult<Self> {
+        check_nd(1, d, MAX_SOBOL_DIM, "sobol")?;
+        Ok(SobolSequence {
+            v: (0..d).map(direction_integers).collect(),
+            keys: None,
+        })
+    }
+
+    /// The sequence scrambled like [`sobol_scrambled`] with `seed`.
+    pub fn scrambled(d: usize, seed: u32) -> StatsResult<Self> {
+        let mut s = Self::new(d)?;
+        s.keys = Some(
+            (0..d)
+                .map(|j| sub_seed(seed, TAG_OWEN_SCRAMBLE + j as u32))
+                .collect(),
+        );
+        Ok(s)
+    }
+
+    /// Number of dimensions.
+    pub fn dims(&self) -> usize {
+        self.v.len()
+    }
+
+    /// Point `k` (the sequence has 2^32 points, indexed by a u32).
+    pub fn point(&self, k: u32) -> Vec<f64> {
+        let gray = k ^ (k >> 1);
+        self.v
+            .iter()
+            .enumerate()
+            .map(|(j, vj)| {
+                let x = (0..BITS)
+                    .filter(|&b| gray >> b & 1 == 1)
+                    .fold(0, |a, b| a ^ vj[b]);
+                let x = match &self.keys {
+                    Some(keys) => owen_scramble(x, keys[j]),
+                    None => x,
+                };
+                x as f64 * SCALE
+            })
+            .collect()
+    }
+}
+
 /// The 32-bit integers of the points (coordinate = integer / 2^32).
 fn sobol_ints(n: usize, d: usize, skip: u64) -> StatsResult<Vec<Vec<u32>>> {
     check_nd(n, d, MAX_SOBOL_DIM, "sobol")?;
@@ -176,6 +234,27 @@ mod tests {
     fn skip_continues_the_sequence() {
         let all = sobol(40, 7, 0).unwrap();
         assert_eq!(sobol(13, 7, 27).unwrap(), all[27..].to_vec());
+    }
+
+    #[test]
+    fn a_point_by_its_index_is_the_point_of_the_sequence() {
+        let seq = SobolSequence::new(9).unwrap();
+        let scr = SobolSequence::scrambled(9, 4).unwrap();
+        let all = sobol(300, 9, 0).unwrap();
+        let all_scr = sobol_scrambled(300, 9, 0, 4).unwrap();
+        for k in 0..300 {
+            assert_eq!(seq.point(k as u32), all[k], "point {k}");
+            assert_eq!(scr.point(k as u32), all_scr[k], "scrambled point {k}");
+        }
+        // Far into the sequence, too.
+        let far = sobol_scrambled(3, 9, 1_000_000_007, 4).unwrap();
+        assert_eq!(scr.point(1_000_000_009), far[2]);
+        assert_eq!(
+            sobol(1, 2, u32::MAX as u64).unwrap()[0],
+            SobolSequence::new(2).unwrap().point(u32::MAX)
+        );
+        assert!(SobolSequence::new(0).is_err());
+        assert!(SobolSequence::new(MAX_SOBOL_DIM + 1).is_err());
     }
 
     #[test]

@@ -250,7 +250,7 @@ pub fn finish(
             here: records.len() as u64,
             ok: records.len() as u64 - diverged,
             diverged,
-            points: plan.points.len() as u64,
+            points: plan.n_points() as u64,
             scenarios: plan.scenarios.len() as u64,
         },
         timings: Timings {

@@ -4,6 +4,12 @@
 //!
 //! Instance index i = point · S + scenario (S scenarios): the scenarios of one point are
 //! neighbours, and share its road seed and parameters (common random roads).
+//!
+//! The plan is lazy: it holds the design's description (sampling kind, seed, size,
+//! grid levels, the swept parameters' specs, the base values) and computes point p on
+//! demand ([`Plan::point`], O(d)), so planning a sweep of 10⁷ or 10⁸ instances takes
+//! microseconds and a few hundred bytes; the runner asks for the instances of one batch
+//! at a time.
 
 use super::config::{ParamSpec, Sampling, SweepConfig};
 use super::validate::{check_value, grid_levels, swept_names};
@@ -13,7 +19,7 @@ use crate::model::ControlParams;
 use crate::road::rng::{hash32, Stream};
 use crate::road::spectrum::{c_of_class, class_of_gd, gd_from_c};
 use crate::sim::InstanceParams;
-use crate::stats::{self, SaltelliDesign};
+use crate::stats::{self, LatinHypercube, SaltelliLayout, SaltelliSampler, SobolSequence};
 
 /// The parameter values of one sample point (common to all scenarios).
 #[derive(Clone, Debug, PartialEq)]
@@ -66,21 +72,56 @@ pub struct ScenarioPlan {
     pub v_ref: [f64; 3],
 }
 
-/// Every instance of a sweep.
+/// Every instance of a sweep, as a function of its index (nothing per point is held).
 #[derive(Clone, Debug)]
 pub struct Plan {
     /// Swept parameter names in dimension order.
     pub dims: Vec<String>,
-    /// Sample points.
-    pub points: Vec<Point>,
     /// Scenarios.
     pub scenarios: Vec<ScenarioPlan>,
-    /// The Saltelli design, if sampled so (points are its rows in `points()` order).
-    pub saltelli: Option<SaltelliDesign>,
+    /// The Saltelli layout (n, d), if sampled so (point p is run p of the design, in the
+    /// order of `SaltelliDesign::points`); the sensitivity analysis splits outputs by it.
+    pub saltelli: Option<SaltelliLayout>,
     /// Grid levels per dimension, if sampled on a grid (points are cell-major: point
     /// p is cell p / replicates, road p % replicates).
     pub grid: Option<Vec<usize>>,
+    /// How unit coordinates and the road index of a point are computed.
+    design: Design,
+    /// Number of sample points.
+    n_points: usize,
+    /// Master seed (road seeds, draws).
+    seed: u32,
+    /// The base values with the fixed `[sweep.params]` applied: every point starts there.
+    base: PointValues,
+    /// The swept parameters in dimension order, with their specs.
+    swept: Vec<(String, ParamSpec)>,
+    /// Road width for ISO 8608 class ↔ C, m (the config's `road.w`).
+    road_w: f64,
 }
+
+/// The design of a plan: what point p's unit coordinates and road index are computed
+/// from, each O(1) in memory (a few direction integers, keys or levels).
+#[derive(Clone, Debug)]
+enum Design {
+    /// Nothing swept: point k has no coordinates and runs road k.
+    Unswept,
+    /// Independent uniform draws (`stats::random`), road k for point k.
+    Random { d: usize },
+    /// Latin hypercube, road k for point k.
+    Lhs(LatinHypercube),
+    /// Scrambled Sobol' sequence, road k for point k.
+    Sobol(SobolSequence),
+    /// Saltelli runs: A and every AB_i row k share road k; B row k has road n + k.
+    Saltelli(SaltelliSampler),
+    /// Grid cells with `reps` replicates each: replicate r of every cell runs road r.
+    Grid { levels: Vec<usize>, reps: usize },
+}
+
+/// Plans with at most this many points, if a swept distribution can leave its parameter's
+/// domain (a normal one), have every point checked when planned, so such an error
+/// comes before anything runs; larger plans check each point when its batch asks for it.
+/// 2^20 points take ~0.2 s to check.
+pub const EAGER_CHECK_POINTS: usize = 1 << 20;
 
 fn base_values(cfg: &Config) -> Result<PointValues> {
     let c = match (&cfg.road.c, &cfg.road.class) {
@@ -105,8 +146,9 @@ fn base_values(cfg: &Config) -> Result<PointValues> {
     })
 }
 
-/// Sets parameter `name` of `v` from unit coordinate `u` (ignored for fixed values).
-fn apply(cfg: &Config, v: &mut PointValues, name: &str, spec: &ParamSpec, u: f64) -> Result<()> {
+/// Sets parameter `name` of `v` from unit coordinate `u` (ignored for fixed values);
+/// `road_w` is the road width, m (ISO 8608 class ↔ C).
+fn apply(road_w: f64, v: &mut PointValues, name: &str, spec: &ParamSpec, u: f64) -> Result<()> {
     let key = format!("sweep.params.{name}");
     let st = |e: stats::StatsError| Error::param(&key, e.to_string());
     let x = match spec {
@@ -123,7 +165,7 @@ fn apply(cfg: &Config, v: &mut PointValues, name: &str, spec: &ParamSpec, u: f64
                 .chars()
                 .next()
                 .unwrap_or('?');
-            v.c = c_of_class(class, cfg.road.w)?;
+            v.c = c_of_class(class, road_w)?;
             return Ok(());
         }
     };
@@ -132,7 +174,7 @@ fn apply(cfg: &Config, v: &mut PointValues, name: &str, spec: &ParamSpec, u: f64
     match name {
         "c" => {
             v.c = x;
-            v.class = class_of_gd(gd_from_c(x, cfg.road.w));
+            v.class = class_of_gd(gd_from_c(x, road_w));
         }
         "speed" => v.speed = x,
         "gamma" => v.gamma = [x; 3],
@@ -152,115 +194,83 @@ fn apply(cfg: &Config, v: &mut PointValues, name: &str, spec: &ParamSpec, u: f64
 }
 
 impl Plan {
-    /// The plan of config `cfg` with sweep section `sw` (validated).
+    /// The plan of config `cfg` with sweep section `sw` (validated). O(d) time and memory
+    /// whatever the number of instances (plus the eager check of [`EAGER_CHECK_POINTS`]).
     pub fn new(cfg: &Config, sw: &SweepConfig) -> Result<Plan> {
         let dims = swept_names(sw);
         let d = dims.len();
         let seed = sw.seed;
         let st = |e: stats::StatsError| Error::param("sweep.sampling", e.to_string());
+        let count = |default: u64| -> Result<usize> {
+            usize::try_from(sw.instances.unwrap_or(default)).map_err(|_| {
+                Error::param(
+                    "sweep.instances",
+                    "more sample points than this machine indexes",
+                )
+            })
+        };
         let mut saltelli = None;
         let mut grid = None;
-        // The plan is held in memory (≈ size_of::<Point>() + the design row per point): find
-        // out before building it whether that memory can be had, so a sweep too large for
-        // the machine (or for a memory limit) is an error naming the key, not an abort.
-        let n_points = match sw.sampling {
+        let (design, n_points) = match sw.sampling {
             Sampling::Random | Sampling::LatinHypercube | Sampling::Sobol => {
-                sw.instances.unwrap_or(1) as usize
-            }
-            Sampling::Saltelli => (sw.instances.unwrap_or(2) as usize).saturating_mul(d + 2),
-            Sampling::Grid => {
-                let cells = grid_levels(sw)?.iter().product::<usize>().max(1);
-                cells.max(sw.instances.map_or(1, |n| n as usize))
-            }
-        };
-        let per_point =
-            std::mem::size_of::<Point>() + std::mem::size_of::<(Vec<f64>, u64)>() + 8 * d;
-        let bytes = n_points.saturating_mul(per_point).saturating_mul(2);
-        let mut probe: Vec<u8> = Vec::new();
-        probe.try_reserve_exact(bytes).map_err(|e| {
-            Error::param(
-                "sweep.instances",
-                format!(
-                    "{n_points} sample points: the plan needs about {:.0} MB of memory, which \
-                     could not be allocated ({e}); sample fewer points or shard the sweep",
-                    bytes as f64 / 1e6
-                ),
-            )
-        })?;
-        drop(probe);
-        // (unit coordinates, road index) of every point.
-        let design: Vec<(Vec<f64>, u64)> = match sw.sampling {
-            Sampling::Random | Sampling::LatinHypercube | Sampling::Sobol => {
-                let n = sw.instances.unwrap_or(1) as usize;
-                let units = if d == 0 {
-                    vec![Vec::new(); n]
+                let n = count(1)?;
+                let design = if d == 0 {
+                    Design::Unswept
                 } else {
                     match sw.sampling {
-                        Sampling::Random => stats::random(n, d, seed),
-                        Sampling::LatinHypercube => stats::latin_hypercube(n, d, seed),
-                        _ => stats::sobol_scrambled(n, d, 0, seed),
+                        Sampling::Random => {
+                            stats::random(1, d, seed).map_err(st)?;
+                            Design::Random { d }
+                        }
+                        Sampling::LatinHypercube => {
+                            Design::Lhs(LatinHypercube::new(n, d, seed).map_err(st)?)
+                        }
+                        _ => {
+                            if n as u64 > 1 << 32 {
+                                return Err(st(stats::StatsError::SobolLength { n, skip: 0 }));
+                            }
+                            if n == 0 {
+                                return Err(st(stats::StatsError::EmptyDesign { n, d }));
+                            }
+                            Design::Sobol(SobolSequence::scrambled(d, seed).map_err(st)?)
+                        }
                     }
-                    .map_err(st)?
                 };
-                units.into_iter().zip(0..).collect()
+                (design, n)
             }
             Sampling::Saltelli => {
-                let n = sw.instances.unwrap_or(2) as usize;
-                let s = stats::saltelli(n, d, seed).map_err(st)?;
-                // A and every AB_i row k share road k; B row k has road n + k. The road is
-                // an input that is never swapped: the indices of the parameters stay
-                // consistent and the road's share of the variance is what they leave.
-                let pts = s
-                    .points()
-                    .into_iter()
-                    .enumerate()
-                    .map(|(p, u)| {
-                        let (block, k) = (p / n, (p % n) as u64);
-                        (u, if block == 1 { n as u64 + k } else { k })
-                    })
-                    .collect();
-                saltelli = Some(s);
-                pts
+                let s = SaltelliSampler::new(count(2)?, d, seed).map_err(st)?;
+                saltelli = Some(s.layout());
+                let runs = s.layout().runs();
+                (Design::Saltelli(s), runs)
             }
             Sampling::Grid => {
                 let levels = grid_levels(sw)?;
-                let cells = levels.iter().product::<usize>();
-                let reps = sw.instances.map_or(1, |n| n as usize / cells);
-                let units = if d == 0 {
-                    vec![Vec::new()]
+                let cells = if d == 0 {
+                    1
                 } else {
-                    stats::full_grid_ends(&levels).map_err(st)?
+                    stats::grid_cells(&levels).map_err(st)?
                 };
-                grid = Some(levels);
-                // Replicate r of every cell runs on road r: the cells are compared on
-                // common roads, too.
-                units
-                    .into_iter()
-                    .flat_map(|u| (0..reps as u64).map(move |r| (u.clone(), r)))
-                    .collect()
+                let reps = sw
+                    .instances
+                    .map_or(Ok(1), |_| count(0).map(|n| n / cells))?;
+                grid = Some(levels.clone());
+                (Design::Grid { levels, reps }, cells * reps)
             }
         };
-        let base = base_values(cfg)?;
-        let points = design
-            .into_iter()
-            .map(|(u, road_index)| {
-                let mut v = base.clone();
-                // Fixed values first, then the swept ones in dimension order.
-                for (name, spec) in &sw.params.0 {
-                    if !spec.is_swept() {
-                        apply(cfg, &mut v, name, spec, 0.5)?;
-                    }
-                }
-                for (j, name) in dims.iter().enumerate() {
-                    apply(cfg, &mut v, name, &sw.params.0[name], u[j])?;
-                }
-                Ok(Point {
-                    road_index,
-                    road_seed: hash32(seed, Stream::RoadSeed as u32, road_index as u32),
-                    values: v,
-                })
-            })
-            .collect::<Result<Vec<_>>>()?;
+        let mut base = base_values(cfg)?;
+        let road_w = cfg.road.w;
+        // Fixed values first (the same for every point), then the swept ones per point in
+        // dimension order.
+        for (name, spec) in &sw.params.0 {
+            if !spec.is_swept() {
+                apply(road_w, &mut base, name, spec, 0.5)?;
+            }
+        }
+        let swept = dims
+            .iter()
+            .map(|name| (name.clone(), sw.params.0[name].clone()))
+            .collect::<Vec<_>>();
         let ctl = &cfg.controller;
         let scenarios = if sw.scenario.is_empty() {
             vec![ScenarioPlan {
@@ -288,18 +298,97 @@ impl Plan {
                 })
                 .collect()
         };
-        Ok(Plan {
+        let plan = Plan {
             dims,
-            points,
             scenarios,
             saltelli,
             grid,
+            design,
+            n_points,
+            seed,
+            base,
+            swept,
+            road_w,
+        };
+        // Only a normal distribution can draw a value outside its parameter's domain
+        // (ranges and lists are checked by validation): check a small plan's points now.
+        let unbounded = plan
+            .swept
+            .iter()
+            .any(|(_, spec)| matches!(spec, ParamSpec::Normal { .. }));
+        if unbounded && n_points <= EAGER_CHECK_POINTS {
+            (0..n_points).try_for_each(|p| plan.point(p).map(drop))?;
+        }
+        Ok(plan)
+    }
+
+    /// Number of sample points.
+    pub fn n_points(&self) -> usize {
+        self.n_points
+    }
+
+    /// The unit coordinates (one per swept dimension) and road index of point p.
+    fn unit_point(&self, p: usize) -> (Vec<f64>, u64) {
+        let k = p as u64;
+        match &self.design {
+            Design::Unswept => (Vec::new(), k),
+            Design::Random { d } => (stats::random_point(p, *d, self.seed), k),
+            Design::Lhs(l) => (l.point(p), k),
+            // n ≤ 2^32 was checked when planned.
+            Design::Sobol(s) => (s.point(p as u32), k),
+            Design::Saltelli(s) => {
+                // The road is an input that is never swapped: the indices of the
+                // parameters stay consistent and the road's share of the variance is what
+                // they leave.
+                let (block, row) = s.layout().block_row(p);
+                let n = s.layout().n as u64;
+                let road = if block == 1 {
+                    n + row as u64
+                } else {
+                    row as u64
+                };
+                (s.point(p), road)
+            }
+            Design::Grid { levels, reps } => {
+                // Replicate r of every cell runs on road r: the cells are compared on
+                // common roads, too.
+                let (cell, r) = (p / reps, p % reps);
+                (stats::grid_point_ends(levels, cell), r as u64)
+            }
+        }
+    }
+
+    /// Sample point p (< [`Self::n_points`]), computed from its index. An invalid sampled
+    /// value (a normal draw outside the parameter's domain) is an error naming the key
+    /// and the point.
+    pub fn point(&self, p: usize) -> Result<Point> {
+        if p >= self.n_points {
+            return Err(Error::Other(format!(
+                "sample point {p} does not exist: the plan has {} points",
+                self.n_points
+            )));
+        }
+        let (u, road_index) = self.unit_point(p);
+        let mut v = self.base.clone();
+        for ((name, spec), &uj) in self.swept.iter().zip(&u) {
+            apply(self.road_w, &mut v, name, spec, uj).map_err(|e| match e {
+                Error::InvalidParameter { key, message } => Error::InvalidParameter {
+                    key,
+                    message: format!("{message} (sample point {p})"),
+                },
+                e => e,
+            })?;
+        }
+        Ok(Point {
+            road_index,
+            road_seed: hash32(self.seed, Stream::RoadSeed as u32, road_index as u32),
+            values: v,
         })
     }
 
     /// Number of instances (points × scenarios).
     pub fn len(&self) -> u64 {
-        (self.points.len() * self.scenarios.len()) as u64
+        self.n_points as u64 * self.scenarios.len() as u64
     }
 
     /// Whether there is no instance.
@@ -316,9 +405,13 @@ impl Plan {
     /// The controller settings instance i resolves to (the scenario's, with the point's
     /// values where `[sweep.params]` names them), whether or not its controller is on:
     /// what the instance table shows.
-    pub fn resolved_control(&self, sw: &SweepConfig, i: u64) -> ControlParams {
+    pub fn resolved_control(&self, sw: &SweepConfig, i: u64) -> Result<ControlParams> {
         let (p, s) = self.split(i);
-        let v = &self.points[p].values;
+        Ok(self.control_of(sw, &self.point(p)?.values, s))
+    }
+
+    /// The controller settings of point values `v` in scenario `s`.
+    pub fn control_of(&self, sw: &SweepConfig, v: &PointValues, s: usize) -> ControlParams {
         let sc = &self.scenarios[s];
         let named = |k: &str| sw.params.0.keys().any(|n| n.starts_with(k));
         ControlParams {
@@ -337,11 +430,11 @@ impl Plan {
     }
 
     /// The parameters instance i runs with.
-    pub fn params(&self, sw: &SweepConfig, i: u64) -> InstanceParams {
-        let (p, _) = self.split(i);
-        let pt = &self.points[p];
-        let resolved = self.resolved_control(sw, i);
-        InstanceParams {
+    pub fn params(&self, sw: &SweepConfig, i: u64) -> Result<InstanceParams> {
+        let (p, s) = self.split(i);
+        let pt = self.point(p)?;
+        let resolved = self.control_of(sw, &pt.values, s);
+        Ok(InstanceParams {
             road_seed: pt.road_seed,
             c: pt.values.c,
             speed: pt.values.speed,
@@ -351,6 +444,6 @@ impl Plan {
             } else {
                 ControlParams::passive()
             },
-        }
+        })
     }
 }

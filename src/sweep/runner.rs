@@ -164,7 +164,7 @@ fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u
     // Per distinct setting: its first instance, the setting and how many instances have it.
     let mut distinct: HashMap<Vec<u64>, (u64, ControlParams, u64)> = HashMap::new();
     for &i in instances {
-        let c = plan.params(sw, i).control;
+        let c = plan.params(sw, i)?.control;
         let key: Vec<u64> = [c.tau, c.force_limit, if c.active { 1.0 } else { 0.0 }]
             .iter()
             .chain(&c.gamma)
@@ -225,20 +225,41 @@ fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u
 
 /// Refuses a shard whose slowest instance would have an empty evaluation window (the
 /// metrics start is latest at the lowest speed), naming it; warns when it is short.
-fn check_window(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u64]) -> Result<()> {
-    let slowest = instances
-        .iter()
-        .map(|&i| (i, plan.params(sw, i).speed))
-        .min_by(|a, b| a.1.total_cmp(&b.1));
+/// `warned`: whether the short-window warning was printed already (checked per batch, a
+/// huge shard would print it once per batch otherwise).
+fn check_window(
+    scn: &Scenario,
+    plan: &Plan,
+    sw: &SweepConfig,
+    instances: &[u64],
+    warned: &mut bool,
+) -> Result<()> {
+    let mut slowest: Option<(u64, f64)> = None;
+    for &i in instances {
+        let speed = plan.params(sw, i)?.speed;
+        if slowest.is_none_or(|(_, s)| speed < s) {
+            slowest = Some((i, speed));
+        }
+    }
     if let Some((i, speed)) = slowest {
         scn.check_window(speed)
             .map_err(|e| Error::Other(format!("instance {i} (the slowest, {speed} m/s): {e}")))?;
         if let Some(w) = scn.short_window_warning(speed) {
-            eprintln!("{w}");
+            if !*warned {
+                eprintln!("{w}");
+            }
+            *warned = true;
         }
     }
     Ok(())
 }
+
+/// Shards of at most this many instances are checked whole (time step limit, evaluation
+/// window, every sampled value) before the first batch runs, so that an error comes before
+/// anything is computed; larger shards are checked batch by batch as the batches are
+/// planned (the same checks and messages, per batch), so that a shard of 10⁷ instances
+/// neither waits for nor holds a pass over all of them first.
+pub const PREFLIGHT_INSTANCES: usize = 1 << 20;
 
 fn part_path(dir: &Path, k: usize) -> PathBuf {
     dir.join("parts").join(format!("part-{k:06}.csv"))
@@ -312,8 +333,12 @@ pub fn run_sweep(
     let plan = Plan::new(cfg, sw)?;
     let scn = Scenario::new(cfg.clone())?;
     let instances = opts.shard.instances(plan.len());
-    check_stability(&scn, &plan, sw, &instances)?;
-    check_window(&scn, &plan, sw, &instances)?;
+    let preflight = instances.len() <= PREFLIGHT_INSTANCES;
+    let mut warned = false;
+    if preflight {
+        check_stability(&scn, &plan, sw, &instances)?;
+        check_window(&scn, &plan, sw, &instances, &mut warned)?;
+    }
     let id = RunIdentity::new(cfg, sw, opts.shard, plan.len())?;
     let dir = &opts.out;
     let (_lock, id) = claim(dir, &id, opts.resume, &backend.info())?;
@@ -333,11 +358,18 @@ pub fn run_sweep(
                 pb.inc(idx.len() as u64);
                 continue;
             }
+            if !preflight {
+                check_stability(&scn, &plan, sw, idx)?;
+                check_window(&scn, &plan, sw, idx, &mut warned)?;
+            }
             let t0 = Instant::now();
             let mut text = String::new();
             let mut diverged = 0;
             for sub in idx.chunks(max) {
-                let params: Vec<InstanceParams> = sub.iter().map(|&i| plan.params(sw, i)).collect();
+                let params = sub
+                    .iter()
+                    .map(|&i| plan.params(sw, i))
+                    .collect::<Result<Vec<InstanceParams>>>()?;
                 let base = pb.position();
                 let steps = scn.steps.max(1);
                 let len = sub.len() as u64;
@@ -346,7 +378,7 @@ pub fn run_sweep(
                 check_outcomes(&scn, &params, sub, &out)?;
                 for (&i, o) in sub.iter().zip(&out) {
                     diverged += o.metrics.is_err() as u64;
-                    text.push_str(&row(&plan, sw, i, o));
+                    text.push_str(&row(&plan, sw, i, o)?);
                     text.push('\n');
                 }
                 pb.set_position(base + len);

@@ -97,7 +97,7 @@ pub fn sensitivity(
                     return None;
                 }
                 // Output of point p in design order; every row must be finite.
-                let mut yp = vec![f64::NAN; plan.points.len()];
+                let mut yp = vec![f64::NAN; plan.n_points()];
                 for r in &rs {
                     if let Some(m) = &r.metrics {
                         yp[r.point] = m[k];

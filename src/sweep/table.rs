@@ -69,11 +69,11 @@ fn text(s: &str) -> String {
 }
 
 /// The row (no newline) of outcome `o` of instance `i`.
-pub fn row(plan: &Plan, sw: &SweepConfig, i: u64, o: &InstanceOutcome) -> String {
+pub fn row(plan: &Plan, sw: &SweepConfig, i: u64, o: &InstanceOutcome) -> Result<String> {
     let (p, s) = plan.split(i);
-    let pt = &plan.points[p];
+    let pt = plan.point(p)?;
     let sc = &plan.scenarios[s];
-    let ctl = plan.resolved_control(sw, i);
+    let ctl = plan.control_of(sw, &pt.values, s);
     let mut r = String::with_capacity(4096);
     let kind = if ctl.active {
         "sliding_mode"
@@ -119,7 +119,7 @@ pub fn row(plan: &Plan, sw: &SweepConfig, i: u64, o: &InstanceOutcome) -> String
             }
         }
     }
-    r
+    Ok(r)
 }
 
 /// One instance as read back from the table.
