@@ -118,10 +118,13 @@ enum Design {
 }
 
 /// Plans with at most this many points, if a swept distribution can leave its parameter's
-/// domain (a normal one), have every point checked when planned, so such an error
-/// comes before anything runs; larger plans check each point when its batch asks for it.
-/// 2^20 points take ~0.2 s to check.
-pub const EAGER_CHECK_POINTS: usize = 1 << 20;
+/// domain (a normal one), have every point checked when planned, so that such an error
+/// comes from the plan itself; larger plans check each point when it is asked for (the
+/// runner checks whole shards of up to `runner::PREFLIGHT_INSTANCES` instances before
+/// the first batch, larger ones batch by batch). 2^16 points of 4 dimensions take at most
+/// 0.07 s to check (Sobol', the slowest: 1.0 s per 2^20 points; measured on the 2-core
+/// development machine).
+pub const EAGER_CHECK_POINTS: usize = 1 << 16;
 
 fn base_values(cfg: &Config) -> Result<PointValues> {
     let c = match (&cfg.road.c, &cfg.road.class) {
