@@ -2,7 +2,11 @@
 //! grid (this file), Sobol' ([`super::sobol_seq`]) and Saltelli ([`super::saltelli()`]).
 //!
 //! A design is a `Vec` of points, each a `Vec<f64>` of `d` unit coordinates: `x[i][j]`
-//! is coordinate `j` of point `i`. Map coordinates to parameter values with
+//! is coordinate `j` of point `i`. Every design also has a per-point twin that computes
+//! point i alone in O(d) memory and gives the same bits ([`random_point`],
+//! [`LatinHypercube::point`], [`grid_point_ends`], [`super::SobolSequence::point`],
+//! [`super::SaltelliSampler::point`]): what a sweep of 10⁷ points uses, never holding
+//! the design. Map coordinates to parameter values with
 //! [`super::transform`]. Every design is a pure function of its arguments: random draws
 //! come only from the project generator [`crate::road::rng`], stream
 //! [`Stream::Sampling`], so a sweep re-run with the same seed samples the same points.
