@@ -17,14 +17,14 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use super::config::SweepConfig;
-use super::fsio::{create_dir, write_atomic};
+use super::fsio::{create_dir, write_atomic, write_atomic_with};
 use super::identity::{
     differing_keys, identity_key, read_identity, write_identity, RunIdentity, RUN_FILE,
 };
 use super::lock::{FolderLock, LOCK_FILE};
 use super::output::{finish, FinishInfo};
 use super::plan::Plan;
-use super::shard::Shard;
+use super::shard::{Shard, ShardBatches};
 use super::table::{header, row};
 use crate::config::Config;
 use crate::error::{Error, Result};
@@ -332,10 +332,11 @@ pub fn run_sweep(
     let started = Instant::now();
     let plan = Plan::new(cfg, sw)?;
     let scn = Scenario::new(cfg.clone())?;
-    let instances = opts.shard.instances(plan.len());
-    let preflight = instances.len() <= PREFLIGHT_INSTANCES;
+    let n_instances = opts.shard.count(plan.len());
+    let preflight = n_instances <= PREFLIGHT_INSTANCES as u64;
     let mut warned = false;
     if preflight {
+        let instances = opts.shard.instances(plan.len());
         check_stability(&scn, &plan, sw, &instances)?;
         check_window(&scn, &plan, sw, &instances, &mut warned)?;
     }
@@ -344,14 +345,17 @@ pub fn run_sweep(
     let (_lock, id) = claim(dir, &id, opts.resume, &backend.info())?;
     let table = dir.join("instances.csv");
     let journal_path = dir.join("journal.jsonl");
-    let batches: Vec<&[u64]> = instances.chunks(id.batch.max(1)).collect();
+    // One batch's indices at a time, made when needed (a shard of 10⁷ instances is never
+    // listed whole).
+    let batches = opts.shard.batches(plan.len(), id.batch.max(1));
     let (mut computed, mut resumed) = (0, 0);
     if !table.exists() {
         create_dir(&dir.join("parts"))?;
         verify_parts(dir, &batches)?;
-        let pb = progress_bar(instances.len() as u64, opts.progress);
+        let pb = progress_bar(n_instances, opts.progress);
         let max = backend.max_batch(&scn).max(1);
-        for (k, idx) in batches.iter().enumerate() {
+        for k in 0..batches.len() {
+            let idx = batches.get(k);
             let path = part_path(dir, k);
             if path.exists() {
                 resumed += 1;
@@ -359,8 +363,8 @@ pub fn run_sweep(
                 continue;
             }
             if !preflight {
-                check_stability(&scn, &plan, sw, idx)?;
-                check_window(&scn, &plan, sw, idx, &mut warned)?;
+                check_stability(&scn, &plan, sw, &idx)?;
+                check_window(&scn, &plan, sw, &idx, &mut warned)?;
             }
             let t0 = Instant::now();
             let mut text = String::new();
@@ -402,25 +406,30 @@ pub fn run_sweep(
             computed += 1;
         }
         pb.finish_and_clear();
-        let mut all = header();
-        all.push('\n');
-        for (k, idx) in batches.iter().enumerate() {
-            let path = part_path(dir, k);
-            let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-            if text.lines().count() != idx.len() {
-                return Err(Error::Input {
-                    file: path,
-                    line: None,
-                    message: format!(
-                        "holds {} rows, expected {}",
-                        text.lines().count(),
-                        idx.len()
-                    ),
-                });
+        // The parts joined into the table one at a time (never the whole table in memory).
+        write_atomic_with(&table, |tmp| {
+            let file = std::fs::File::create(tmp).map_err(|e| Error::io(tmp, e))?;
+            let mut out = std::io::BufWriter::new(file);
+            writeln!(out, "{}", header()).map_err(|e| Error::io(tmp, e))?;
+            for k in 0..batches.len() {
+                let path = part_path(dir, k);
+                let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+                let expected = batches.get(k).len();
+                if text.lines().count() != expected {
+                    return Err(Error::Input {
+                        file: path,
+                        line: None,
+                        message: format!(
+                            "holds {} rows, expected {expected}",
+                            text.lines().count()
+                        ),
+                    });
+                }
+                out.write_all(text.as_bytes())
+                    .map_err(|e| Error::io(tmp, e))?;
             }
-            all.push_str(&text);
-        }
-        write_atomic(&table, all.as_bytes())?;
+            out.flush().map_err(|e| Error::io(tmp, e))
+        })?;
     } else {
         resumed = batches.len();
     }
@@ -479,15 +488,16 @@ fn part_problem(path: &Path, text: &str, idx: &[u64]) -> Option<String> {
 
 /// Checks every finished part file when a run starts (before any batch is computed), so
 /// that a damaged one is found at once: it is removed, said so, and its batch recomputed.
-fn verify_parts(dir: &Path, batches: &[&[u64]]) -> Result<()> {
-    for (k, idx) in batches.iter().enumerate() {
+fn verify_parts(dir: &Path, batches: &ShardBatches) -> Result<()> {
+    for k in 0..batches.len() {
         let path = part_path(dir, k);
         if !path.exists() {
             continue;
         }
+        let idx = batches.get(k);
         let text = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
         let problem = match String::from_utf8(text) {
-            Ok(t) => part_problem(&path, &t, idx),
+            Ok(t) => part_problem(&path, &t, &idx),
             Err(_) => Some("is not UTF-8 text".into()),
         };
         if let Some(p) = problem {
