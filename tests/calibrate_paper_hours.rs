@@ -47,7 +47,7 @@ fn the_report_tabulates_paper_printed_and_calibrated_hours_per_segment() {
         .split("### The paper's hour statements on both parameter sets")
         .nth(1)
         .expect("the comparison section");
-    assert!(table.contains("| segment | paper, passive | paper, controlled | study_paper: passive | study_paper: smc | study_paper: smc_tau005 | this run: passive | this run: smc |"), "{table}");
+    assert!(table.contains("| segment | paper, passive | paper, controlled | study_paper: passive (h) | study_paper: smc (h) | study_paper: smc_tau005 (h) | this run: passive (h) | this run: smc (h) |"), "{table}");
     // The paper's statements per segment, and the printed set's "≥ 24" allowances.
     assert!(
         table.contains("| pelvis | ≤ 4 h | 6–12 h | ≥ 24 [≥ 24, ≥ 24] |"),

@@ -18,9 +18,10 @@ macro_rules! w {
     ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };
 }
 
-/// A per-cell quantity: title, file stem, and its value from the cell's records.
+/// A per-cell quantity: title, unit (`-` for a share), file stem, and its value from the
+/// cell's records.
 type CellFn<'a> = Box<dyn Fn(&[&Record]) -> f64 + 'a>;
-type Quantity<'a> = (String, String, CellFn<'a>);
+type Quantity<'a> = (String, &'static str, String, CellFn<'a>);
 
 /// Writes the grid section (nothing unless the sweep is a grid of 1 or 2 parameters).
 pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
@@ -70,6 +71,7 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
         let k = col(m);
         qs.push((
             format!("median {m}"),
+            crate::sweep::units::metric_unit(m),
             format!("median_{}", m.replace('.', "_")),
             Box::new(move |rs: &[&Record]| {
                 let mut v = cell_values(rs, k);
@@ -95,7 +97,11 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
     };
     if let Some(t) = d.sw.exceedance.comfort_a_w {
         qs.push((
-            format!("P(seat.a_w > {t})"),
+            format!(
+                "P({})",
+                crate::sweep::units::event_label(&format!("seat.a_w > {t}"))
+            ),
+            "-",
             "p_comfort".into(),
             prob(col("seat.a_w"), Box::new(move |x| x > t)),
         ));
@@ -103,6 +109,7 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
     if d.sw.exceedance.health_zone {
         qs.push((
             "P(health caution zone reached)".into(),
+            "-",
             "p_health".into(),
             prob(col("seat.health_zone"), Box::new(|x| x >= 1.0)),
         ));
@@ -110,7 +117,11 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
     for &t in &d.sw.exceedance.fdp_hours {
         for seg in ["pelvis", "head"] {
             qs.push((
-                format!("P({seg}.fdp_hours < {t})"),
+                format!(
+                    "P({})",
+                    crate::sweep::units::event_label(&format!("{seg}.fdp_hours < {t}"))
+                ),
+                "-",
                 format!("p_fdp_{seg}_{t}"),
                 prob(col(&format!("{seg}.fdp_hours")), Box::new(move |x| x < t)),
             ));
@@ -133,31 +144,47 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
         for r in &rs {
             by_cell[cell_of(r).min(cells - 1)].push(r);
         }
-        for (title, stem, f) in &qs {
+        for (title, unit, stem, f) in &qs {
             let values: Vec<Vec<f64>> = (0..ny)
                 .map(|iy| (0..nx).map(|ix| f(&by_cell[iy * nx + ix])).collect())
                 .collect();
-            w!(s, "\n**{} — {title}**\n", sc.name);
+            // The corner names what the cells hold, with its unit, then the axes.
+            let quantity = crate::sweep::units::with_unit(title, unit);
+            w!(s, "\n**{} — {quantity}**\n", sc.name);
+            let corner = if yname.is_empty() {
+                format!("{quantity}: \\ {xname}")
+            } else {
+                format!("{quantity}: {yname} \\ {xname}")
+            };
             w!(
                 s,
-                "| {} \\ {xname} | {} |\n|---|{}",
-                if yname.is_empty() { "" } else { &yname },
+                "| {corner} | {} |\n|---|{}",
                 xl.join(" | "),
                 "---|".repeat(nx)
             );
+            // A median allowance at the FDP table's end means "at least that long".
+            let top = crate::sweep::units::FDP_TABLE_TOP_H;
+            let capped = title.starts_with("median ") && crate::sweep::units::is_fdp_hours(title);
+            let cell = |v: f64| {
+                if capped && v >= top {
+                    format!("> {top}")
+                } else {
+                    fmt(v)
+                }
+            };
             for (iy, row) in values.iter().enumerate() {
                 w!(
                     s,
                     "| {} | {} |",
                     yl[iy],
-                    row.iter().map(|v| fmt(*v)).collect::<Vec<_>>().join(" | ")
+                    row.iter().map(|v| cell(*v)).collect::<Vec<_>>().join(" | ")
                 );
             }
             let file = format!("grid_{}_{stem}.svg", sc.name);
             crate::sweep::fsio::write_atomic_with(&plots_dir.join(&file), |tmp| {
                 plots::heatmap(
                     tmp,
-                    &format!("{}: {title}", sc.name),
+                    &format!("{}: {quantity}", sc.name),
                     &xname,
                     &yname,
                     &xl,

@@ -50,7 +50,7 @@ pub fn iri_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> 
             .collect()
     };
     if levels.len() <= 24 {
-        w!(s, "| road | C (m³) | n | IRI left median | IRI right median | IRI (both) 5 % | 95 % |\n|---|---|---|---|---|---|---|");
+        w!(s, "| road | C (m³) | n | IRI left, median (m/km) | IRI right, median (m/km) | IRI both tracks, 5 % (m/km) | IRI both tracks, 95 % (m/km) |\n|---|---|---|---|---|---|---|");
         for (c, class) in &levels {
             let of = |k: usize| -> Vec<f64> {
                 let mut v: Vec<f64> = rs

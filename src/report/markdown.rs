@@ -170,10 +170,15 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
     w!(s, "\n## Exceedance probabilities\n");
     w!(s, "Share of non-diverged instances, with {} % intervals ({}; the rule of three where the count is 0 or all).\n", sw.exceedance.level * 100.0, crate::sweep::units::config_name(&sw.exceedance.method));
     let scen: Vec<&str> = d.plan.scenarios.iter().map(|x| x.name.as_str()).collect();
+    // Each cell is a share of instances (dimensionless), marked as such in its header.
+    let heads: Vec<String> = scen
+        .iter()
+        .map(|sc| crate::sweep::units::with_unit(&format!("{sc}, share"), "-"))
+        .collect();
     w!(
         s,
         "| event | {} |\n|---|{}",
-        scen.join(" | "),
+        heads.join(" | "),
         "---|".repeat(scen.len())
     );
     let mut names: Vec<&str> = Vec::new();
@@ -203,7 +208,12 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
                     .unwrap_or_else(|| "–".into())
             })
             .collect();
-        w!(s, "| P({n}) | {} |", cells.join(" | "));
+        w!(
+            s,
+            "| P({}) | {} |",
+            crate::sweep::units::event_label(n),
+            cells.join(" | ")
+        );
     }
 
     super::stability::stability_section(&mut s, d)?;
@@ -248,7 +258,7 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
         w!(s, "None.");
     } else {
         w!(s, "Excluded from every statistic above. Listed with their parameters (all of them in `diverged.csv`).\n");
-        w!(s, "| index | scenario | road seed | C (m³) | speed (m/s) | Γ | α | τ (s) | at t (s) | message |\n|---|---|---|---|---|---|---|---|---|---|");
+        w!(s, "| index | scenario | road seed | C (m³) | speed (m/s) | Γ (1/s) | α (1/s) | τ (s) | at t (s) | message |\n|---|---|---|---|---|---|---|---|---|---|");
         for r in d.records.iter().filter(|r| r.metrics.is_none()).take(100) {
             let (_, t, msg) = r.divergence.clone().unwrap_or_default();
             let seed = r.line.split(',').nth(5).unwrap_or("");
@@ -320,7 +330,7 @@ fn sensitivity_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<
     w!(s, "\n## Sensitivity\n");
     w!(s, "Spearman ρ (monotone association) and standardised regression coefficients (SRC, with the fit's R²: they describe the model only as far as R² is near 1) of each output on the swept parameters{}. Table: `sensitivity.csv`.\n",
         if d.plan.saltelli.is_some() { "; first-order S and total ST Sobol' indices (Saltelli 2010 / Jansen estimators, 95 % bootstrap intervals). The road is an input that the design does not swap: 1 − Σ ST is roughly its share of the variance" } else { "" });
-    w!(s, "| scenario | output | parameter | ρ | SRC | R² | S [95 %] | ST [95 %] |\n|---|---|---|---|---|---|---|---|");
+    w!(s, "| scenario | output | parameter | ρ (-) | SRC (-) | R² (-) | S (-) [95 %] | ST (-) [95 %] |\n|---|---|---|---|---|---|---|---|");
     // Sobol' estimates from a small base sample scatter far outside [0, 1] (n = 8 gives
     // S = 5.5): such a value is flagged, not presented as a result.
     let few = d.plan.saltelli.is_some()

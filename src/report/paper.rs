@@ -148,7 +148,7 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
     for sc in &scen {
         let _ = write!(
             head,
-            " paper ({0}) | sweep, {0} | share in paper's range |",
+            " paper ({0}) | sweep, {0} (h) | share in paper's range (-) |",
             sc.name
         );
     }

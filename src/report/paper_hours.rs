@@ -159,11 +159,11 @@ pub fn hours_table(s: &mut String, d: &Derived, other: &Path) {
     let mut head = String::from("| segment | paper, passive | paper, controlled |");
     let mut rule = String::from("|---|---|---|");
     for (name, _, _) in &theirs {
-        let _ = write!(head, " {label}: {name} |");
+        let _ = write!(head, " {label}: {name} (h) |");
         rule.push_str("---|");
     }
     for (name, _, _) in &ours {
-        let _ = write!(head, " this run: {name} |");
+        let _ = write!(head, " this run: {name} (h) |");
         rule.push_str("---|");
     }
     let _ = writeln!(s, "{head}\n{rule}");

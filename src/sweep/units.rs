@@ -105,6 +105,42 @@ pub fn config_name<T: serde::Serialize>(v: &T) -> String {
     }
 }
 
+/// An exceedance event's name as a reader sees it: its threshold with the unit of the
+/// quantity compared (`seat.a_w > 0.315` → `seat.a_w > 0.315 m/s²`, `max travel peak >
+/// 0.1` → `… > 0.1 m`). Names without a numeric threshold, or of a category or a
+/// dimensionless quantity, are returned unchanged.
+pub fn event_label(name: &str) -> String {
+    for op in [" > ", " < ", " ≥ ", " ≤ "] {
+        let Some((lhs, rhs)) = name.split_once(op) else {
+            continue;
+        };
+        let (num, rest) = rhs.split_once(' ').unwrap_or((rhs, ""));
+        if num.parse::<f64>().is_err() {
+            return name.to_string();
+        }
+        let quantity = lhs.rsplit(' ').find(|w| w.contains('.') || w.contains('_'));
+        let unit = if lhs.contains("actuator_force") {
+            "N"
+        } else if lhs.contains("travel") {
+            "m"
+        } else {
+            quantity.map(metric_unit).unwrap_or("")
+        };
+        if matches!(unit, "" | "-" | "category") {
+            return name.to_string();
+        }
+        let sep = if rest.is_empty() { "" } else { " " };
+        return format!("{lhs}{op}{num} {unit}{sep}{rest}");
+    }
+    name.to_string()
+}
+
+/// A column header with its unit in the report's convention, `name (unit)`; a
+/// dimensionless quantity is marked `(-)`, as `summary.csv`'s unit column marks it.
+pub fn with_unit(name: &str, unit: &str) -> String {
+    format!("{name} ({})", if unit.is_empty() { "-" } else { unit })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -116,5 +152,32 @@ mod tests {
         for name in crate::sim::metric_names() {
             assert_ne!(metric_unit(&name), "", "{name} has no unit");
         }
+    }
+
+    /// Thresholds carry the compared quantity's unit; categories and ratios stay bare.
+    #[test]
+    fn event_thresholds_carry_units() {
+        assert_eq!(event_label("seat.a_w > 0.315"), "seat.a_w > 0.315 m/s²");
+        assert_eq!(
+            event_label("seat.a8 > 0.5 (EU EAV)"),
+            "seat.a8 > 0.5 m/s² (EU EAV)"
+        );
+        assert_eq!(event_label("head.fdp_hours < 8"), "head.fdp_hours < 8 h");
+        assert_eq!(
+            event_label("max actuator_force peak ≥ 3000"),
+            "max actuator_force peak ≥ 3000 N"
+        );
+        assert_eq!(
+            event_label("max travel peak > 0.1"),
+            "max travel peak > 0.1 m"
+        );
+        assert_eq!(
+            event_label("seat.health_zone ≥ 1 (caution zone reached)"),
+            "seat.health_zone ≥ 1 (caution zone reached)"
+        );
+        assert_eq!(
+            event_label("pelvis.fdp_ratio_24h > 1"),
+            "pelvis.fdp_ratio_24h > 1"
+        );
     }
 }
