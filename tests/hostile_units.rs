@@ -276,3 +276,48 @@ fn the_unit_checker_catches_bare_numbers() {
     let fine = "| segment | paper (passive) | sweep, passive (h) | n |\n|---|---|---|---|\n| pelvis | ≤ 4 h | 3.1 [2, ≥ 24] | 10 |\n";
     assert!(offences(fine).is_empty(), "{:?}", offences(fine));
 }
+
+/// The column headers of `modes` and `biodynamics` (split on runs of spaces): every
+/// numeric column says its unit, `(-)` for a ratio; only the labels' columns do not.
+#[test]
+fn command_tables_name_their_units() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let cfg = repo.join("configs/paper.toml");
+    let out = tempfile::tempdir().unwrap();
+    let mut headers = Vec::new();
+    for args in [
+        vec!["modes".to_string(), cfg.display().to_string()],
+        vec![
+            "biodynamics".to_string(),
+            cfg.display().to_string(),
+            "--out".to_string(),
+            out.path().join("b").display().to_string(),
+        ],
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_ridesweep"))
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        for l in text.lines() {
+            let t = l.trim_start();
+            if t.starts_with("# ") || t.starts_with("Re λ") || t.starts_with("link ") {
+                headers.push(l.to_string());
+            }
+        }
+    }
+    assert!(headers.len() >= 4, "headers not found: {headers:?}");
+    for h in &headers {
+        for col in h.split("  ").map(str::trim).filter(|c| !c.is_empty()) {
+            if ["#", "dominant", "link"].contains(&col) {
+                continue;
+            }
+            assert!(header_has_unit(col), "`{col}` names no unit in\n{h}");
+        }
+    }
+}

@@ -474,13 +474,13 @@ impl BiodynamicsSummary {
         );
         let _ = writeln!(
             s,
-            "  {:<20} {:>11} {:>11} {:>10}",
-            "link", "k (N/m)", "carries kg", "δ (m)"
+            "  {:<20} {:>11} {:>13} {:>10}",
+            "link", "k (N/m)", "carries (kg)", "δ (m)"
         );
         for l in &self.links {
             let _ = writeln!(
                 s,
-                "  {:<20} {:>11.1} {:>11.2} {:>10.4}{}",
+                "  {:<20} {:>11.1} {:>13.2} {:>10.4}{}",
                 l.name,
                 l.k,
                 l.carried_mass_kg,

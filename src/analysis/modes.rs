@@ -214,13 +214,13 @@ impl ModalReport {
         let _ = writeln!(s, "Undamped modes of the passive structure (M⁻¹K):");
         let _ = writeln!(
             s,
-            "  {:>3}  {:>9}  {:>8}  {:<16} {:>6}",
-            "#", "f (Hz)", "ζ modal", "dominant", "share"
+            "  {:>3}  {:>9}  {:>8}  {:<16} {:>9}",
+            "#", "f (Hz)", "ζ modal (-)", "dominant", "share (-)"
         );
         for (i, m) in self.modes.iter().enumerate() {
             let _ = writeln!(
                 s,
-                "  {:>3}  {:>9.4}  {:>8.4}  {:<16} {:>6.3}",
+                "  {:>3}  {:>9.4}  {:>8.4}  {:<16} {:>9.3}",
                 i + 1,
                 m.freq_hz,
                 m.damping_ratio,
@@ -235,13 +235,13 @@ impl ModalReport {
         );
         let _ = writeln!(
             s,
-            "  {:>12}  {:>12}  {:>9}  {:>9}  {:>7}  {:<16}",
-            "Re λ (1/s)", "Im λ (rad/s)", "|λ|/2π Hz", "Im/2π Hz", "ζ", "dominant"
+            "  {:>12}  {:>12}  {:>11}  {:>10}  {:>7}  {:<16}",
+            "Re λ (1/s)", "Im λ (rad/s)", "|λ|/2π (Hz)", "Im/2π (Hz)", "ζ (-)", "dominant"
         );
         for e in &self.eigenvalues {
             let _ = writeln!(
                 s,
-                "  {:>12.4}  {:>12.4}  {:>9.4}  {:>9.4}  {:>7.4}  {:<16} {}",
+                "  {:>12.4}  {:>12.4}  {:>11.4}  {:>10.4}  {:>7.4}  {:<16} {}",
                 e.re,
                 e.im,
                 e.freq_hz,

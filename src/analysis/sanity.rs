@@ -303,14 +303,14 @@ impl SanityReport {
         );
         let _ = writeln!(
             s,
-            "  {:<20} {:>10} {:>9} {:>10} {:>10} {:>9} {:>7}",
-            "link", "k (N/m)", "c (Ns/m)", "carries kg", "δ (m)", "f (Hz)", "ζ"
+            "  {:<20} {:>10} {:>9} {:>12} {:>10} {:>9} {:>7}",
+            "link", "k (N/m)", "c (Ns/m)", "carries (kg)", "δ (m)", "f (Hz)", "ζ (-)"
         );
         let opt = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |x| format!("{x:.p$}"));
         for l in &self.links {
             let _ = writeln!(
                 s,
-                "  {:<20} {:>10.1} {:>9.1} {:>10.2} {:>10.4} {:>9} {:>7}{}",
+                "  {:<20} {:>10.1} {:>9.1} {:>12.2} {:>10.4} {:>9} {:>7}{}",
                 l.name,
                 l.k,
                 l.c,

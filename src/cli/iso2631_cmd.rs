@@ -322,8 +322,9 @@ pub fn render_text(r: &Iso2631Report) -> String {
     }
     let _ = writeln!(
         s,
-        "units: m/s² (rms, a_w, MTVV, peak), m/s^1.75 (VDV), m/s^1.5 (MSDV, Wf); FDP h = allowed \
-         exposure by the older ISO 2631 fatigue-decreased proficiency boundary"
+        "units: m/s² (rms, a_w, MTVV, peak), m/s^1.75 (VDV), m/s^1.5 (MSDV, Wf), - (crest, a \
+         ratio); FDP h = allowed exposure, h, by the older ISO 2631 fatigue-decreased \
+         proficiency boundary"
     );
     for c in &r.channels {
         let b = &c.basic_method;
