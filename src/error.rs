@@ -64,11 +64,14 @@ impl Error {
         }
     }
 
-    /// An invalid parameter named by its dotted config key.
+    /// An invalid parameter named by its dotted config key. A message that quotes an
+    /// error about the same key (`format!("a sampled point is invalid: {e}")`) names the
+    /// key once: the inner "invalid parameter `key`: " is dropped.
     pub fn param(key: impl Into<String>, message: impl Into<String>) -> Self {
-        Error::InvalidParameter {
-            key: key.into(),
-            message: message.into(),
-        }
+        let key = key.into();
+        let message = message
+            .into()
+            .replace(&format!("invalid parameter `{key}`: "), "");
+        Error::InvalidParameter { key, message }
     }
 }

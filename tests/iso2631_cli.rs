@@ -3,6 +3,8 @@
 
 use ridesweep::iso2631;
 use ridesweep::Error;
+// The command module below reads `--limits` through the config loader.
+use ridesweep::config;
 
 #[path = "../src/cli/iso2631_cmd.rs"]
 #[allow(dead_code)]

@@ -38,7 +38,7 @@ pub struct BiodynamicsArgs {
 /// Runs `ridesweep biodynamics`.
 pub fn run(args: &BiodynamicsArgs) -> anyhow::Result<()> {
     let cfg = load_config(&args.config)?;
-    let scn = Scenario::new(cfg)?;
+    let scn = Scenario::new(cfg).map_err(|e| crate::config::load::in_config(&args.config, e))?;
     let b = biodynamics(&scn.model);
     if args.json {
         println!(

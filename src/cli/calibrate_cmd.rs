@@ -46,7 +46,8 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
         );
     }
     let cfg = load_config(&args.config)?;
-    let scn = Scenario::new(cfg.clone())?;
+    let scn =
+        Scenario::new(cfg.clone()).map_err(|e| crate::config::load::in_config(&args.config, e))?;
     let t0 = std::time::Instant::now();
     let cal = calibrate(&cfg.model, args.k15_k159, args.start);
     let secs = t0.elapsed().as_secs_f64();

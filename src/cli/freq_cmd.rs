@@ -49,7 +49,7 @@ pub fn run(args: &FreqArgs) -> anyhow::Result<()> {
         anyhow::bail!("--points must be at least 2");
     }
     let cfg = load_config(&args.config)?;
-    let scn = Scenario::new(cfg)?;
+    let scn = Scenario::new(cfg).map_err(|e| crate::config::load::in_config(&args.config, e))?;
     let speed = args.speed.unwrap_or(scn.config.simulation.speed_mps);
     if !(speed > 0.0 && speed.is_finite()) {
         anyhow::bail!("--speed must be positive, got {speed}");

@@ -47,7 +47,8 @@ pub struct Iso2631Args {
     pub columns: Vec<String>,
 }
 
-/// Parses "8h", "30min", "90s", "1.5 h" into seconds (positive, finite).
+/// Parses "8h", "30min", "90s", "1.5 h" into seconds (positive, at most a day: the
+/// exposure is a daily one).
 pub fn parse_duration_s(text: &str) -> Result<f64, String> {
     let t = text.trim();
     // The unit is the trailing letters, so that an exponent (`1e3h`) stays in the number.
@@ -67,10 +68,15 @@ pub fn parse_duration_s(text: &str) -> Result<f64, String> {
         u => return Err(format!("`{text}`: unknown unit `{u}` (use h, min or s)")),
     };
     let s = value * scale;
-    if s.is_finite() && s > 0.0 {
-        Ok(s)
-    } else {
+    if !(s.is_finite() && s > 0.0) {
         Err(format!("`{text}`: the exposure must be positive"))
+    } else if s > 24.0 * 3600.0 {
+        Err(format!(
+            "`{text}`: a daily exposure is at most 24 h (got {:.4e} h)",
+            s / 3600.0
+        ))
+    } else {
+        Ok(s)
     }
 }
 
@@ -181,10 +187,23 @@ pub fn run(args: &Iso2631Args) -> anyhow::Result<()> {
 pub fn evaluate(args: &Iso2631Args) -> anyhow::Result<Iso2631Report> {
     let limits = match &args.limits {
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading limits {}", path.display()))?;
-            AssessmentLimits::from_toml(&text)
-                .with_context(|| format!("limits file {}", path.display()))?
+            // Errors name the limits file, the key and its line, as a config's do.
+            let text = std::fs::read_to_string(path).map_err(|e| crate::Error::io(path, e))?;
+            let limits: AssessmentLimits = toml::from_str(&text)
+                .map_err(|e| crate::config::load::toml_error(&text, path, e))?;
+            limits.validate().map_err(|e| match e {
+                crate::Error::InvalidParameter { key, message } => {
+                    let key = key.strip_prefix("iso2631.limits.").unwrap_or(&key);
+                    crate::Error::Config {
+                        file: path.clone(),
+                        line: crate::config::key_line(&text, key),
+                        key: key.to_string(),
+                        message,
+                    }
+                }
+                other => other,
+            })?;
+            limits
         }
         None => AssessmentLimits::default(),
     };

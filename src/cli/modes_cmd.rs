@@ -38,7 +38,7 @@ pub struct ModesArgs {
 /// Runs `ridesweep modes`.
 pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
     let cfg = load_config(&args.config)?;
-    let scn = Scenario::new(cfg)?;
+    let scn = Scenario::new(cfg).map_err(|e| crate::config::load::in_config(&args.config, e))?;
     let mut ctrl = scn.base_control();
     match args.controller {
         ControllerChoice::Passive => ctrl.active = false,

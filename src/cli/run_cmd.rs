@@ -59,7 +59,9 @@ pub fn run_with_backend(args: &RunArgs, backend: &dyn Backend) -> anyhow::Result
         resume: args.resume,
         progress: !args.quiet,
     };
-    let r = sweep::run_sweep(&cfg, &sw, backend, &opts)?;
+    // A sampled point outside its parameter's domain is said against the config's line.
+    let r = sweep::run_sweep(&cfg, &sw, backend, &opts)
+        .map_err(|e| crate::config::load::in_config(&args.config, e))?;
     // The sweep has written its results; the report is derived from them.
     crate::report::write_report(&opts.out)?;
     eprintln!(

@@ -41,11 +41,13 @@ pub struct SimulateArgs {
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let cfg = load_config(&args.config)?;
-    let scn = Scenario::new(cfg)?;
-    let mut p = scn.base_instance(args.seed)?;
+    // Errors about a config value (the RK4 step limit, an empty window) name its line.
+    let in_config = |e| crate::config::load::in_config(&args.config, e);
+    let scn = Scenario::new(cfg).map_err(in_config)?;
+    let mut p = scn.base_instance(args.seed).map_err(in_config)?;
     args.controller.apply(&mut p.control);
-    scn.check_step(&p.control)?;
-    scn.check_window(p.speed)?;
+    scn.check_step(&p.control).map_err(in_config)?;
+    scn.check_window(p.speed).map_err(in_config)?;
     if let Some(w) = scn.short_window_warning(p.speed) {
         eprintln!("{w}");
     }

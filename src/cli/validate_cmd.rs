@@ -112,7 +112,7 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
         crate::config::validate(&cfg).map_err(|e| anyhow::anyhow!("--duration {d}: {e}"))?;
     }
     let duration_s = cfg.simulation.duration_s;
-    let scn = Scenario::new(cfg)?;
+    let scn = Scenario::new(cfg).map_err(|e| crate::config::load::in_config(&args.config, e))?;
     let batch = sample_instances(&scn, args.instances, args.seed)?;
     // The metrics window starts after the road's ramp and the axle delay, later for the
     // slower sampled speeds: a run that ends before it would judge nothing.

@@ -11,10 +11,17 @@ fn line_of(text: &str, pos: usize) -> usize {
     text[..pos.min(text.len())].matches('\n').count() + 1
 }
 
-/// The `[section]` (dotted) in force at byte offset `pos`.
+/// End of the line holding byte offset `pos`.
+fn line_end(text: &str, pos: usize) -> usize {
+    let pos = pos.min(text.len());
+    text[pos..].find('\n').map_or(text.len(), |i| pos + i)
+}
+
+/// The `[section]` (dotted) in force at byte offset `pos`: a header on that very line
+/// counts (an error at `[vehicle]` concerns `vehicle`, not the section before it).
 fn section_at(text: &str, pos: usize) -> String {
     let mut section = String::new();
-    for line in text[..pos.min(text.len())].lines() {
+    for line in text[..line_end(text, pos)].lines() {
         let t = line.trim();
         if t.starts_with('[') && t.ends_with(']') {
             section = t.trim_matches(|c| c == '[' || c == ']').trim().to_string();
@@ -64,7 +71,7 @@ fn key_at(text: &str, pos: usize, message: &str) -> String {
         return join(field);
     }
     // The nearest line at or before `pos` that assigns a key (not a section header).
-    let upto = &text[..text[pos..].find('\n').map_or(text.len(), |i| pos + i)];
+    let upto = &text[..line_end(text, pos)];
     for line in upto.lines().rev() {
         let t = line.trim();
         if t.starts_with('[') && t.ends_with(']') {
@@ -80,8 +87,42 @@ fn key_at(text: &str, pos: usize, message: &str) -> String {
     section
 }
 
-/// Maps a TOML error with a span in `text` to an [`Error::Config`] naming key and line.
-fn toml_error(text: &str, file: &Path, e: toml::de::Error) -> Error {
+/// A message that begins with its own dotted key (`sweep.params.speed.dist: unknown …`,
+/// from the hand-written deserialisers, which name their key): that key and the rest, so
+/// that the error says the key once, in the key's place, and finds its line from it.
+fn embedded_key(message: &str) -> Option<(String, String)> {
+    let (k, rest) = message.split_once(": ")?;
+    let ok = k.contains('.')
+        && k.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "._[]".contains(c));
+    ok.then(|| (k.to_string(), rest.to_string()))
+}
+
+/// Line of dotted `key` in `text`, or of the nearest enclosing key that the file spells
+/// out (`sweep.params.speed.dist` is on the line of `speed = { dist = … }`), or of its
+/// `[table]` header.
+fn key_or_parent_line(text: &str, key: &str) -> Option<usize> {
+    let mut k = key;
+    loop {
+        if let Some(l) = key_line(text, k) {
+            return Some(l);
+        }
+        if let Some(i) = text.lines().position(|l| {
+            let t = l.trim();
+            t == format!("[{k}]") || t == format!("[[{k}]]")
+        }) {
+            return Some(i + 1);
+        }
+        match k.rfind('.') {
+            Some(i) => k = &k[..i],
+            None => return None,
+        }
+    }
+}
+
+/// Maps a TOML error with a span in `text` to an [`Error::Config`] naming key and line
+/// (also for the other TOML files ridesweep reads, e.g. `iso2631 --limits`).
+pub fn toml_error(text: &str, file: &Path, e: toml::de::Error) -> Error {
     let message = e.message().trim().to_string();
     if text.trim().is_empty() {
         return Error::Config {
@@ -93,13 +134,18 @@ fn toml_error(text: &str, file: &Path, e: toml::de::Error) -> Error {
                 .into(),
         };
     }
-    let (line, key) = match e.span() {
+    let (mut line, mut key) = match e.span() {
         Some(span) => (
             Some(line_of(text, span.start)),
             key_at(text, span.start, &message),
         ),
         None => (None, String::new()),
     };
+    let mut message = message;
+    if let Some((k, rest)) = embedded_key(&message) {
+        line = key_or_parent_line(text, &k).or(line);
+        (key, message) = (k, rest);
+    }
     Error::Config {
         file: file.to_path_buf(),
         key,
@@ -208,6 +254,13 @@ fn locate(sources: &[(PathBuf, String, toml::Table)], key: &str) -> (PathBuf, Op
         if let Some(line) = key_line(text, key) {
             return (path.clone(), Some(line));
         }
+        // A table the key names (`[vehicle]`, unknown): its header.
+        if let Some(i) = text.lines().position(|l| {
+            let t = l.trim();
+            t == format!("[{key}]") || t == format!("[[{key}]]")
+        }) {
+            return (path.clone(), Some(i + 1));
+        }
         if !key.contains('.') {
             if let Some(i) = text.lines().position(|l| {
                 l.trim_start()
@@ -219,6 +272,25 @@ fn locate(sources: &[(PathBuf, String, toml::Table)], key: &str) -> (PathBuf, Op
         }
     }
     (sources[0].0.clone(), None)
+}
+
+/// [`locate`] for `key`, else for the nearest enclosing key a file spells out
+/// (`sweep.params.speed.dist` is set on the line `speed = { dist = … }`).
+fn locate_or_parent(
+    sources: &[(PathBuf, String, toml::Table)],
+    key: &str,
+) -> (PathBuf, Option<usize>) {
+    let mut k = key;
+    loop {
+        let found = locate(sources, k);
+        if found.1.is_some() {
+            return found;
+        }
+        match k.rfind('.') {
+            Some(i) => k = &k[..i],
+            None => return found,
+        }
+    }
 }
 
 /// Parses TOML text into a [`Config`] and validates it. `file` names the source in errors.
@@ -246,11 +318,14 @@ pub fn parse_config(text: &str, file: &Path) -> Result<Config> {
             .map_err(|e| Error::Other(format!("{}: {e}", file.display())))?;
         toml::from_str(&merged_text).map_err(|e: toml::de::Error| {
             let message = e.message().trim().to_string();
-            let key = match e.span() {
-                Some(span) => key_at(&merged_text, span.start, &message),
-                None => message.split('`').nth(1).unwrap_or("").to_string(),
+            let (key, message) = match embedded_key(&message) {
+                Some(km) => km,
+                None => match e.span() {
+                    Some(span) => (key_at(&merged_text, span.start, &message), message),
+                    None => (message.split('`').nth(1).unwrap_or("").to_string(), message),
+                },
             };
-            let (path, line) = locate(&sources, &key);
+            let (path, line) = locate_or_parent(&sources, &key);
             Error::Config {
                 file: path,
                 key,
@@ -280,6 +355,40 @@ pub fn parse_config(text: &str, file: &Path) -> Result<Config> {
         other => other,
     })?;
     Ok(cfg)
+}
+
+/// An error about a config key found after the config was loaded (the RK4 step limit of
+/// `Scenario::new`, a sampled sweep point outside its domain): as an [`Error::Config`]
+/// naming the file (`file` or the base that sets the key) and line. Other errors, and
+/// keys of no config section, are returned unchanged.
+pub fn in_config(file: &Path, e: Error) -> Error {
+    let Error::InvalidParameter { key, message } = e else {
+        return e;
+    };
+    const SECTIONS: [&str; 6] = [
+        "model",
+        "road",
+        "controller",
+        "simulation",
+        "assessment",
+        "sweep",
+    ];
+    let section = key.split(['.', '[']).next().unwrap_or("");
+    let sources = std::fs::read_to_string(file)
+        .ok()
+        .and_then(|text| config_sources(&text, file).ok());
+    match sources {
+        Some(sources) if SECTIONS.contains(&section) => {
+            let (path, line) = locate_or_parent(&sources, &key);
+            Error::Config {
+                file: path,
+                key,
+                line,
+                message,
+            }
+        }
+        _ => Error::InvalidParameter { key, message },
+    }
 }
 
 /// Reads and validates a configuration file.

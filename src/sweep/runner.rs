@@ -188,8 +188,10 @@ fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u
     let describe = |c: &ControlParams| {
         if c.active {
             format!(
-                "sliding-mode, Γ = {:?} 1/s, α = {:?} 1/s, τ = {} s",
-                c.gamma, c.alpha, c.tau
+                "sliding-mode, Γ = {}, α = {}, τ = {} s",
+                crate::sweep::units::triple(&c.gamma, "1/s"),
+                crate::sweep::units::triple(&c.alpha, "1/s"),
+                crate::sweep::number::fmt(c.tau)
             )
         } else {
             "passive".to_string()
@@ -209,14 +211,18 @@ fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u
             let v = active.iter().map(|c| f(c));
             let lo = v.clone().fold(f64::INFINITY, f64::min);
             let hi = v.fold(f64::NEG_INFINITY, f64::max);
-            format!("[{lo}, {hi}]")
+            use crate::sweep::number::fmt;
+            format!("[{}, {}]", fmt(lo), fmt(hi))
         };
         let g = |k: usize| range(&move |c: &ControlParams| c.gamma[k]);
+        // Γ swept as one value sets all three: its range is said once.
+        let gammas = if g(0) == g(1) && g(1) == g(2) {
+            format!("Γ1 = Γ2 = Γ3 ∈ {} 1/s", g(0))
+        } else {
+            format!("Γ1 ∈ {} 1/s, Γ2 ∈ {}, Γ3 ∈ {}", g(0), g(1), g(2))
+        };
         msg.push_str(&format!(
-            "; among those, Γ1 ∈ {} 1/s, Γ2 ∈ {}, Γ3 ∈ {}, τ ∈ {} s",
-            g(0),
-            g(1),
-            g(2),
+            "; among those, {gammas}, τ ∈ {} s",
             range(&|c: &ControlParams| c.tau)
         ));
     }

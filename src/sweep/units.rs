@@ -135,6 +135,17 @@ pub fn event_label(name: &str) -> String {
     name.to_string()
 }
 
+/// A per-corner or per-segment triple (Γ, α) for a message: one number when the three
+/// are equal (`3.228e5 1/s, all three`), else the list, each to 4 significant digits.
+pub fn triple(v: &[f64; 3], unit: &str) -> String {
+    use crate::sweep::number::fmt;
+    if v[0] == v[1] && v[1] == v[2] {
+        format!("{} {unit}, all three", fmt(v[0]))
+    } else {
+        format!("[{}, {}, {}] {unit}", fmt(v[0]), fmt(v[1]), fmt(v[2]))
+    }
+}
+
 /// A column header with its unit in the report's convention, `name (unit)`; a
 /// dimensionless quantity is marked `(-)`, as `summary.csv`'s unit column marks it.
 pub fn with_unit(name: &str, unit: &str) -> String {
