@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 
 use crate::analysis::biodynamics::biodynamics;
-use crate::analysis::biodynamics_report::{prepare_out, write_all};
+use crate::analysis::biodynamics_report::write_all;
 use crate::config::load_config;
 use crate::sim::Scenario;
 
@@ -21,8 +21,9 @@ use crate::sim::Scenario;
 pub struct BiodynamicsArgs {
     /// Configuration file (TOML); only its [model] is used.
     pub config: PathBuf,
-    /// Folder for the CSV tables, the JSON summary and the SVG charts (created; refused if it
-    /// holds anything, unless --force). Without it nothing is written.
+    /// Folder for the CSV tables, the JSON summary and the SVG charts (created; an earlier
+    /// biodynamics folder is reused; one holding anything else is refused, unless --force).
+    /// Without it nothing is written.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Overwrite this command's files in a non-empty --out folder (other files are left alone).
@@ -39,6 +40,11 @@ pub struct BiodynamicsArgs {
 pub fn run(args: &BiodynamicsArgs) -> anyhow::Result<()> {
     let cfg = load_config(&args.config)?;
     let scn = Scenario::new(cfg).map_err(|e| crate::config::load::in_config(&args.config, e))?;
+    // The folder is claimed before any output, as simulate and freq do: a folder holding
+    // files of another kind is refused with their names, before anything is printed.
+    if let Some(dir) = &args.out {
+        crate::sweep::fsio::claim_output_dir(dir, "biodynamics", args.force)?;
+    }
     let b = biodynamics(&scn.model);
     if args.json {
         println!(
@@ -49,7 +55,6 @@ pub fn run(args: &BiodynamicsArgs) -> anyhow::Result<()> {
         print!("{}", b.summary.to_text());
     }
     if let Some(dir) = &args.out {
-        prepare_out(dir, args.force)?;
         for f in write_all(&b, dir)? {
             eprintln!("wrote {}", f.display());
         }

@@ -55,6 +55,9 @@ pub struct ValidateArgs {
     /// file is replaced only if an earlier validate wrote it.
     #[arg(long, value_name = "FILE")]
     pub summary: Option<PathBuf>,
+    /// Replace an existing --junit or --summary file even if validate did not write it.
+    #[arg(long)]
+    pub force: bool,
 }
 
 fn parse_count(s: &str) -> Result<usize, String> {
@@ -78,9 +81,13 @@ fn parse_positive(s: &str) -> Result<f64, String> {
 const JUNIT_MARK: &str = "<testsuites name=\"ridesweep validate\"";
 const SUMMARY_MARK: &str = "### ridesweep validate:";
 
-/// Refuses `path` if it holds something validate did not write (an empty file is free).
-fn check_replaceable(path: &Path, mark: &str) -> anyhow::Result<()> {
-    if !path.exists() {
+/// Refuses `path` if it holds something validate did not write (an empty file is free),
+/// unless `force` (the user's `--force`); a folder is refused either way.
+fn check_replaceable(path: &Path, mark: &str, force: bool) -> anyhow::Result<()> {
+    if path.is_dir() {
+        anyhow::bail!("{}: is a folder; give a file", path.display());
+    }
+    if !path.exists() || force {
         return Ok(());
     }
     let text = std::fs::read_to_string(path).unwrap_or_default();
@@ -91,7 +98,8 @@ fn check_replaceable(path: &Path, mark: &str) -> anyhow::Result<()> {
             .any(|l| l.trim_start().starts_with(mark));
     if !ours {
         anyhow::bail!(
-            "{}: exists and was not written by `ridesweep validate`; not overwritten (choose another file)",
+            "{}: exists and was not written by `ridesweep validate`; not overwritten (choose \
+             another file, or pass --force to replace it)",
             path.display()
         );
     }
@@ -101,10 +109,10 @@ fn check_replaceable(path: &Path, mark: &str) -> anyhow::Result<()> {
 /// Runs the command; [`CheckFailed`] (exit 1) when a difference exceeds the tolerance.
 pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
     if let Some(p) = &args.junit {
-        check_replaceable(p, JUNIT_MARK)?;
+        check_replaceable(p, JUNIT_MARK, args.force)?;
     }
     if let Some(p) = &args.summary {
-        check_replaceable(p, SUMMARY_MARK)?;
+        check_replaceable(p, SUMMARY_MARK, args.force)?;
     }
     let mut cfg = load_config(&args.config)?;
     if let Some(d) = args.duration {
