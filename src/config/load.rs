@@ -93,6 +93,7 @@ fn key_at(text: &str, pos: usize, message: &str) -> String {
 fn embedded_key(message: &str) -> Option<(String, String)> {
     let (k, rest) = message.split_once(": ")?;
     let ok = k.contains('.')
+        && k.starts_with(|c: char| c.is_ascii_alphabetic())
         && k.chars()
             .all(|c| c.is_ascii_alphanumeric() || "._[]".contains(c));
     ok.then(|| (k.to_string(), rest.to_string()))
@@ -570,4 +571,36 @@ pub fn validate(cfg: &Config) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A key that a message names first is taken out of it; a number or prose is not.
+    #[test]
+    fn embedded_keys() {
+        assert_eq!(
+            embedded_key("sweep.params.speed.dist: unknown distribution `gauss`"),
+            Some((
+                "sweep.params.speed.dist".into(),
+                "unknown distribution `gauss`".into()
+            ))
+        );
+        assert_eq!(embedded_key("0.5: not a key"), None);
+        assert_eq!(embedded_key("invalid type: string, expected f64"), None);
+        assert_eq!(embedded_key("unknown field `x`, expected one of `a`"), None);
+    }
+
+    /// An error at a table header concerns that table, not the one before it.
+    #[test]
+    fn a_header_is_its_own_section() {
+        let text = "[simulation]\ndt_s = 1\n[vehicle]\nmass = 1\n";
+        let at = text.find("[vehicle]").unwrap() + 1;
+        assert_eq!(key_at(text, at, "unknown field `vehicle`"), "vehicle");
+        assert_eq!(
+            key_at(text, text.find("dt_s").unwrap(), "x"),
+            "simulation.dt_s"
+        );
+    }
 }
