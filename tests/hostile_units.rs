@@ -260,6 +260,29 @@ fn every_number_in_the_report_tables_carries_its_unit() {
         .expect("fdp grid table");
     let fdp = &fdp[..fdp.find("![").unwrap()];
     assert!(fdp.contains("| > 24 |"), "{fdp}");
+    // A category's median is a category, named: `1 (a little uncomfortable)`, never 0.5.
+    let cat = grid
+        .split("**passive — median seat.comfort_index (category)**")
+        .nth(1)
+        .expect("comfort grid table");
+    let cat = &cat[..cat.find("![").unwrap()];
+    let body: Vec<&str> = cat
+        .lines()
+        .filter(|l| l.starts_with("| "))
+        .skip(1)
+        .collect();
+    assert!(!body.is_empty(), "{cat}");
+    for row in body {
+        for c in cells(row).iter().skip(1) {
+            let (n, label) = c
+                .split_once(" (")
+                .unwrap_or_else(|| panic!("`{c}` in {cat}"));
+            assert!(
+                n.parse::<usize>().is_ok() && label.ends_with(')'),
+                "`{c}` in {cat}"
+            );
+        }
+    }
 }
 
 /// The checker itself: it catches what the report used to print.

@@ -69,6 +69,9 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
     let mut qs: Vec<Quantity> = Vec::new();
     for m in &d.sw.report.metrics {
         let k = col(m);
+        // A category's median is the lower median, a category itself (an interpolated
+        // 1.5 between "uncomfortable" and "very uncomfortable" names none).
+        let categorical = crate::sweep::units::categories(m).is_some();
         qs.push((
             format!("median {m}"),
             crate::sweep::units::metric_unit(m),
@@ -79,6 +82,8 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
                 v.sort_by(f64::total_cmp);
                 if v.is_empty() {
                     f64::NAN
+                } else if categorical {
+                    v[(v.len() - 1) / 2]
                 } else {
                     stats::quantile_sorted(&v, 0.5).unwrap_or(f64::NAN)
                 }
@@ -165,12 +170,17 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
             // A median allowance at the FDP table's end means "at least that long".
             let top = crate::sweep::units::FDP_TABLE_TOP_H;
             let capped = title.starts_with("median ") && crate::sweep::units::is_fdp_hours(title);
-            let cell = |v: f64| {
-                if capped && v >= top {
-                    format!("> {top}")
-                } else {
-                    fmt(v)
+            // A category is shown by its index and name.
+            let labels = title
+                .strip_prefix("median ")
+                .and_then(crate::sweep::units::categories);
+            let cell = |v: f64| match labels {
+                Some(l) if v.is_finite() && v >= 0.0 && (v.round() as usize) < l.len() => {
+                    let i = v.round() as usize;
+                    format!("{i} ({})", l[i])
                 }
+                _ if capped && v >= top => format!("> {top}"),
+                _ => fmt(v),
             };
             for (iy, row) in values.iter().enumerate() {
                 w!(
