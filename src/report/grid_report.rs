@@ -18,9 +18,10 @@ macro_rules! w {
     ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };
 }
 
-/// A per-cell quantity: title, file stem, and its value from the cell's records.
+/// A per-cell quantity: title, unit (`-` for a share), file stem, and its value from the
+/// cell's records.
 type CellFn<'a> = Box<dyn Fn(&[&Record]) -> f64 + 'a>;
-type Quantity<'a> = (String, String, CellFn<'a>);
+type Quantity<'a> = (String, &'static str, String, CellFn<'a>);
 
 /// Writes the grid section (nothing unless the sweep is a grid of 1 or 2 parameters).
 pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
@@ -68,8 +69,12 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
     let mut qs: Vec<Quantity> = Vec::new();
     for m in &d.sw.report.metrics {
         let k = col(m);
+        // A category's median is the lower median, a category itself (an interpolated
+        // 1.5 between "uncomfortable" and "very uncomfortable" names none).
+        let categorical = crate::sweep::units::categories(m).is_some();
         qs.push((
             format!("median {m}"),
+            crate::sweep::units::metric_unit(m),
             format!("median_{}", m.replace('.', "_")),
             Box::new(move |rs: &[&Record]| {
                 let mut v = cell_values(rs, k);
@@ -77,6 +82,8 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
                 v.sort_by(f64::total_cmp);
                 if v.is_empty() {
                     f64::NAN
+                } else if categorical {
+                    v[(v.len() - 1) / 2]
                 } else {
                     stats::quantile_sorted(&v, 0.5).unwrap_or(f64::NAN)
                 }
@@ -95,7 +102,11 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
     };
     if let Some(t) = d.sw.exceedance.comfort_a_w {
         qs.push((
-            format!("P(seat.a_w > {t})"),
+            format!(
+                "P({})",
+                crate::sweep::units::event_label(&format!("seat.a_w > {t}"))
+            ),
+            "-",
             "p_comfort".into(),
             prob(col("seat.a_w"), Box::new(move |x| x > t)),
         ));
@@ -103,6 +114,7 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
     if d.sw.exceedance.health_zone {
         qs.push((
             "P(health caution zone reached)".into(),
+            "-",
             "p_health".into(),
             prob(col("seat.health_zone"), Box::new(|x| x >= 1.0)),
         ));
@@ -110,7 +122,11 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
     for &t in &d.sw.exceedance.fdp_hours {
         for seg in ["pelvis", "head"] {
             qs.push((
-                format!("P({seg}.fdp_hours < {t})"),
+                format!(
+                    "P({})",
+                    crate::sweep::units::event_label(&format!("{seg}.fdp_hours < {t}"))
+                ),
+                "-",
                 format!("p_fdp_{seg}_{t}"),
                 prob(col(&format!("{seg}.fdp_hours")), Box::new(move |x| x < t)),
             ));
@@ -133,31 +149,52 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
         for r in &rs {
             by_cell[cell_of(r).min(cells - 1)].push(r);
         }
-        for (title, stem, f) in &qs {
+        for (title, unit, stem, f) in &qs {
             let values: Vec<Vec<f64>> = (0..ny)
                 .map(|iy| (0..nx).map(|ix| f(&by_cell[iy * nx + ix])).collect())
                 .collect();
-            w!(s, "\n**{} — {title}**\n", sc.name);
+            // The corner names what the cells hold, with its unit, then the axes.
+            let quantity = crate::sweep::units::with_unit(title, unit);
+            w!(s, "\n**{} — {quantity}**\n", sc.name);
+            let corner = if yname.is_empty() {
+                format!("{quantity}: \\ {xname}")
+            } else {
+                format!("{quantity}: {yname} \\ {xname}")
+            };
             w!(
                 s,
-                "| {} \\ {xname} | {} |\n|---|{}",
-                if yname.is_empty() { "" } else { &yname },
+                "| {corner} | {} |\n|---|{}",
                 xl.join(" | "),
                 "---|".repeat(nx)
             );
+            // A median allowance at the FDP table's end means "at least that long".
+            let top = crate::sweep::units::FDP_TABLE_TOP_H;
+            let capped = title.starts_with("median ") && crate::sweep::units::is_fdp_hours(title);
+            // A category is shown by its index and name.
+            let labels = title
+                .strip_prefix("median ")
+                .and_then(crate::sweep::units::categories);
+            let cell = |v: f64| match labels {
+                Some(l) if v.is_finite() && v >= 0.0 && (v.round() as usize) < l.len() => {
+                    let i = v.round() as usize;
+                    format!("{i} ({})", l[i])
+                }
+                _ if capped && v >= top => format!("> {top}"),
+                _ => fmt(v),
+            };
             for (iy, row) in values.iter().enumerate() {
                 w!(
                     s,
                     "| {} | {} |",
                     yl[iy],
-                    row.iter().map(|v| fmt(*v)).collect::<Vec<_>>().join(" | ")
+                    row.iter().map(|v| cell(*v)).collect::<Vec<_>>().join(" | ")
                 );
             }
             let file = format!("grid_{}_{stem}.svg", sc.name);
             crate::sweep::fsio::write_atomic_with(&plots_dir.join(&file), |tmp| {
                 plots::heatmap(
                     tmp,
-                    &format!("{}: {title}", sc.name),
+                    &format!("{}: {quantity}", sc.name),
                     &xname,
                     &yname,
                     &xl,
