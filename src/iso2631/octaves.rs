@@ -144,11 +144,11 @@ mod tests {
             decim_b: 8,
             chunk_samples: 1001,
         };
-        assert_eq!(layout.capacity(0), 127);
-        assert_eq!(layout.offset(1), 127);
+        assert_eq!(layout.capacity(1), 64);
+        assert_eq!(layout.offset(2), 64);
         assert_eq!(
             layout.record_len(),
-            (0..7).map(|k| 1001 / (8 << k) + 2).sum::<u64>()
+            (1..7).map(|k| 1001 / (8 << k) + 2).sum::<u64>()
         );
     }
 }
