@@ -25,23 +25,6 @@ pub const FILES: [&str; 9] = [
     "floor_to_seat.svg",
 ];
 
-/// Refuses an output folder that holds anything unless `force` (then only [`FILES`] are
-/// overwritten, nothing else is touched); creates it when missing.
-pub fn prepare_out(dir: &Path, force: bool) -> Result<()> {
-    if dir.exists() {
-        let mut entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
-        if entries.next().is_some() && !force {
-            return Err(Error::Other(format!(
-                "{}: the output folder is not empty; choose a new folder, or pass --force to \
-                 overwrite this command's files there ({})",
-                dir.display(),
-                FILES.join(", ")
-            )));
-        }
-    }
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
-}
-
 fn csv_err(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Other(format!("{}: writing CSV failed: {e}", path.display()))
 }

@@ -27,7 +27,10 @@ pub fn check_value(key: &str, name: &str, v: f64) -> Result<()> {
         let rel = if open { ">" } else { "≥" };
         return Err(Error::param(
             key,
-            format!("value {v} is outside the parameter's domain (must be finite and {rel} {lo})"),
+            format!(
+                "value {} is outside the parameter's domain (must be finite and {rel} {lo})",
+                super::number::fmt(v)
+            ),
         ));
     }
     Ok(())
