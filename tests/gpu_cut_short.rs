@@ -27,42 +27,43 @@ fn kernel_stopping_early_is_an_error() {
     }
 }
 
-#[test]
-fn iso_stage_stopping_early_is_an_error() {
+/// Runs three paper instances with `opts` (a test knob set) and checks that the run is an
+/// `Error::Gpu` whose message contains `needle`.
+fn expect_cut_short(opts: GpuOptions, needle: &str) {
     let Some(ctx) = context() else { return };
     let scn = scenario(paper_config(0.5));
     let batch = sample_instances(&scn, 3, 1);
-    let opts = GpuOptions {
-        debug_iso_cap: Some(1500),
-        ..GpuOptions::default()
-    };
     match GpuBackend::new(ctx, opts).run_batch(&scn, &batch, &|_| {}) {
         Err(Error::Gpu(msg)) => {
             println!("caught: {msg}");
-            assert!(msg.contains("ISO stage"), "{msg}");
+            assert!(msg.contains(needle), "{msg}");
         }
-        other => panic!("a cut-short ISO stage must be an Error::Gpu, got {other:?}"),
+        other => panic!("a cut-short stage must be an Error::Gpu naming `{needle}`, got {other:?}"),
     }
+}
+
+#[test]
+fn iso_stage_stopping_early_is_an_error() {
+    expect_cut_short(
+        GpuOptions {
+            debug_iso_cap: Some(1500),
+            ..GpuOptions::default()
+        },
+        "ISO stage",
+    );
 }
 
 /// The band pyramid's levels count their samples too: levels stopped early (the front
 /// complete) are an error naming the level.
 #[test]
 fn band_pyramid_stopping_early_is_an_error() {
-    let Some(ctx) = context() else { return };
-    let scn = scenario(paper_config(0.5));
-    let batch = sample_instances(&scn, 3, 1);
-    let opts = GpuOptions {
-        debug_level_cap: Some(1500),
-        ..GpuOptions::default()
-    };
-    match GpuBackend::new(ctx, opts).run_batch(&scn, &batch, &|_| {}) {
-        Err(Error::Gpu(msg)) => {
-            println!("caught: {msg}");
-            assert!(msg.contains("level 1 of the band pyramid"), "{msg}");
-        }
-        other => panic!("a cut-short band pyramid must be an Error::Gpu, got {other:?}"),
-    }
+    expect_cut_short(
+        GpuOptions {
+            debug_level_cap: Some(1500),
+            ..GpuOptions::default()
+        },
+        "level 1 of the band pyramid",
+    );
 }
 
 #[test]

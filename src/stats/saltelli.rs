@@ -53,24 +53,31 @@ pub struct SaltelliLayout {
     pub d: usize,
 }
 
+/// The checks every Saltelli design makes first: at most [`MAX_SALTELLI_DIM`] inputs and a
+/// base size of at least 2.
+fn check_base(n: usize, d: usize) -> StatsResult<()> {
+    if d > MAX_SALTELLI_DIM {
+        return Err(StatsError::Dimensions {
+            what: "saltelli",
+            d,
+            max: MAX_SALTELLI_DIM,
+        });
+    }
+    if n < 2 {
+        return Err(StatsError::TooFew {
+            what: "saltelli",
+            needed: 2,
+            found: n,
+        });
+    }
+    Ok(())
+}
+
 impl SaltelliLayout {
     /// The layout of base size `n` for `d` inputs: 1 ≤ d ≤ [`MAX_SALTELLI_DIM`], 2 ≤ n ≤ 2^32
     /// (the base sequence's length), the checks of [`saltelli()`] in its order.
     pub fn new(n: usize, d: usize) -> StatsResult<Self> {
-        if d > MAX_SALTELLI_DIM {
-            return Err(StatsError::Dimensions {
-                what: "saltelli",
-                d,
-                max: MAX_SALTELLI_DIM,
-            });
-        }
-        if n < 2 {
-            return Err(StatsError::TooFew {
-                what: "saltelli",
-                needed: 2,
-                found: n,
-            });
-        }
+        check_base(n, d)?;
         if d == 0 {
             return Err(StatsError::EmptyDesign { n, d: 0 });
         }
@@ -158,20 +165,7 @@ impl SaltelliSampler {
 /// (scrambled, the first point is kept: dropping it would unbalance the net).
 /// Choose n a power of two: the estimates converge fastest there. n ≥ 2.
 pub fn saltelli(n: usize, d: usize, seed: u32) -> StatsResult<SaltelliDesign> {
-    if d > MAX_SALTELLI_DIM {
-        return Err(StatsError::Dimensions {
-            what: "saltelli",
-            d,
-            max: MAX_SALTELLI_DIM,
-        });
-    }
-    if n < 2 {
-        return Err(StatsError::TooFew {
-            what: "saltelli",
-            needed: 2,
-            found: n,
-        });
-    }
+    check_base(n, d)?;
     let base = sobol_scrambled(n, 2 * d, 0, seed)?;
     let a: Design = base.iter().map(|p| p[..d].to_vec()).collect();
     let b: Design = base.iter().map(|p| p[d..].to_vec()).collect();
