@@ -64,10 +64,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let scn = Scenario::new(cfg)?;
     let per_road = args.instances_per_road.max(1);
     let batch = sample_instances_on_roads(&scn, args.instances.max(1), per_road, 7)?;
-    let mut options = GpuOptions {
-        timestamps: true,
-        ..GpuOptions::default()
-    };
+    // The wall-clock comparison runs the GPU path as a sweep does (one submission per chunk,
+    // no timestamps: timed passes are submitted and read back one by one, which on llvmpipe
+    // doubled the wall time). The stage times come from a second, timed run of the same batch.
+    let mut options = GpuOptions::default();
     if let Some(c) = args.steps_per_dispatch {
         options.steps_per_dispatch = c;
     }
@@ -75,7 +75,19 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let work = (batch.len() as u64 * scn.steps) as f64;
     let gpu_rate = work / both.gpu_s;
     let cpu_rate = work / both.cpu_s;
-    let timing = both.backend.last_timing();
+    let timed = GpuBackend::new(
+        GpuContext::new()?,
+        GpuOptions {
+            timestamps: true,
+            ..options.clone()
+        },
+    );
+    timed.run_batch(&scn, &batch[..1], &|_| {})?;
+    crate::sim::road_columns::clear_iri_cache();
+    let t0 = Instant::now();
+    timed.run_batch(&scn, &batch, &|_| {})?;
+    let gpu_timed_s = t0.elapsed().as_secs_f64();
+    let timing = timed.last_timing();
     // GPU-only time of the per-step work: integrate and ISO passes.
     let per_step_s = timing
         .integrate_gpu_s
@@ -133,6 +145,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "steps": scn.steps,
         "steps_per_dispatch": options.steps_per_dispatch,
         "gpu_s": both.gpu_s,
+        "gpu_timed_run_s": gpu_timed_s,
         "cpu_s": both.cpu_s,
         "gpu_instance_steps_per_s": gpu_rate,
         "gpu_kernel_instance_steps_per_s": kernel_rate,
@@ -179,7 +192,8 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     );
     let s = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{v:.3} s"));
     println!(
-        "GPU stages (timestamps): road {}, integrate {}, ISO {}",
+        "GPU stages (timestamps, a second run of the same batch: {gpu_timed_s:.2} s wall): \
+         road {}, integrate {}, ISO {}",
         s(timing.road_gpu_s),
         s(timing.integrate_gpu_s),
         s(timing.iso_gpu_s)

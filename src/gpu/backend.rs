@@ -25,7 +25,7 @@ use crate::iso2631::evaluator::STATE_LEN;
 use crate::iso2631::octaves::{level_period, PyramidLayout, NUM_LEVELS};
 use crate::iso2631::{ChannelAccumulators, ChannelMetrics};
 use crate::road::grid::grid_len;
-use crate::sim::evaluate::{evaluator_design, finish_metrics};
+use crate::sim::evaluate::{evaluator_design, finish_metrics_with_iri};
 use crate::sim::metrics::{CornerAccumulators, CHANNELS};
 use crate::sim::{Backend, BackendInfo, Divergence, InstanceOutcome, InstanceParams, Scenario};
 
@@ -560,14 +560,61 @@ impl GpuBackend {
         let out: Vec<GpuState> = ctx.read_buffer(states, batch.len())?;
         let iso_out: Vec<u32> = ctx.read_buffer(iso, batch.len() * ISO_STATE_PER_INSTANCE)?;
         timing.instance_steps += scn.steps * n;
-        // Finished on all cores: each instance's host work includes its road's IRI (f64).
+        // A synthetic road's IRI from the grid the device synthesised (C = 1, unramped, the
+        // same heights the instances drove, in f32): no road is synthesised again on the host.
+        // A measured road's comes from the host (`road_iri`, cached).
+        let device_grid: Option<Vec<f32>> = match scn.measured {
+            None => Some(ctx.read_buffer(grid, (2 * n_roads * stride) as usize)?),
+            Some(_) => None,
+        };
         use rayon::prelude::*;
+        let iris: Vec<[f64; 2]> = (0..batch.len())
+            .into_par_iter()
+            .map(|j| match &device_grid {
+                Some(g) => iri_from_device_grid(scn, &batch[j], &instances[j], g, stride),
+                None => crate::sim::road_columns::road_iri(scn, &batch[j]),
+            })
+            .collect();
         let iso_recs: Vec<&[u32]> = iso_out.chunks_exact(ISO_STATE_PER_INSTANCE).collect();
         (0..batch.len())
             .into_par_iter()
-            .map(|j| outcome(scn, &batch[j], &out[j], iso_recs[j], first_index + j as u64))
+            .map(|j| {
+                outcome(
+                    scn,
+                    &batch[j],
+                    &out[j],
+                    iso_recs[j],
+                    iris[j],
+                    first_index + j as u64,
+                )
+            })
             .collect()
     }
+}
+
+/// The IRI (m/km, left and right track) of instance `p` from the device's road grid `grid`
+/// (rows of `stride` f32, row 2·road + track, C = 1, unramped): the twin of
+/// `sim::road_columns::road_iri_uncached` on the heights the instance drove, scaled by √C.
+fn iri_from_device_grid(
+    scn: &Scenario,
+    p: &InstanceParams,
+    inst: &GpuInstance,
+    grid: &[f32],
+    stride: u64,
+) -> [f64; 2] {
+    let dx = scn.road.dx;
+    let own_len = crate::road::grid::grid_len(scn.road_length(p.speed), dx);
+    let driven = p.speed * scn.steps as f64 * scn.dt;
+    let n = ((driven / dx).floor() as usize + 1).min(own_len);
+    let row = |t: u64| {
+        let start = ((2 * inst.road_row as u64 + t) * stride) as usize;
+        grid[start..start + n.min(stride as usize)]
+            .iter()
+            .map(|&h| h as f64)
+            .collect::<Vec<f64>>()
+    };
+    let scale = p.c.max(0.0).sqrt();
+    [0, 1].map(|t| crate::road::iri::iri_m_per_km(&row(t), dx) * scale)
 }
 
 /// Checks one instance's counters and finishes its metrics with the code the CPU path
@@ -577,6 +624,7 @@ fn outcome(
     p: &InstanceParams,
     st: &GpuState,
     iso: &[u32],
+    iri: [f64; 2],
     index: u64,
 ) -> Result<InstanceOutcome> {
     let (steps, samples) = (st.steps_done as u64, st.samples_done as u64);
@@ -647,7 +695,7 @@ fn outcome(
         }
     }
     corners.count = samples.saturating_sub(design.start_index());
-    let values = finish_metrics(scn, p, &channels, &corners);
+    let values = finish_metrics_with_iri(scn, &channels, &corners, iri);
     if values.iter().any(|v| !v.is_finite()) {
         return Err(Error::Gpu(format!(
             "instance {index}: non-finite accumulator read back"
@@ -688,7 +736,36 @@ impl Backend for GpuBackend {
         }
         let t0 = Instant::now();
         let mut timing = GpuTiming::default();
-        let out = self.with_kernels(scn, |k| {
+        // A synthetic road's IRI comes from the device's own road grid (`run_sub_batch`); a
+        // measured road's is worked out on the host while the device integrates, once per
+        // road, so that the outcomes find it cached.
+        let (out, ()) = rayon::join(
+            || self.device_work(scn, batch, progress, &mut timing),
+            || {
+                if scn.measured.is_some() {
+                    crate::sim::road_columns::prefill_iri(scn, batch)
+                }
+            },
+        );
+        let out = out?;
+        timing.wall_s = t0.elapsed().as_secs_f64();
+        if let Ok(mut t) = self.timing.lock() {
+            *t = timing;
+        }
+        Ok(out)
+    }
+}
+
+impl GpuBackend {
+    /// Every sub-batch of `batch` through the device, in order.
+    fn device_work(
+        &self,
+        scn: &Scenario,
+        batch: &[InstanceParams],
+        progress: &(dyn Fn(u64) + Sync),
+        timing: &mut GpuTiming,
+    ) -> Result<Vec<InstanceOutcome>> {
+        self.with_kernels(scn, |k| {
             let mut out = Vec::with_capacity(batch.len());
             let mut start = 0usize;
             while start < batch.len() {
@@ -713,16 +790,11 @@ impl Backend for GpuBackend {
                     start as u64,
                     done,
                     progress,
-                    &mut timing,
+                    timing,
                 )?);
                 start = end;
             }
             Ok(out)
-        })?;
-        timing.wall_s = t0.elapsed().as_secs_f64();
-        if let Ok(mut t) = self.timing.lock() {
-            *t = timing;
-        }
-        Ok(out)
+        })
     }
 }

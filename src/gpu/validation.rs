@@ -84,9 +84,13 @@ pub fn run_both(
         scn.check_step(&p.control)?;
     }
     backend.run_batch(scn, &batch[..1.min(batch.len())], &|_| {})?;
+    // Each path pays for its own roads' IRI (a host cache would give the second path the
+    // first one's work for free).
+    crate::sim::road_columns::clear_iri_cache();
     let t = Instant::now();
     let gpu = backend.run_batch(scn, batch, &|_| {})?;
     let gpu_s = t.elapsed().as_secs_f64();
+    crate::sim::road_columns::clear_iri_cache();
     let t = Instant::now();
     let cpu = CpuBackend::default().run_batch(scn, batch, &|_| {})?;
     let cpu_s = t.elapsed().as_secs_f64();

@@ -133,6 +133,9 @@ impl Backend for CpuBackend {
                 let members: Vec<usize> = seeds.iter().flat_map(|s| users[s].clone()).collect();
                 let group: Vec<InstanceParams> = members.iter().map(|&i| batch[i]).collect();
                 let roads = unit_roads(scn, &group);
+                // The roads' IRI from these same grids, once per (road, speed): the metric
+                // columns then find it cached and no road is synthesised twice.
+                crate::sim::road_columns::cache_iri_from_unit_roads(scn, &group, &roads);
                 let results: Vec<(usize, InstanceOutcome)> = members
                     .par_iter()
                     .map(|&i| {

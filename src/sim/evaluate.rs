@@ -90,6 +90,17 @@ pub fn finish_metrics(
     channels: &[ChannelMetrics],
     corners: &CornerAccumulators,
 ) -> Vec<f64> {
+    finish_metrics_with_iri(scn, channels, corners, road_iri(scn, p))
+}
+
+/// [`finish_metrics`] with the road's IRI (m/km, left and right track) already known: the
+/// GPU path computes it from the road grid it synthesised.
+pub fn finish_metrics_with_iri(
+    scn: &Scenario,
+    channels: &[ChannelMetrics],
+    corners: &CornerAccumulators,
+    iri: [f64; 2],
+) -> Vec<f64> {
     let limits = &scn.config.assessment.limits;
     let mut out = Vec::with_capacity(metric_names().len());
     for m in channels {
@@ -147,7 +158,7 @@ pub fn finish_metrics(
             out.push(corners.peak[q][c]);
         }
     }
-    out.extend(road_iri(scn, p));
+    out.extend(iri);
     debug_assert_eq!(out.len(), metric_names().len());
     out
 }

@@ -49,6 +49,68 @@ static CACHE: Mutex<Option<HashMap<u64, [f64; 2]>>> = Mutex::new(None);
 /// Entries kept before the cache starts afresh (about 3 MB).
 const CACHE_LIMIT: usize = 100_000;
 
+/// Computes the IRI of every distinct road of `batch` into the cache, in parallel, one
+/// representative instance per road: what a backend can do while its device works.
+pub fn prefill_iri(scn: &Scenario, batch: &[InstanceParams]) {
+    use rayon::prelude::*;
+    let mut seen = std::collections::HashSet::new();
+    let reps: Vec<&InstanceParams> = batch
+        .iter()
+        .filter(|p| seen.insert((p.road_seed, p.speed.to_bits())))
+        .collect();
+    reps.par_iter().for_each(|p| {
+        road_iri(scn, p);
+    });
+}
+
+/// Caches the IRI of every distinct (road, speed) of `batch` from `roads`, the batch's unit
+/// road grids by seed (C = 1, unramped: what `road_iri_uncached` would synthesise again).
+/// Synthetic roads only; a measured road keeps its own path.
+pub fn cache_iri_from_unit_roads(
+    scn: &Scenario,
+    batch: &[InstanceParams],
+    roads: &HashMap<u32, RoadGrid>,
+) {
+    use rayon::prelude::*;
+    if scn.measured.is_some() {
+        return;
+    }
+    let mut seen = std::collections::HashSet::new();
+    let reps: Vec<InstanceParams> = batch
+        .iter()
+        .filter(|p| p.c > 0.0 && seen.insert((p.road_seed, p.speed.to_bits())))
+        .map(|p| InstanceParams { c: 1.0, ..*p })
+        .collect();
+    let values: Vec<(u64, [f64; 2])> = reps
+        .par_iter()
+        .filter_map(|unit| {
+            let grid = roads.get(&unit.road_seed)?;
+            let own = crate::road::grid::grid_len(scn.road_length(unit.speed), grid.dx);
+            let driven = unit.speed * scn.steps as f64 * scn.dt;
+            let n = ((driven / grid.dx).floor() as usize + 1)
+                .min(own)
+                .min(grid.tracks[0].len());
+            let v = [0, 1].map(|t| iri_m_per_km(&grid.tracks[t][..n], grid.dx));
+            Some((road_key(scn, unit), v))
+        })
+        .collect();
+    if let Ok(mut c) = CACHE.lock() {
+        let m = c.get_or_insert_with(HashMap::new);
+        if m.len() + values.len() >= CACHE_LIMIT {
+            m.clear();
+        }
+        m.extend(values);
+    }
+}
+
+/// Empties the IRI cache, so that the next instances compute their roads' IRI afresh (the
+/// bench times each path with its own road work; results never depend on the cache).
+pub fn clear_iri_cache() {
+    if let Ok(mut c) = CACHE.lock() {
+        *c = None;
+    }
+}
+
 /// What determines the road an instance drives, apart from C: the road family (its model,
 /// or the measured file), the seed, the grid, speed and steps (the driven length).
 fn road_key(scn: &Scenario, p: &InstanceParams) -> u64 {
