@@ -604,8 +604,7 @@ fn iri_from_device_grid(
 ) -> [f64; 2] {
     let dx = scn.road.dx;
     let own_len = crate::road::grid::grid_len(scn.road_length(p.speed), dx);
-    let driven = p.speed * scn.steps as f64 * scn.dt;
-    let n = ((driven / dx).floor() as usize + 1).min(own_len);
+    let n = crate::sim::road_columns::driven_samples(scn, p.speed, dx, own_len);
     let row = |t: u64| {
         let start = ((2 * inst.road_row as u64 + t) * stride) as usize;
         grid[start..start + n.min(stride as usize)]

@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::paper_statements::paper_hours;
+use super::paper_statements::{paper_hours, range_text};
 use super::plots;
 use crate::config::ControllerKind;
 use crate::error::Result;
@@ -39,16 +39,6 @@ pub fn fdp_boundary_at(band: usize, hours: f64, limits: &AssessmentLimits) -> f6
     let row = (0..last).find(|&r| hours <= d[r + 1]).unwrap_or(last - 1);
     let t = (hours / d[row]).ln() / (d[row + 1] / d[row]).ln();
     (at(row).ln() + t * (at(row + 1) / at(row)).ln()).exp()
-}
-
-fn range_text((a, b): (f64, f64)) -> String {
-    if b.is_infinite() {
-        format!("> {a} h")
-    } else if a == 0.0 {
-        format!("≤ {b} h")
-    } else {
-        format!("{a}–{b} h")
-    }
 }
 
 /// From this on an allowance is shown as "≥ 24 h": the boundary is tabulated only to 24 h.

@@ -11,7 +11,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::paper_statements::paper_hours;
+use super::paper_statements::{paper_hours, range_text};
 use crate::config::ControllerKind;
 use crate::sweep::identity::read_identity;
 use crate::sweep::output::Derived;
@@ -35,16 +35,6 @@ fn cell(q: Option<&[f64; 3]>) -> String {
     match q {
         Some(q) => format!("{} [{}, {}]", hours(q[1]), hours(q[0]), hours(q[2])),
         None => "–".into(),
-    }
-}
-
-fn range_text((a, b): (f64, f64)) -> String {
-    if b.is_infinite() {
-        format!("> {a} h")
-    } else if a == 0.0 {
-        format!("≤ {b} h")
-    } else {
-        format!("{a}–{b} h")
     }
 }
 

@@ -12,3 +12,14 @@ pub fn paper_hours(segment: &str) -> ((f64, f64), (f64, f64)) {
         _ => ((6.0, 12.0), OVER_12),
     }
 }
+
+/// An hours range (a, b) of the paper as a reader sees it: "> a h", "≤ b h" or "a–b h".
+pub fn range_text((a, b): (f64, f64)) -> String {
+    if b.is_infinite() {
+        format!("> {a} h")
+    } else if a == 0.0 {
+        format!("≤ {b} h")
+    } else {
+        format!("{a}–{b} h")
+    }
+}

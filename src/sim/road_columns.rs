@@ -39,9 +39,15 @@ pub fn unramped_road(scn: &Scenario, p: &InstanceParams) -> RoadGrid {
 /// from the road without the cache.
 pub fn road_iri_uncached(scn: &Scenario, p: &InstanceParams) -> [f64; 2] {
     let grid = unramped_road(scn, p);
-    let driven = p.speed * scn.steps as f64 * scn.dt;
-    let n = ((driven / grid.dx).floor() as usize + 1).min(grid.tracks[0].len());
+    let n = driven_samples(scn, p.speed, grid.dx, grid.tracks[0].len());
     [0, 1].map(|t| iri_m_per_km(&grid.tracks[t][..n], grid.dx))
+}
+
+/// Grid samples an instance at `speed` drives over (the IRI's profile length), at most `len`:
+/// every path computes the IRI over exactly these.
+pub fn driven_samples(scn: &Scenario, speed: f64, dx: f64, len: usize) -> usize {
+    let driven = speed * scn.steps as f64 * scn.dt;
+    ((driven / dx).floor() as usize + 1).min(len)
 }
 
 /// Cached IRIs at C = 1 (synthetic) or as measured, by road key.
@@ -86,10 +92,7 @@ pub fn cache_iri_from_unit_roads(
         .filter_map(|unit| {
             let grid = roads.get(&unit.road_seed)?;
             let own = crate::road::grid::grid_len(scn.road_length(unit.speed), grid.dx);
-            let driven = unit.speed * scn.steps as f64 * scn.dt;
-            let n = ((driven / grid.dx).floor() as usize + 1)
-                .min(own)
-                .min(grid.tracks[0].len());
+            let n = driven_samples(scn, unit.speed, grid.dx, own.min(grid.tracks[0].len()));
             let v = [0, 1].map(|t| iri_m_per_km(&grid.tracks[t][..n], grid.dx));
             Some((road_key(scn, unit), v))
         })
