@@ -176,7 +176,6 @@ pub fn junit_xml(run: &ValidationRun) -> Result<String> {
     let skipped = fams.iter().filter(|f| f.worst.is_none()).count();
     let time = format!("{:.3}", run.gpu_s + run.cpu_s);
     let suite_name = format!("ridesweep validate {}", run.config);
-    let class = "ridesweep.validate";
     let mut w = Writer::new_with_indent(Cursor::new(Vec::new()), b' ', 2);
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
         .map_err(xml_err)?;
@@ -197,85 +196,11 @@ pub fn junit_xml(run: &ValidationRun) -> Result<String> {
                 .with_attribute(("skipped", skipped_s.as_str()))
                 .with_attribute(("time", time.as_str()))
                 .write_inner_content(|w| {
-                    let props = [
-                        ("config", run.config.clone()),
-                        ("adapter", run.adapter.clone()),
-                        ("instances", run.batch.len().to_string()),
-                        ("steps_per_instance", run.steps.to_string()),
-                        ("duration_s", run.duration_s.to_string()),
-                        ("tolerance", format!("{:e}", run.tolerance)),
-                        ("gpu_s", format!("{:.3}", run.gpu_s)),
-                        ("cpu_s", format!("{:.3}", run.cpu_s)),
-                    ];
-                    w.create_element("properties").write_inner_content(|w| {
-                        for (k, v) in &props {
-                            w.create_element("property")
-                                .with_attribute(("name", *k))
-                                .with_attribute(("value", v.as_str()))
-                                .write_empty()?;
-                        }
-                        Ok(())
-                    })?;
+                    write_properties(w, run)?;
                     for f in &fams {
-                        let text = run.case_text(f);
-                        w.create_element("testcase")
-                            .with_attribute(("classname", class))
-                            .with_attribute(("name", f.family.as_str()))
-                            .with_attribute(("time", "0"))
-                            .write_inner_content(|w| {
-                                if f.worst.is_none() {
-                                    w.create_element("skipped")
-                                        .with_attribute(("message", text.as_str()))
-                                        .write_empty()?;
-                                } else if !f.passed(run.tolerance) {
-                                    let msg = format!(
-                                        "{}: {:.3e} > tolerance {:e}",
-                                        f.metric,
-                                        f.worst.unwrap_or(f64::NAN),
-                                        run.tolerance
-                                    );
-                                    w.create_element("failure")
-                                        .with_attribute(("message", msg.as_str()))
-                                        .with_attribute(("type", "ToleranceExceeded"))
-                                        .write_text_content(BytesText::new(&text))?;
-                                }
-                                w.create_element("system-out")
-                                    .write_text_content(BytesText::new(&text))?;
-                                Ok(())
-                            })?;
+                        write_family_case(w, run, f)?;
                     }
-                    let m = &run.cmp.mismatched;
-                    let text = if m.is_empty() {
-                        format!(
-                            "no instance diverged on one path only ({} diverged on both)",
-                            run.cmp.both_diverged
-                        )
-                    } else {
-                        let list: Vec<String> =
-                            m.iter().take(10).map(|&i| run.describe(i)).collect();
-                        format!(
-                            "{} instances diverged on one path only: {}{}",
-                            m.len(),
-                            list.join("; "),
-                            if m.len() > 10 { "; …" } else { "" }
-                        )
-                    };
-                    w.create_element("testcase")
-                        .with_attribute(("classname", class))
-                        .with_attribute(("name", "divergence agreement"))
-                        .with_attribute(("time", "0"))
-                        .write_inner_content(|w| {
-                            if !m.is_empty() {
-                                w.create_element("failure")
-                                    .with_attribute(("message", text.as_str()))
-                                    .with_attribute(("type", "DivergenceMismatch"))
-                                    .write_text_content(BytesText::new(&text))?;
-                            }
-                            w.create_element("system-out")
-                                .write_text_content(BytesText::new(&text))?;
-                            Ok(())
-                        })?;
-                    Ok(())
+                    write_divergence_case(w, run)
                 })?;
             Ok(())
         })
@@ -283,6 +208,104 @@ pub fn junit_xml(run: &ValidationRun) -> Result<String> {
     let mut bytes = w.into_inner().into_inner();
     bytes.push(b'\n');
     String::from_utf8(bytes).map_err(|e| Error::Other(format!("JUnit XML: {e}")))
+}
+
+/// The JUnit writer of [`junit_xml`].
+type XmlWriter = Writer<Cursor<Vec<u8>>>;
+
+/// The `classname` of every test case.
+const JUNIT_CLASS: &str = "ridesweep.validate";
+
+/// The suite's `<properties>`: what was run, where, and how long each path took.
+fn write_properties(w: &mut XmlWriter, run: &ValidationRun) -> std::io::Result<()> {
+    let props = [
+        ("config", run.config.clone()),
+        ("adapter", run.adapter.clone()),
+        ("instances", run.batch.len().to_string()),
+        ("steps_per_instance", run.steps.to_string()),
+        ("duration_s", run.duration_s.to_string()),
+        ("tolerance", format!("{:e}", run.tolerance)),
+        ("gpu_s", format!("{:.3}", run.gpu_s)),
+        ("cpu_s", format!("{:.3}", run.cpu_s)),
+    ];
+    w.create_element("properties").write_inner_content(|w| {
+        for (k, v) in &props {
+            w.create_element("property")
+                .with_attribute(("name", *k))
+                .with_attribute(("value", v.as_str()))
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// The `<testcase>` of metric family `f`: skipped where no instance computed it, a
+/// `<failure>` where its worst difference exceeds the tolerance.
+fn write_family_case(w: &mut XmlWriter, run: &ValidationRun, f: &FamilyResult) -> std::io::Result<()> {
+    let text = run.case_text(f);
+    w.create_element("testcase")
+        .with_attribute(("classname", JUNIT_CLASS))
+        .with_attribute(("name", f.family.as_str()))
+        .with_attribute(("time", "0"))
+        .write_inner_content(|w| {
+            if f.worst.is_none() {
+                w.create_element("skipped")
+                    .with_attribute(("message", text.as_str()))
+                    .write_empty()?;
+            } else if !f.passed(run.tolerance) {
+                let msg = format!(
+                    "{}: {:.3e} > tolerance {:e}",
+                    f.metric,
+                    f.worst.unwrap_or(f64::NAN),
+                    run.tolerance
+                );
+                w.create_element("failure")
+                    .with_attribute(("message", msg.as_str()))
+                    .with_attribute(("type", "ToleranceExceeded"))
+                    .write_text_content(BytesText::new(&text))?;
+            }
+            w.create_element("system-out")
+                .write_text_content(BytesText::new(&text))?;
+            Ok(())
+        })?;
+    Ok(())
+}
+
+/// The divergence-agreement `<testcase>`: a `<failure>` listing (up to ten) instances that
+/// diverged on one path only.
+fn write_divergence_case(w: &mut XmlWriter, run: &ValidationRun) -> std::io::Result<()> {
+    let m = &run.cmp.mismatched;
+    let text = if m.is_empty() {
+        format!(
+            "no instance diverged on one path only ({} diverged on both)",
+            run.cmp.both_diverged
+        )
+    } else {
+        let list: Vec<String> = m.iter().take(10).map(|&i| run.describe(i)).collect();
+        format!(
+            "{} instances diverged on one path only: {}{}",
+            m.len(),
+            list.join("; "),
+            if m.len() > 10 { "; …" } else { "" }
+        )
+    };
+    w.create_element("testcase")
+        .with_attribute(("classname", JUNIT_CLASS))
+        .with_attribute(("name", "divergence agreement"))
+        .with_attribute(("time", "0"))
+        .write_inner_content(|w| {
+            if !m.is_empty() {
+                w.create_element("failure")
+                    .with_attribute(("message", text.as_str()))
+                    .with_attribute(("type", "DivergenceMismatch"))
+                    .write_text_content(BytesText::new(&text))?;
+            }
+            w.create_element("system-out")
+                .write_text_content(BytesText::new(&text))?;
+            Ok(())
+        })?;
+    Ok(())
 }
 
 /// A short Markdown summary (e.g. for `$GITHUB_STEP_SUMMARY`): the verdict, the run, and

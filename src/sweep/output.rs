@@ -64,11 +64,12 @@ fn opt(x: Option<f64>) -> String {
     x.map(num).unwrap_or_default()
 }
 
+/// summary.csv: a row per metric summary (a category metric: a row per category), then a
+/// row per exceedance.
 fn summary_csv(d: &Derived) -> String {
     let mut s = String::from(
         "scenario,kind,name,unit,n,excluded,mean,std,p05,p50,p95,threshold,count,probability,lower,upper,method\n",
     );
-    let names = crate::sim::metric_names();
     for m in &d.summaries {
         let kind = if m.paired {
             "paired_difference"
@@ -78,38 +79,7 @@ fn summary_csv(d: &Derived) -> String {
         let unit = units::metric_unit(&m.name);
         let labels = units::categories(m.name.split(": ").next().unwrap_or(&m.name));
         if let (Some(labels), false) = (labels, m.paired) {
-            // A category has counts, not a mean and interpolated quantiles: one row per
-            // category with its count and share of the instances with a value.
-            let k = names
-                .iter()
-                .position(|n| *n == m.name)
-                .expect("metric column");
-            let values: Vec<f64> = super::summary::of_scenario(d.records, &m.scenario)
-                .iter()
-                .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
-                .filter(|v| v.is_finite())
-                .collect();
-            let n = values.len();
-            writeln!(
-                s,
-                "{},category,{},{unit},{n},{},,,,,,,,,,,",
-                m.scenario, m.name, m.excluded
-            )
-            .expect("string");
-            for (c, label) in labels.iter().enumerate() {
-                let count = values.iter().filter(|v| v.round() as usize == c).count();
-                let share = if n > 0 {
-                    num(count as f64 / n as f64)
-                } else {
-                    String::new()
-                };
-                writeln!(
-                    s,
-                    "{},category_count,{}={label},count,{n},,,,,,,,{count},{share},,,",
-                    m.scenario, m.name
-                )
-                .expect("string");
-            }
+            category_rows(&mut s, d, m, labels);
             continue;
         }
         let (n, cols) = match &m.summary {
@@ -133,7 +103,51 @@ fn summary_csv(d: &Derived) -> String {
         )
         .expect("string");
     }
-    for e in &d.exceedances {
+    exceedance_rows(&mut s, &d.exceedances);
+    s
+}
+
+/// A category metric's rows of summary.csv. A category has counts, not a mean and
+/// interpolated quantiles: one row per category with its count and share of the instances
+/// with a value.
+fn category_rows(s: &mut String, d: &Derived, m: &MetricSummary, labels: &[&str]) {
+    let names = crate::sim::metric_names();
+    let unit = units::metric_unit(&m.name);
+    let k = names
+        .iter()
+        .position(|n| *n == m.name)
+        .expect("metric column");
+    let values: Vec<f64> = super::summary::of_scenario(d.records, &m.scenario)
+        .iter()
+        .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
+        .filter(|v| v.is_finite())
+        .collect();
+    let n = values.len();
+    writeln!(
+        s,
+        "{},category,{},{unit},{n},{},,,,,,,,,,,",
+        m.scenario, m.name, m.excluded
+    )
+    .expect("string");
+    for (c, label) in labels.iter().enumerate() {
+        let count = values.iter().filter(|v| v.round() as usize == c).count();
+        let share = if n > 0 {
+            num(count as f64 / n as f64)
+        } else {
+            String::new()
+        };
+        writeln!(
+            s,
+            "{},category_count,{}={label},count,{n},,,,,,,,{count},{share},,,",
+            m.scenario, m.name
+        )
+        .expect("string");
+    }
+}
+
+/// The exceedance rows of summary.csv.
+fn exceedance_rows(s: &mut String, exceedances: &[Exceedance]) {
+    for e in exceedances {
         match &e.proportion {
             Some(p) => writeln!(
                 s,
@@ -158,7 +172,6 @@ fn summary_csv(d: &Derived) -> String {
         }
         .expect("string");
     }
-    s
 }
 
 fn sensitivity_csv(d: &Derived) -> String {

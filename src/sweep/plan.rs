@@ -196,12 +196,18 @@ fn apply(road_w: f64, v: &mut PointValues, name: &str, spec: &ParamSpec, u: f64)
     Ok(())
 }
 
-impl Plan {
-    /// The plan of config `cfg` with sweep section `sw` (validated). O(d) time and memory
-    /// whatever the number of instances (plus the eager check of [`EAGER_CHECK_POINTS`]).
-    pub fn new(cfg: &Config, sw: &SweepConfig) -> Result<Plan> {
-        let dims = swept_names(sw);
-        let d = dims.len();
+/// The sampling design of a sweep section over its swept dimensions, with what the
+/// analysis needs of it (a Saltelli layout, grid levels).
+struct SampledDesign {
+    design: Design,
+    n_points: usize,
+    saltelli: Option<SaltelliLayout>,
+    grid: Option<Vec<usize>>,
+}
+
+impl SampledDesign {
+    /// The design `sw.sampling` over `d` swept dimensions.
+    fn new(sw: &SweepConfig, d: usize) -> Result<Self> {
         let seed = sw.seed;
         let st = |e: stats::StatsError| Error::param("sweep.sampling", e.to_string());
         let count = |default: u64| -> Result<usize> {
@@ -212,9 +218,13 @@ impl Plan {
                 )
             })
         };
-        let mut saltelli = None;
-        let mut grid = None;
-        let (design, n_points) = match sw.sampling {
+        let plain = |design, n_points| SampledDesign {
+            design,
+            n_points,
+            saltelli: None,
+            grid: None,
+        };
+        Ok(match sw.sampling {
             Sampling::Random | Sampling::LatinHypercube | Sampling::Sobol => {
                 let n = count(1)?;
                 let design = if d == 0 {
@@ -239,13 +249,15 @@ impl Plan {
                         }
                     }
                 };
-                (design, n)
+                plain(design, n)
             }
             Sampling::Saltelli => {
                 let s = SaltelliSampler::new(count(2)?, d, seed).map_err(st)?;
-                saltelli = Some(s.layout());
-                let runs = s.layout().runs();
-                (Design::Saltelli(s), runs)
+                let layout = s.layout();
+                SampledDesign {
+                    saltelli: Some(layout),
+                    ..plain(Design::Saltelli(s), layout.runs())
+                }
             }
             Sampling::Grid => {
                 let levels = grid_levels(sw)?;
@@ -257,10 +269,53 @@ impl Plan {
                 let reps = sw
                     .instances
                     .map_or(Ok(1), |_| count(0).map(|n| n / cells))?;
-                grid = Some(levels.clone());
-                (Design::Grid { levels, reps }, cells * reps)
+                SampledDesign {
+                    grid: Some(levels.clone()),
+                    ..plain(Design::Grid { levels, reps }, cells * reps)
+                }
             }
-        };
+        })
+    }
+}
+
+/// The controller scenarios of `sw` (one `base` scenario, the config's controller, when it
+/// names none); a scenario's unset settings are the config's.
+fn scenario_plans(cfg: &Config, sw: &SweepConfig) -> Vec<ScenarioPlan> {
+    let ctl = &cfg.controller;
+    if sw.scenario.is_empty() {
+        vec![ScenarioPlan {
+            name: "base".into(),
+            kind: ctl.kind,
+            gamma: ctl.gamma,
+            alpha: ctl.alpha,
+            tau: ctl.tau,
+            force_limit: ctl.force_limit.unwrap_or(f64::INFINITY),
+            x_ref: ctl.x_ref,
+            v_ref: ctl.v_ref,
+        }]
+    } else {
+        sw.scenario
+            .iter()
+            .map(|s| ScenarioPlan {
+                name: s.name.clone(),
+                kind: s.controller.unwrap_or(ctl.kind),
+                gamma: s.gamma.unwrap_or(ctl.gamma),
+                alpha: s.alpha.unwrap_or(ctl.alpha),
+                tau: s.tau.unwrap_or(ctl.tau),
+                force_limit: s.force_limit.or(ctl.force_limit).unwrap_or(f64::INFINITY),
+                x_ref: ctl.x_ref,
+                v_ref: ctl.v_ref,
+            })
+            .collect()
+    }
+}
+
+impl Plan {
+    /// The plan of config `cfg` with sweep section `sw` (validated). O(d) time and memory
+    /// whatever the number of instances (plus the eager check of [`EAGER_CHECK_POINTS`]).
+    pub fn new(cfg: &Config, sw: &SweepConfig) -> Result<Plan> {
+        let dims = swept_names(sw);
+        let sampled = SampledDesign::new(sw, dims.len())?;
         let mut base = base_values(cfg)?;
         let road_w = cfg.road.w;
         // Fixed values first (the same for every point), then the swept ones per point in
@@ -274,41 +329,15 @@ impl Plan {
             .iter()
             .map(|name| (name.clone(), sw.params.0[name].clone()))
             .collect::<Vec<_>>();
-        let ctl = &cfg.controller;
-        let scenarios = if sw.scenario.is_empty() {
-            vec![ScenarioPlan {
-                name: "base".into(),
-                kind: ctl.kind,
-                gamma: ctl.gamma,
-                alpha: ctl.alpha,
-                tau: ctl.tau,
-                force_limit: ctl.force_limit.unwrap_or(f64::INFINITY),
-                x_ref: ctl.x_ref,
-                v_ref: ctl.v_ref,
-            }]
-        } else {
-            sw.scenario
-                .iter()
-                .map(|s| ScenarioPlan {
-                    name: s.name.clone(),
-                    kind: s.controller.unwrap_or(ctl.kind),
-                    gamma: s.gamma.unwrap_or(ctl.gamma),
-                    alpha: s.alpha.unwrap_or(ctl.alpha),
-                    tau: s.tau.unwrap_or(ctl.tau),
-                    force_limit: s.force_limit.or(ctl.force_limit).unwrap_or(f64::INFINITY),
-                    x_ref: ctl.x_ref,
-                    v_ref: ctl.v_ref,
-                })
-                .collect()
-        };
+        let n_points = sampled.n_points;
         let plan = Plan {
             dims,
-            scenarios,
-            saltelli,
-            grid,
-            design,
+            scenarios: scenario_plans(cfg, sw),
+            saltelli: sampled.saltelli,
+            grid: sampled.grid,
+            design: sampled.design,
             n_points,
-            seed,
+            seed: sw.seed,
             base,
             swept,
             road_w,

@@ -7,7 +7,7 @@ use super::plan::Plan;
 use super::summary::of_scenario;
 use super::table::Record;
 use crate::sim::metric_names;
-use crate::stats::{self, SobolOptions};
+use crate::stats::{self, SobolIndices, SobolOptions};
 
 /// The sensitivity of one output of one scenario to one parameter.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -89,43 +89,7 @@ pub fn sensitivity(
             let src = stats::src(&inputs, &y)
                 .map_err(|e| res.notes.push(format!("{tag}: SRC not defined: {e}")))
                 .ok();
-            let sobol = plan.saltelli.as_ref().and_then(|design| {
-                if !complete {
-                    res.notes.push(format!(
-                        "{tag}: Sobol' indices need the whole Saltelli design; merge the shards"
-                    ));
-                    return None;
-                }
-                // Output of point p in design order; every row must be finite.
-                let mut yp = vec![f64::NAN; plan.n_points()];
-                for r in &rs {
-                    if let Some(m) = &r.metrics {
-                        yp[r.point] = m[k];
-                    }
-                }
-                let bad = yp.iter().filter(|v| !v.is_finite()).count();
-                if bad > 0 {
-                    res.notes.push(format!(
-                        "{tag}: Sobol' indices not computed: {bad} design rows diverged or are \
-                         non-finite, and the estimators need every row (dropping rows would \
-                         break the A/B/AB pairing)"
-                    ));
-                    return None;
-                }
-                let opts = SobolOptions {
-                    resamples: sw.sensitivity.resamples,
-                    level: stats::DEFAULT_LEVEL,
-                    seed: sw.seed,
-                };
-                design
-                    .split_outputs(&yp)
-                    .and_then(|o| stats::sobol_indices(&o, &opts))
-                    .map_err(|e| {
-                        res.notes
-                            .push(format!("{tag}: Sobol' indices not defined: {e}"))
-                    })
-                    .ok()
-            });
+            let sobol = sobol_of(plan, sw, (&rs, k), complete, &tag, &mut res.notes);
             for (j, d) in plan.dims.iter().enumerate() {
                 res.rows.push(SensRow {
                     scenario: sc.name.clone(),
@@ -141,4 +105,50 @@ pub fn sensitivity(
         }
     }
     res
+}
+
+/// The Sobol' indices of metric `k` over scenario records `rs`, where the plan is a Saltelli
+/// design, the run `complete` and every design row finite; otherwise None, with the reason
+/// in `notes` (none where the design is not Saltelli's). `tag` names scenario and output.
+fn sobol_of(
+    plan: &Plan,
+    sw: &SweepConfig,
+    (rs, k): (&[&Record], usize),
+    complete: bool,
+    tag: &str,
+    notes: &mut Vec<String>,
+) -> Option<SobolIndices> {
+    let design = plan.saltelli.as_ref()?;
+    if !complete {
+        notes.push(format!(
+            "{tag}: Sobol' indices need the whole Saltelli design; merge the shards"
+        ));
+        return None;
+    }
+    // Output of point p in design order; every row must be finite.
+    let mut yp = vec![f64::NAN; plan.n_points()];
+    for r in rs {
+        if let Some(m) = &r.metrics {
+            yp[r.point] = m[k];
+        }
+    }
+    let bad = yp.iter().filter(|v| !v.is_finite()).count();
+    if bad > 0 {
+        notes.push(format!(
+            "{tag}: Sobol' indices not computed: {bad} design rows diverged or are \
+             non-finite, and the estimators need every row (dropping rows would \
+             break the A/B/AB pairing)"
+        ));
+        return None;
+    }
+    let opts = SobolOptions {
+        resamples: sw.sensitivity.resamples,
+        level: stats::DEFAULT_LEVEL,
+        seed: sw.seed,
+    };
+    design
+        .split_outputs(&yp)
+        .and_then(|o| stats::sobol_indices(&o, &opts))
+        .map_err(|e| notes.push(format!("{tag}: Sobol' indices not defined: {e}")))
+        .ok()
 }

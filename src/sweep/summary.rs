@@ -124,18 +124,37 @@ pub fn metric_summaries(plan: &Plan, sw: &SweepConfig, records: &[Record]) -> Ve
 /// (`None`: the value is NaN, so the instance is not a trial).
 type Event = (String, f64, Box<dyn Fn(&[f64]) -> Option<bool>>);
 
+/// The events `sw.exceedance` asks to count (`cfg` gives the actuator force limit when the
+/// sweep names none), in the order of the results files.
 fn events(cfg: &Config, sw: &SweepConfig) -> Vec<Event> {
     let names = metric_names();
     let col = |m: &str| names.iter().position(|n| n == m).expect("known metric");
-    let e = &sw.exceedance;
-    let test = |v: f64, pass: bool| if v.is_nan() { None } else { Some(pass) };
     let mut ev: Vec<Event> = Vec::new();
+    iso_events(&mut ev, sw, &col);
+    peak_events(&mut ev, cfg, sw, &col);
+    extra_events(&mut ev, sw, &col);
+    ev
+}
+
+/// A trial's outcome: `pass`, or None where the value `v` is NaN (not a trial).
+fn trial(v: f64, pass: bool) -> Option<bool> {
+    if v.is_nan() {
+        None
+    } else {
+        Some(pass)
+    }
+}
+
+/// The ISO 2631 and EU Directive events: comfort a_w, the health caution zone, the
+/// fatigue-decreased-proficiency hours per segment, A(8) against the EAV and ELV.
+fn iso_events(ev: &mut Vec<Event>, sw: &SweepConfig, col: &dyn Fn(&str) -> usize) {
+    let e = &sw.exceedance;
     if let Some(t) = e.comfort_a_w {
         let k = col("seat.a_w");
         ev.push((
             format!("seat.a_w > {t}"),
             t,
-            Box::new(move |m| test(m[k], m[k] > t)),
+            Box::new(move |m| trial(m[k], m[k] > t)),
         ));
     }
     if e.health_zone {
@@ -143,7 +162,7 @@ fn events(cfg: &Config, sw: &SweepConfig) -> Vec<Event> {
         ev.push((
             "seat.health_zone ≥ 1 (caution zone reached)".into(),
             1.0,
-            Box::new(move |m| test(m[k], m[k] >= 1.0)),
+            Box::new(move |m| trial(m[k], m[k] >= 1.0)),
         ));
     }
     for &t in &e.fdp_hours {
@@ -152,22 +171,31 @@ fn events(cfg: &Config, sw: &SweepConfig) -> Vec<Event> {
             ev.push((
                 format!("{seg}.fdp_hours < {t}"),
                 t,
-                Box::new(move |m| test(m[k], m[k] < t)),
+                Box::new(move |m| trial(m[k], m[k] < t)),
             ));
         }
     }
     // EU Directive 2002/44/EC: the daily exposure A(8) against its action and limit values.
-    {
-        use crate::iso2631::exposure::{EAV_A8, ELV_A8};
-        let k = col("seat.a8");
-        for (what, t) in [("EAV", EAV_A8), ("ELV", ELV_A8)] {
-            ev.push((
-                format!("seat.a8 > {t} (EU {what})"),
-                t,
-                Box::new(move |m| test(m[k], m[k] > t)),
-            ));
-        }
+    use crate::iso2631::exposure::{EAV_A8, ELV_A8};
+    let k = col("seat.a8");
+    for (what, t) in [("EAV", EAV_A8), ("ELV", ELV_A8)] {
+        ev.push((
+            format!("seat.a8 > {t} (EU {what})"),
+            t,
+            Box::new(move |m| trial(m[k], m[k] > t)),
+        ));
     }
+}
+
+/// The corner-peak events: the largest actuator force (the sweep's threshold, else the
+/// controller's force limit) and the largest suspension travel.
+fn peak_events(
+    ev: &mut Vec<Event>,
+    cfg: &Config,
+    sw: &SweepConfig,
+    col: &dyn Fn(&str) -> usize,
+) {
+    let e = &sw.exceedance;
     let corner_max =
         |q: &str| -> Vec<usize> { (1..=4).map(|c| col(&format!("{q}_{c}.peak"))).collect() };
     if let Some(f) = e.actuator_force.or(cfg.controller.force_limit) {
@@ -177,7 +205,7 @@ fn events(cfg: &Config, sw: &SweepConfig) -> Vec<Event> {
             f,
             Box::new(move |m| {
                 let v = ks.iter().map(|&k| m[k]).fold(f64::NEG_INFINITY, f64::max);
-                test(v, v >= f)
+                trial(v, v >= f)
             }),
         ));
     }
@@ -188,27 +216,30 @@ fn events(cfg: &Config, sw: &SweepConfig) -> Vec<Event> {
             t,
             Box::new(move |m| {
                 let v = ks.iter().map(|&k| m[k]).fold(f64::NEG_INFINITY, f64::max);
-                test(v, v > t)
+                trial(v, v > t)
             }),
         ));
     }
-    for x in &e.extra {
+}
+
+/// The sweep's own events on any metric (`[[sweep.exceedance.extra]]`).
+fn extra_events(ev: &mut Vec<Event>, sw: &SweepConfig, col: &dyn Fn(&str) -> usize) {
+    for x in &sw.exceedance.extra {
         let k = col(&x.metric);
         if let Some(a) = x.above {
             ev.push((
                 format!("{} > {a}", x.metric),
                 a,
-                Box::new(move |m| test(m[k], m[k] > a)),
+                Box::new(move |m| trial(m[k], m[k] > a)),
             ));
         } else if let Some(b) = x.below {
             ev.push((
                 format!("{} < {b}", x.metric),
                 b,
-                Box::new(move |m| test(m[k], m[k] < b)),
+                Box::new(move |m| trial(m[k], m[k] < b)),
             ));
         }
     }
-    ev
 }
 
 /// The interval of `count` in `trials`: the rule of three at 0 or all, otherwise the
