@@ -1,7 +1,7 @@
 //! The vehicle–occupant model as data: degrees of freedom, attachment points and the
 //! spring–damper links between them. This is the ONE definition of the model: the CPU
 //! right-hand side (`rhs.rs`) evaluates it, the linearisation (`linearise.rs`) differentiates
-//! it, and the GPU code generator (`gpu/codegen.rs`) writes the WGSL right-hand side from it,
+//! it, and the GPU code generator (`gpu/codegen/rhs.rs`) writes the WGSL right-hand side from it,
 //! so the paths cannot drift apart.
 
 use crate::config::ModelConfig;
