@@ -242,7 +242,11 @@ fn write_properties(w: &mut XmlWriter, run: &ValidationRun) -> std::io::Result<(
 
 /// The `<testcase>` of metric family `f`: skipped where no instance computed it, a
 /// `<failure>` where its worst difference exceeds the tolerance.
-fn write_family_case(w: &mut XmlWriter, run: &ValidationRun, f: &FamilyResult) -> std::io::Result<()> {
+fn write_family_case(
+    w: &mut XmlWriter,
+    run: &ValidationRun,
+    f: &FamilyResult,
+) -> std::io::Result<()> {
     let text = run.case_text(f);
     w.create_element("testcase")
         .with_attribute(("classname", JUNIT_CLASS))

@@ -189,12 +189,7 @@ fn iso_events(ev: &mut Vec<Event>, sw: &SweepConfig, col: &dyn Fn(&str) -> usize
 
 /// The corner-peak events: the largest actuator force (the sweep's threshold, else the
 /// controller's force limit) and the largest suspension travel.
-fn peak_events(
-    ev: &mut Vec<Event>,
-    cfg: &Config,
-    sw: &SweepConfig,
-    col: &dyn Fn(&str) -> usize,
-) {
+fn peak_events(ev: &mut Vec<Event>, cfg: &Config, sw: &SweepConfig, col: &dyn Fn(&str) -> usize) {
     let e = &sw.exceedance;
     let corner_max =
         |q: &str| -> Vec<usize> { (1..=4).map(|c| col(&format!("{q}_{c}.peak"))).collect() };

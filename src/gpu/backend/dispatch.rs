@@ -36,10 +36,20 @@ pub(super) fn synthesise_roads(
     let k = run.kernels;
     let (ry, rz) = road_rows(2 * rec.n_roads());
     let phases = (workgroups(rec.harmonics.len() as u64), ry, rz);
-    let t = run_pass(run, bufs, ("road_phases", &k.road_phases, &binds.road_phases), phases)?;
+    let t = run_pass(
+        run,
+        bufs,
+        ("road_phases", &k.road_phases, &binds.road_phases),
+        phases,
+    )?;
     add_gpu_time(&mut timing.road_gpu_s, t);
     let blocks = workgroups(rec.stride.div_ceil(ROAD_SYNTH_BLOCK));
-    let t = run_pass(run, bufs, ("road_synth", &k.road_synth, &binds.road_synth), (blocks, ry, rz))?;
+    let t = run_pass(
+        run,
+        bufs,
+        ("road_synth", &k.road_synth, &binds.road_synth),
+        (blocks, ry, rz),
+    )?;
     add_gpu_time(&mut timing.road_gpu_s, t);
     Ok(())
 }

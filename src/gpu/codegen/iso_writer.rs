@@ -9,8 +9,8 @@ use super::emit::lit;
 use crate::iso2631::bands::BAND_SECTIONS;
 use crate::iso2631::biquad::SVF_COEFFS;
 use crate::iso2631::evaluator::{
-    AA_SECTIONS, COEFF_RUN, SEC_BANDS, SEC_DECIMATORS, SEC_WEIGHTING, SEC_WF, ST_BANDS,
-    ST_MAX_MS, ST_MS, ST_PEAK, ST_SUM_W2, ST_SUM_W4, ST_SUM_WF2, ST_SUM_X2,
+    AA_SECTIONS, COEFF_RUN, SEC_BANDS, SEC_DECIMATORS, SEC_WEIGHTING, SEC_WF, ST_BANDS, ST_MAX_MS,
+    ST_MS, ST_PEAK, ST_SUM_W2, ST_SUM_W4, ST_SUM_WF2, ST_SUM_X2,
 };
 use crate::iso2631::octaves::{level_bands, DECIMATOR_SECTIONS, NUM_DECIMATORS, WF_LEVEL};
 use crate::iso2631::weighting::WEIGHTING_SECTIONS;
