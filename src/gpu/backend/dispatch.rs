@@ -11,11 +11,14 @@ use super::records::BatchRecords;
 use crate::error::Result;
 use crate::sim::metrics::CHANNELS;
 
+/// A pass: its label, pipeline and bind group.
+type Pass<'a> = (&'a str, &'a wgpu::ComputePipeline, &'a wgpu::BindGroup);
+
 /// One pass in its own submission; with timestamps its GPU time is read back right after.
 fn run_pass(
     run: &BatchRun,
     bufs: &BatchBuffers,
-    (label, pipeline, bg): (&str, &wgpu::ComputePipeline, &wgpu::BindGroup),
+    (label, pipeline, bg): Pass,
     wg: (u32, u32, u32),
 ) -> Result<Option<f64>> {
     run.ctx
@@ -90,10 +93,7 @@ pub(super) fn integrate_chunks(
 
 /// Untimed: both passes of a chunk in one submission, one wait per chunk (a pass boundary
 /// orders the ISO stage after the integrate stage).
-fn submit_chunk(
-    run: &BatchRun,
-    passes: [((&str, &wgpu::ComputePipeline, &wgpu::BindGroup), (u32, u32)); 2],
-) -> Result<()> {
+fn submit_chunk(run: &BatchRun, passes: [(Pass, (u32, u32)); 2]) -> Result<()> {
     let ctx = run.ctx;
     ctx.scoped("chunk", || {
         let mut enc = ctx

@@ -74,7 +74,7 @@ pub(super) fn generate_iso(design: &EvaluatorDesign) -> IsoPieces {
 /// The body of `iso_run`: the head loop, and where D_w divides D_b the block and tail loops.
 /// Returns it and the ticks of one per-sample step (anti-alias, weighting, level 0).
 fn front_loops(g: &mut IsoWriter) -> (String, (usize, usize, usize)) {
-    let blocks = g.db > 1 && g.db % g.dw == 0;
+    let blocks = g.db > 1 && g.db.is_multiple_of(g.dw);
     let mut body = String::new();
     let ticks = head_loop(g, &mut body, blocks);
     if blocks {
