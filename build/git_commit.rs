@@ -6,8 +6,8 @@
 //! Two rules keep the next build clean:
 //! - **Only existing paths are watched.** Cargo treats a `rerun-if-changed` path that does
 //!   not exist as changed on every build, and `.git/packed-refs` (or the loose branch ref)
-//!   is absent in many checkouts. The branch's ref folder is watched instead of the loose
-//!   file: a commit creates or rewrites the file inside it, a `git pack-refs` removes it.
+//!   is absent in many checkouts. Where the branch's loose ref is absent (its refs are
+//!   packed), the folder a commit would create it in is watched instead.
 //! - **Git is asked without writing.** `git status` refreshes the index it reads, which is
 //!   one of the watched paths; `--no-optional-locks` (and `GIT_OPTIONAL_LOCKS=0`) make it
 //!   read only.
@@ -69,12 +69,15 @@ pub fn git_commit(dir: &Path) -> GitCommit {
             candidates.push(abs(p));
         }
     }
-    // The branch: its loose ref's folder (always there while the branch exists) and the
-    // packed refs where they exist.
+    // The branch: its loose ref where it exists (a commit rewrites it; `git pack-refs`
+    // removes it, which Cargo sees as a change), else the folder a commit would create it
+    // in (not the folder always: other branches' commits would then rebuild this one).
     if let Some(r) = git(dir, &["symbolic-ref", "-q", "HEAD"]) {
         if let Some(p) = git(dir, &["rev-parse", "--git-path", &r]) {
-            if let Some(parent) = abs(p).parent() {
-                candidates.push(parent.to_path_buf());
+            let loose = abs(p);
+            match loose.parent() {
+                Some(parent) if !loose.exists() => candidates.push(parent.to_path_buf()),
+                _ => candidates.push(loose),
             }
         }
     }

@@ -43,14 +43,15 @@ fn a_repository_without_packed_refs_watches_only_existing_paths() {
     assert!(!d.join(".git/packed-refs").exists(), "a fresh repository has no packed refs");
     let found = git_commit::git_commit(d);
     assert_eq!(found.commit, git(d, &["rev-parse", "HEAD"]));
-    assert!(found.watched.len() >= 3, "HEAD, index and the branch folder: {:?}", found.watched);
+    assert!(found.watched.len() >= 3, "HEAD, index and the branch: {:?}", found.watched);
+    assert!(found.watched.iter().any(|p| p.ends_with("refs/heads/main")), "{:?}", found.watched);
     for p in &found.watched {
         assert!(p.exists(), "watched path {} does not exist: Cargo would rebuild for ever", p.display());
     }
 }
 
 #[test]
-fn packed_refs_are_watched_once_they_exist_and_the_branch_folder_stays() {
+fn packed_refs_are_watched_once_they_exist_with_the_folder_of_the_missing_loose_ref() {
     let dir = repo();
     let d = dir.path();
     git(d, &["pack-refs", "--all"]);
@@ -58,6 +59,7 @@ fn packed_refs_are_watched_once_they_exist_and_the_branch_folder_stays() {
     let found = git_commit::git_commit(d);
     assert!(found.watched.iter().any(|p| p.ends_with("packed-refs")), "{:?}", found.watched);
     assert!(found.watched.iter().any(|p| p.ends_with("refs/heads")), "{:?}", found.watched);
+    assert!(!found.watched.iter().any(|p| p.ends_with("refs/heads/main")), "{:?}", found.watched);
     for p in &found.watched {
         assert!(p.exists(), "{}", p.display());
     }
