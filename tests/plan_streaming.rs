@@ -4,6 +4,11 @@
 //! under 1 MB (the eager plan needed ~1.6 GB for 10⁷). A normal draw outside its
 //! parameter's domain in a plan too large to check up front is still an error naming the
 //! key and the point when that point is asked for.
+//!
+//! A test binary of its own, on purpose: its `#[global_allocator]` counts the live bytes
+//! of every thread of the process, so a test of another module running in a parallel
+//! thread of the same binary would pollute the count (its tests take `ONE_AT_A_TIME`
+//! among themselves). Do not move it into a test crate.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::PathBuf;

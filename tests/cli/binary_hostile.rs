@@ -2,7 +2,7 @@
 //! folders it did not write (item 1), concurrent writers (item 4), the build's commit
 //! (item 7) and nonsense arguments (item 15).
 
-mod common;
+use crate::common;
 
 use std::io::Read;
 use std::path::Path;

@@ -1,6 +1,6 @@
 //! Bad input exits non-zero with a message naming the key (and line), never a panic.
 
-mod common;
+use crate::common;
 
 use common::{edited_paper_toml, ridesweep};
 

@@ -2,7 +2,7 @@
 //! line (item 11), errors name the right key (item 12), a child's `class` replaces its
 //! base's `c` (item 13), base chains too deep or cyclic are told apart (item 16).
 
-mod common;
+use crate::common;
 
 use ridesweep::config::load_config;
 use std::path::Path;

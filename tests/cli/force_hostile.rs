@@ -8,7 +8,7 @@
 //! would have to remove another run's part files safely; it is not offered). `report DIR`
 //! rewrites only report.md and plots/ of a folder that holds a ridesweep run.
 
-mod gpu_support;
+use crate::common::gpu_support;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -1,17 +1,9 @@
-//! Acceptance: the `iso2631` command on good and bad CSV files (issue 3). The command module
-//! is compiled here directly (`#[path]`) because the lead wires it into `src/cli/mod.rs`.
+//! Acceptance: the `iso2631` command on good and bad CSV files (issue 3), through the
+//! library's command module (`ridesweep::cli::iso2631_cmd`).
 
-use ridesweep::iso2631;
+use ridesweep::cli::iso2631_cmd::{evaluate, parse_duration_s, render_text, Iso2631Args};
+use ridesweep::iso2631::{evaluate_csv, Weighting};
 use ridesweep::Error;
-// The command module below reads `--limits` through the config loader.
-use ridesweep::config;
-
-#[path = "../src/cli/iso2631_cmd.rs"]
-#[allow(dead_code)]
-mod iso2631_cmd;
-
-use iso2631::{evaluate_csv, Weighting};
-use iso2631_cmd::{evaluate, parse_duration_s, render_text, Iso2631Args};
 use std::f64::consts::PI;
 use std::io::Write;
 use std::path::Path;
@@ -167,7 +159,7 @@ fn json_report_of_a_sine() {
     assert_eq!(seat["name"], "seat");
     assert_eq!(seat["weighting"], "wk");
     // |Wk(6.3 Hz)| ≈ 1.05 (Table 3: 1.054 at nominal 6.3 Hz): a_w ≈ 0.74.
-    let gain = iso2631::analog_response(Weighting::Wk, 6.3).norm();
+    let gain = ridesweep::iso2631::analog_response(Weighting::Wk, 6.3).norm();
     let aw = seat["a_w"].as_f64().unwrap();
     assert!((aw / (gain / 2f64.sqrt()) - 1.0).abs() < 0.01, "a_w {aw}");
     assert!((seat["crest_factor"].as_f64().unwrap() - 2f64.sqrt()).abs() < 0.01);

@@ -1,7 +1,7 @@
 //! `ridesweep iso2631 FILE.csv` reports the EU Directive 2002/44/EC figures of measured
 //! data: A(8) from its a_w for the given daily exposure, and the hours to the action value.
 
-mod common;
+use crate::common;
 
 #[test]
 fn iso2631_prints_and_jsons_the_directive_figures() {

@@ -2,7 +2,7 @@
 //! (item 9), only acceleration columns, no duplicates, no infinite results (item 10), and
 //! messages that help (item 16).
 
-mod common;
+use crate::common;
 
 use ridesweep::iso2631::{evaluate_csv, evaluate_csv_columns, Weighting};
 use std::path::Path;

@@ -3,7 +3,7 @@
 //! exit 0 passed, 1 failed (with <failure> elements), 2 for nonsense options — refused
 //! before anything is computed. The GPU runs are real (llvmpipe where no GPU exists).
 
-mod gpu_support;
+use crate::common::gpu_support;
 
 use std::path::Path;
 use std::process::Output;

@@ -1,5 +1,5 @@
 //! Issue 8 item 3, each criterion checked on its own value (shared by
-//! `tests/biodynamics.rs` and `tests/calibrate.rs`). The numbers are the issue's.
+//! `tests/physics/biodynamics.rs` and `tests/physics/calibrate.rs`). The numbers are the issue's.
 #![allow(dead_code)]
 
 use ridesweep::analysis::biodynamics::biodynamics;

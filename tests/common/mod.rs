@@ -1,7 +1,13 @@
-//! The shared test harness: configs, scenarios, test models with known solutions, and a
-//! runner for the binary.
+//! The shared test harness of every test crate (`tests/<crate>/main.rs` declares it with
+//! `#[path = "../common/mod.rs"] mod common;`, its modules reach it as `crate::common`):
+//! configs, scenarios, test models with known solutions, and a runner for the binary here;
+//! the GPU tests' device and samplings (`gpu_support`), the sweep tests' fake backend
+//! (`sweep_fake`) and the occupant criteria of issue 8 (`biodynamics_criteria`) beside it.
 #![allow(dead_code)]
 
+pub mod biodynamics_criteria;
+pub mod gpu_support;
+pub mod sweep_fake;
 pub mod test_models;
 
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! Shared helpers of the sweep tests (included by them with `#[path]`): a deterministic
+//! Shared helpers of the sweep tests (`crate::common::sweep_fake`): a deterministic
 //! fake backend whose metrics are simple functions of the parameters, so that the sweep's
 //! bookkeeping is tested fast and independently of the physics, and config builders.
 #![allow(dead_code)]

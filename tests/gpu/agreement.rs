@@ -8,7 +8,7 @@
 //! rounding level; 1e-9 of the unit for the others). Achieved: ≤ 1.1e-4. Duration shortened to 2 s (CI has 2 cores); the metrics window
 //! starts at ramp end + axle delay, 0.64–0.92 s.
 
-mod gpu_support;
+use crate::common::gpu_support;
 
 use gpu_support::*;
 use ridesweep::gpu::compare::{fold_max, relative_differences};

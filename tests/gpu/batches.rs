@@ -1,6 +1,6 @@
 //! A sweep larger than one buffer runs as several batches with the same results.
 
-mod gpu_support;
+use crate::common::gpu_support;
 
 use gpu_support::*;
 use ridesweep::gpu::{GpuBackend, GpuContext, GpuOptions};

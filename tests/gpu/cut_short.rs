@@ -1,7 +1,7 @@
 //! A kernel that stops early is caught by the host's step counts: the run is an Err, never
 //! a result.
 
-mod gpu_support;
+use crate::common::gpu_support;
 
 use gpu_support::*;
 use ridesweep::gpu::{GpuBackend, GpuOptions};

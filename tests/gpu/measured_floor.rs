@@ -2,7 +2,7 @@
 //! lever arms as the CPU's, and a measured profile (host-resampled grid uploaded in place of
 //! the device synthesis) gives the CPU path's metrics, floor, SEAT, A(8) and IRI included.
 
-mod gpu_support;
+use crate::common::gpu_support;
 
 use gpu_support::*;
 use ridesweep::gpu::codegen::{generate, lit};

@@ -5,7 +5,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops over fixed-size model arrays read clearest
 
-mod gpu_support;
+use crate::common::gpu_support;
 
 use gpu_support::*;
 use ridesweep::gpu::probes::{gpu_rhs, RhsProbe};

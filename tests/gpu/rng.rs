@@ -1,6 +1,6 @@
 //! The WGSL rs-hash32 reproduces the Rust generator bit for bit.
 
-mod gpu_support;
+use crate::common::gpu_support;
 
 use ridesweep::gpu::probes::gpu_hash32;
 use ridesweep::road::rng::hash32;

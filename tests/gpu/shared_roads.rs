@@ -5,7 +5,7 @@
 //! not depend on the grid's length); the GPU path to f32 rounding of the same operations
 //! (it runs the same shader on the same values, so in practice exactly too).
 
-mod gpu_support;
+use crate::common::gpu_support;
 
 use gpu_support::*;
 use ridesweep::gpu::{GpuBackend, GpuOptions};

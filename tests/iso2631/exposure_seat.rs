@@ -1,7 +1,7 @@
 //! EU Directive 2002/44/EC figures and the SEAT value: hand-computable cases, the floor
 //! channel's kinematics, and a stiff seat (SEAT → 100 %).
 
-mod common;
+use crate::common;
 
 use ridesweep::iso2631::exposure::{
     eu_exposure, eu_exposure_of, hours_to_a8, seat_value_pct, ExposureForm, EAV_A8, ELV_A8,

@@ -1,6 +1,6 @@
 //! The CPU reference backend end to end: metric columns are complete, finite and coherent.
 
-mod common;
+use crate::common;
 
 use ridesweep::sim::{metric_names, Backend, CpuBackend};
 

@@ -1,6 +1,6 @@
 //! RK4 against test models with known solutions, and on the full nonlinear model.
 
-mod common;
+use crate::common;
 
 use common::test_models::{Decay, Oscillator};
 use ridesweep::integrate::{max_stable_step, OdeModel, Rk4};

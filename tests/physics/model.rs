@@ -1,6 +1,6 @@
 //! The model: rest on a flat road, the controller's corner distribution, the description.
 
-mod common;
+use crate::common;
 
 use ridesweep::model::controller::{collect, distribute};
 use ridesweep::model::{rhs, N_STATE};

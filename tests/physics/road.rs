@@ -1,6 +1,6 @@
 //! The road: variance D0, PSD slope −w, seeds, axle delay, interpolation.
 
-mod common;
+use crate::common;
 
 use ridesweep::road::grid::{corner_inputs, RoadGrid};
 use ridesweep::road::RoadModel;

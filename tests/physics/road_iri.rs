@@ -2,7 +2,7 @@
 //! steady-state response to a sinusoid, the lead-in initialisation, linearity in the
 //! profile, and the road columns of instances.
 
-mod common;
+use crate::common;
 
 use ridesweep::road::iri::{iri_m_per_km, iri_of_sine, smooth, IRI_SPEED_MPS};
 use ridesweep::sim::metric_names;

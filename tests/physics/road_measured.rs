@@ -1,7 +1,7 @@
 //! Measured road profiles (`[road] profile`): parsing with clean errors, resampling onto
 //! the road grid, seeded offsets, and instances driving the committed example profile.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -3,10 +3,8 @@
 //! counted, not averaged; names as the config spells them; Sobol' indices from too few
 //! samples flagged.
 
-#[path = "sweep_fake.rs"]
-mod fake;
 
-use fake::*;
+use crate::common::sweep_fake::*;
 use ridesweep::sweep::{self, RunOptions, Shard};
 
 const SMALL_SALTELLI: &str = r#"

@@ -2,7 +2,7 @@
 //! a finished run (here the committed printed-occupant study) whose allowed hours stand
 //! beside the paper's statements and this run's; a missing run is said, not fatal.
 
-mod common;
+use crate::common;
 
 fn tiny_config(dir: &std::path::Path, compare_with: &str) -> std::path::PathBuf {
     let base = common::repo().join("configs/study_paper_calibrated.toml");

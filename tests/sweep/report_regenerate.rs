@@ -2,13 +2,11 @@
 //! results alone — byte for byte the report the run wrote, with nothing else touched —
 //! and clear refusals of folders it cannot read.
 
-#[path = "sweep_fake.rs"]
-mod fake;
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use fake::*;
+use crate::common::sweep_fake::*;
 use ridesweep::cli::{merge_cmd, report_cmd, run_cmd};
 
 /// Every file of `dir` (recursively) with its bytes.

@@ -8,12 +8,10 @@
 //! quantity and unit in the corner cell (`median seat.a_w (m/s²): road \ speed (m/s)`).
 //! Thresholds inside event names carry their unit (`P(seat.a_w > 0.315 m/s²)`).
 
-#[path = "sweep_fake.rs"]
-mod fake;
 
 use std::path::Path;
 
-use fake::*;
+use crate::common::sweep_fake::*;
 use ridesweep::sweep::{self, RunOptions, Shard};
 
 /// A class × speed grid on two scenarios with every report section this test checks:

@@ -1,9 +1,7 @@
 //! Bad configs and folders give clear errors naming the problem, and overwrite nothing.
 
-#[path = "sweep_fake.rs"]
-mod fake;
 
-use fake::*;
+use crate::common::sweep_fake::*;
 use ridesweep::cli::run_cmd;
 
 fn err_of(sweep: &str) -> String {

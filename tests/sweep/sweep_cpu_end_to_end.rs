@@ -2,10 +2,8 @@
 //! metrics and the standard files out, reproducible byte for byte, and the controller
 //! visibly acting on the common roads.
 
-#[path = "sweep_fake.rs"]
-mod fake;
 
-use fake::*;
+use crate::common::sweep_fake::*;
 use ridesweep::cli::run_cmd;
 
 const TINY: &str = r#"

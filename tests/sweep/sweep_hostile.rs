@@ -4,10 +4,8 @@
 //! (item 14), drives too short to evaluate (item 6) and step-limit errors that describe
 //! the scenario (item 12).
 
-#[path = "sweep_fake.rs"]
-mod fake;
 
-use fake::*;
+use crate::common::sweep_fake::*;
 use ridesweep::sim::{Backend, BackendInfo, InstanceOutcome, InstanceParams, Scenario};
 use ridesweep::sweep::{self, RunOptions, Shard};
 

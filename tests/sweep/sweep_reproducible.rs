@@ -1,12 +1,10 @@
 //! Same config and seed → the same bytes; shards merged → the unsharded run; an
 //! interrupted run resumed → the uninterrupted run, without recomputing finished batches.
 
-#[path = "sweep_fake.rs"]
-mod fake;
 
 use std::sync::atomic::Ordering;
 
-use fake::*;
+use crate::common::sweep_fake::*;
 use ridesweep::cli::{merge_cmd, run_cmd};
 
 #[test]
