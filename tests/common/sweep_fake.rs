@@ -132,7 +132,7 @@ impl Backend for Fake {
 /// leaves an evaluation window down to 5 m/s) and the given `[sweep]` text appended.
 pub fn config_text(sweep: &str) -> String {
     let base =
-        include_str!("../configs/paper.toml").replace("duration_s = 5.0", "duration_s = 1.5");
+        include_str!("../../configs/paper.toml").replace("duration_s = 5.0", "duration_s = 1.5");
     format!("{base}\n{sweep}\n")
 }
 

@@ -11,7 +11,7 @@ fn a_ten_million_point_sweep_plans_under_a_700_mb_limit() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let base =
-        include_str!("../configs/paper.toml").replace("duration_s = 5.0", "duration_s = 1.5");
+        include_str!("../../configs/paper.toml").replace("duration_s = 5.0", "duration_s = 1.5");
     assert!(
         base.contains("duration_s = 1.5"),
         "the paper config sets duration_s = 5.0"
