@@ -2,8 +2,8 @@
 //! criterion on the shipped calibrated occupant, and the responses against closed-form
 //! single-degree-of-freedom occupants built into the model description itself.
 
-use crate::common::biodynamics_criteria;
 use crate::common;
+use crate::common::biodynamics_criteria;
 
 use num_complex::Complex64;
 use ridesweep::analysis::biodynamics::{

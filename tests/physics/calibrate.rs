@@ -5,8 +5,8 @@
 //! k15/k159 assignment, then the cushion) takes about 2.5 s in the debug test profile
 //! (≈ 8600 residual evaluations).
 
-use crate::common::biodynamics_criteria;
 use crate::common;
+use crate::common::biodynamics_criteria;
 
 use ridesweep::calibrate::{calibrate, Start, SwapChoice};
 use ridesweep::config::load_config;

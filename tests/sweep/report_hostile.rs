@@ -3,7 +3,6 @@
 //! counted, not averaged; names as the config spells them; Sobol' indices from too few
 //! samples flagged.
 
-
 use crate::common::sweep_fake::*;
 use ridesweep::sweep::{self, RunOptions, Shard};
 

@@ -2,7 +2,6 @@
 //! results alone — byte for byte the report the run wrote, with nothing else touched —
 //! and clear refusals of folders it cannot read.
 
-
 use std::collections::BTreeMap;
 use std::path::Path;
 

@@ -8,7 +8,6 @@
 //! quantity and unit in the corner cell (`median seat.a_w (m/s²): road \ speed (m/s)`).
 //! Thresholds inside event names carry their unit (`P(seat.a_w > 0.315 m/s²)`).
 
-
 use std::path::Path;
 
 use crate::common::sweep_fake::*;

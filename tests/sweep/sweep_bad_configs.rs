@@ -1,6 +1,5 @@
 //! Bad configs and folders give clear errors naming the problem, and overwrite nothing.
 
-
 use crate::common::sweep_fake::*;
 use ridesweep::cli::run_cmd;
 

@@ -2,7 +2,6 @@
 //! metrics and the standard files out, reproducible byte for byte, and the controller
 //! visibly acting on the common roads.
 
-
 use crate::common::sweep_fake::*;
 use ridesweep::cli::run_cmd;
 

@@ -4,7 +4,6 @@
 //! (item 14), drives too short to evaluate (item 6) and step-limit errors that describe
 //! the scenario (item 12).
 
-
 use crate::common::sweep_fake::*;
 use ridesweep::sim::{Backend, BackendInfo, InstanceOutcome, InstanceParams, Scenario};
 use ridesweep::sweep::{self, RunOptions, Shard};

@@ -1,7 +1,6 @@
 //! Same config and seed → the same bytes; shards merged → the unsharded run; an
 //! interrupted run resumed → the uninterrupted run, without recomputing finished batches.
 
-
 use std::sync::atomic::Ordering;
 
 use crate::common::sweep_fake::*;

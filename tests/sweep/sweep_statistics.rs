@@ -2,7 +2,6 @@
 //! and excluded, exceedance counts and intervals, Sobol' indices on a Saltelli design, and
 //! grids of classes × speeds. (The estimators themselves are tested in the stats library.)
 
-
 use crate::common::sweep_fake::*;
 use ridesweep::cli::run_cmd;
 use ridesweep::road::rng::{hash32, Stream};
