@@ -478,7 +478,7 @@ pub fn validate(cfg: &Config) -> Result<()> {
         }
         (Some(c), None) => non_negative("road.c", c)?,
         (None, Some(class)) => {
-            crate::road::spectrum::c_of_class(class, r.w)?;
+            super::road_class::c_of_class(class, r.w)?;
         }
     }
     positive("road.w", r.w)?;

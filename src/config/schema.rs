@@ -4,6 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
+pub use super::controller_kind::ControllerKind;
+
 /// A whole configuration file: the model, the road, the controller and the simulation.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -22,7 +24,7 @@ pub struct Config {
     pub assessment: AssessmentConfig,
     /// Monte Carlo sweep (`ridesweep run`); absent for single-instance commands.
     #[serde(default)]
-    pub sweep: Option<crate::sweep::SweepConfig>,
+    pub sweep: Option<super::sweep_schema::SweepConfig>,
 }
 
 /// Vehicle body, wheels, seat and the 11-segment occupant (paper Appendix A; the
@@ -161,17 +163,6 @@ fn default_harmonics() -> u32 {
 }
 fn default_samples_per_wavelength() -> u32 {
     8
-}
-
-/// Which controller drives the actuators.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum ControllerKind {
-    /// No actuator force: the passive suspension.
-    #[default]
-    Passive,
-    /// The paper's sliding-mode controller (eqs. 19–21).
-    SlidingMode,
 }
 
 /// Sliding-mode controller (paper section 3 and Appendix B).

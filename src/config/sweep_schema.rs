@@ -2,6 +2,11 @@
 //! seed, sampled how, over which parameters, for which scenarios, and which exceedance
 //! probabilities and sensitivities to report.
 //!
+//! The schema lives with the rest of the file's schema, in the config layer (`Config`
+//! holds it); the sweep reaches it as `sweep::config`, and says how a parameter's spec
+//! reads for people (`Display`, with the sweep's numbers for people) in
+//! `sweep::param_text`.
+//!
 //! ```toml
 //! [sweep]
 //! instances = 1000            # sample points (roads); each runs once per scenario
@@ -26,11 +31,10 @@
 //! controller's and not road noise.
 
 use std::collections::BTreeMap;
-use std::fmt;
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-use crate::config::ControllerKind;
+use super::controller_kind::ControllerKind;
 
 /// Names of the parameters a sweep may vary, in the canonical order in which they take
 /// the design's dimensions (so that the order of keys in the file never changes a result).
@@ -153,6 +157,7 @@ impl Sampling {
 /// only, `{ classes = ["A", "B"] }` (ISO 8608 classes, C = the class's geometric mean for
 /// the road's waviness) or a single class `c = "B"`. Uniform and log-uniform take
 /// `levels = L` for grid sampling. Units are those of the parameter ([`param_unit`]).
+/// How it reads in reports and messages: its `Display`, in `sweep::param_text`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParamSpec {
     /// The same value for every point.
@@ -317,29 +322,6 @@ impl ParamSpec {
                 "{key}: expected a number or a distribution table, got {}",
                 other.type_str()
             )),
-        }
-    }
-}
-
-impl fmt::Display for ParamSpec {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let n = super::number::fmt;
-        match self {
-            ParamSpec::Fixed(v) => write!(f, "{}", n(*v)),
-            ParamSpec::Uniform { lo, hi, levels } => match levels {
-                Some(l) => write!(f, "{l} levels from {} to {}", n(*lo), n(*hi)),
-                None => write!(f, "uniform [{}, {})", n(*lo), n(*hi)),
-            },
-            ParamSpec::LogUniform { lo, hi, levels } => match levels {
-                Some(l) => write!(f, "{l} log-spaced levels from {} to {}", n(*lo), n(*hi)),
-                None => write!(f, "log-uniform [{}, {})", n(*lo), n(*hi)),
-            },
-            ParamSpec::Normal { mean, std } => write!(f, "normal ({}, σ = {})", n(*mean), n(*std)),
-            ParamSpec::List(v) => {
-                let items: Vec<String> = v.iter().map(|x| n(*x)).collect();
-                write!(f, "one of {}", items.join(", "))
-            }
-            ParamSpec::Classes(v) => write!(f, "ISO 8608 class, one of {}", v.join(", ")),
         }
     }
 }

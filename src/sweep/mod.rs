@@ -2,15 +2,16 @@
 //! controller gains, run through a [`crate::sim::Backend`] in resumable batches, with
 //! ISO 2631 statistics, exceedance probabilities, sensitivities and a report.
 //!
-//! - [`config`]: the `[sweep]` section ([`SweepConfig`]); [`validate`]: its checks;
-//!   [`config_file`]: a sweep config file read and checked ([`load`]).
+//! - [`config`]: the `[sweep]` section ([`SweepConfig`]), whose schema is the config
+//!   layer's (`crate::config::sweep_schema`); [`param_text`]: a parameter's spec as people
+//!   read it; [`validate`]: its checks; [`config_file`]: a sweep config file read and
+//!   checked ([`load`]).
 //! - [`plan`]: the instance list, a pure function of the config (common random roads).
 //! - [`runner`]: batches, part files, `--resume`, `--shard`; [`merge`]: shards → one run.
 //! - [`table`]: `instances.csv`; [`summary`], [`sensitivity`]: statistics;
 //!   [`output`]: what is written; [`finished`]: a finished folder read back;
 //!   [`number`]: numbers for people. The report itself is `crate::report`.
 
-pub mod config;
 pub mod config_file;
 pub mod finished;
 pub mod fsio;
@@ -19,6 +20,7 @@ pub mod lock;
 pub mod merge;
 pub mod number;
 pub mod output;
+pub mod param_text;
 pub mod plan;
 pub mod runner;
 pub mod sensitivity;
@@ -28,6 +30,9 @@ pub mod table;
 pub mod units;
 pub mod validate;
 
+/// The `[sweep]` table's schema, owned by the config layer (which reads the whole file);
+/// named `sweep::config` here, so the sweep's files read `super::config::SweepConfig`.
+pub use crate::config::sweep_schema as config;
 pub use config::{ParamSpec, Sampling, ScenarioSpec, SweepConfig};
 pub use config_file::load;
 pub use merge::merge_runs;
