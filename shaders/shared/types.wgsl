@@ -1,5 +1,5 @@
 // Structs shared by the stages. Each has a `#[repr(C)]` Pod twin in `src/gpu/layout.rs`
-// (names in the comments); `tests/gpu_layout.rs` checks sizes and offsets with naga.
+// (names in the comments); `tests/gpu/layout.rs` checks sizes and offsets with naga.
 // Only 4-byte scalars and arrays of them: no vec3 padding rules to get wrong.
 
 // Twin: `GpuGlobals`. One per batch; the same for every dispatch of the batch.

@@ -7,7 +7,7 @@
 //! the published references are in [`biodynamics`] (files: [`biodynamics_report`]).
 //!
 //! These are the fast, exact answers for a stationary road that the time-domain Monte Carlo
-//! sweep is checked against (`tests/analysis_crosscheck.rs`).
+//! sweep is checked against (`tests/physics/analysis_crosscheck.rs`).
 
 pub mod bands;
 pub mod biodynamics;

@@ -1,5 +1,5 @@
 //! `#[repr(C)]` Pod structs shared with WGSL. Each names its twin in
-//! `shaders/shared/types.wgsl`; `tests/gpu_layout.rs` checks sizes and field offsets against
+//! `shaders/shared/types.wgsl`; `tests/gpu/layout.rs` checks sizes and field offsets against
 //! what naga's layouter computes for the WGSL structs. Only 4-byte scalars and arrays of
 //! them, so Rust's C layout and WGSL's storage layout coincide.
 

@@ -8,7 +8,7 @@
 //! band sees the same ratio of rate to centre frequency (≈ 6.3 at the top of an octave) and the
 //! 1 Hz band's poles are as far from z = 1 as the 80 Hz band's.
 //!
-//! Achieved (printed by `cargo test --test iso2631_bands -- --nocapture`, 4 kHz input): a sine
+//! Achieved (printed by `cargo test --test iso2631 bands:: -- --nocapture`, 4 kHz input): a sine
 //! at an exact centre 10^(n/10) Hz reads its own band within 1.1e-4 (the worst is 80 Hz, the
 //! anti-alias droop; every other band within 8.4e-6); the adjacent bands read it at
 //! 0.107–0.131 of its rms (−19.4 to −17.7 dB), the inherent skirt of a 6th-order Butterworth one-third-octave filter, the usual

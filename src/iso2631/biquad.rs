@@ -11,7 +11,7 @@
 //! and its states are integrator outputs of the size of the signal. [`Svf::tick`] is further
 //! rearranged so that no coefficient of the form 1 − ε appears (see there).
 //!
-//! Measured (`cargo test --test iso2631_evaluator svf_beats -- --nocapture`): the 1 Hz band at
+//! Measured (`cargo test --test iso2631 evaluator::svf_beats -- --nocapture`): the 1 Hz band at
 //! 500 Hz on a broadband signal, rms error of f32 against f64, is 1.2e-3 in transposed direct
 //! form II and 6e-7 in this SVF; Wk at 1 kHz 2e-4 against 2e-7.
 //!

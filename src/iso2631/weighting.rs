@@ -4,7 +4,7 @@
 //! # Analog definition
 //! H = Hh·Hl·Ht·Hs (band limiting high- and low-pass, acceleration–velocity transition, upward
 //! step) with the corner frequencies of `shared/spec/iso2631.md` (ISO 8041 table); a corner of
-//! ∞ makes its stage 1. Check values |H(100 rad/s)| are tested in `tests/iso2631_weighting.rs`.
+//! ∞ makes its stage 1. Check values |H(100 rad/s)| are tested in `tests/iso2631/weighting.rs`.
 //!
 //! # Discretisation: magnitude-matched sections
 //! Each of the four analog stages becomes one digital biquad ([`design_section`]):
@@ -24,7 +24,7 @@
 //!
 //! Measured |H_digital|/|H_analog| − 1 at the 1/3-octave centres 0.5–80 Hz (Wf 0.1–2 Hz),
 //! whole evaluator chain (anti-alias low-pass, decimation, weighting), printed by
-//! `cargo test --test iso2631_weighting -- --nocapture`: at most 0.80 % (We, 80 Hz) for input
+//! `cargo test --test iso2631 weighting:: -- --nocapture`: at most 0.80 % (We, 80 Hz) for input
 //! rates 1, 2, 3, 4 and 10 kHz; Wk 0.76 %, Wj 0.016 %, Wf 1.5e-5 (at level 3 of the band
 //! pyramid). ISO 8041 allows about +12 %/−11 % in the pass band.
 

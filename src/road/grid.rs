@@ -12,7 +12,7 @@
 //!
 //! Catmull–Rom reproduces cubics exactly and is C¹; at 8 samples per shortest wavelength
 //! its amplitude error is under 1 % at L_m and falls as (dx/λ)² for longer waves
-//! (`tests/road.rs` measures it).
+//! (`tests/physics/road.rs` measures it).
 
 use super::profile::{phase_angle, ramp_window, PhaseTable, RoadModel};
 use std::f64::consts::PI;
@@ -89,7 +89,7 @@ impl RoadScale {
 /// each harmonic's phasor from sample to sample, re-anchored on the exact integer phase
 /// every REANCHOR samples: one complex multiply per sample and harmonic instead of a cosine,
 /// with the rounding drift bounded by REANCHOR rotations (≈ 1e-14 of the amplitude). The
-/// samples equal `RoadModel::height_at_index` to that precision (tests/road.rs), and do not
+/// samples equal `RoadModel::height_at_index` to that precision (tests/physics/road.rs), and do not
 /// depend on n (a longer grid of the same road extends a shorter one exactly).
 fn random_part(model: &RoadModel, table: &PhaseTable, phi0: &[u32], n: usize) -> Vec<f64> {
     let mut h0 = vec![0.0; n];

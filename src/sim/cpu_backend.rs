@@ -174,7 +174,7 @@ impl Backend for CpuBackend {
 /// long as the longest road any of its instances needs: a batch on common random roads
 /// (scenarios, grid cells, speeds, C levels on one road index) pays one synthesis per road.
 /// The samples do not depend on the grid's length, so an instance reads the same values as
-/// from a grid of its own (`tests/shared_roads.rs`).
+/// from a grid of its own (`tests/gpu/shared_roads.rs`).
 /// Empty on a measured profile, whose stretches are per instance ([`road_grid`]).
 pub fn unit_roads(scn: &Scenario, batch: &[InstanceParams]) -> HashMap<u32, RoadGrid> {
     if scn.measured.is_some() {

@@ -6,7 +6,7 @@
 //! drive every road in every scenario (common random roads) and often at several C: the
 //! values are cached per road (family, seed, driven length) at C = 1 m³, and scaled by √C,
 //! which is exact because a synthetic road's heights are √C times those at C = 1 and the
-//! IRI is linear in the heights (`tests/road_iri.rs` checks the cache against the direct
+//! IRI is linear in the heights (`tests/physics/road_iri.rs` checks the cache against the direct
 //! computation).
 
 use std::collections::HashMap;
