@@ -1,7 +1,7 @@
 //! Acceptance: the `iso2631` command on good and bad CSV files (issue 3), through the
 //! library's command module (`ridesweep::cli::iso2631_cmd`).
 
-use ridesweep::cli::iso2631_cmd::{evaluate, parse_duration_s, render_text, Iso2631Args};
+use ridesweep::cli::iso2631_cmd::{self, evaluate, parse_duration_s, render_text, Iso2631Args};
 use ridesweep::iso2631::{evaluate_csv, Weighting};
 use ridesweep::Error;
 use std::f64::consts::PI;
