@@ -2,7 +2,7 @@
 //! (`#generated rhs` in `integrate.wgsl` and `probe_rhs.wgsl`): one straight-line function
 //! with constant indices, the parameters baked in as f32 literals and zero-coefficient terms
 //! dropped, and the unrolled state helpers RK4 needs. The CPU evaluates the same description
-//! in `model::rhs`, so the two cannot drift apart; `tests/gpu_rhs.rs` compares them at random
+//! in `model::rhs`, so the two cannot drift apart; `tests/gpu/rhs.rs` compares them at random
 //! states.
 //!
 //! Straight-line code matters twice: llvmpipe cuts every loop off after 65 535 iterations
