@@ -19,7 +19,14 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The tracked paths the binary is compiled from; the build script reruns when they change.
-pub const INPUTS: [&str; 6] = ["src", "shaders", "build", "Cargo.toml", "Cargo.lock", "build.rs"];
+pub const INPUTS: [&str; 6] = [
+    "src",
+    "shaders",
+    "build",
+    "Cargo.toml",
+    "Cargo.lock",
+    "build.rs",
+];
 
 /// What the build script tells Cargo.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -51,7 +58,10 @@ fn git(dir: &Path, args: &[&str]) -> Option<String> {
 /// The commit of the repository at `dir` and the git paths that tell when it moves.
 pub fn git_commit(dir: &Path) -> GitCommit {
     let Some(head) = git(dir, &["rev-parse", "HEAD"]).filter(|h| !h.is_empty()) else {
-        return GitCommit { commit: "unknown".into(), watched: Vec::new() };
+        return GitCommit {
+            commit: "unknown".into(),
+            watched: Vec::new(),
+        };
     };
     let abs = |p: String| -> PathBuf {
         let p = PathBuf::from(p);

@@ -13,14 +13,25 @@ fn git(dir: &Path, args: &[&str]) -> String {
     let out = Command::new("git")
         .arg("-C")
         .arg(dir)
-        .args(["-c", "user.name=t", "-c", "user.email=t@t", "-c", "commit.gpgsign=false"])
+        .args([
+            "-c",
+            "user.name=t",
+            "-c",
+            "user.email=t@t",
+            "-c",
+            "commit.gpgsign=false",
+        ])
         .args(args)
         .env_remove("GIT_DIR")
         .env_remove("GIT_WORK_TREE")
         .env_remove("GIT_INDEX_FILE")
         .output()
         .expect("git runs");
-    assert!(out.status.success(), "git {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "git {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8_lossy(&out.stdout).trim().to_string()
 }
 
@@ -40,13 +51,28 @@ fn repo() -> tempfile::TempDir {
 fn a_repository_without_packed_refs_watches_only_existing_paths() {
     let dir = repo();
     let d = dir.path();
-    assert!(!d.join(".git/packed-refs").exists(), "a fresh repository has no packed refs");
+    assert!(
+        !d.join(".git/packed-refs").exists(),
+        "a fresh repository has no packed refs"
+    );
     let found = git_commit::git_commit(d);
     assert_eq!(found.commit, git(d, &["rev-parse", "HEAD"]));
-    assert!(found.watched.len() >= 3, "HEAD, index and the branch: {:?}", found.watched);
-    assert!(found.watched.iter().any(|p| p.ends_with("refs/heads/main")), "{:?}", found.watched);
+    assert!(
+        found.watched.len() >= 3,
+        "HEAD, index and the branch: {:?}",
+        found.watched
+    );
+    assert!(
+        found.watched.iter().any(|p| p.ends_with("refs/heads/main")),
+        "{:?}",
+        found.watched
+    );
     for p in &found.watched {
-        assert!(p.exists(), "watched path {} does not exist: Cargo would rebuild for ever", p.display());
+        assert!(
+            p.exists(),
+            "watched path {} does not exist: Cargo would rebuild for ever",
+            p.display()
+        );
     }
 }
 
@@ -55,11 +81,26 @@ fn packed_refs_are_watched_once_they_exist_with_the_folder_of_the_missing_loose_
     let dir = repo();
     let d = dir.path();
     git(d, &["pack-refs", "--all"]);
-    assert!(!d.join(".git/refs/heads/main").exists(), "pack-refs removes the loose ref");
+    assert!(
+        !d.join(".git/refs/heads/main").exists(),
+        "pack-refs removes the loose ref"
+    );
     let found = git_commit::git_commit(d);
-    assert!(found.watched.iter().any(|p| p.ends_with("packed-refs")), "{:?}", found.watched);
-    assert!(found.watched.iter().any(|p| p.ends_with("refs/heads")), "{:?}", found.watched);
-    assert!(!found.watched.iter().any(|p| p.ends_with("refs/heads/main")), "{:?}", found.watched);
+    assert!(
+        found.watched.iter().any(|p| p.ends_with("packed-refs")),
+        "{:?}",
+        found.watched
+    );
+    assert!(
+        found.watched.iter().any(|p| p.ends_with("refs/heads")),
+        "{:?}",
+        found.watched
+    );
+    assert!(
+        !found.watched.iter().any(|p| p.ends_with("refs/heads/main")),
+        "{:?}",
+        found.watched
+    );
     for p in &found.watched {
         assert!(p.exists(), "{}", p.display());
     }
@@ -78,7 +119,11 @@ fn asking_for_the_commit_does_not_rewrite_the_index() {
     let found = git_commit::git_commit(d);
     let after = std::fs::metadata(&index).unwrap().modified().unwrap();
     assert_eq!(before, after, "the index Cargo watches was rewritten");
-    assert!(!found.commit.ends_with("-dirty"), "same content is clean: {}", found.commit);
+    assert!(
+        !found.commit.ends_with("-dirty"),
+        "same content is clean: {}",
+        found.commit
+    );
 }
 
 #[test]
@@ -87,7 +132,11 @@ fn dirty_means_the_binarys_inputs_differ() {
     let d = dir.path();
     let head = git(d, &["rev-parse", "HEAD"]);
     std::fs::write(d.join("README.md"), "edited\n").unwrap();
-    assert_eq!(git_commit::git_commit(d).commit, head, "a README edit changes no input");
+    assert_eq!(
+        git_commit::git_commit(d).commit,
+        head,
+        "a README edit changes no input"
+    );
     std::fs::write(d.join("src/lib.rs"), "// edited\n").unwrap();
     assert_eq!(git_commit::git_commit(d).commit, format!("{head}-dirty"));
 }
