@@ -2,7 +2,10 @@
 //! cores) in one run; instance-steps per second of each and their ratio, the GPU's stage
 //! times from timestamp queries where the adapter has them, device bytes per instance, the
 //! adapter's f32 FMA throughput measured with a microkernel and the per-step kernels'
-//! fraction of it, and the GPU's throughput at several batch sizes.
+//! fraction of it, and the GPU's throughput at several batch sizes. The same for the f64 CPU
+//! path (SIMD lanes, `crate::lanes`): its stage times from a second, clocked run, its flops
+//! counted from the model data (`lanes::flops`) against a CPU f64 FMA microkernel on all
+//! cores (`lanes::peak`).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -12,7 +15,9 @@ use crate::gpu::backend::{GpuBackend, GpuOptions, GpuTiming};
 use crate::gpu::peak::measure_fma_peak;
 use crate::gpu::validation::{run_both, sample_instances_on_roads};
 use crate::gpu::GpuContext;
-use crate::sim::{Backend, Scenario};
+use crate::lanes::{flops, measure_cpu_peak, StageTimes};
+use crate::sim::evaluate::evaluator_design;
+use crate::sim::{Backend, CpuBackend, Scenario};
 
 /// Time the GPU against the CPU reference on the same work.
 #[derive(clap::Args, Debug)]
@@ -104,6 +109,32 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let peak = measure_fma_peak(both.backend.context())?;
     let threads = rayon::current_num_threads();
 
+    // The CPU path's stages: a second run of the same batch with its clocks on (integration
+    // and ISO summed over the threads, so divided by them; roads: wall clock).
+    let stages = std::sync::Arc::new(StageTimes::default());
+    let clocked = CpuBackend {
+        stages: Some(stages.clone()),
+        ..CpuBackend::default()
+    };
+    crate::sim::road_columns::clear_iri_cache();
+    let t0 = Instant::now();
+    clocked.run_batch(&scn, &batch, &|_| {})?;
+    let cpu_timed_s = t0.elapsed().as_secs_f64();
+    let st = stages.seconds();
+    let (cpu_road_s, cpu_integrate_s, cpu_iso_s) = (
+        st.road_s,
+        st.integrate_s / threads as f64,
+        st.iso_s / threads as f64,
+    );
+    let mean_over_batch = |f: &dyn Fn(bool) -> f64| {
+        batch.iter().map(|p| f(p.control.active)).sum::<f64>() / batch.len() as f64
+    };
+    let cpu_integrate_flops = mean_over_batch(&|a| flops::integrate_flops(&scn.model, a));
+    let cpu_iso_flops = flops::iso_flops(&scn.model, &evaluator_design(&scn, &batch[0])?);
+    let cpu_integrate_achieved = work * cpu_integrate_flops / cpu_integrate_s;
+    let cpu_achieved = cpu_rate * (cpu_integrate_flops + cpu_iso_flops);
+    let cpu_peak = measure_cpu_peak();
+
     let sizes: Vec<usize> = match args.scan.trim() {
         "" | "none" => Vec::new(),
         list => list
@@ -136,7 +167,29 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         }
     }
 
-    let json = serde_json::json!({
+    let cpu_json = serde_json::json!({
+        "cpu_lanes": crate::lanes::lane_width(),
+        "cpu_timed_run_s": cpu_timed_s,
+        "cpu_road_s": cpu_road_s,
+        "cpu_integrate_s": cpu_integrate_s,
+        "cpu_iso_s": cpu_iso_s,
+        "cpu_integrate_flops_per_instance_step": cpu_integrate_flops,
+        "cpu_iso_flops_per_instance_step": cpu_iso_flops,
+        "cpu_integrate_achieved_flops": cpu_integrate_achieved,
+        "cpu_achieved_flops": cpu_achieved,
+        "cpu_measured_peak_flops": cpu_peak.flops,
+        "cpu_peak_measurement": format!(
+            "lanes::peak: {} threads × {} FMA chains × {} f64 lanes × {} iterations in {:.4} s",
+            cpu_peak.threads,
+            crate::lanes::peak::PEAK_CHAINS,
+            cpu_peak.lanes,
+            crate::lanes::peak::PEAK_ITERATIONS,
+            cpu_peak.seconds
+        ),
+        "cpu_integrate_fraction_of_peak": cpu_integrate_achieved / cpu_peak.flops,
+        "cpu_fraction_of_peak": cpu_achieved / cpu_peak.flops,
+    });
+    let mut json = serde_json::json!({
         "adapter": adapter,
         "cpu": crate::sim::cpu_backend::cpu_model_name(),
         "cpu_threads": threads,
@@ -175,6 +228,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "fraction_of_measured_peak": achieved / peak.flops,
         "scan": scan,
     });
+    if let (Some(all), serde_json::Value::Object(cpu)) = (json.as_object_mut(), cpu_json) {
+        all.extend(cpu);
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&json)?);
         return Ok(());
@@ -210,6 +266,23 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     println!(
         "CPU ({threads} threads): {cpu_rate:.3e} instance-steps/s ({:.2} s)",
         both.cpu_s
+    );
+    println!(
+        "CPU stages (clocked, a second run: {cpu_timed_s:.2} s wall, {} f64 lanes): road \
+         {cpu_road_s:.3} s, integrate {cpu_integrate_s:.3} s, ISO {cpu_iso_s:.3} s",
+        crate::lanes::lane_width()
+    );
+    println!(
+        "CPU flops per instance-step: integrate {cpu_integrate_flops:.0}, ISO {cpu_iso_flops:.0}; \
+         integration at {cpu_integrate_achieved:.3e} flop/s, whole path {cpu_achieved:.3e} flop/s"
+    );
+    println!(
+        "measured CPU f64 FMA peak: {:.3e} flop/s ({} threads); integration at {:.1} % of it, \
+         whole path at {:.1} %",
+        cpu_peak.flops,
+        cpu_peak.threads,
+        100.0 * cpu_integrate_achieved / cpu_peak.flops,
+        100.0 * cpu_achieved / cpu_peak.flops
     );
     println!("ratio GPU/CPU (wall): {:.2}", gpu_rate / cpu_rate);
     println!("flops per instance-step: {flops_per_step:.0}; achieved {achieved:.3e} flop/s");

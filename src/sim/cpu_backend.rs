@@ -1,4 +1,5 @@
-//! The CPU reference backend: f64 RK4 on all cores (rayon), one instance per task.
+//! The CPU backend: f64 RK4 on all cores (rayon over lane groups, `crate::lanes`), and the
+//! scalar one-instance path every lane is checked against (`run_instance_on`).
 
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -21,6 +22,8 @@ pub const ROAD_GROUP: usize = 256;
 pub struct CpuBackend {
     /// Worker threads (0: rayon's default, all cores).
     pub threads: usize,
+    /// Where to clock the stages (the bench's timed run); `None` in production.
+    pub stages: Option<std::sync::Arc<crate::lanes::StageTimes>>,
 }
 
 /// Runs one instance on the CPU and evaluates it: the reference every other path is checked against.
@@ -132,22 +135,42 @@ impl Backend for CpuBackend {
             for seeds in order.chunks(ROAD_GROUP) {
                 let members: Vec<usize> = seeds.iter().flat_map(|s| users[s].clone()).collect();
                 let group: Vec<InstanceParams> = members.iter().map(|&i| batch[i]).collect();
+                let t0 = std::time::Instant::now();
                 let roads = unit_roads(scn, &group);
                 // The roads' IRI from these same grids, once per (road, speed): the metric
                 // columns then find it cached and no road is synthesised twice.
                 crate::sim::road_columns::cache_iri_from_unit_roads(scn, &group, &roads);
+                if let Some(st) = &self.stages {
+                    st.add_road(t0.elapsed().as_nanos() as u64);
+                }
+                // Lane groups of consecutive members (one road's instances side by side),
+                // rayon over the groups: each lane equals `run_instance_on` bit for bit.
+                let width = crate::lanes::lane_width();
                 let results: Vec<(usize, InstanceOutcome)> = members
-                    .par_iter()
-                    .map(|&i| {
-                        let p = &batch[i];
-                        let o = match roads.get(&p.road_seed) {
-                            Some(grid) => run_instance_on(scn, p, grid, i as u64),
-                            // A measured profile: the instance's own stretch.
-                            None => run_instance_on(scn, p, &road_grid(scn, p), i as u64),
-                        };
-                        let d = done.fetch_add(scn.steps, Ordering::Relaxed) + scn.steps;
+                    .par_chunks(width)
+                    .flat_map_iter(|chunk| {
+                        // A measured profile: each instance's own stretch.
+                        let own: Vec<Option<RoadGrid>> = chunk
+                            .iter()
+                            .map(|&i| {
+                                let p = &batch[i];
+                                (!roads.contains_key(&p.road_seed)).then(|| road_grid(scn, p))
+                            })
+                            .collect();
+                        let group: Vec<crate::lanes::Member> = chunk
+                            .iter()
+                            .zip(&own)
+                            .map(|(&i, own)| crate::lanes::Member {
+                                params: batch[i],
+                                grid: own.as_ref().unwrap_or_else(|| &roads[&batch[i].road_seed]),
+                                index: i as u64,
+                            })
+                            .collect();
+                        let outcomes = crate::lanes::run_group(scn, &group, self.stages.as_deref());
+                        let d = done.fetch_add(scn.steps * chunk.len() as u64, Ordering::Relaxed)
+                            + scn.steps * chunk.len() as u64;
                         progress(d);
-                        (i, o)
+                        chunk.iter().copied().zip(outcomes).collect::<Vec<_>>()
                     })
                     .collect();
                 for (i, o) in results {

@@ -1,0 +1,68 @@
+//! Floating-point operations per instance-step of the lane path, counted from the same data
+//! the code walks (`ModelDescription`, the evaluator design), operation by operation of
+//! `rhs.rs`, `integrate.rs` and `iso.rs` (add, sub, mul, div each 1; negation, compare,
+//! select, max and the sines not counted). The bench divides them by the stage times for
+//! the achieved flop/s it sets against the measured FMA peak.
+
+use crate::iso2631::evaluator::EvaluatorDesign;
+use crate::iso2631::octaves::{level_bands, NUM_DECIMATORS, NUM_LEVELS, WF_LEVEL};
+use crate::model::description::{ModelDescription, Point, N_DOF, N_STATE};
+use crate::sim::metrics::CHANNELS;
+
+/// `Svf::tick`: 1 + 4 + 2 + 2 + 2 + 5.
+const TICK: f64 = 16.0;
+
+fn motion(pt: Point) -> f64 {
+    match pt {
+        Point::Body { .. } => 4.0 + 6.0,
+        _ => 0.0,
+    }
+}
+
+fn apply(pt: Point) -> f64 {
+    match pt {
+        Point::Dof(_) => 1.0,
+        Point::Body { .. } => 7.0,
+        Point::Road { .. } => 0.0,
+    }
+}
+
+/// One right-hand side evaluation, passive or with the controller.
+pub fn rhs_flops(desc: &ModelDescription, active: bool) -> f64 {
+    let links: f64 = desc
+        .links
+        .iter()
+        .map(|l| motion(l.lower) + motion(l.upper) + 5.0 + apply(l.upper) + apply(l.lower))
+        .sum();
+    // sliding surfaces 12, body forces 6, distribution 20, totals 20, dû/dt 6.
+    let control = if active { 64.0 } else { 0.0 };
+    let actuators: f64 = desc.actuators.iter().map(|a| apply(a.body) + 1.0).sum();
+    links + control + actuators + N_DOF as f64
+}
+
+/// The road lookups of one evaluation: four corners of `RoadGrid::scaled_height_and_slope`
+/// (index 3, Catmull–Rom value 17 and slope 14, /dx, window products 3) and ·V.
+pub const ROAD_FLOPS: f64 = 4.0 * (3.0 + 17.0 + 14.0 + 1.0 + 3.0 + 1.0 + 1.0);
+
+/// One RK4 step: four evaluations with their road lookups (the midpoint's once), the
+/// stage combinations (3 × 2 per entry) and the update (7 per entry).
+pub fn integrate_flops(desc: &ModelDescription, active: bool) -> f64 {
+    4.0 * rhs_flops(desc, active) + 3.0 * ROAD_FLOPS + (6.0 + 7.0) * N_STATE as f64
+}
+
+/// The ISO stage per input sample: every channel's evaluator (its input combination, the
+/// anti-alias, and the weighting and pyramid at their rates) and the corner accumulators.
+pub fn iso_flops(desc: &ModelDescription, design: &EvaluatorDesign) -> f64 {
+    let dw = design.weighting_decimation() as f64;
+    let db = design.band_decimation() as f64;
+    let mut per_channel = 2.0 + 3.0 * TICK + (4.0 * TICK + 8.0) / dw;
+    for k in 0..NUM_LEVELS {
+        let rate = 1.0 / (db * (1u64 << k) as f64);
+        let bands = level_bands(k).len() as f64 * (3.0 * TICK + 2.0);
+        let wf = if k == WF_LEVEL { 4.0 * TICK + 2.0 } else { 0.0 };
+        let dec = if k < NUM_DECIMATORS { 3.0 * TICK } else { 0.0 };
+        per_channel += rate * (bands + wf + dec);
+    }
+    let inputs: f64 = CHANNELS.iter().map(|c| 2.0 * c.terms(desc).len() as f64).sum();
+    CHANNELS.len() as f64 * per_channel + inputs + 12.0 * 3.0
+}

@@ -1,0 +1,249 @@
+//! A group of instances integrated together, one per lane: RK4 over structure-of-arrays
+//! states (one vector per state entry), each step's sample fed to the lanes' evaluators.
+//! Every lane does the scalar `sim::vehicle_ode::integrate_instance` + `Rk4::step` +
+//! `InstanceEvaluator` arithmetic in the same order, so each outcome equals
+//! `sim::run_instance_on` bit for bit (`tests/lanes_backend.rs`). One saving that changes
+//! no bit: the scalar loop evaluates f(t_n, x_n) for the sample and again as RK4's k1; here
+//! the sample's derivative is k1 (4 evaluations per step instead of 5).
+
+use pulp::{Simd, WithSimd};
+use std::time::Instant;
+
+use super::evaluate::LaneEvaluator;
+use super::stages::StageTimes;
+use super::rhs::{lane_rhs, LaneControl};
+use super::simd::{lanes, mask_from_fn, V};
+use crate::model::{ControlParams, N_STATE};
+use crate::road::grid::{scaled_corner_inputs, RoadScale};
+use crate::road::RoadGrid;
+use crate::sim::backend::{Divergence, InstanceOutcome};
+use crate::sim::evaluate::evaluator_design;
+use crate::sim::vehicle_ode::road_scale;
+use crate::sim::{InstanceParams, Scenario};
+
+/// Most lanes any instruction set gives (AVX-512: 8 f64).
+pub const MAX_LANES: usize = 8;
+
+/// One instance of a group: its parameters, the unit road grid it reads (its seed's shared
+/// grid, or its own stretch of a measured profile) and its index in the batch.
+#[derive(Clone, Copy, Debug)]
+pub struct Member<'a> {
+    /// What the instance varies.
+    pub params: InstanceParams,
+    /// Its road grid.
+    pub grid: &'a RoadGrid,
+    /// Index in the batch (named in divergence errors).
+    pub index: u64,
+}
+
+/// Instances per group on this machine (4 with AVX2 + FMA, 1 without).
+pub fn lane_width() -> usize {
+    struct Width;
+    impl WithSimd for Width {
+        type Output = usize;
+        #[inline(always)]
+        fn with_simd<S: Simd>(self, _simd: S) -> usize {
+            lanes::<S>()
+        }
+    }
+    pulp::Arch::new().dispatch(Width)
+}
+
+/// Integrates and evaluates `members` together, [`lane_width`] at a time; one outcome per
+/// member, in order. With `times`, the integration and ISO stages are clocked into it.
+pub fn run_group(
+    scn: &Scenario,
+    members: &[Member],
+    times: Option<&StageTimes>,
+) -> Vec<InstanceOutcome> {
+    struct Group<'a, 'b> {
+        scn: &'a Scenario,
+        members: &'a [Member<'b>],
+        times: Option<&'a StageTimes>,
+    }
+    impl WithSimd for Group<'_, '_> {
+        type Output = Vec<InstanceOutcome>;
+        #[inline(always)]
+        fn with_simd<S: Simd>(self, simd: S) -> Self::Output {
+            run_group_with(simd, self.scn, self.members, self.times)
+        }
+    }
+    let width = lane_width();
+    members
+        .chunks(width)
+        .flat_map(|chunk| {
+            pulp::Arch::new().dispatch(Group {
+                scn,
+                members: chunk,
+                times,
+            })
+        })
+        .collect()
+}
+
+/// The road heights and vertical velocities under the four corners of every lane at time t.
+#[inline(always)]
+fn corner_roads<S: Simd>(
+    simd: S,
+    scn: &Scenario,
+    lanes: &[Member],
+    scales: &[RoadScale],
+    t: f64,
+) -> ([V<S>; 4], [V<S>; 4]) {
+    let mut z = [[0.0; 4]; MAX_LANES];
+    let mut zd = [[0.0; 4]; MAX_LANES];
+    for (l, m) in lanes.iter().enumerate() {
+        (z[l], zd[l]) =
+            scaled_corner_inputs(m.grid, &scales[l], m.params.speed, scn.model.wheelbase, t);
+    }
+    (
+        std::array::from_fn(|c| V::from_fn(simd, |l| z[l][c])),
+        std::array::from_fn(|c| V::from_fn(simd, |l| zd[l][c])),
+    )
+}
+
+#[inline(always)]
+fn run_group_with<S: Simd>(
+    simd: S,
+    scn: &Scenario,
+    members: &[Member],
+    times: Option<&StageTimes>,
+) -> Vec<InstanceOutcome> {
+    let width = lanes::<S>();
+    assert!(!members.is_empty() && members.len() <= width && width <= MAX_LANES);
+    // Short groups repeat their last member in the spare lanes (computed, never reported).
+    let lane_members: Vec<Member> = (0..width)
+        .map(|l| members[l.min(members.len() - 1)])
+        .collect();
+    let mut outcomes: Vec<Option<InstanceOutcome>> = vec![None; members.len()];
+    let designs: Vec<_> = lane_members
+        .iter()
+        .map(|m| evaluator_design(scn, &m.params))
+        .collect();
+    let mut alive: Vec<bool> = designs.iter().map(|d| d.is_ok()).collect();
+    for (l, d) in designs.iter().enumerate().take(members.len()) {
+        if let Err(e) = d {
+            outcomes[l] = Some(InstanceOutcome {
+                params: members[l].params,
+                steps_taken: 0,
+                metrics: Err(Divergence {
+                    step: 0,
+                    time_s: 0.0,
+                    message: format!("evaluator: {e}"),
+                }),
+            });
+        }
+    }
+    let Some(first) = designs.iter().find_map(|d| d.as_ref().ok()) else {
+        return outcomes.into_iter().map(|o| o.expect("set")).collect();
+    };
+    let start: Vec<u64> = designs
+        .iter()
+        .map(|d| d.as_ref().map_or(u64::MAX, |d| d.start_index()))
+        .collect();
+    let scales: Vec<RoadScale> = lane_members
+        .iter()
+        .map(|m| road_scale(scn, &m.params))
+        .collect();
+    let ctrls: Vec<ControlParams> = lane_members.iter().map(|m| m.params.control).collect();
+    let desc = &scn.model;
+    let ctl = LaneControl::new(simd, desc, &ctrls);
+    let mut eval = LaneEvaluator::new(simd, scn, first);
+    let mut samples = vec![0u64; width];
+    let mut in_window = vec![0u64; width];
+
+    let zero = V::splat(simd, 0.0);
+    let mut x = [zero; N_STATE];
+    let mut k1 = [zero; N_STATE];
+    let mut k2 = [zero; N_STATE];
+    let mut k3 = [zero; N_STATE];
+    let mut k4 = [zero; N_STATE];
+    let mut tmp = [zero; N_STATE];
+    let h = scn.dt;
+    let (hh, h6) = (V::splat(simd, 0.5 * h), V::splat(simd, h / 6.0));
+    let (vh, two) = (V::splat(simd, h), V::splat(simd, 2.0));
+    let clock = || times.map(|_| Instant::now());
+    let since = |t0: Option<Instant>| t0.map_or(0, |t| t.elapsed().as_nanos() as u64);
+    let (mut integrate_ns, mut iso_ns) = (0u64, 0u64);
+    for n in 0..=scn.steps {
+        let t0 = clock();
+        let t = n as f64 * h;
+        let (z, zd) = corner_roads(simd, scn, &lane_members, &scales, t);
+        let extras = lane_rhs(desc, &ctl, &x, &z, &zd, &mut k1);
+        // x·0 is NaN exactly where x is not finite: one sum flags a lane's bad entries.
+        let mut bad = zero;
+        for i in 0..N_STATE {
+            bad = bad + x[i] * zero + k1[i] * zero;
+        }
+        for l in 0..width {
+            if alive[l] && bad.lane(l).is_nan() {
+                alive[l] = false;
+                if l < members.len() {
+                    outcomes[l] = Some(InstanceOutcome {
+                        params: members[l].params,
+                        steps_taken: samples[l].saturating_sub(1),
+                        metrics: Err(Divergence {
+                            step: n,
+                            time_s: t,
+                            message: "non-finite state or derivative".into(),
+                        }),
+                    });
+                }
+            }
+        }
+        if !alive[..members.len()].iter().any(|&a| a) {
+            break;
+        }
+        let t1 = clock();
+        integrate_ns += since(t0);
+        let on = mask_from_fn(simd, |l| alive[l] && n >= start[l]);
+        eval.push(n, on, &k1, &extras);
+        for l in 0..width {
+            if alive[l] {
+                samples[l] += 1;
+                if n >= start[l] {
+                    in_window[l] += 1;
+                }
+            }
+        }
+        iso_ns += since(t1);
+        if n == scn.steps {
+            break;
+        }
+        let t2 = clock();
+        // `Rk4::step`, operation for operation.
+        for i in 0..N_STATE {
+            tmp[i] = x[i] + hh * k1[i];
+        }
+        let (zm, zdm) = corner_roads(simd, scn, &lane_members, &scales, t + 0.5 * h);
+        lane_rhs(desc, &ctl, &tmp, &zm, &zdm, &mut k2);
+        for i in 0..N_STATE {
+            tmp[i] = x[i] + hh * k2[i];
+        }
+        lane_rhs(desc, &ctl, &tmp, &zm, &zdm, &mut k3);
+        for i in 0..N_STATE {
+            tmp[i] = x[i] + vh * k3[i];
+        }
+        let (ze, zde) = corner_roads(simd, scn, &lane_members, &scales, t + h);
+        lane_rhs(desc, &ctl, &tmp, &ze, &zde, &mut k4);
+        for i in 0..N_STATE {
+            x[i] = x[i] + h6 * (k1[i] + two * k2[i] + two * k3[i] + k4[i]);
+        }
+        integrate_ns += since(t2);
+    }
+    if let Some(times) = times {
+        times.add_integrate(integrate_ns);
+        times.add_iso(iso_ns);
+    }
+    for (l, m) in members.iter().enumerate() {
+        if outcomes[l].is_none() {
+            let design = designs[l].as_ref().expect("alive lanes have a design");
+            outcomes[l] = Some(InstanceOutcome {
+                params: m.params,
+                steps_taken: samples[l].saturating_sub(1),
+                metrics: Ok(eval.finish(scn, &m.params, l, samples[l], in_window[l], design)),
+            });
+        }
+    }
+    outcomes.into_iter().map(|o| o.expect("set")).collect()
+}

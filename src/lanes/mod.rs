@@ -1,0 +1,15 @@
+//! The f64 CPU path in SIMD lanes: a group of instances (4 under AVX2 + FMA) integrated and
+//! evaluated together, one instance per lane, equal to the scalar reference bit for bit.
+
+pub mod evaluate;
+pub mod flops;
+pub mod integrate;
+pub mod iso;
+pub mod peak;
+pub mod rhs;
+pub mod simd;
+pub mod stages;
+
+pub use integrate::{lane_width, run_group, Member};
+pub use peak::{measure_cpu_peak, CpuPeak};
+pub use stages::{StageSeconds, StageTimes};

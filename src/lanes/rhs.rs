@@ -1,0 +1,235 @@
+//! The right-hand side of `model::rhs` for a group of instances at once, one instance per
+//! lane: the same `ModelDescription` data walked link by link, with the scalar reference's
+//! operations in the scalar reference's order, so every lane equals `model::rhs` of its
+//! instance bit for bit (`tests/lanes_rhs.rs`). Per-instance data (the controller setting,
+//! the road inputs) is one vector per quantity (structure of arrays).
+
+use pulp::Simd;
+
+use super::simd::{mask_from_fn, V};
+use crate::model::description::{
+    ModelDescription, Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL, N_DOF, N_STATE,
+};
+use crate::model::ControlParams;
+
+/// The controller settings of a group's lanes, one vector per parameter, with the products
+/// the scalar code forms first (inertia·Γ) already formed: `a * b * c` is `(a * b) * c`.
+#[derive(Clone, Copy, Debug)]
+pub struct LaneControl<S: Simd> {
+    /// Lanes whose controller is active (the others get no actuator force, û stays 0).
+    pub active: S::m64s,
+    /// Whether any lane is active (an all-passive group skips the controller).
+    pub any_active: bool,
+    /// inertia[i]·Γ_i, i over bounce, pitch, roll.
+    pub inertia_gamma: [V<S>; 3],
+    /// α_i.
+    pub alpha: [V<S>; 3],
+    /// Position references.
+    pub x_ref: [V<S>; 3],
+    /// Velocity references.
+    pub v_ref: [V<S>; 3],
+    /// τ, s.
+    pub tau: V<S>,
+    /// Per-corner force limit, N.
+    pub force_limit: V<S>,
+}
+
+impl<S: Simd> LaneControl<S> {
+    /// From each lane's setting (`ctrl[l]`, one per lane).
+    #[inline(always)]
+    pub fn new(simd: S, desc: &ModelDescription, ctrl: &[ControlParams]) -> Self {
+        let f = |g: &dyn Fn(&ControlParams) -> f64| V::from_fn(simd, |l| g(&ctrl[l]));
+        LaneControl {
+            active: mask_from_fn(simd, |l| ctrl[l].active),
+            any_active: ctrl.iter().any(|c| c.active),
+            inertia_gamma: std::array::from_fn(|i| f(&|c| desc.inertia[i] * c.gamma[i])),
+            alpha: std::array::from_fn(|i| f(&|c| c.alpha[i])),
+            x_ref: std::array::from_fn(|i| f(&|c| c.x_ref[i])),
+            v_ref: std::array::from_fn(|i| f(&|c| c.v_ref[i])),
+            tau: f(&|c| c.tau),
+            force_limit: f(&|c| c.force_limit),
+        }
+    }
+}
+
+/// What `model::RhsExtras` holds, per lane.
+#[derive(Clone, Copy, Debug)]
+pub struct LaneExtras<S: Simd> {
+    /// Actuator force per corner, N.
+    pub actuator: [V<S>; 4],
+    /// Suspension travel per corner, m.
+    pub travel: [V<S>; 4],
+    /// Dynamic tyre force per corner, N.
+    pub tyre_force: [V<S>; 4],
+}
+
+/// The body's sines and cosines, per lane: the scalar `f64::sin_cos` of each lane, so the
+/// lanes equal `BodyAngles::new` exactly (a vectorised sine would cost the bit-equality for
+/// two calls per evaluation; measured, they are a small part of the step).
+#[derive(Clone, Copy)]
+struct LaneAngles<S: Simd> {
+    sin_t: V<S>,
+    cos_t: V<S>,
+    sin_a: V<S>,
+    cos_a: V<S>,
+}
+
+#[inline(always)]
+fn sin_cos<S: Simd>(x: V<S>) -> (V<S>, V<S>) {
+    let simd = x.simd;
+    let mut s = V::splat(simd, 0.0);
+    let mut c = V::splat(simd, 0.0);
+    {
+        let xs = super::simd::as_slice::<S>(&x.v);
+        let ss = super::simd::as_slice_mut::<S>(&mut s.v);
+        for (l, o) in ss.iter_mut().enumerate() {
+            *o = xs[l].sin();
+        }
+        let cs = super::simd::as_slice_mut::<S>(&mut c.v);
+        for (l, o) in cs.iter_mut().enumerate() {
+            *o = xs[l].cos();
+        }
+    }
+    (s, c)
+}
+
+#[inline(always)]
+fn motion<S: Simd>(
+    pt: Point,
+    q: &[V<S>],
+    v: &[V<S>],
+    ang: &LaneAngles<S>,
+    road_z: &[V<S>; 4],
+    road_zd: &[V<S>; 4],
+) -> (V<S>, V<S>) {
+    let simd = q[0].simd;
+    match pt {
+        Point::Dof(i) => (q[i], v[i]),
+        Point::Body { p, r } => {
+            let (p, r) = (V::splat(simd, p), V::splat(simd, r));
+            (
+                q[DOF_BOUNCE] + p * ang.sin_t + r * ang.sin_a,
+                v[DOF_BOUNCE] + p * ang.cos_t * v[DOF_PITCH] + r * ang.cos_a * v[DOF_ROLL],
+            )
+        }
+        Point::Road { corner } => (road_z[corner], road_zd[corner]),
+    }
+}
+
+#[inline(always)]
+fn apply<S: Simd>(pt: Point, f: V<S>, ang: &LaneAngles<S>, gen: &mut [V<S>; N_DOF]) {
+    let simd = f.simd;
+    match pt {
+        Point::Dof(i) => gen[i] = gen[i] + f,
+        Point::Body { p, r } => {
+            let (p, r) = (V::splat(simd, p), V::splat(simd, r));
+            gen[DOF_BOUNCE] = gen[DOF_BOUNCE] + f;
+            gen[DOF_PITCH] = gen[DOF_PITCH] + p * ang.cos_t * f;
+            gen[DOF_ROLL] = gen[DOF_ROLL] + r * ang.cos_a * f;
+        }
+        Point::Road { .. } => {}
+    }
+}
+
+/// `model::controller::control_forces` per lane: the corner forces and dû/dt, zero in the
+/// passive lanes (as the scalar passive branch returns).
+#[inline(always)]
+fn control<S: Simd>(
+    desc: &ModelDescription,
+    ctl: &LaneControl<S>,
+    q: &[V<S>],
+    v: &[V<S>],
+    u_hat: &[V<S>],
+) -> ([V<S>; 4], [V<S>; 3]) {
+    let simd = q[0].simd;
+    let zero = V::splat(simd, 0.0);
+    if !ctl.any_active {
+        return ([zero; 4], [zero; 3]);
+    }
+    let dofs = [DOF_BOUNCE, DOF_PITCH, DOF_ROLL];
+    let sigma: [V<S>; 3] = std::array::from_fn(|i| {
+        ctl.alpha[i] * (ctl.x_ref[i] - q[dofs[i]]) + (ctl.v_ref[i] - v[dofs[i]])
+    });
+    let u: [V<S>; 3] = std::array::from_fn(|i| u_hat[i] + ctl.inertia_gamma[i] * sigma[i]);
+    // `controller::distribute` with the lever arms of the description.
+    let (a, b) = (desc.arms[0].0, -desc.arms[2].0);
+    let (c, d) = (-desc.arms[0].1, desc.arms[1].1);
+    let s = |x: f64| V::splat(simd, x);
+    let den = s((a + b) * (c + d));
+    let [uy, ut, ua] = u;
+    let raw = [
+        (s(b * d) * uy + s(d) * ut - s(a + b) * ua) / den,
+        (s(b * c) * uy + s(c) * ut + s(a + b) * ua) / den,
+        s(d) * (s(a) * uy - ut) / den,
+        s(c) * (s(a) * uy - ut) / den,
+    ];
+    let lim = ctl.force_limit;
+    let corner = raw.map(|f| zero.select_where(ctl.active, f.clamp(-lim, lim)));
+    // `controller::collect`: totals from 0.0, corner by corner.
+    let mut applied = [zero; 3];
+    for (ui, &(p, r)) in corner.iter().zip(&desc.arms) {
+        applied[0] = applied[0] + *ui;
+        applied[1] = applied[1] + s(p) * *ui;
+        applied[2] = applied[2] + s(r) * *ui;
+    }
+    let du = std::array::from_fn(|i| {
+        zero.select_where(ctl.active, (applied[i] - u_hat[i]) / ctl.tau)
+    });
+    (corner, du)
+}
+
+/// dx/dt of every lane for states `x` (one vector per state entry) and the corner road
+/// inputs; the lanes' `model::rhs`.
+#[inline(always)]
+pub fn lane_rhs<S: Simd>(
+    desc: &ModelDescription,
+    ctl: &LaneControl<S>,
+    x: &[V<S>; N_STATE],
+    road_z: &[V<S>; 4],
+    road_zd: &[V<S>; 4],
+    dx: &mut [V<S>; N_STATE],
+) -> LaneExtras<S> {
+    let simd = x[0].simd;
+    let zero = V::splat(simd, 0.0);
+    let (q, rest) = x.split_at(N_DOF);
+    let (v, u_hat) = rest.split_at(N_DOF);
+    let (sin_t, cos_t) = sin_cos(q[DOF_PITCH]);
+    let (sin_a, cos_a) = sin_cos(q[DOF_ROLL]);
+    let ang = LaneAngles {
+        sin_t,
+        cos_t,
+        sin_a,
+        cos_a,
+    };
+    let mut gen = [zero; N_DOF];
+    let mut extras = LaneExtras {
+        actuator: [zero; 4],
+        travel: [zero; 4],
+        tyre_force: [zero; 4],
+    };
+    for (li, link) in desc.links.iter().enumerate() {
+        let (zl, vl) = motion(link.lower, q, v, &ang, road_z, road_zd);
+        let (zu, vu) = motion(link.upper, q, v, &ang, road_z, road_zd);
+        let f = V::splat(simd, link.k) * (zu - zl) + V::splat(simd, link.c) * (vu - vl);
+        apply(link.upper, -f, &ang, &mut gen);
+        apply(link.lower, f, &ang, &mut gen);
+        // Links 0..4 are the suspensions, 4..8 the tyres (description order).
+        if li < 4 {
+            extras.travel[li] = zu - zl;
+        } else if li < 8 {
+            extras.tyre_force[li - 4] = -f;
+        }
+    }
+    let (corner, du_hat) = control(desc, ctl, q, v, u_hat);
+    for (act, &f) in desc.actuators.iter().zip(&corner) {
+        apply(act.body, f, &ang, &mut gen);
+        gen[act.wheel] = gen[act.wheel] - f;
+    }
+    extras.actuator = corner;
+    dx[..N_DOF].copy_from_slice(v);
+    for i in 0..N_DOF {
+        dx[N_DOF + i] = gen[i] / V::splat(simd, desc.inertia[i]);
+    }
+    dx[2 * N_DOF..].copy_from_slice(&du_hat);
+    extras
+}

@@ -1,0 +1,144 @@
+//! One f64 vector of a lane group (`pulp`'s `S::f64s`: 4 lanes under AVX2+FMA, 1 on the
+//! scalar fallback) with the arithmetic operators, so that the lane code reads like the
+//! scalar reference it must equal bit for bit. Only IEEE add, sub, mul, div, neg, abs, max
+//! and selects are offered: no fused multiply-add, because the scalar path has none and a
+//! contraction would change the last bits.
+//!
+//! Everything is `#[inline(always)]`: the lane code runs inside `pulp::Arch::dispatch`,
+//! whose target features (AVX2, FMA) reach only the code inlined into it.
+
+use pulp::Simd;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// One vector of lanes, carrying the (zero-sized) instruction-set token.
+#[derive(Clone, Copy, Debug)]
+pub struct V<S: Simd> {
+    /// The token: proof that the instructions exist on this machine.
+    pub simd: S,
+    /// The lanes.
+    pub v: S::f64s,
+}
+
+/// Number of f64 lanes of `S`.
+#[inline(always)]
+pub fn lanes<S: Simd>() -> usize {
+    std::mem::size_of::<S::f64s>() / std::mem::size_of::<f64>()
+}
+
+impl<S: Simd> V<S> {
+    /// Every lane `x`.
+    #[inline(always)]
+    pub fn splat(simd: S, x: f64) -> Self {
+        V {
+            simd,
+            v: simd.splat_f64s(x),
+        }
+    }
+
+    /// Lane l = `f(l)` (l < [`lanes`]).
+    #[inline(always)]
+    pub fn from_fn(simd: S, f: impl Fn(usize) -> f64) -> Self {
+        let mut v = simd.splat_f64s(0.0);
+        for (l, x) in as_slice_mut::<S>(&mut v).iter_mut().enumerate() {
+            *x = f(l);
+        }
+        V { simd, v }
+    }
+
+    /// Lane l.
+    #[inline(always)]
+    pub fn lane(self, l: usize) -> f64 {
+        as_slice::<S>(&self.v)[l]
+    }
+
+    /// |x| (clears the sign bit, as `f64::abs`).
+    #[inline(always)]
+    pub fn abs(self) -> Self {
+        V {
+            simd: self.simd,
+            v: self.simd.abs_f64s(self.v),
+        }
+    }
+
+    /// Lane-wise maximum. Equal to `f64::max` for non-NaN lanes (the evaluators feed only
+    /// finite samples: a lane whose state is not finite has diverged and is dropped).
+    #[inline(always)]
+    pub fn max(self, o: Self) -> Self {
+        V {
+            simd: self.simd,
+            v: self.simd.max_f64s(self.v, o.v),
+        }
+    }
+
+    /// `f64::clamp(self, lo, hi)` lane by lane: lo where x < lo, hi where x > hi, else x.
+    #[inline(always)]
+    pub fn clamp(self, lo: Self, hi: Self) -> Self {
+        let s = self.simd;
+        let below = s.less_than_f64s(self.v, lo.v);
+        let x = s.select_f64s(below, lo.v, self.v);
+        let above = s.less_than_f64s(hi.v, x);
+        V {
+            simd: s,
+            v: s.select_f64s(above, hi.v, x),
+        }
+    }
+
+    /// `a` in the lanes where `mask` is set, `self` elsewhere.
+    #[inline(always)]
+    pub fn select_where(self, mask: S::m64s, a: Self) -> Self {
+        V {
+            simd: self.simd,
+            v: self.simd.select_f64s(mask, a.v, self.v),
+        }
+    }
+}
+
+/// The mask with lane l set where `f(l)` (built through a compare, since masks have no
+/// portable constructor).
+#[inline(always)]
+pub fn mask_from_fn<S: Simd>(simd: S, f: impl Fn(usize) -> bool) -> S::m64s {
+    let ones = V::from_fn(simd, |l| if f(l) { 1.0 } else { 0.0 });
+    simd.less_than_f64s(simd.splat_f64s(0.5), ones.v)
+}
+
+/// The lanes of one vector as a slice.
+#[inline(always)]
+pub fn as_slice<S: Simd>(v: &S::f64s) -> &[f64] {
+    bytemuck::cast_slice(std::slice::from_ref(v))
+}
+
+/// The lanes of one vector as a mutable slice.
+#[inline(always)]
+pub fn as_slice_mut<S: Simd>(v: &mut S::f64s) -> &mut [f64] {
+    bytemuck::cast_slice_mut(std::slice::from_mut(v))
+}
+
+macro_rules! binop {
+    ($tr:ident, $f:ident, $op:ident) => {
+        impl<S: Simd> $tr for V<S> {
+            type Output = V<S>;
+            #[inline(always)]
+            fn $f(self, o: V<S>) -> V<S> {
+                V {
+                    simd: self.simd,
+                    v: self.simd.$op(self.v, o.v),
+                }
+            }
+        }
+    };
+}
+binop!(Add, add, add_f64s);
+binop!(Sub, sub, sub_f64s);
+binop!(Mul, mul, mul_f64s);
+binop!(Div, div, div_f64s);
+
+impl<S: Simd> Neg for V<S> {
+    type Output = V<S>;
+    #[inline(always)]
+    fn neg(self) -> V<S> {
+        V {
+            simd: self.simd,
+            v: self.simd.neg_f64s(self.v),
+        }
+    }
+}

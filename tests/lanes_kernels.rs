@@ -1,0 +1,126 @@
+//! The lane kernels one by one against their scalar references, bit for bit: the
+//! right-hand side (`lanes::rhs` vs `model::rhs`) at random states, controller settings and
+//! road inputs, and the ISO channel evaluator (`lanes::iso` vs `Evaluator<f64>`) on random
+//! signals with a different metrics start in every lane.
+
+mod common;
+
+use pulp::{Simd, WithSimd};
+use rand::{Rng, SeedableRng};
+use ridesweep::iso2631::{Evaluator, EvaluatorConfig, EvaluatorDesign, Weighting};
+use ridesweep::lanes::iso::{LaneChannel, LaneCoefficients};
+use ridesweep::lanes::rhs::{lane_rhs, LaneControl};
+use ridesweep::lanes::simd::{lanes, mask_from_fn, V};
+use ridesweep::model::{rhs, ControlParams, N_STATE};
+
+struct RhsCase {
+    seed: u64,
+}
+
+impl WithSimd for RhsCase {
+    type Output = usize;
+    fn with_simd<S: Simd>(self, simd: S) -> usize {
+        let scn = common::scenario_with(|_| {});
+        let desc = &scn.model;
+        let w = lanes::<S>();
+        let mut rng = rand::rngs::StdRng::seed_from_u64(self.seed);
+        let mut checked = 0;
+        for _ in 0..50 {
+            let ctrl: Vec<ControlParams> = (0..w)
+                .map(|l| {
+                    let mut c = scn.base_control();
+                    c.active = rng.random_bool(0.6);
+                    c.gamma = std::array::from_fn(|_| rng.random_range(10.0..1000.0));
+                    c.alpha = std::array::from_fn(|_| rng.random_range(0.1..5.0));
+                    c.tau = rng.random_range(0.01..0.3);
+                    c.x_ref = std::array::from_fn(|_| rng.random_range(-0.01..0.01));
+                    c.v_ref = std::array::from_fn(|_| rng.random_range(-0.01..0.01));
+                    c.force_limit = if l % 2 == 0 { f64::INFINITY } else { rng.random_range(10.0..500.0) };
+                    c
+                })
+                .collect();
+            let xs: Vec<[f64; N_STATE]> = (0..w)
+                .map(|_| std::array::from_fn(|_| rng.random_range(-0.05..0.05)))
+                .collect();
+            let zs: Vec<[f64; 4]> = (0..w).map(|_| std::array::from_fn(|_| rng.random_range(-0.02..0.02))).collect();
+            let zds: Vec<[f64; 4]> = (0..w).map(|_| std::array::from_fn(|_| rng.random_range(-0.5..0.5))).collect();
+            let ctl = LaneControl::new(simd, desc, &ctrl);
+            let x: [V<S>; N_STATE] = std::array::from_fn(|i| V::from_fn(simd, |l| xs[l][i]));
+            let z: [V<S>; 4] = std::array::from_fn(|c| V::from_fn(simd, |l| zs[l][c]));
+            let zd: [V<S>; 4] = std::array::from_fn(|c| V::from_fn(simd, |l| zds[l][c]));
+            let mut dx = [V::splat(simd, 0.0); N_STATE];
+            let ex = lane_rhs(desc, &ctl, &x, &z, &zd, &mut dx);
+            for l in 0..w {
+                let mut d = [0.0; N_STATE];
+                let e = rhs(desc, &ctrl[l], &xs[l], &zs[l], &zds[l], &mut d);
+                for i in 0..N_STATE {
+                    assert_eq!(dx[i].lane(l).to_bits(), d[i].to_bits(), "lane {l} dx[{i}]");
+                }
+                for c in 0..4 {
+                    assert_eq!(ex.actuator[c].lane(l).to_bits(), e.actuator[c].to_bits());
+                    assert_eq!(ex.travel[c].lane(l).to_bits(), e.travel[c].to_bits());
+                    assert_eq!(ex.tyre_force[c].lane(l).to_bits(), e.tyre_force[c].to_bits());
+                }
+                checked += 1;
+            }
+        }
+        checked
+    }
+}
+
+#[test]
+fn lane_rhs_equals_model_rhs_bit_for_bit() {
+    let n = pulp::Arch::new().dispatch(RhsCase { seed: 5 });
+    // The scalar fallback runs the same generic code with one lane.
+    let m = RhsCase { seed: 6 }.with_simd(pulp::Scalar::new());
+    assert!(n >= 50 && m == 50, "{n} {m}");
+}
+
+struct IsoCase;
+
+impl WithSimd for IsoCase {
+    type Output = ();
+    fn with_simd<S: Simd>(self, simd: S) {
+        let w = lanes::<S>();
+        let fs = 4000.0;
+        let designs: Vec<EvaluatorDesign> = (0..w)
+            .map(|l| {
+                EvaluatorDesign::new(EvaluatorConfig {
+                    fs_hz: fs,
+                    weighting: Weighting::Wk,
+                    start_s: 0.3 + 0.17 * l as f64,
+                })
+                .unwrap()
+            })
+            .collect();
+        let coeffs = LaneCoefficients::new(simd, &designs[0]);
+        let mut lane = LaneChannel::new(simd);
+        let mut scalar: Vec<Evaluator<f64>> = designs.iter().map(Evaluator::new).collect();
+        let mut rng = rand::rngs::StdRng::seed_from_u64(9);
+        let n_total = 12_000u64;
+        for n in 0..n_total {
+            let xs: Vec<f64> = (0..w)
+                .map(|l| (0.01 * n as f64 * (l + 1) as f64).sin() + rng.random_range(-0.5..0.5))
+                .collect();
+            let on = mask_from_fn(simd, |l| n >= designs[l].start_index());
+            lane.push(&coeffs, n, on, V::from_fn(simd, |l| xs[l]));
+            for l in 0..w {
+                scalar[l].push(xs[l]);
+            }
+        }
+        for l in 0..w {
+            let a = lane.lane_state(l);
+            let b = scalar[l].state();
+            for i in 0..a.len() {
+                assert_eq!(a[i].to_bits(), b[i].to_bits(), "lane {l} state[{i}]");
+            }
+            assert_eq!(lane.finish(l, n_total, &designs[l]), scalar[l].finish());
+        }
+    }
+}
+
+#[test]
+fn lane_iso_channel_equals_the_scalar_evaluator_bit_for_bit() {
+    pulp::Arch::new().dispatch(IsoCase);
+    IsoCase.with_simd(pulp::Scalar::new());
+}
