@@ -12,7 +12,7 @@ use std::time::Instant;
 use super::evaluate::LaneEvaluator;
 use super::stages::StageTimes;
 use super::rhs::{lane_rhs, LaneControl};
-use super::simd::{lanes, mask_from_fn, V};
+use super::simd::{as_slice_mut, lanes, mask_from_fn, V};
 use crate::model::{ControlParams, N_STATE};
 use crate::road::grid::{scaled_corner_inputs, RoadScale};
 use crate::road::RoadGrid;
@@ -90,16 +90,17 @@ fn corner_roads<S: Simd>(
     scales: &[RoadScale],
     t: f64,
 ) -> ([V<S>; 4], [V<S>; 4]) {
-    let mut z = [[0.0; 4]; MAX_LANES];
-    let mut zd = [[0.0; 4]; MAX_LANES];
+    let zero = V::splat(simd, 0.0);
+    let (mut z, mut zd) = ([zero; 4], [zero; 4]);
     for (l, m) in lanes.iter().enumerate() {
-        (z[l], zd[l]) =
+        let (h, s) =
             scaled_corner_inputs(m.grid, &scales[l], m.params.speed, scn.model.wheelbase, t);
+        for c in 0..4 {
+            as_slice_mut::<S>(&mut z[c].v)[l] = h[c];
+            as_slice_mut::<S>(&mut zd[c].v)[l] = s[c];
+        }
     }
-    (
-        std::array::from_fn(|c| V::from_fn(simd, |l| z[l][c])),
-        std::array::from_fn(|c| V::from_fn(simd, |l| zd[l][c])),
-    )
+    (z, zd)
 }
 
 #[inline(always)]

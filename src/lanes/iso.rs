@@ -57,6 +57,13 @@ fn tick<S: Simd>(c: &[V<S>; SVF_COEFFS], s: &mut [V<S>], x: V<S>) -> V<S> {
     c[3] * x + c[4] * v1 + c[5] * v2
 }
 
+/// `acc + v` in the lanes of `on`, `acc` elsewhere (a function, not a closure: closures are
+/// not inlined into the dispatch's target features).
+#[inline(always)]
+fn add_on<S: Simd>(on: S::m64s, acc: V<S>, v: V<S>) -> V<S> {
+    acc.select_where(on, acc + v)
+}
+
 /// One channel's state, per lane.
 #[derive(Clone, Debug)]
 pub struct LaneChannel<S: Simd> {
@@ -79,8 +86,7 @@ impl<S: Simd> LaneChannel<S> {
         let st = &mut self.state;
         let cs = &c.sections;
         let (dw, db) = (c.decim_w, c.decim_b);
-        let add = |acc: V<S>, v: V<S>| acc.select_where(on, acc + v);
-        st[ST_SUM_X2] = add(st[ST_SUM_X2], x * x);
+        st[ST_SUM_X2] = add_on(on, st[ST_SUM_X2], x * x);
         let mut u = x;
         for s in 0..AA_SECTIONS {
             u = tick(&cs[s], &mut st[SVF_STATES * s..SVF_STATES * s + 2], u);
@@ -92,8 +98,8 @@ impl<S: Simd> LaneChannel<S> {
             }
             let w2 = w * w;
             st[ST_MS] = st[ST_MS] + c.run * (w2 - st[ST_MS]);
-            st[ST_SUM_W2] = add(st[ST_SUM_W2], w2);
-            st[ST_SUM_W4] = add(st[ST_SUM_W4], w2 * w2);
+            st[ST_SUM_W2] = add_on(on, st[ST_SUM_W2], w2);
+            st[ST_SUM_W4] = add_on(on, st[ST_SUM_W4], w2 * w2);
             let ms = st[ST_MS];
             st[ST_MAX_MS] = st[ST_MAX_MS].select_where(on, st[ST_MAX_MS].max(ms));
             st[ST_PEAK] = st[ST_PEAK].select_where(on, st[ST_PEAK].max(w.abs()));
@@ -110,14 +116,14 @@ impl<S: Simd> LaneChannel<S> {
                     let s = SEC_BANDS + BAND_SECTIONS * i + j;
                     b = tick(&cs[s], &mut st[SVF_STATES * s..SVF_STATES * s + 2], b);
                 }
-                st[ST_BANDS + i] = add(st[ST_BANDS + i], b * b);
+                st[ST_BANDS + i] = add_on(on, st[ST_BANDS + i], b * b);
             }
             if k == crate::iso2631::octaves::WF_LEVEL {
                 let mut f = y;
                 for s in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
                     f = tick(&cs[s], &mut st[SVF_STATES * s..SVF_STATES * s + 2], f);
                 }
-                st[ST_SUM_WF2] = add(st[ST_SUM_WF2], f * f);
+                st[ST_SUM_WF2] = add_on(on, st[ST_SUM_WF2], f * f);
             }
             if k < NUM_DECIMATORS {
                 for j in 0..DECIMATOR_SECTIONS {

@@ -38,16 +38,21 @@ impl WithSimd for Kernel {
     type Output = (f64, usize);
     #[inline(always)]
     fn with_simd<S: Simd>(self, simd: S) -> (f64, usize) {
-        let m = simd.splat_f64s(0.999_999_9);
-        let c = simd.splat_f64s(1e-7);
+        // Opaque constants: the optimiser must not see through the chains.
+        let m = simd.splat_f64s(std::hint::black_box(0.999_999_9));
+        let c = simd.splat_f64s(std::hint::black_box(1e-7));
+        let iterations = std::hint::black_box(self.iterations);
         let mut acc = [simd.splat_f64s(1.0); PEAK_CHAINS];
-        for _ in 0..self.iterations {
+        for _ in 0..iterations {
             for a in acc.iter_mut() {
                 *a = simd.mul_add_f64s(*a, m, c);
             }
         }
         // The sum keeps the chains alive (and near 1: no denormals, no overflow).
-        let sum = acc.iter().fold(0.0, |s, a| s + simd.reduce_sum_f64s(*a));
+        let mut sum = 0.0;
+        for a in std::hint::black_box(acc) {
+            sum += simd.reduce_sum_f64s(a);
+        }
         (sum, lanes::<S>())
     }
 }

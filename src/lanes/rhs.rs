@@ -146,35 +146,47 @@ fn control<S: Simd>(
     if !ctl.any_active {
         return ([zero; 4], [zero; 3]);
     }
+    // Explicit loops, no closures: a closure is not inlined into the dispatch's target
+    // features, and the vector instructions inside it would become calls.
     let dofs = [DOF_BOUNCE, DOF_PITCH, DOF_ROLL];
-    let sigma: [V<S>; 3] = std::array::from_fn(|i| {
-        ctl.alpha[i] * (ctl.x_ref[i] - q[dofs[i]]) + (ctl.v_ref[i] - v[dofs[i]])
-    });
-    let u: [V<S>; 3] = std::array::from_fn(|i| u_hat[i] + ctl.inertia_gamma[i] * sigma[i]);
+    let mut u = [zero; 3];
+    for i in 0..3 {
+        let sigma = ctl.alpha[i] * (ctl.x_ref[i] - q[dofs[i]]) + (ctl.v_ref[i] - v[dofs[i]]);
+        u[i] = u_hat[i] + ctl.inertia_gamma[i] * sigma;
+    }
     // `controller::distribute` with the lever arms of the description.
     let (a, b) = (desc.arms[0].0, -desc.arms[2].0);
     let (c, d) = (-desc.arms[0].1, desc.arms[1].1);
-    let s = |x: f64| V::splat(simd, x);
-    let den = s((a + b) * (c + d));
+    let den = V::splat(simd, (a + b) * (c + d));
     let [uy, ut, ua] = u;
-    let raw = [
-        (s(b * d) * uy + s(d) * ut - s(a + b) * ua) / den,
-        (s(b * c) * uy + s(c) * ut + s(a + b) * ua) / den,
-        s(d) * (s(a) * uy - ut) / den,
-        s(c) * (s(a) * uy - ut) / den,
+    let (sa, sc, sd) = (V::splat(simd, a), V::splat(simd, c), V::splat(simd, d));
+    let (sbd, sbc, sab) = (
+        V::splat(simd, b * d),
+        V::splat(simd, b * c),
+        V::splat(simd, a + b),
+    );
+    let mut corner = [
+        (sbd * uy + sd * ut - sab * ua) / den,
+        (sbc * uy + sc * ut + sab * ua) / den,
+        sd * (sa * uy - ut) / den,
+        sc * (sa * uy - ut) / den,
     ];
     let lim = ctl.force_limit;
-    let corner = raw.map(|f| zero.select_where(ctl.active, f.clamp(-lim, lim)));
+    let neg_lim = -lim;
+    for f in corner.iter_mut() {
+        *f = zero.select_where(ctl.active, f.clamp(neg_lim, lim));
+    }
     // `controller::collect`: totals from 0.0, corner by corner.
     let mut applied = [zero; 3];
     for (ui, &(p, r)) in corner.iter().zip(&desc.arms) {
         applied[0] = applied[0] + *ui;
-        applied[1] = applied[1] + s(p) * *ui;
-        applied[2] = applied[2] + s(r) * *ui;
+        applied[1] = applied[1] + V::splat(simd, p) * *ui;
+        applied[2] = applied[2] + V::splat(simd, r) * *ui;
     }
-    let du = std::array::from_fn(|i| {
-        zero.select_where(ctl.active, (applied[i] - u_hat[i]) / ctl.tau)
-    });
+    let mut du = [zero; 3];
+    for i in 0..3 {
+        du[i] = zero.select_where(ctl.active, (applied[i] - u_hat[i]) / ctl.tau);
+    }
     (corner, du)
 }
 
