@@ -15,7 +15,13 @@ fn select_backend_follows_the_choice() {
             Err(ridesweep::Error::Gpu(_))
         ));
     } else {
-        assert_eq!(auto.info().kind, "gpu");
+        // On a software-only adapter (llvmpipe) auto may take the CPU path (`lanes::auto`).
+        let first = list_adapters()[0].get_info().device_type;
+        let expected = match ridesweep::lanes::auto::prefer_cpu_path(&[first]) {
+            Some(_) => "cpu",
+            None => "gpu",
+        };
+        assert_eq!(auto.info().kind, expected);
         println!("auto: {}", auto.info().device);
         assert_eq!(
             select_backend(BackendChoice::Gpu).unwrap().info().kind,

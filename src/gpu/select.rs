@@ -28,8 +28,9 @@ pub enum BackendChoice {
     Cpu,
 }
 
-/// The backend for `kind`. `Auto` without an adapter prints one line to stderr saying how
-/// to get one and falls back to the CPU; `Gpu` without one is an [`Error::Gpu`].
+/// The backend for `kind`. `Auto` prints one line to stderr saying which path it took and
+/// why: without an adapter how to get one (the CPU path), on a software-only adapter the
+/// CPU path where `lanes::auto` says it measured faster; `Gpu` without one is an [`Error::Gpu`].
 pub fn select_backend(kind: BackendChoice) -> Result<Box<dyn Backend>> {
     select_backend_with(kind, GpuOptions::default())
 }
@@ -40,7 +41,18 @@ pub fn select_backend_with(kind: BackendChoice, options: GpuOptions) -> Result<B
         BackendChoice::Cpu => Ok(Box::new(CpuBackend::default())),
         BackendChoice::Gpu => Ok(Box::new(GpuBackend::new(GpuContext::new()?, options))),
         BackendChoice::Auto => match GpuContext::new() {
-            Ok(ctx) => Ok(Box::new(GpuBackend::new(ctx, options))),
+            // A software adapter runs the shaders on the CPU cores: the CPU path where it
+            // measured faster there (`lanes::auto`), saying so.
+            Ok(ctx) => match crate::lanes::auto::prefer_cpu_path(&[ctx.adapter_info.device_type]) {
+                Some(why) => {
+                    eprintln!("ridesweep: --backend auto: the f64 CPU path, not {}: {why}", ctx.describe());
+                    Ok(Box::new(CpuBackend::default()))
+                }
+                None => {
+                    eprintln!("ridesweep: --backend auto: the GPU path on {}", ctx.describe());
+                    Ok(Box::new(GpuBackend::new(ctx, options)))
+                }
+            },
             Err(Error::Gpu(msg)) => {
                 if msg == NO_ADAPTER_HINT {
                     eprintln!("ridesweep: {NO_ADAPTER_HINT}; using the CPU backend");

@@ -14,7 +14,7 @@ use super::stages::StageTimes;
 use super::rhs::{lane_rhs, LaneControl};
 use super::simd::{as_slice_mut, lanes, mask_from_fn, V};
 use crate::model::{ControlParams, N_STATE};
-use crate::road::grid::{scaled_corner_inputs, RoadScale};
+use crate::road::grid::{RoadScale, CORNER_TRACK};
 use crate::road::RoadGrid;
 use crate::sim::backend::{Divergence, InstanceOutcome};
 use crate::sim::evaluate::evaluator_design;
@@ -81,7 +81,10 @@ pub fn run_group(
         .collect()
 }
 
-/// The road heights and vertical velocities under the four corners of every lane at time t.
+/// The road heights and vertical velocities under the four corners of every lane at time t:
+/// `road::grid::scaled_corner_inputs` per lane, with the window, the cell index and the four
+/// samples per lane (scalar: they branch and gather) and the Catmull–Rom value and slope,
+/// √C, ramp and ·V in the vectors, each operation as the scalar one.
 #[inline(always)]
 fn corner_roads<S: Simd>(
     simd: S,
@@ -92,13 +95,75 @@ fn corner_roads<S: Simd>(
 ) -> ([V<S>; 4], [V<S>; 4]) {
     let zero = V::splat(simd, 0.0);
     let (mut z, mut zd) = ([zero; 4], [zero; 4]);
+    let mut speed = zero;
     for (l, m) in lanes.iter().enumerate() {
-        let (h, s) =
-            scaled_corner_inputs(m.grid, &scales[l], m.params.speed, scn.model.wheelbase, t);
-        for c in 0..4 {
-            as_slice_mut::<S>(&mut z[c].v)[l] = h[c];
-            as_slice_mut::<S>(&mut zd[c].v)[l] = s[c];
+        as_slice_mut::<S>(&mut speed.v)[l] = m.params.speed;
+    }
+    for corner in 0..4 {
+        let track = CORNER_TRACK[corner];
+        let [mut p0, mut p1, mut p2, mut p3] = [zero; 4];
+        let (mut frac, mut w, mut dw, mut dxs) = (zero, zero, zero, zero);
+        let mut on = [false; MAX_LANES];
+        let mut unscaled = [false; MAX_LANES];
+        for (l, m) in lanes.iter().enumerate() {
+            let dist = m.params.speed * t - if corner >= 2 { scn.model.wheelbase } else { 0.0 };
+            let sc = &scales[l];
+            unscaled[l] = *sc == RoadScale::NONE;
+            let (wl, dwl) = if unscaled[l] { (1.0, 0.0) } else { sc.window(dist) };
+            on[l] = dist > 0.0 && !(wl == 0.0 && dwl == 0.0);
+            if !on[l] {
+                continue;
+            }
+            let g = m.grid;
+            let cell = dist / g.dx;
+            let j = cell.floor();
+            let ji = j as i64;
+            let v = &g.tracks[track];
+            let sample = |k: i64| {
+                if k < 0 {
+                    0.0
+                } else {
+                    v[(k as usize).min(v.len() - 1)]
+                }
+            };
+            as_slice_mut::<S>(&mut p0.v)[l] = sample(ji - 1);
+            as_slice_mut::<S>(&mut p1.v)[l] = sample(ji);
+            as_slice_mut::<S>(&mut p2.v)[l] = sample(ji + 1);
+            as_slice_mut::<S>(&mut p3.v)[l] = sample(ji + 2);
+            as_slice_mut::<S>(&mut frac.v)[l] = cell - j;
+            as_slice_mut::<S>(&mut w.v)[l] = wl;
+            as_slice_mut::<S>(&mut dw.v)[l] = dwl;
+            as_slice_mut::<S>(&mut dxs.v)[l] = g.dx;
         }
+        // `catmull_rom` and `catmull_rom_slope`.
+        let (c2, c3, c4, c5) = (
+            V::splat(simd, 2.0),
+            V::splat(simd, 3.0),
+            V::splat(simd, 4.0),
+            V::splat(simd, 5.0),
+        );
+        let half = V::splat(simd, 0.5);
+        let a = -p0 + c3 * p1 - c3 * p2 + p3;
+        let b = c2 * p0 - c5 * p1 + c4 * p2 - p3;
+        let c = -p0 + p2;
+        let h = half * (((a * frac + b) * frac + c) * frac + c2 * p1);
+        let slope = half * ((c3 * a * frac + c2 * b) * frac + c) / dxs;
+        let (zh, zs) = (w * h, w * slope + dw * h);
+        let mut hz = zero;
+        let mut sz = zero;
+        for l in 0..lanes.len() {
+            if on[l] {
+                let (hv, sv) = if unscaled[l] {
+                    (h.lane(l), slope.lane(l))
+                } else {
+                    (zh.lane(l), zs.lane(l))
+                };
+                as_slice_mut::<S>(&mut hz.v)[l] = hv;
+                as_slice_mut::<S>(&mut sz.v)[l] = sv;
+            }
+        }
+        z[corner] = hz;
+        zd[corner] = sz * speed;
     }
     (z, zd)
 }

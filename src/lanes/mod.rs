@@ -1,12 +1,14 @@
 //! The f64 CPU path in SIMD lanes: a group of instances (4 under AVX2 + FMA) integrated and
 //! evaluated together, one instance per lane, equal to the scalar reference bit for bit.
 
+pub mod auto;
 pub mod evaluate;
 pub mod flops;
 pub mod integrate;
 pub mod iso;
 pub mod peak;
 pub mod rhs;
+pub mod road;
 pub mod simd;
 pub mod stages;
 

@@ -17,8 +17,9 @@
 use super::profile::{phase_angle, ramp_window, PhaseTable, RoadModel};
 use std::f64::consts::PI;
 
-/// Samples between re-anchorings of the phasor recurrence in [`RoadGrid::synthesize`].
-const REANCHOR: usize = 256;
+/// Samples between re-anchorings of the phasor recurrence in [`RoadGrid::synthesize`]
+/// (and in its lane twin, `lanes::road`).
+pub const REANCHOR: usize = 256;
 
 /// Road heights of the left (0) and right (1) tracks on l_j = j·dx, j = 0..len.
 #[derive(Clone, Debug, PartialEq)]
@@ -107,34 +108,38 @@ fn random_part(model: &RoadModel, table: &PhaseTable, phi0: &[u32], n: usize) ->
     h0
 }
 
+/// A unit track from its random part `h0` (Σ A_k cos θ_k, unit amplitudes): the random part
+/// scaled by 1 − q plus the harmonic undulation, sample 0 flat. Shared by
+/// [`RoadGrid::synthesize_unit`] and the lane synthesis (`lanes::road`), which computes `h0`
+/// for several tracks at once.
+pub fn unit_track(model: &RoadModel, table: &PhaseTable, h0: Vec<f64>) -> Vec<f64> {
+    let amp_h1 = model.q * model.harmonic_amplitude(1.0);
+    let scale = 1.0 - model.q;
+    h0.iter()
+        .enumerate()
+        .map(|(j, &h)| {
+            if j == 0 {
+                return 0.0;
+            }
+            let ph1 = table
+                .phi0_h1
+                .wrapping_add((j as u32).wrapping_mul(table.inc_h1));
+            scale * h + amp_h1 * phase_angle(ph1).cos()
+        })
+        .collect()
+}
+
 impl RoadGrid {
     /// The unit road of `table` over [0, length] m: heights at C = 1 m³, no ramp-in, sample
     /// 0 (l = 0) flat. Instances read it through a [`RoadScale`]; `synthesize` is this grid
     /// times √C and the ramp window sample by sample.
     pub fn synthesize_unit(model: &RoadModel, table: &PhaseTable, length: f64) -> Self {
         let n = grid_len(length, model.dx);
-        let amp_h1 = model.q * model.harmonic_amplitude(1.0);
-        let scale = 1.0 - model.q;
-        let track = |phi0: &[u32]| -> Vec<f64> {
-            let h0 = random_part(model, table, phi0, n);
-            h0.iter()
-                .enumerate()
-                .map(|(j, &h)| {
-                    if j == 0 {
-                        return 0.0;
-                    }
-                    let ph1 = table
-                        .phi0_h1
-                        .wrapping_add((j as u32).wrapping_mul(table.inc_h1));
-                    scale * h + amp_h1 * phase_angle(ph1).cos()
-                })
-                .collect()
-        };
-        let left = track(&table.phi0_left);
+        let left = unit_track(model, table, random_part(model, table, &table.phi0_left, n));
         let right = if table.phi0_left == table.phi0_right {
             left.clone()
         } else {
-            track(&table.phi0_right)
+            unit_track(model, table, random_part(model, table, &table.phi0_right, n))
         };
         RoadGrid {
             dx: model.dx,

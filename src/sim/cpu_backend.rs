@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use super::backend::{Backend, BackendInfo, Divergence, InstanceOutcome};
 use super::evaluate::InstanceEvaluator;
 use super::scenario::{InstanceParams, Scenario};
-use super::vehicle_ode::{integrate_instance, road_grid, unit_road};
+use super::vehicle_ode::{integrate_instance, road_grid};
 use crate::error::{Error, Result};
 use crate::road::RoadGrid;
 
@@ -210,10 +210,20 @@ pub fn unit_roads(scn: &Scenario, batch: &[InstanceParams]) -> HashMap<u32, Road
     }
     let mut seeds: Vec<(u32, f64)> = lengths.into_iter().collect();
     seeds.sort_by_key(|s| s.0);
-    seeds
-        .into_par_iter()
-        .map(|(seed, length)| (seed, unit_road(scn, seed, length)))
-        .collect()
+    let tables: Vec<_> = seeds
+        .par_iter()
+        .map(|&(seed, _)| scn.road.phase_table(seed))
+        .collect();
+    // Lane groups of roads (two tracks each), rayon over the groups; each grid equals
+    // `unit_road` bit for bit.
+    let per_group = (crate::lanes::lane_width() / 2).max(1);
+    let roads: Vec<(&crate::road::profile::PhaseTable, f64)> =
+        tables.iter().zip(&seeds).map(|(t, s)| (t, s.1)).collect();
+    let grids: Vec<RoadGrid> = roads
+        .par_chunks(per_group)
+        .flat_map_iter(|chunk| crate::lanes::road::unit_roads(&scn.road, chunk))
+        .collect();
+    seeds.iter().map(|s| s.0).zip(grids).collect()
 }
 
 /// The CPU's model name from /proc/cpuinfo, or "unknown CPU".
