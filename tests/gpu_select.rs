@@ -16,10 +16,11 @@ fn select_backend_follows_the_choice() {
         ));
     } else {
         // On a software-only adapter (llvmpipe) auto may take the CPU path (`lanes::auto`).
-        let first = list_adapters()[0].get_info().device_type;
-        let expected = match ridesweep::lanes::auto::prefer_cpu_path(&[first]) {
-            Some(_) => "cpu",
-            None => "gpu",
+        let info = list_adapters()[0].get_info();
+        let name = ridesweep::gpu::context::describe_adapter(&info);
+        let expected = match ridesweep::lanes::auto::prefer_cpu_path(info.device_type, &name) {
+            Ok(_) => "cpu",
+            Err(_) => "gpu",
         };
         assert_eq!(auto.info().kind, expected);
         println!("auto: {}", auto.info().device);

@@ -231,7 +231,32 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     if let (Some(all), serde_json::Value::Object(cpu)) = (json.as_object_mut(), cpu_json) {
         all.extend(cpu);
     }
+    // On a software adapter, what `--backend auto` chooses by (`lanes::auto`).
+    let record_note = if both.backend.context().adapter_info.device_type == wgpu::DeviceType::Cpu {
+        let record = crate::lanes::auto::BenchRecord {
+            cpu: crate::sim::cpu_backend::cpu_model_name(),
+            adapter: adapter.clone(),
+            lanes: crate::lanes::lane_width(),
+            threads,
+            cpu_instance_steps_per_s: cpu_rate,
+            gpu_instance_steps_per_s: gpu_rate,
+            bench: format!(
+                "bench {} --instances {}",
+                args.config.display(),
+                batch.len()
+            ),
+        };
+        Some(match crate::lanes::auto::write_record(&record) {
+            Ok(p) => format!("recorded for `--backend auto` in {}", p.display()),
+            Err(e) => format!("not recorded for `--backend auto`: {e}"),
+        })
+    } else {
+        None
+    };
     if args.json {
+        if let Some(n) = &record_note {
+            eprintln!("ridesweep bench: {n}");
+        }
         println!("{}", serde_json::to_string_pretty(&json)?);
         return Ok(());
     }
@@ -285,6 +310,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         100.0 * cpu_achieved / cpu_peak.flops
     );
     println!("ratio GPU/CPU (wall): {:.2}", gpu_rate / cpu_rate);
+    if let Some(n) = &record_note {
+        println!("{n}");
+    }
     println!("flops per instance-step: {flops_per_step:.0}; achieved {achieved:.3e} flop/s");
     println!(
         "measured f32 peak: {:.3e} flop/s (fma(): {:.3e}, a·m + c: {:.3e}); per-step kernels \

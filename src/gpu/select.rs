@@ -30,7 +30,7 @@ pub enum BackendChoice {
 
 /// The backend for `kind`. `Auto` prints one line to stderr saying which path it took and
 /// why: without an adapter how to get one (the CPU path), on a software-only adapter the
-/// CPU path where `lanes::auto` says it measured faster; `Gpu` without one is an [`Error::Gpu`].
+/// CPU path where the bench measured it faster (`lanes::auto`); `Gpu` without one is an [`Error::Gpu`].
 pub fn select_backend(kind: BackendChoice) -> Result<Box<dyn Backend>> {
     select_backend_with(kind, GpuOptions::default())
 }
@@ -43,13 +43,16 @@ pub fn select_backend_with(kind: BackendChoice, options: GpuOptions) -> Result<B
         BackendChoice::Auto => match GpuContext::new() {
             // A software adapter runs the shaders on the CPU cores: the CPU path where it
             // measured faster there (`lanes::auto`), saying so.
-            Ok(ctx) => match crate::lanes::auto::prefer_cpu_path(&[ctx.adapter_info.device_type]) {
-                Some(why) => {
-                    eprintln!("ridesweep: --backend auto: the f64 CPU path, not {}: {why}", ctx.describe());
+            Ok(ctx) => match crate::lanes::auto::prefer_cpu_path(
+                ctx.adapter_info.device_type,
+                &ctx.describe(),
+            ) {
+                Ok(why) => {
+                    eprintln!("ridesweep: --backend auto: the f64 CPU path: {why}");
                     Ok(Box::new(CpuBackend::default()))
                 }
-                None => {
-                    eprintln!("ridesweep: --backend auto: the GPU path on {}", ctx.describe());
+                Err(why) => {
+                    eprintln!("ridesweep: --backend auto: the GPU path on {}: {why}", ctx.describe());
                     Ok(Box::new(GpuBackend::new(ctx, options)))
                 }
             },

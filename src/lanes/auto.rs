@@ -1,36 +1,102 @@
-//! Whether `--backend auto` should take the f64 CPU path although a wgpu adapter exists:
-//! when every adapter is a software one (`wgpu::DeviceType::Cpu`: llvmpipe, SwiftShader,
-//! WARP), the shaders run on the same cores as the CPU path, and the lane path measured
-//! faster there.
+//! Whether `--backend auto` takes the f64 CPU path although a wgpu adapter exists: when the
+//! adapter is a software one (`wgpu::DeviceType::Cpu`: llvmpipe, SwiftShader, WARP), the
+//! shaders run on the same cores as the CPU path, and the choice goes to the path that
+//! measured faster there.
 //!
-//! The criterion is a recorded measurement, not one taken at every start (a measurement
-//! would compile the shaders on the software driver first, seconds of every run):
-//! `ridesweep bench configs/paper.toml --instances 1024`, both paths on the same two cores
-//! in one run, gave the lane path (4 f64 lanes, AVX2 + FMA) [`MEASURED_CPU_OVER_SOFTWARE`]
-//! times the instance-steps/s of llvmpipe's shader path (`results/bench/cpu-lanes-under-load.md`).
-//! A software driver spreads its invocations over the cores as the CPU path does, so the
-//! ratio carries to other core counts; without vector lanes (a CPU without AVX2 + FMA, one
-//! lane) the CPU path has no such measurement and the shaders keep the choice.
+//! The measure is `ridesweep bench`'s, on this machine: a bench run on a software adapter
+//! records both paths' instance-steps/s of that one run ([`BenchRecord`], a small JSON file
+//! in the user's cache folder, or `$RIDESWEEP_BENCH_RECORD`), and `auto` takes the CPU path
+//! when a record of this CPU, this adapter and this lane width says the CPU path was faster.
+//! Measuring at every start instead would first compile the shaders on the software driver
+//! (seconds of every run); a record of another machine says nothing about this one. With no
+//! record the shaders keep the choice, as before; `--backend gpu` and `--backend cpu` force.
+
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
 
 use super::integrate::lane_width;
+use crate::sim::cpu_backend::cpu_model_name;
 
-/// CPU path / llvmpipe shader path, instance-steps/s, in one bench run (see module docs).
-pub const MEASURED_CPU_OVER_SOFTWARE: f64 = 1.0;
+/// One bench run's throughputs of both paths on a software adapter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BenchRecord {
+    /// The CPU (`/proc/cpuinfo` model name).
+    pub cpu: String,
+    /// The adapter, as `GpuContext::describe` names it.
+    pub adapter: String,
+    /// f64 lanes of the CPU path.
+    pub lanes: usize,
+    /// CPU threads of the run.
+    pub threads: usize,
+    /// CPU path, instance-steps/s.
+    pub cpu_instance_steps_per_s: f64,
+    /// Shader path, instance-steps/s.
+    pub gpu_instance_steps_per_s: f64,
+    /// The bench's command line (config, instances).
+    pub bench: String,
+}
 
-/// Lanes the measurement above was taken with; fewer lanes on this machine: no verdict.
-pub const MEASURED_LANES: usize = 4;
+/// Where the record lives: `$RIDESWEEP_BENCH_RECORD`, else
+/// `$XDG_CACHE_HOME/ridesweep/software-adapter-bench.json`, else under `~/.cache`.
+pub fn record_path() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("RIDESWEEP_BENCH_RECORD") {
+        return Some(PathBuf::from(p));
+    }
+    let cache = std::env::var_os("XDG_CACHE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))?;
+    Some(cache.join("ridesweep").join("software-adapter-bench.json"))
+}
 
-/// For adapters of `device_types` (every adapter wgpu offers): `Some(reason)` when the CPU
-/// path should run instead of the shaders, `None` to keep the adapter.
-pub fn prefer_cpu_path(device_types: &[wgpu::DeviceType]) -> Option<String> {
-    let software_only =
-        !device_types.is_empty() && device_types.iter().all(|t| *t == wgpu::DeviceType::Cpu);
+/// Writes `r` where `auto` reads it (best effort: a bench that cannot write its record
+/// still reports; the error is returned for the bench to mention).
+pub fn write_record(r: &BenchRecord) -> std::io::Result<PathBuf> {
+    let path = record_path().ok_or_else(|| std::io::Error::other("no cache folder"))?;
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    std::fs::write(&path, serde_json::to_string_pretty(r)?)?;
+    Ok(path)
+}
+
+/// The record, if there is a readable one.
+pub fn read_record() -> Option<BenchRecord> {
+    serde_json::from_str(&std::fs::read_to_string(record_path()?).ok()?).ok()
+}
+
+/// For the adapter `auto` would take (type and description): `Ok(reason)` to run the CPU
+/// path instead, `Err(reason)` to keep the adapter; each reason one sentence for stderr.
+pub fn prefer_cpu_path(
+    device_type: wgpu::DeviceType,
+    adapter: &str,
+) -> std::result::Result<String, String> {
+    if device_type != wgpu::DeviceType::Cpu {
+        return Err("a hardware adapter".into());
+    }
     let lanes = lane_width();
-    (software_only && lanes >= MEASURED_LANES && MEASURED_CPU_OVER_SOFTWARE > 1.0).then(|| {
-        format!(
-            "the only adapter is a software one, and the f64 CPU path in {lanes} SIMD lanes \
-             measured {MEASURED_CPU_OVER_SOFTWARE:.2}× its throughput on the same cores \
-             (`ridesweep bench`); `--backend gpu` forces the shaders"
-        )
-    })
+    let Some(r) = read_record() else {
+        return Err(format!(
+            "a software adapter, but no `ridesweep bench` record of both paths on it here \
+             (run `ridesweep bench configs/paper.toml --instances 1024` once to let auto \
+             choose by measure)"
+        ));
+    };
+    if r.cpu != cpu_model_name() || r.adapter != adapter || r.lanes != lanes {
+        return Err("a software adapter; the bench record is of another CPU, adapter or lane \
+                    width (run `ridesweep bench` again)"
+            .into());
+    }
+    let ratio = r.cpu_instance_steps_per_s / r.gpu_instance_steps_per_s;
+    let measured = format!(
+        "CPU path {:.3e} vs shaders {:.3e} instance-steps/s in `ridesweep {}` on this machine",
+        r.cpu_instance_steps_per_s, r.gpu_instance_steps_per_s, r.bench
+    );
+    if ratio > 1.0 {
+        Ok(format!(
+            "the only adapter is a software one and the f64 CPU path ({lanes} SIMD lanes) \
+             measured {ratio:.2}× faster ({measured}); `--backend gpu` forces the shaders"
+        ))
+    } else {
+        Err(format!("a software adapter, measured faster than the CPU path ({measured})"))
+    }
 }

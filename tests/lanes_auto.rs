@@ -1,0 +1,42 @@
+//! `--backend auto` on a software adapter chooses by the bench's record of both paths on
+//! this machine (`lanes::auto`): the CPU path only where a record of this CPU, adapter and
+//! lane width measured it faster; hardware adapters keep the shaders.
+
+use ridesweep::lanes::auto::{prefer_cpu_path, write_record, BenchRecord};
+use ridesweep::sim::cpu_backend::cpu_model_name;
+use wgpu::DeviceType;
+
+#[test]
+fn auto_follows_the_bench_record() {
+    let dir = tempfile::tempdir().unwrap();
+    // One test function: the variable is process-wide.
+    std::env::set_var("RIDESWEEP_BENCH_RECORD", dir.path().join("record.json"));
+    let adapter = "llvmpipe (test)";
+    let no_record = prefer_cpu_path(DeviceType::Cpu, adapter).unwrap_err();
+    assert!(no_record.contains("no `ridesweep bench` record"), "{no_record}");
+    let mut r = BenchRecord {
+        cpu: cpu_model_name(),
+        adapter: adapter.into(),
+        lanes: ridesweep::lanes::lane_width(),
+        threads: 2,
+        cpu_instance_steps_per_s: 2.0e6,
+        gpu_instance_steps_per_s: 1.0e6,
+        bench: "bench configs/paper.toml --instances 1024".into(),
+    };
+    write_record(&r).unwrap();
+    let why = prefer_cpu_path(DeviceType::Cpu, adapter).expect("CPU measured faster");
+    assert!(why.contains("2.00× faster") && why.contains("--backend gpu"), "{why}");
+    // A hardware adapter, another adapter, another CPU: the shaders.
+    assert!(prefer_cpu_path(DeviceType::DiscreteGpu, adapter).is_err());
+    assert!(prefer_cpu_path(DeviceType::Cpu, "SwiftShader").is_err());
+    r.cpu = "another CPU".into();
+    write_record(&r).unwrap();
+    assert!(prefer_cpu_path(DeviceType::Cpu, adapter).is_err());
+    // The shaders measured faster: the shaders.
+    r.cpu = cpu_model_name();
+    r.cpu_instance_steps_per_s = 0.5e6;
+    write_record(&r).unwrap();
+    let why = prefer_cpu_path(DeviceType::Cpu, adapter).unwrap_err();
+    assert!(why.contains("measured faster than the CPU path"), "{why}");
+    std::env::remove_var("RIDESWEEP_BENCH_RECORD");
+}
