@@ -36,7 +36,7 @@ pub struct Member<'a> {
     pub index: u64,
 }
 
-/// Instances per group on this machine (4 with AVX2 + FMA, 1 without).
+/// Instances per group on this machine (8 with AVX-512, 4 with AVX2 + FMA, 1 without).
 pub fn lane_width() -> usize {
     struct Width;
     impl WithSimd for Width {

@@ -1,4 +1,5 @@
-//! The f64 CPU path in SIMD lanes: a group of instances (4 under AVX2 + FMA) integrated and
+//! The f64 CPU path in SIMD lanes: a group of instances (8 under AVX-512, 4 under AVX2 + FMA,
+//! chosen at run time) integrated and
 //! evaluated together, one instance per lane, equal to the scalar reference bit for bit.
 
 pub mod auto;

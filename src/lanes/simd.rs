@@ -1,11 +1,12 @@
-//! One f64 vector of a lane group (`pulp`'s `S::f64s`: 4 lanes under AVX2+FMA, 1 on the
-//! scalar fallback) with the arithmetic operators, so that the lane code reads like the
+//! One f64 vector of a lane group (`pulp`'s `S::f64s`: 8 lanes under AVX-512, 4 under
+//! AVX2+FMA, 1 on the scalar fallback) with the arithmetic operators, so that the lane code reads like the
 //! scalar reference it must equal bit for bit. Only IEEE add, sub, mul, div, neg, abs, max
 //! and selects are offered: no fused multiply-add, because the scalar path has none and a
 //! contraction would change the last bits.
 //!
 //! Everything is `#[inline(always)]`: the lane code runs inside `pulp::Arch::dispatch`,
-//! whose target features (AVX2, FMA) reach only the code inlined into it.
+//! whose target features (AVX-512 or AVX2 + FMA) reach only the code inlined into it; a
+//! closure around vector operations is not inlined there, so hot loops use none.
 
 use pulp::Simd;
 use std::ops::{Add, Div, Mul, Neg, Sub};
