@@ -1,5 +1,6 @@
-//! Where the CPU path's time goes, summed over the threads: road synthesis, integration (RK4,
-//! right-hand side, road lookups) and the ISO stage (channel evaluators, corner
+//! Where the CPU path's time goes: road synthesis (wall clock of the batch's parallel
+//! synthesis, clocked by the thread that waits for it), and, summed over the threads,
+//! integration (RK4, right-hand side, road lookups) and the ISO stage (channel evaluators, corner
 //! accumulators). Filled only when a caller asks (the bench's second, timed run, as the
 //! shader path's timestamps): the clock reads cost a few percent of a step.
 
@@ -13,7 +14,7 @@ pub struct StageTimes {
     iso_ns: AtomicU64,
 }
 
-/// A snapshot, in seconds of thread time.
+/// A snapshot, in seconds (road: wall clock; integrate and ISO: thread time).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StageSeconds {
     /// Synthesising the batch's unit roads (and their IRI).
