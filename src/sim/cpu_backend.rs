@@ -1,4 +1,5 @@
-//! The CPU reference backend: f64 RK4 on all cores (rayon), one instance per task.
+//! The CPU backend: f64 RK4 on all cores (rayon over lane groups, `crate::lanes`), and the
+//! scalar one-instance path every lane is checked against (`run_instance_on`).
 
 use rayon::prelude::*;
 use std::collections::HashMap;
@@ -7,7 +8,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use super::backend::{Backend, BackendInfo, Divergence, InstanceOutcome};
 use super::evaluate::InstanceEvaluator;
 use super::scenario::{InstanceParams, Scenario};
-use super::vehicle_ode::{integrate_instance, road_grid, unit_road};
+use super::vehicle_ode::{integrate_instance, road_grid};
 use crate::error::{Error, Result};
 use crate::road::RoadGrid;
 
@@ -21,6 +22,8 @@ pub const ROAD_GROUP: usize = 256;
 pub struct CpuBackend {
     /// Worker threads (0: rayon's default, all cores).
     pub threads: usize,
+    /// Where to clock the stages (the bench's timed run); `None` in production.
+    pub stages: Option<std::sync::Arc<crate::lanes::StageTimes>>,
 }
 
 /// Runs one instance on the CPU and evaluates it: the reference every other path is checked against.
@@ -132,22 +135,42 @@ impl Backend for CpuBackend {
             for seeds in order.chunks(ROAD_GROUP) {
                 let members: Vec<usize> = seeds.iter().flat_map(|s| users[s].clone()).collect();
                 let group: Vec<InstanceParams> = members.iter().map(|&i| batch[i]).collect();
+                let t0 = std::time::Instant::now();
                 let roads = unit_roads(scn, &group);
                 // The roads' IRI from these same grids, once per (road, speed): the metric
                 // columns then find it cached and no road is synthesised twice.
                 crate::sim::road_columns::cache_iri_from_unit_roads(scn, &group, &roads);
+                if let Some(st) = &self.stages {
+                    st.add_road(t0.elapsed().as_nanos() as u64);
+                }
+                // Lane groups of consecutive members (one road's instances side by side),
+                // rayon over the groups: each lane equals `run_instance_on` bit for bit.
+                let width = crate::lanes::lane_width();
                 let results: Vec<(usize, InstanceOutcome)> = members
-                    .par_iter()
-                    .map(|&i| {
-                        let p = &batch[i];
-                        let o = match roads.get(&p.road_seed) {
-                            Some(grid) => run_instance_on(scn, p, grid, i as u64),
-                            // A measured profile: the instance's own stretch.
-                            None => run_instance_on(scn, p, &road_grid(scn, p), i as u64),
-                        };
-                        let d = done.fetch_add(scn.steps, Ordering::Relaxed) + scn.steps;
+                    .par_chunks(width)
+                    .flat_map_iter(|chunk| {
+                        // A measured profile: each instance's own stretch.
+                        let own: Vec<Option<RoadGrid>> = chunk
+                            .iter()
+                            .map(|&i| {
+                                let p = &batch[i];
+                                (!roads.contains_key(&p.road_seed)).then(|| road_grid(scn, p))
+                            })
+                            .collect();
+                        let group: Vec<crate::lanes::Member> = chunk
+                            .iter()
+                            .zip(&own)
+                            .map(|(&i, own)| crate::lanes::Member {
+                                params: batch[i],
+                                grid: own.as_ref().unwrap_or_else(|| &roads[&batch[i].road_seed]),
+                                index: i as u64,
+                            })
+                            .collect();
+                        let outcomes = crate::lanes::run_group(scn, &group, self.stages.as_deref());
+                        let d = done.fetch_add(scn.steps * chunk.len() as u64, Ordering::Relaxed)
+                            + scn.steps * chunk.len() as u64;
                         progress(d);
-                        (i, o)
+                        chunk.iter().copied().zip(outcomes).collect::<Vec<_>>()
                     })
                     .collect();
                 for (i, o) in results {
@@ -187,10 +210,20 @@ pub fn unit_roads(scn: &Scenario, batch: &[InstanceParams]) -> HashMap<u32, Road
     }
     let mut seeds: Vec<(u32, f64)> = lengths.into_iter().collect();
     seeds.sort_by_key(|s| s.0);
-    seeds
-        .into_par_iter()
-        .map(|(seed, length)| (seed, unit_road(scn, seed, length)))
-        .collect()
+    let tables: Vec<_> = seeds
+        .par_iter()
+        .map(|&(seed, _)| scn.road.phase_table(seed))
+        .collect();
+    // Lane groups of roads (two tracks each), rayon over the groups; each grid equals
+    // `unit_road` bit for bit.
+    let per_group = (crate::lanes::lane_width() / 2).max(1);
+    let roads: Vec<(&crate::road::profile::PhaseTable, f64)> =
+        tables.iter().zip(&seeds).map(|(t, s)| (t, s.1)).collect();
+    let grids: Vec<RoadGrid> = roads
+        .par_chunks(per_group)
+        .flat_map_iter(|chunk| crate::lanes::road::unit_roads(&scn.road, chunk))
+        .collect();
+    seeds.iter().map(|s| s.0).zip(grids).collect()
 }
 
 /// The CPU's model name from /proc/cpuinfo, or "unknown CPU".
