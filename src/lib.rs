@@ -12,7 +12,6 @@ pub mod error;
 pub mod gpu;
 pub mod integrate;
 pub mod iso2631;
-pub mod lanes;
 pub mod model;
 pub mod plot_style;
 pub mod report;

@@ -1,8 +1,10 @@
 //! `--backend auto` on a software adapter chooses by the bench's record of both paths on
 //! this machine (`lanes::auto`): the CPU path only where a record of this CPU, adapter and
 //! lane width measured it faster; hardware adapters keep the shaders.
+//!
+//! Its own binary (not in a test crate): it sets RIDESWEEP_BENCH_RECORD, which is process-wide.
 
-use ridesweep::lanes::auto::{prefer_cpu_path, write_record, BenchRecord};
+use ridesweep::sim::lanes::auto::{prefer_cpu_path, write_record, BenchRecord};
 use ridesweep::sim::cpu_backend::cpu_model_name;
 use wgpu::DeviceType;
 
@@ -17,7 +19,7 @@ fn auto_follows_the_bench_record() {
     let mut r = BenchRecord {
         cpu: cpu_model_name(),
         adapter: adapter.into(),
-        lanes: ridesweep::lanes::lane_width(),
+        lanes: ridesweep::sim::lanes::lane_width(),
         threads: 2,
         cpu_instance_steps_per_s: 2.0e6,
         gpu_instance_steps_per_s: 1.0e6,

@@ -3,7 +3,7 @@
 //! times from timestamp queries where the adapter has them, device bytes per instance, the
 //! adapter's f32 FMA throughput measured with a microkernel and the per-step kernels'
 //! fraction of it, and the GPU's throughput at several batch sizes. The same for the f64 CPU
-//! path (SIMD lanes, `crate::lanes`): its stage times from a second, clocked run, its flops
+//! path (SIMD lanes, `crate::sim::lanes`): its stage times from a second, clocked run, its flops
 //! counted from the model data (`lanes::flops`) against a CPU f64 FMA microkernel on all
 //! cores (`lanes::peak`).
 
@@ -15,7 +15,7 @@ use crate::gpu::backend::{GpuBackend, GpuOptions, GpuTiming};
 use crate::gpu::peak::measure_fma_peak;
 use crate::gpu::validation::{run_both, sample_instances_on_roads};
 use crate::gpu::GpuContext;
-use crate::lanes::{flops, measure_cpu_peak, StageTimes};
+use crate::sim::lanes::{flops, measure_cpu_peak, StageTimes};
 use crate::sim::evaluate::evaluator_design;
 use crate::sim::{Backend, CpuBackend, Scenario};
 
@@ -168,7 +168,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     }
 
     let cpu_json = serde_json::json!({
-        "cpu_lanes": crate::lanes::lane_width(),
+        "cpu_lanes": crate::sim::lanes::lane_width(),
         "cpu_timed_run_s": cpu_timed_s,
         "cpu_road_s": cpu_road_s,
         "cpu_integrate_s": cpu_integrate_s,
@@ -181,9 +181,9 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "cpu_peak_measurement": format!(
             "lanes::peak: {} threads × {} FMA chains × {} f64 lanes × {} iterations in {:.4} s",
             cpu_peak.threads,
-            crate::lanes::peak::PEAK_CHAINS,
+            crate::sim::lanes::peak::PEAK_CHAINS,
             cpu_peak.lanes,
-            crate::lanes::peak::PEAK_ITERATIONS,
+            crate::sim::lanes::peak::PEAK_ITERATIONS,
             cpu_peak.seconds
         ),
         "cpu_integrate_fraction_of_peak": cpu_integrate_achieved / cpu_peak.flops,
@@ -233,10 +233,10 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     }
     // On a software adapter, what `--backend auto` chooses by (`lanes::auto`).
     let record_note = if both.backend.context().adapter_info.device_type == wgpu::DeviceType::Cpu {
-        let record = crate::lanes::auto::BenchRecord {
+        let record = crate::sim::lanes::auto::BenchRecord {
             cpu: crate::sim::cpu_backend::cpu_model_name(),
             adapter: adapter.clone(),
-            lanes: crate::lanes::lane_width(),
+            lanes: crate::sim::lanes::lane_width(),
             threads,
             cpu_instance_steps_per_s: cpu_rate,
             gpu_instance_steps_per_s: gpu_rate,
@@ -246,7 +246,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
                 batch.len()
             ),
         };
-        Some(match crate::lanes::auto::write_record(&record) {
+        Some(match crate::sim::lanes::auto::write_record(&record) {
             Ok(p) => format!("recorded for `--backend auto` in {}", p.display()),
             Err(e) => format!("not recorded for `--backend auto`: {e}"),
         })
@@ -295,7 +295,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     println!(
         "CPU stages (clocked, a second run: {cpu_timed_s:.2} s wall, {} f64 lanes): road \
          {cpu_road_s:.3} s, integrate {cpu_integrate_s:.3} s, ISO {cpu_iso_s:.3} s",
-        crate::lanes::lane_width()
+        crate::sim::lanes::lane_width()
     );
     println!(
         "CPU flops per instance-step: integrate {cpu_integrate_flops:.0}, ISO {cpu_iso_flops:.0}; \

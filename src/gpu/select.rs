@@ -43,7 +43,7 @@ pub fn select_backend_with(kind: BackendChoice, options: GpuOptions) -> Result<B
         BackendChoice::Auto => match GpuContext::new() {
             // A software adapter runs the shaders on the CPU cores: the CPU path where it
             // measured faster there (`lanes::auto`), saying so.
-            Ok(ctx) => match crate::lanes::auto::prefer_cpu_path(
+            Ok(ctx) => match crate::sim::lanes::auto::prefer_cpu_path(
                 ctx.adapter_info.device_type,
                 &ctx.describe(),
             ) {

@@ -1,4 +1,4 @@
-//! The CPU backend: f64 RK4 on all cores (rayon over lane groups, `crate::lanes`), and the
+//! The CPU backend: f64 RK4 on all cores (rayon over lane groups, `crate::sim::lanes`), and the
 //! scalar one-instance path every lane is checked against (`run_instance_on`).
 
 use rayon::prelude::*;
@@ -23,7 +23,7 @@ pub struct CpuBackend {
     /// Worker threads (0: rayon's default, all cores).
     pub threads: usize,
     /// Where to clock the stages (the bench's timed run); `None` in production.
-    pub stages: Option<std::sync::Arc<crate::lanes::StageTimes>>,
+    pub stages: Option<std::sync::Arc<crate::sim::lanes::StageTimes>>,
 }
 
 /// Runs one instance on the CPU and evaluates it: the reference every other path is checked against.
@@ -145,7 +145,7 @@ impl Backend for CpuBackend {
                 }
                 // Lane groups of consecutive members (one road's instances side by side),
                 // rayon over the groups: each lane equals `run_instance_on` bit for bit.
-                let width = crate::lanes::lane_width();
+                let width = crate::sim::lanes::lane_width();
                 let results: Vec<(usize, InstanceOutcome)> = members
                     .par_chunks(width)
                     .flat_map_iter(|chunk| {
@@ -157,16 +157,16 @@ impl Backend for CpuBackend {
                                 (!roads.contains_key(&p.road_seed)).then(|| road_grid(scn, p))
                             })
                             .collect();
-                        let group: Vec<crate::lanes::Member> = chunk
+                        let group: Vec<crate::sim::lanes::Member> = chunk
                             .iter()
                             .zip(&own)
-                            .map(|(&i, own)| crate::lanes::Member {
+                            .map(|(&i, own)| crate::sim::lanes::Member {
                                 params: batch[i],
                                 grid: own.as_ref().unwrap_or_else(|| &roads[&batch[i].road_seed]),
                                 index: i as u64,
                             })
                             .collect();
-                        let outcomes = crate::lanes::run_group(scn, &group, self.stages.as_deref());
+                        let outcomes = crate::sim::lanes::run_group(scn, &group, self.stages.as_deref());
                         let d = done.fetch_add(scn.steps * chunk.len() as u64, Ordering::Relaxed)
                             + scn.steps * chunk.len() as u64;
                         progress(d);
@@ -216,12 +216,12 @@ pub fn unit_roads(scn: &Scenario, batch: &[InstanceParams]) -> HashMap<u32, Road
         .collect();
     // Lane groups of roads (two tracks each), rayon over the groups; each grid equals
     // `unit_road` bit for bit.
-    let per_group = (crate::lanes::lane_width() / 2).max(1);
+    let per_group = (crate::sim::lanes::lane_width() / 2).max(1);
     let roads: Vec<(&crate::road::profile::PhaseTable, f64)> =
         tables.iter().zip(&seeds).map(|(t, s)| (t, s.1)).collect();
     let grids: Vec<RoadGrid> = roads
         .par_chunks(per_group)
-        .flat_map_iter(|chunk| crate::lanes::road::unit_roads(&scn.road, chunk))
+        .flat_map_iter(|chunk| crate::sim::lanes::road::unit_roads(&scn.road, chunk))
         .collect();
     seeds.iter().map(|s| s.0).zip(grids).collect()
 }

@@ -3,6 +3,7 @@
 pub mod backend;
 pub mod cpu_backend;
 pub mod evaluate;
+pub mod lanes;
 pub mod metrics;
 pub mod road_columns;
 pub mod scenario;

@@ -18,7 +18,7 @@ fn select_backend_follows_the_choice() {
         // On a software-only adapter (llvmpipe) auto may take the CPU path (`lanes::auto`).
         let info = list_adapters()[0].get_info();
         let name = ridesweep::gpu::context::describe_adapter(&info);
-        let expected = match ridesweep::lanes::auto::prefer_cpu_path(info.device_type, &name) {
+        let expected = match ridesweep::sim::lanes::auto::prefer_cpu_path(info.device_type, &name) {
             Ok(_) => "cpu",
             Err(_) => "gpu",
         };

@@ -18,8 +18,11 @@ mod road;
 mod road_iri;
 mod road_measured;
 
-// src/sim/: the CPU reference backend
+// src/sim/: the CPU reference backend, and its SIMD lanes (src/sim/lanes/) bit for bit against it
 mod cpu_backend;
+mod lanes_backend;
+mod lanes_kernels;
+mod lanes_road;
 
 // src/analysis/: the linearised model, frequency responses, the occupant's biodynamics
 mod analysis_crosscheck;

@@ -1,8 +1,8 @@
-//! The lane path (`ridesweep::lanes`, the CPU backend's integration) against the scalar f64
+//! The lane path (`ridesweep::sim::lanes`, the CPU backend's integration) against the scalar f64
 //! reference (`sim::run_instance_on`): every metric column, the step counts and the
 //! divergences equal bit for bit, on the committed studies' first batches.
 
-mod common;
+use crate::common;
 
 use ridesweep::sim::cpu_backend::{run_instance_on, unit_roads};
 use ridesweep::sim::{Backend, CpuBackend, InstanceOutcome, InstanceParams, Scenario};

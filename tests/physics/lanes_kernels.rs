@@ -3,14 +3,14 @@
 //! road inputs, and the ISO channel evaluator (`lanes::iso` vs `Evaluator<f64>`) on random
 //! signals with a different metrics start in every lane.
 
-mod common;
+use crate::common;
 
 use pulp::{Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use ridesweep::iso2631::{Evaluator, EvaluatorConfig, EvaluatorDesign, Weighting};
-use ridesweep::lanes::iso::{LaneChannel, LaneCoefficients};
-use ridesweep::lanes::rhs::{lane_rhs, LaneControl};
-use ridesweep::lanes::simd::{lanes, mask_from_fn, V};
+use ridesweep::sim::lanes::iso::{LaneChannel, LaneCoefficients};
+use ridesweep::sim::lanes::rhs::{lane_rhs, LaneControl};
+use ridesweep::sim::lanes::simd::{lanes, mask_from_fn, V};
 use ridesweep::model::{rhs, ControlParams, N_STATE};
 
 struct RhsCase {

@@ -3,7 +3,7 @@
 //! of one group run to the longest), an odd count (a short group), and a road whose two
 //! tracks are the same.
 
-mod common;
+use crate::common;
 
 use ridesweep::road::RoadGrid;
 
@@ -14,7 +14,7 @@ fn lane_roads_equal_the_scalar_synthesis_bit_for_bit() {
     let tables: Vec<_> = [3u32, 17, 99, 1234, 77777].iter().map(|&s| model.phase_table(s)).collect();
     let lengths = [100.0, 37.5, 140.25, 12.0, 100.0];
     let roads: Vec<_> = tables.iter().zip(lengths).collect();
-    let lane = ridesweep::lanes::road::unit_roads(model, &roads.iter().map(|(t, l)| (*t, *l)).collect::<Vec<_>>());
+    let lane = ridesweep::sim::lanes::road::unit_roads(model, &roads.iter().map(|(t, l)| (*t, *l)).collect::<Vec<_>>());
     for ((table, length), got) in roads.iter().zip(&lane) {
         let want = RoadGrid::synthesize_unit(model, table, *length);
         assert_eq!(got.dx.to_bits(), want.dx.to_bits());
@@ -28,7 +28,7 @@ fn lane_roads_equal_the_scalar_synthesis_bit_for_bit() {
     // Identical tracks (phase tables with equal phases) stay identical.
     let mut same = tables[0].clone();
     same.phi0_right = same.phi0_left.clone();
-    let g = ridesweep::lanes::road::unit_roads(model, &[(&same, 50.0)]);
+    let g = ridesweep::sim::lanes::road::unit_roads(model, &[(&same, 50.0)]);
     assert_eq!(g[0].tracks[0], g[0].tracks[1]);
     assert_eq!(g[0], RoadGrid::synthesize_unit(model, &same, 50.0));
 }
