@@ -13,6 +13,7 @@ pub mod gpu;
 pub mod integrate;
 pub mod iso2631;
 pub mod model;
+pub mod optimize;
 pub mod plot_style;
 pub mod report;
 pub mod road;

@@ -11,6 +11,7 @@ use super::freq_cmd::{self, FreqArgs};
 use super::iso2631_cmd::{self, Iso2631Args};
 use super::merge_cmd::{self, MergeArgs};
 use super::modes_cmd::{self, ModesArgs};
+use super::optimize_cmd::{self, OptimizeArgs};
 use super::report_cmd::{self, ReportArgs};
 use super::run_cmd::{self, RunArgs};
 use super::simulate_cmd::{self, SimulateArgs};
@@ -55,6 +56,12 @@ pub enum Command {
     /// summary.csv (quantiles, exceedance probabilities with 95 % intervals), sensitivity,
     /// manifest.json and report.md with SVG plots. Shardable and resumable.
     Run(RunArgs),
+    /// Robust design: CMA-ES over controller settings (the [optimize] table) on the road
+    /// distribution of [sweep], each generation's candidates on common roads in one batch;
+    /// chance constraints judged with the sweep's intervals, unstable candidates rejected
+    /// before simulation, the best re-checked on fresh roads; best.toml, history.csv,
+    /// report.md (--front for ε-constraint trade-off fronts, --resume after a kill).
+    Optimize(OptimizeArgs),
     /// Combine the shard folders of one sweep into exactly the unsharded result.
     Merge(MergeArgs),
     /// Write the report (report.md and plots/) of a finished run folder again from its
@@ -89,6 +96,7 @@ pub fn main_entry() -> std::process::ExitCode {
         Command::Calibrate(a) => calibrate_cmd::run(a),
         Command::Simulate(a) => simulate_cmd::run(a),
         Command::Run(a) => run_cmd::run(a),
+        Command::Optimize(a) => optimize_cmd::run(a),
         Command::Validate(a) => validate_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
         Command::Devices(a) => devices_cmd::run(a),

@@ -11,6 +11,7 @@ pub mod freq_cmd;
 pub mod iso2631_cmd;
 pub mod merge_cmd;
 pub mod modes_cmd;
+pub mod optimize_cmd;
 pub mod report_cmd;
 pub mod run_cmd;
 pub mod simulate_cmd;

@@ -1,6 +1,7 @@
 //! Configuration files: schema, loading and validation.
 
 pub mod load;
+pub mod optimize;
 pub mod schema;
 
 pub use load::{key_line, load_config, parse_config, validate};

@@ -23,6 +23,9 @@ pub struct Config {
     /// Monte Carlo sweep (`ridesweep run`); absent for single-instance commands.
     #[serde(default)]
     pub sweep: Option<crate::sweep::SweepConfig>,
+    /// Robust design over the sweep's road distribution (`ridesweep optimize`); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimize: Option<super::optimize::OptimizeConfig>,
 }
 
 /// Vehicle body, wheels, seat and the 11-segment occupant (paper Appendix A; the

@@ -33,6 +33,11 @@ pub enum Stream {
     Sampling = 17,
     /// Bootstrap resampling in the sensitivity analysis.
     Bootstrap = 18,
+    /// Master seed of the optimiser's out-of-sample roads, drawn from the sweep's seed
+    /// (counter 0: the start and best; counter 1 + k: front point k).
+    OutOfSample = 19,
+    /// Bootstrap resampling of the optimiser's CVaR intervals.
+    OptimizeBootstrap = 20,
 }
 
 /// `lowbias32` integer mixer (Wellons, "Prospecting for hash functions", 2018).

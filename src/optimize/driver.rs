@@ -1,0 +1,380 @@
+//! `ridesweep optimize`: the output folder (claimed, locked, identified like `run`'s), the
+//! main search, the out-of-sample check, the fronts, and the files written from them.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::optimize::ConstraintSpec;
+use crate::error::{Error, Result};
+use crate::sim::{Backend, BackendInfo, Scenario};
+use crate::sweep::fsio::{claim_output_dir, write_atomic};
+use crate::sweep::identity::differing_keys;
+use crate::sweep::lock::FolderLock;
+
+use super::ask_tell::Settings;
+use super::check::{check, Checked};
+use super::evaluate::{out_of_sample_seed, Problem};
+use super::front::FrontSpec;
+use super::history::{self, Evaluated};
+use super::search::{best, binding, search, PassiveCache, SearchSpec, Work};
+use super::validate::Loaded;
+
+/// Options of one `optimize` command.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Output folder.
+    pub out: PathBuf,
+    /// Continue the search recorded in `out`.
+    pub resume: bool,
+    /// Show progress bars.
+    pub progress: bool,
+    /// ε-constraint fronts.
+    pub fronts: Vec<FrontSpec>,
+}
+
+/// The identity of an optimisation folder (`optimize.json`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Identity {
+    /// Folder layout version.
+    pub layout: u32,
+    /// Hash of the config (all of it: model, roads, `[sweep]`, `[optimize]`).
+    pub config_hash: String,
+    /// Backend kind that computed the recorded evaluations.
+    pub backend: String,
+    /// The config as JSON (for naming what changed).
+    pub config: serde_json::Value,
+}
+
+/// Name of the identity file.
+pub const IDENTITY_FILE: &str = "optimize.json";
+
+/// One front point's outcome.
+#[derive(Clone, Debug)]
+pub struct FrontPoint {
+    /// Its limit.
+    pub limit: f64,
+    /// Its constraints (the stepped one set to `limit`).
+    pub constraints: Vec<ConstraintSpec>,
+    /// Its search's rows.
+    pub rows: Vec<Evaluated>,
+    /// Its best (feasible on the estimates), if any.
+    pub best: Option<Evaluated>,
+    /// What binds when nothing is feasible.
+    pub binding: Option<(String, usize, usize)>,
+    /// Its out-of-sample check.
+    pub check: Option<Checked>,
+}
+
+/// One front.
+#[derive(Clone, Debug)]
+pub struct Front {
+    /// The option.
+    pub spec: FrontSpec,
+    /// Its points.
+    pub points: Vec<FrontPoint>,
+    /// The passive car on the fronts' fresh roads.
+    pub passive: Option<Checked>,
+}
+
+/// Everything the command found.
+#[derive(Clone, Debug)]
+pub struct Results {
+    /// The main search's rows.
+    pub rows: Vec<Evaluated>,
+    /// Why the optimiser stopped early, if it did.
+    pub terminated: Option<String>,
+    /// The starting values.
+    pub start: Vec<f64>,
+    /// The best row (feasible on the estimates).
+    pub best: Option<Evaluated>,
+    /// What binds when nothing is feasible.
+    pub binding: Option<(String, usize, usize)>,
+    /// Out of sample: start, best (if any), passive.
+    pub checks: Vec<Checked>,
+    /// Fresh roads of that check.
+    pub oos_roads: usize,
+    /// The fronts.
+    pub fronts: Vec<Front>,
+    /// Fresh roads of the fronts' checks.
+    pub front_oos_roads: usize,
+    /// Work done by this command.
+    pub work: Work,
+    /// Wall time, s.
+    pub wall_s: f64,
+    /// The backend.
+    pub backend: BackendInfo,
+}
+
+fn identity_of(loaded: &Loaded, backend: &BackendInfo) -> Result<Identity> {
+    let config = serde_json::to_value(&loaded.cfg)
+        .map_err(|e| Error::Other(format!("config cannot be written as JSON: {e}")))?;
+    Ok(Identity {
+        layout: 1,
+        config_hash: format!(
+            "{:016x}",
+            crate::sweep::fsio::fnv1a64(config.to_string().as_bytes())
+        ),
+        backend: backend.kind.clone(),
+        config,
+    })
+}
+
+/// Claims, locks and identifies `out`; returns the lock and whether a recorded search may
+/// be continued.
+fn open_folder(out: &Path, id: &Identity, resume: bool) -> Result<FolderLock> {
+    claim_output_dir(out, "optimize", false)?;
+    let lock = FolderLock::acquire(out)?;
+    let path = out.join(IDENTITY_FILE);
+    if path.exists() {
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+        let old: Identity = serde_json::from_str(&text).map_err(|e| Error::Input {
+            file: path.clone(),
+            line: Some(e.line()),
+            message: format!("not an optimisation identity: {e}"),
+        })?;
+        if !resume {
+            return Err(Error::Other(format!(
+                "{}: holds an optimisation already; nothing was overwritten: pass --resume to \
+                 continue it, or choose another --out",
+                out.display()
+            )));
+        }
+        if old.config_hash != id.config_hash {
+            let keys = differing_keys(&old.config, &id.config);
+            return Err(Error::Other(format!(
+                "{}: holds the optimisation of another configuration (differs in {}); \
+                 nothing was overwritten: choose another --out",
+                out.display(),
+                if keys.is_empty() {
+                    "its layout".to_string()
+                } else {
+                    keys.join(", ")
+                }
+            )));
+        }
+        if old.backend != id.backend {
+            return Err(Error::Other(format!(
+                "{}: its evaluations were computed by the {} backend; resume with --backend {} \
+                 (mixing backends would mix f32 and f64 results)",
+                out.display(),
+                old.backend,
+                old.backend
+            )));
+        }
+    } else {
+        let text = serde_json::to_string_pretty(id)
+            .map_err(|e| Error::Other(format!("identity: {e}")))?;
+        write_atomic(&path, text.as_bytes())?;
+    }
+    Ok(lock)
+}
+
+/// Runs the whole command into `o.out`.
+pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<Results> {
+    let t0 = Instant::now();
+    let in_cfg = |e| crate::config::load::in_config(&loaded.path, e);
+    let scn = Scenario::new(loaded.cfg.clone()).map_err(in_cfg)?;
+    let opt = &loaded.opt;
+    let problem = Problem::new(&loaded.cfg, &loaded.sw, opt, &scn).map_err(in_cfg)?;
+    for f in &o.fronts {
+        f.constraints_at(&opt.constraints, f.lo)?;
+    }
+    let info = backend.info();
+    let id = identity_of(loaded, &info)?;
+    let _lock = open_folder(&o.out, &id, o.resume)?;
+
+    let space = &problem.space;
+    let units: Vec<&str> = space
+        .names
+        .iter()
+        .map(|n| crate::sweep::config::param_unit(n))
+        .collect();
+    let header = history::header(&space.names, &units, &opt.constraints);
+    let n_cons = opt.constraints.len();
+    let d = space.dim();
+    let hist_path = o.out.join("history.csv");
+    let front_path = o.out.join("front_history.csv");
+    let read_prior = |p: &Path| -> Result<Vec<Evaluated>> {
+        if o.resume && p.exists() {
+            history::read(p, &header, d, n_cons)
+        } else {
+            Ok(Vec::new())
+        }
+    };
+    let prior = read_prior(&hist_path)?;
+    let prior_front = read_prior(&front_path)?;
+
+    let start = space.start_values(&problem.base_control);
+    let unit_of = |values: &[f64]| -> Vec<f64> {
+        values
+            .iter()
+            .enumerate()
+            .map(|(j, &v)| space.unit(j, v))
+            .collect()
+    };
+    let lambda = opt.population();
+    let main = SearchSpec {
+        label: "main".into(),
+        constraints: opt.constraints.clone(),
+        settings: Settings {
+            mean: unit_of(&start),
+            sigma: opt.sigma0,
+            population: lambda,
+            seed: opt.seed as u64,
+        },
+        generations: opt.generations,
+        roads: (0..opt.generations).map(|g| opt.roads_at(g)).collect(),
+        hook: true,
+    };
+    let mut work = Work::default();
+    let mut passive = PassiveCache::default();
+    let (rows, terminated) = search(
+        &problem,
+        backend,
+        &main,
+        &prior,
+        &mut passive,
+        &mut work,
+        o.progress,
+        &mut |rows| history::write(&hist_path, &header, rows, n_cons),
+    )?;
+    history::write(&hist_path, &header, &rows, n_cons)?;
+    let best_row = best(&rows).cloned();
+    let bind = if best_row.is_none() {
+        binding(&rows, &opt.constraints)
+    } else {
+        None
+    };
+
+    // Out of sample: start and best on fresh roads.
+    let oos = problem.roads(
+        opt.out_of_sample_roads,
+        out_of_sample_seed(loaded.sw.seed, 0),
+    )?;
+    let mut designs = vec![("start".to_string(), start.clone(), opt.constraints.clone())];
+    if let Some(b) = &best_row {
+        designs.push(("best".into(), b.values.clone(), opt.constraints.clone()));
+    }
+    let checks = check(
+        &problem,
+        backend,
+        &designs,
+        &oos,
+        &mut work,
+        o.progress,
+        "out of sample",
+    )?;
+
+    // Fronts, warm-started from the main search's best (or the start).
+    let warm = best_row.as_ref().map_or(start.clone(), |b| b.values.clone());
+    let front_n = opt.front.out_of_sample_roads.unwrap_or(opt.out_of_sample_roads);
+    let mut fronts = Vec::new();
+    let mut all_front_rows: Vec<Evaluated> = Vec::new();
+    for (fi, f) in o.fronts.iter().enumerate() {
+        let mut points = Vec::new();
+        for (k, limit) in f.limits().into_iter().enumerate() {
+            let cons = f.constraints_at(&opt.constraints, limit)?;
+            let spec = SearchSpec {
+                label: f.label(limit),
+                constraints: cons.clone(),
+                settings: Settings {
+                    mean: unit_of(&warm),
+                    sigma: opt.sigma0 / 2.0,
+                    population: lambda,
+                    seed: opt.seed as u64 + 1000 * (fi as u64 + 1) + k as u64,
+                },
+                generations: opt.front.generations,
+                roads: vec![opt.roads_max()],
+                hook: false,
+            };
+            let mine: Vec<Evaluated> = prior_front
+                .iter()
+                .filter(|e| e.search == spec.label)
+                .cloned()
+                .collect();
+            let done_before = all_front_rows.clone();
+            let (prows, _) = search(
+                &problem,
+                backend,
+                &spec,
+                &mine,
+                &mut passive,
+                &mut work,
+                o.progress,
+                &mut |rows| {
+                    let mut all = done_before.clone();
+                    all.extend_from_slice(rows);
+                    history::write(&front_path, &header, &all, n_cons)
+                },
+            )?;
+            all_front_rows.extend(prows.iter().cloned());
+            history::write(&front_path, &header, &all_front_rows, n_cons)?;
+            let b = best(&prows).cloned();
+            let bind = if b.is_none() {
+                binding(&prows, &cons)
+            } else {
+                None
+            };
+            points.push(FrontPoint {
+                limit,
+                constraints: cons,
+                rows: prows,
+                best: b,
+                binding: bind,
+                check: None,
+            });
+        }
+        fronts.push(Front {
+            spec: f.clone(),
+            points,
+            passive: None,
+        });
+    }
+    if !fronts.is_empty() {
+        // Every front point's best on the same fresh roads, in one batch.
+        let roads = problem.roads(front_n, out_of_sample_seed(loaded.sw.seed, 1))?;
+        let mut designs = Vec::new();
+        for f in &fronts {
+            for p in &f.points {
+                if let Some(b) = &p.best {
+                    designs.push((f.spec.label(p.limit), b.values.clone(), p.constraints.clone()));
+                }
+            }
+        }
+        if !designs.is_empty() {
+            let mut checked = check(
+                &problem,
+                backend,
+                &designs,
+                &roads,
+                &mut work,
+                o.progress,
+                "fronts out of sample",
+            )?;
+            let passive_check = checked.pop();
+            for f in &mut fronts {
+                for p in &mut f.points {
+                    let label = f.spec.label(p.limit);
+                    p.check = checked.iter().find(|c| c.name == label).cloned();
+                }
+                f.passive = passive_check.clone();
+            }
+        }
+    }
+    Ok(Results {
+        rows,
+        terminated,
+        start,
+        best: best_row,
+        binding: bind,
+        checks,
+        oos_roads: oos.len(),
+        fronts,
+        front_oos_roads: front_n as usize,
+        work,
+        wall_s: t0.elapsed().as_secs_f64(),
+        backend: info,
+    })
+}

@@ -1,0 +1,130 @@
+//! ε-constraint fronts (`--front NAME=LO..HI:N`): the search repeated with constraint NAME's
+//! limit stepped over N values, each point warm-started from the main search's best and
+//! checked out of sample.
+
+use std::str::FromStr;
+
+use crate::config::optimize::ConstraintSpec;
+use crate::error::{Error, Result};
+
+/// One `--front` option.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrontSpec {
+    /// The constraint whose limit is stepped.
+    pub name: String,
+    /// First limit.
+    pub lo: f64,
+    /// Last limit.
+    pub hi: f64,
+    /// Number of points (≥ 2, or 1 for `lo` alone).
+    pub n: usize,
+}
+
+impl FromStr for FrontSpec {
+    type Err = String;
+
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        let usage = || {
+            format!(
+                "`{s}`: expected NAME=LO..HI:N, e.g. travel=0.05..0.12:4 (the constraint named \
+                 NAME in [[optimize.constraint]], its limit from LO to HI in N steps)"
+            )
+        };
+        let (name, rest) = s.split_once('=').ok_or_else(usage)?;
+        let (range, n) = rest.rsplit_once(':').ok_or_else(usage)?;
+        let (lo, hi) = range.split_once("..").ok_or_else(usage)?;
+        let num = |t: &str| t.trim().parse::<f64>().ok().filter(|x| x.is_finite());
+        let (Some(lo), Some(hi)) = (num(lo), num(hi)) else {
+            return Err(usage());
+        };
+        let n: usize = n.trim().parse().map_err(|_| usage())?;
+        if n == 0 || name.trim().is_empty() {
+            return Err(usage());
+        }
+        Ok(FrontSpec {
+            name: name.trim().to_string(),
+            lo,
+            hi,
+            n,
+        })
+    }
+}
+
+impl FrontSpec {
+    /// The limits, LO to HI.
+    pub fn limits(&self) -> Vec<f64> {
+        if self.n == 1 {
+            return vec![self.lo];
+        }
+        (0..self.n)
+            .map(|k| self.lo + (self.hi - self.lo) * k as f64 / (self.n - 1) as f64)
+            .collect()
+    }
+
+    /// The constraints with NAME's limit set to `limit`: a chance constraint's threshold
+    /// `above`, a risk constraint's `limit_vs_passive` factor or `limit`.
+    pub fn constraints_at(&self, cons: &[ConstraintSpec], limit: f64) -> Result<Vec<ConstraintSpec>> {
+        let mut out = cons.to_vec();
+        let c = out.iter_mut().find(|c| c.name == self.name).ok_or_else(|| {
+            Error::param(
+                "--front",
+                format!(
+                    "no constraint named `{}` (the config names: {})",
+                    self.name,
+                    cons.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })?;
+        if c.is_chance() {
+            c.above = Some(limit);
+        } else if c.limit_vs_passive.is_some() {
+            c.limit_vs_passive = Some(limit);
+        } else {
+            c.limit = Some(limit);
+        }
+        Ok(out)
+    }
+
+    /// The label of point `limit` (history rows, front.csv).
+    pub fn label(&self, limit: f64) -> String {
+        format!("front:{}={}", self.name, limit)
+    }
+
+    /// What the stepped value is, for people.
+    pub fn what(&self, cons: &[ConstraintSpec]) -> String {
+        match cons.iter().find(|c| c.name == self.name) {
+            Some(c) if c.is_chance() => format!(
+                "threshold of P({} > limit) ≤ {} ({})",
+                c.metric,
+                c.p.unwrap_or(f64::NAN),
+                super::columns::unit_of(&c.metric)
+            ),
+            Some(c) if c.limit_vs_passive.is_some() => format!(
+                "allowance of {} as a multiple of the passive car's (-)",
+                c.risk().label()
+            ),
+            Some(c) => format!(
+                "limit of {} ({})",
+                c.risk().label(),
+                super::columns::unit_of(&c.metric)
+            ),
+            None => self.name.clone(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_and_steps() {
+        let f: FrontSpec = "travel=0.05..0.11:4".parse().unwrap();
+        assert_eq!(f.name, "travel");
+        let l = f.limits();
+        assert_eq!(l.len(), 4);
+        assert!((l[1] - 0.07).abs() < 1e-12 && (l[3] - 0.11).abs() < 1e-12);
+        assert!("travel=0.05-0.1:3".parse::<FrontSpec>().is_err());
+        assert!("travel=0.05..0.1:0".parse::<FrontSpec>().is_err());
+    }
+}

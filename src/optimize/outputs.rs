@@ -1,0 +1,353 @@
+//! The files of an optimisation folder besides the history: `best.toml` (a config overlay
+//! of the chosen values), `front.csv` and `manifest.json`.
+
+use std::path::{Component, Path, PathBuf};
+
+use serde_json::json;
+
+use crate::error::{Error, Result};
+use crate::sweep::fsio::write_atomic;
+use crate::sweep::table::num;
+
+use super::check::Checked;
+use super::columns::unit_of;
+use super::driver::Results;
+use super::evaluate::Problem;
+use super::validate::Loaded;
+
+/// `to` relative to folder `from` (both made absolute first).
+pub fn relative(from: &Path, to: &Path) -> Result<PathBuf> {
+    let abs = |p: &Path| -> Result<PathBuf> {
+        std::fs::canonicalize(p).map_err(|e| Error::io(p, e))
+    };
+    let (from, to) = (abs(from)?, abs(to)?);
+    let a: Vec<Component> = from.components().collect();
+    let b: Vec<Component> = to.components().collect();
+    let common = a.iter().zip(&b).take_while(|(x, y)| x == y).count();
+    let mut out = PathBuf::new();
+    for _ in common..a.len() {
+        out.push("..");
+    }
+    for c in &b[common..] {
+        out.push(c.as_os_str());
+    }
+    Ok(out)
+}
+
+fn fmt(x: f64) -> String {
+    crate::sweep::number::fmt(x)
+}
+
+/// The verdict on one constraint, for people: "travel: P(max_travel.peak > 0.1 m) = 0 %
+/// (upper 0.94 %) ≤ 1 %: holds".
+pub fn constraint_text(problem: &Problem, c: &Checked, k: usize) -> String {
+    let spec = &problem.opt.constraints.get(k);
+    let v = &c.judgement.constraints[k];
+    let holds = if v.holds { "holds" } else { "VIOLATED" };
+    match spec {
+        Some(s) if s.is_chance() => format!(
+            "{}: P({} > {} {}) = {:.2} % (upper bound {:.2} %) vs {:.2} %: {holds}",
+            s.name,
+            s.metric,
+            fmt(s.above.unwrap_or(f64::NAN)),
+            unit_of(&s.metric),
+            100.0 * v.value,
+            100.0 * v.upper,
+            100.0 * v.limit
+        ),
+        Some(s) => format!(
+            "{}: {} = {:.4} {u} vs limit {:.4} {u}: {holds}",
+            s.name,
+            s.risk().label(),
+            v.value,
+            v.limit,
+            u = unit_of(&s.metric)
+        ),
+        None => String::new(),
+    }
+}
+
+/// `best.toml`: `base` = the config's own base (resolved from the output folder), the
+/// config file's own sections except `[sweep]` and `[optimize]`, and the chosen values in
+/// `[controller]`, each with a comment (value, objective, constraints).
+pub fn best_toml(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Result<Option<String>> {
+    let Some(best) = &r.best else {
+        return Ok(None);
+    };
+    let path = &loaded.path;
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let mut top: toml::Table = toml::from_str(&text)
+        .map_err(|e| crate::config::load::toml_error(&text, path, e))?;
+    let base = top.remove("base");
+    top.remove("sweep");
+    top.remove("optimize");
+    let mut ctl = match top.remove("controller") {
+        Some(toml::Value::Table(t)) => t,
+        _ => toml::Table::new(),
+    };
+    let fam = |n: &str| n.split('[').next().unwrap_or(n).to_string();
+    let families: Vec<String> = {
+        let mut f: Vec<String> = problem.space.names.iter().map(|n| fam(n)).collect();
+        f.dedup();
+        f
+    };
+    for f in &families {
+        ctl.remove(f);
+    }
+    let mut s = String::new();
+    s.push_str(&format!(
+        "# ridesweep optimize: the best design of {} ({} generations, seed {}).\n",
+        path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+        r.rows.iter().map(|e| e.generation + 1).max().unwrap_or(0),
+        loaded.opt.seed
+    ));
+    s.push_str("# A config overlay without [sweep]: use it as the `base` of a sweep on other roads.\n");
+    let best_check = r.checks.iter().find(|c| c.name == "best");
+    let obj_label = loaded.opt.objective.label();
+    let u = unit_of(&loaded.opt.objective.metric);
+    s.push_str(&format!(
+        "# Objective {obj_label}: in-sample {:.4} {u} on {} roads",
+        best.objective(),
+        best.roads
+    ));
+    if let Some(o) = best_check.and_then(|c| c.objective) {
+        s.push_str(&format!(
+            "; out of sample {:.4} {u} [{:.4}, {:.4}] on {} fresh roads",
+            o.value, o.lower, o.upper, r.oos_roads
+        ));
+    }
+    s.push('\n');
+    if let Some(c) = best_check {
+        for k in 0..loaded.opt.constraints.len() {
+            s.push_str(&format!("# {}\n", constraint_text(problem, c, k)));
+        }
+    }
+    if let Some(b) = base {
+        let b = b.as_str().ok_or_else(|| Error::Config {
+            file: path.clone(),
+            key: "base".into(),
+            line: crate::config::key_line(&text, "base"),
+            message: "expected a file name".into(),
+        })?;
+        let target = path.parent().unwrap_or(Path::new(".")).join(b);
+        let rel = relative(out, &target)?;
+        s.push_str(&format!(
+            "base = {}\n",
+            toml::Value::String(rel.to_string_lossy().replace('\\', "/"))
+        ));
+    }
+    if !top.is_empty() {
+        s.push('\n');
+        s.push_str(
+            &toml::to_string(&top).map_err(|e| Error::Other(format!("best.toml: {e}")))?,
+        );
+    }
+    s.push_str("\n[controller]\n");
+    if !ctl.is_empty() {
+        s.push_str(&toml::to_string(&ctl).map_err(|e| Error::Other(format!("best.toml: {e}")))?);
+    }
+    let ctrl = problem.control(&best.values);
+    for f in &families {
+        let (line, unit) = match f.as_str() {
+            "gamma" => (
+                format!("gamma = [{}, {}, {}]", num_toml(ctrl.gamma[0]), num_toml(ctrl.gamma[1]), num_toml(ctrl.gamma[2])),
+                "1/s",
+            ),
+            "alpha" => (
+                format!("alpha = [{}, {}, {}]", num_toml(ctrl.alpha[0]), num_toml(ctrl.alpha[1]), num_toml(ctrl.alpha[2])),
+                "1/s",
+            ),
+            "tau" => (format!("tau = {}", num_toml(ctrl.tau)), "s"),
+            _ => (format!("force_limit = {}", num_toml(ctrl.force_limit)), "N per corner"),
+        };
+        let ranges: Vec<String> = problem
+            .space
+            .names
+            .iter()
+            .zip(&problem.space.vars)
+            .zip(&best.values)
+            .filter(|((n, _), _)| fam(n) == *f)
+            .map(|((n, v), x)| {
+                format!(
+                    "{n} = {} {unit} (searched {}–{} {unit}, {} scale)",
+                    fmt(*x),
+                    fmt(v.lo),
+                    fmt(v.hi),
+                    match v.scale {
+                        crate::config::optimize::Scale::Linear => "linear",
+                        crate::config::optimize::Scale::Log => "log",
+                    }
+                )
+            })
+            .collect();
+        s.push_str(&format!(
+            "{line}  # {}; {obj_label} {:.4} {u} in sample\n",
+            ranges.join(", "),
+            best.objective()
+        ));
+    }
+    Ok(Some(s))
+}
+
+fn num_toml(x: f64) -> String {
+    // TOML floats need a decimal point or exponent; `{:?}` keeps the round trip.
+    let s = format!("{x:?}");
+    if s.contains(['.', 'e', 'E']) || s.contains("inf") || s.contains("nan") {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// `front.csv`: one row per front point.
+pub fn front_csv(problem: &Problem, r: &Results) -> String {
+    let mut s = String::from("front,limit,status");
+    for n in &problem.space.names {
+        s.push_str(&format!(",{n}"));
+    }
+    s.push_str(",in_sample_objective,oos_objective,oos_lower,oos_upper");
+    for c in &problem.opt.constraints {
+        s.push_str(&format!(",{0}.value,{0}.upper,{0}.limit,{0}.holds", c.name));
+    }
+    s.push_str(",oos_tyre_p95_n,oos_travel_p95_m\n");
+    for f in &r.fronts {
+        for p in &f.points {
+            let status = match (&p.best, &p.check) {
+                (Some(_), Some(c)) if c.judgement.feasible() => "feasible",
+                (Some(_), Some(_)) => "infeasible_out_of_sample",
+                _ => "infeasible",
+            };
+            s.push_str(&format!("{},{},{status}", f.spec.name, num(p.limit)));
+            match &p.best {
+                Some(b) => {
+                    for v in &b.values {
+                        s.push_str(&format!(",{}", num(*v)));
+                    }
+                    s.push_str(&format!(",{}", num(b.objective())));
+                }
+                None => s.push_str(&",".repeat(problem.space.dim() + 1)),
+            }
+            match &p.check {
+                Some(c) => {
+                    let o = c.objective;
+                    s.push_str(&format!(
+                        ",{},{},{}",
+                        o.map_or(String::new(), |o| num(o.value)),
+                        o.map_or(String::new(), |o| num(o.lower)),
+                        o.map_or(String::new(), |o| num(o.upper))
+                    ));
+                    for v in &c.judgement.constraints {
+                        s.push_str(&format!(
+                            ",{},{},{},{}",
+                            num(v.value),
+                            num(v.upper),
+                            num(v.limit),
+                            v.holds as u8
+                        ));
+                    }
+                    let t = super::check::table_value(problem, &c.rows, "max_tyre_force.rms")
+                        .ok()
+                        .flatten();
+                    let tr = super::check::table_value(problem, &c.rows, "max_travel.peak")
+                        .ok()
+                        .flatten();
+                    s.push_str(&format!(
+                        ",{},{}",
+                        t.map_or(String::new(), |t| num(t.value)),
+                        tr.map_or(String::new(), |t| num(t.value))
+                    ));
+                }
+                None => {
+                    s.push_str(&",".repeat(3 + 4 * problem.opt.constraints.len() + 2));
+                }
+            }
+            s.push('\n');
+        }
+    }
+    s
+}
+
+/// `manifest.json`.
+pub fn manifest(loaded: &Loaded, problem: &Problem, r: &Results) -> Result<String> {
+    let w = &r.work;
+    let steps_per_s = if w.compute_s > 0.0 {
+        w.instance_steps as f64 / w.compute_s
+    } else {
+        0.0
+    };
+    let cand_s = if w.compute_s > 0.0 {
+        w.candidates as f64 / w.compute_s
+    } else {
+        0.0
+    };
+    let checked = |c: &Checked| {
+        json!({
+            "name": c.name,
+            "values": c.values,
+            "objective": c.objective.map(|o| json!({"value": o.value, "lower": o.lower, "upper": o.upper})),
+            "feasible": c.judgement.feasible(),
+            "constraints": c.judgement.constraints.iter().map(|v| json!({
+                "value": v.value, "upper": v.upper, "limit": v.limit, "holds": v.holds
+            })).collect::<Vec<_>>(),
+        })
+    };
+    let v = json!({
+        "program": "ridesweep optimize",
+        "version": env!("CARGO_PKG_VERSION"),
+        "git_commit": crate::sweep::identity::git_commit(),
+        "generator": crate::road::rng::GENERATOR_NAME,
+        "optimiser": "CMA-ES (crate cmaes 0.2, ask/tell by deterministic replay)",
+        "sweep_seed": loaded.sw.seed,
+        "optimize_seed": loaded.opt.seed,
+        "out_of_sample_seed": super::evaluate::out_of_sample_seed(loaded.sw.seed, 0),
+        "variables": problem.space.names,
+        "backend": r.backend,
+        "counts": {
+            "candidates_evaluated": w.candidates,
+            "rejected_unstable": w.rejected_unstable,
+            "instances": w.instances,
+            "instance_steps": w.instance_steps,
+            "batches": w.batches,
+            "recorded_candidates": r.rows.len(),
+        },
+        "timings": {
+            "wall_s": r.wall_s,
+            "compute_s": w.compute_s,
+            "candidates_per_s": cand_s,
+            "instance_steps_per_s": steps_per_s,
+        },
+        "terminated_early": r.terminated,
+        "best": r.best.as_ref().map(|b| json!({"values": b.values, "in_sample_objective": b.objective(), "roads": b.roads})),
+        "infeasible_binding": r.binding.as_ref().map(|b| b.0.clone()),
+        "out_of_sample_roads": r.oos_roads,
+        "out_of_sample": r.checks.iter().map(checked).collect::<Vec<_>>(),
+        "fronts": r.fronts.iter().map(|f| json!({
+            "constraint": f.spec.name,
+            "points": f.points.iter().map(|p| json!({
+                "limit": p.limit,
+                "best": p.best.as_ref().map(|b| b.values.clone()),
+                "check": p.check.as_ref().map(checked),
+            })).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
+        "config": loaded.cfg,
+    });
+    serde_json::to_string_pretty(&v).map_err(|e| Error::Other(format!("manifest: {e}")))
+}
+
+/// Writes best.toml (if any design is feasible), front.csv (if fronts) and manifest.json.
+pub fn write_all(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Result<()> {
+    let best_path = out.join("best.toml");
+    match best_toml(loaded, out, problem, r)? {
+        Some(t) => write_atomic(&best_path, t.as_bytes())?,
+        None => {
+            // A best.toml of an earlier, resumed session would now be stale.
+            if best_path.exists() {
+                std::fs::remove_file(&best_path).map_err(|e| Error::io(&best_path, e))?;
+            }
+        }
+    }
+    if !r.fronts.is_empty() {
+        write_atomic(&out.join("front.csv"), front_csv(problem, r).as_bytes())?;
+    }
+    write_atomic(&out.join("manifest.json"), manifest(loaded, problem, r)?.as_bytes())
+}

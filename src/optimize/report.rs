@@ -1,0 +1,393 @@
+//! `report.md` of an optimisation folder, with its charts: the result in plain words, the
+//! convergence, in-sample against out-of-sample (the optimiser's curse), start vs best vs
+//! passive on fresh roads, the fronts, where lightly damped modes come from, and the cost.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::error::{Error, Result};
+use crate::sweep::fsio::write_atomic;
+
+use super::check::{table_measure, table_value, Checked, TABLE};
+use super::columns::unit_of;
+use super::driver::Results;
+use super::evaluate::Problem;
+use super::outputs::constraint_text;
+use super::plots;
+use super::resonance;
+use super::validate::Loaded;
+
+fn f4(x: f64) -> String {
+    if x.is_finite() {
+        let a = x.abs();
+        if a != 0.0 && (a >= 1e5 || a < 1e-3) {
+            format!("{x:.3e}")
+        } else if a >= 100.0 {
+            format!("{x:.1}")
+        } else {
+            format!("{x:.4}")
+        }
+    } else if x.is_nan() {
+        "—".into()
+    } else if x > 0.0 {
+        "∞".into()
+    } else {
+        "−∞".into()
+    }
+}
+
+fn values_text(problem: &Problem, values: &[f64]) -> String {
+    problem
+        .space
+        .names
+        .iter()
+        .zip(values)
+        .map(|(n, v)| format!("{n} = {} {}", f4(*v), crate::sweep::config::param_unit(n)))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn est(e: Option<super::risk::Estimate>) -> String {
+    match e {
+        Some(e) => format!("{} [{}, {}]", f4(e.value), f4(e.lower), f4(e.upper)),
+        None => "diverged".into(),
+    }
+}
+
+/// Writes report.md and its charts into `out`.
+pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Result<()> {
+    let opt = &loaded.opt;
+    let obj = opt.objective.label();
+    let u = unit_of(&opt.objective.metric);
+    let level = loaded.sw.exceedance.level;
+    let mut s = String::new();
+    let w = |s: &mut String, t: String| {
+        s.push_str(&t);
+        s.push('\n');
+    };
+    w(
+        &mut s,
+        format!(
+            "# Robust design: {}\n",
+            loaded.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+        ),
+    );
+    w(&mut s, format!(
+        "Minimise **{obj}** ({u}) over the road distribution of `[sweep.params]`, by CMA-ES \
+         (population {}, {} generations, seed {}); every candidate of a generation drives the \
+         same roads (common random numbers), {} → {} roads per candidate. Design variables: {}. \
+         Candidates whose linearised closed loop has Re λ > −{} 1/s (or whose RK4 step limit is \
+         below dt) are rejected without simulation. Backend: {} ({}).\n",
+        opt.population(),
+        opt.generations,
+        opt.seed,
+        opt.roads_at(0),
+        opt.roads_at(opt.generations.saturating_sub(1)),
+        problem
+            .space
+            .names
+            .iter()
+            .zip(&problem.space.vars)
+            .map(|(n, v)| format!(
+                "{n} ∈ [{}, {}] {} ({})",
+                f4(v.lo),
+                f4(v.hi),
+                crate::sweep::config::param_unit(n),
+                match v.scale {
+                    crate::config::optimize::Scale::Linear => "linear",
+                    crate::config::optimize::Scale::Log => "log",
+                }
+            ))
+            .collect::<Vec<_>>()
+            .join("; "),
+        opt.stability_margin,
+        r.backend.kind,
+        r.backend.device
+    ));
+    if !opt.constraints.is_empty() {
+        w(&mut s, "Constraints:\n".into());
+        for c in &opt.constraints {
+            if c.is_chance() {
+                w(&mut s, format!(
+                    "- `{}`: P({} > {} {}) ≤ {} %, judged with the upper bound of the {} % {} interval \
+                     (the sweep's); in the search, on the estimate (a 1 % bound needs ≥ 300 roads \
+                     to be shown at all)",
+                    c.name, c.metric, f4(c.above.unwrap_or(f64::NAN)), unit_of(&c.metric),
+                    100.0 * c.p.unwrap_or(f64::NAN), 100.0 * level,
+                    crate::sweep::units::config_name(&loaded.sw.exceedance.method)
+                ));
+            } else {
+                let lim = match (c.limit, c.limit_vs_passive) {
+                    (Some(l), _) => format!("{} {}", f4(l), unit_of(&c.metric)),
+                    (_, Some(f)) => format!("{} × the passive car's on the same roads", f4(f)),
+                    _ => "—".into(),
+                };
+                w(&mut s, format!("- `{}`: {} ≤ {lim} (estimate on common roads)", c.name, c.risk().label()));
+            }
+        }
+        w(&mut s, String::new());
+    }
+
+    // The result, plainly.
+    w(&mut s, "## Result\n".into());
+    let get = |n: &str| r.checks.iter().find(|c| c.name == n);
+    match (&r.best, get("best")) {
+        (Some(b), Some(c)) => {
+            let holds = c.judgement.feasible();
+            w(&mut s, format!(
+                "Best design: {}. Out of sample ({} fresh roads) {obj} = {} {u} ({} % interval), \
+                 against {} {u} for the start and {} {u} for the passive car. {}\n",
+                values_text(problem, &b.values),
+                r.oos_roads,
+                est(c.objective),
+                100.0 * level,
+                est(get("start").and_then(|c| c.objective)),
+                est(get("passive").and_then(|c| c.objective)),
+                if holds {
+                    "Every constraint holds out of sample.".to_string()
+                } else {
+                    let bad: Vec<String> = opt.constraints.iter().zip(&c.judgement.constraints)
+                        .filter(|(_, v)| !v.holds).map(|(k, _)| format!("`{}`", k.name)).collect();
+                    format!("**Out of sample the best design does not hold {}**: the search's \
+                             estimates on fewer roads were too optimistic.", bad.join(", "))
+                }
+            ));
+            if let (Some(pb), Some(po)) = (c.objective, get("passive").and_then(|c| c.objective)) {
+                let sep = pb.upper < po.lower;
+                w(&mut s, format!(
+                    "Against the passive car: {:+.1} % on {obj}; the intervals {}.\n",
+                    100.0 * (pb.value / po.value - 1.0),
+                    if sep { "do not overlap" } else { "overlap (the improvement is not shown)" }
+                ));
+            }
+        }
+        _ => {
+            let (name, k, n) = r.binding.clone().unwrap_or(("—".into(), 0, 0));
+            w(&mut s, format!(
+                "**Infeasible: constraint `{name}` binds.** No candidate of the search held every \
+                 constraint on its estimates ({name} was violated by {k} of the {n} simulated \
+                 candidates); no best design is written (no best.toml).\n"
+            ));
+        }
+    }
+    if let Some(t) = &r.terminated {
+        w(&mut s, format!("The optimiser stopped before the last generation: {t}.\n"));
+    }
+
+    // Convergence.
+    let gens = r.rows.iter().map(|e| e.generation + 1).max().unwrap_or(0);
+    let mut best_so_far = Vec::new();
+    let mut cur = f64::NAN;
+    let mut table = String::from("| generation | roads | simulated | unstable (rejected) | feasible (estimates) | best so far |\n|---|---|---|---|---|---|\n");
+    for g in 0..gens {
+        let rows: Vec<_> = r.rows.iter().filter(|e| e.generation == g).collect();
+        for e in &rows {
+            if e.feasible_estimate() && !(e.objective() >= cur) {
+                cur = e.objective();
+            }
+        }
+        best_so_far.push(cur);
+        let _ = writeln!(
+            table,
+            "| {g} | {} | {} | {} | {} | {} {u} |",
+            rows.first().map_or(0, |e| e.roads),
+            rows.iter().filter(|e| e.judgement.is_some()).count(),
+            rows.iter().filter(|e| !e.stability.stable).count(),
+            rows.iter().filter(|e| e.feasible_estimate()).count(),
+            f4(cur)
+        );
+    }
+    let pts: Vec<(usize, f64)> = r
+        .rows
+        .iter()
+        .filter(|e| e.feasible_estimate())
+        .map(|e| (e.generation, e.objective()))
+        .collect();
+    plots::convergence(&out.join("convergence.svg"), &format!("{obj} ({u})"), &pts, &best_so_far)?;
+    w(&mut s, "## Convergence\n".into());
+    w(&mut s, "![convergence](convergence.svg)\n".into());
+    w(&mut s, table);
+
+    // The optimiser's curse.
+    w(&mut s, "## In sample against out of sample (the optimiser's curse)\n".into());
+    w(&mut s, format!(
+        "The best of many noisy estimates looks better than it is; the answer is its value on \
+         {} fresh roads (seed stream `OutOfSample`) that no candidate drove.\n",
+        r.oos_roads
+    ));
+    w(&mut s, format!("| design | values | in sample {obj} ({u}) | out of sample {obj} ({u}, {} % interval) | every constraint holds out of sample |\n|---|---|---|---|---|", 100.0 * level));
+    let start_in = r
+        .rows
+        .iter()
+        .filter(|e| e.generation == 0)
+        .min_by(|a, b| {
+            let d = |e: &&super::history::Evaluated| {
+                e.values.iter().zip(&r.start).map(|(x, y)| ((x - y) / y.abs().max(1e-12)).powi(2)).sum::<f64>()
+            };
+            d(a).total_cmp(&d(b))
+        });
+    let _ = start_in;
+    for c in &r.checks {
+        let ins = match c.name.as_str() {
+            "best" => r.best.as_ref().map_or("—".into(), |b| format!("{} ({} roads)", f4(b.objective()), b.roads)),
+            _ => "not searched".into(),
+        };
+        w(&mut s, format!(
+            "| {} | {} | {ins} | {} | {} |",
+            c.name,
+            c.values.as_ref().map_or("passive suspension".into(), |v| values_text(problem, v)),
+            est(c.objective),
+            if c.judgement.feasible() { "yes" } else { "no" }
+        ));
+    }
+    w(&mut s, String::new());
+    for c in &r.checks {
+        w(&mut s, format!("- **{}**: {}", c.name, (0..opt.constraints.len()).map(|k| constraint_text(problem, c, k)).collect::<Vec<_>>().join("; ")));
+    }
+    w(&mut s, String::new());
+
+    // Start vs best vs passive table.
+    w(&mut s, format!("## Start, best and passive on {} fresh roads\n", r.oos_roads));
+    w(&mut s, format!("95 % quantile across roads (5 % for hours, where fewer is worse), with its {} % distribution-free interval.\n", 100.0 * level));
+    let mut head = String::from("| criterion | unit |");
+    let mut rule = String::from("|---|---|");
+    for c in &r.checks {
+        head.push_str(&format!(" {} |", c.name));
+        rule.push_str("---|");
+    }
+    w(&mut s, head);
+    w(&mut s, rule);
+    for (m, label) in TABLE {
+        let q = table_measure(m).q();
+        let mut line = format!("| {label} (P{}) | {} |", (q * 100.0).round(), unit_of(m));
+        for c in &r.checks {
+            line.push_str(&format!(" {} |", est(table_value(problem, &c.rows, m)?)));
+        }
+        w(&mut s, line);
+    }
+    w(&mut s, String::new());
+
+    // Fronts.
+    for f in &r.fronts {
+        w(&mut s, format!("## Front over `{}`: {}\n", f.spec.name, f.spec.what(&opt.constraints)));
+        w(&mut s, format!(
+            "Each point: the search repeated with that limit ({} generations of {}, warm-started \
+             from the main search's best, {} roads), its best checked on {} fresh roads (the same \
+             for every point).\n",
+            opt.front.generations, opt.population(), opt.roads_max(), r.front_oos_roads
+        ));
+        let img = format!("front_{}.svg", f.spec.name);
+        let mut pts = Vec::new();
+        w(&mut s, format!("| limit | status | values | out of sample {obj} ({u}) | P95 tyre load (N) | P95 travel (m) | constraints out of sample |\n|---|---|---|---|---|---|---|"));
+        for p in &f.points {
+            let (status, vals, o, tyre, travel, cons) = match (&p.best, &p.check) {
+                (Some(b), Some(c)) => {
+                    let t = table_value(problem, &c.rows, "max_tyre_force.rms")?;
+                    let tr = table_value(problem, &c.rows, "max_travel.peak")?;
+                    if let Some(o) = c.objective {
+                        pts.push((p.limit, o.value, o.lower, o.upper, format!("  tyre {:.0} N", t.map_or(f64::NAN, |t| t.value))));
+                    }
+                    (
+                        if c.judgement.feasible() { "feasible" } else { "infeasible out of sample" }.to_string(),
+                        values_text(problem, &b.values),
+                        est(c.objective),
+                        f4(t.map_or(f64::NAN, |t| t.value)),
+                        f4(tr.map_or(f64::NAN, |t| t.value)),
+                        c.judgement.constraints.iter().zip(&p.constraints)
+                            .map(|(v, k)| format!("{} {}", k.name, if v.holds { "holds" } else { "violated" }))
+                            .collect::<Vec<_>>().join(", "),
+                    )
+                }
+                _ => (
+                    format!("infeasible: `{}` binds", p.binding.as_ref().map_or("—".into(), |b| b.0.clone())),
+                    "—".into(), "—".into(), "—".into(), "—".into(), "—".into(),
+                ),
+            };
+            w(&mut s, format!("| {} | {status} | {vals} | {o} | {tyre} | {travel} | {cons} |", f4(p.limit)));
+        }
+        w(&mut s, String::new());
+        let passive = f.passive.as_ref().and_then(|c| c.objective).map(|o| o.value);
+        plots::front(
+            &out.join(&img),
+            &format!("{obj} against the limit of `{}`", f.spec.name),
+            &f.spec.what(&opt.constraints),
+            &format!("{obj} ({u})"),
+            &pts,
+            passive,
+        )?;
+        w(&mut s, format!("![front {}]({img})\n", f.spec.name));
+    }
+
+    // Resonances.
+    w(&mut s, "## Where lightly damped closed-loop modes come from\n".into());
+    let l1 = loaded.cfg.road.l1;
+    w(&mut s, format!(
+        "The road's harmonic undulation H1 = A_d cos(2π l / l1 + φ) with l1 = {l1} m (`road.l1`, \
+         `src/road/profile.rs`) reaches a car at speed v as a pure tone of f = v / l1 Hz; a mode of \
+         damped frequency f is driven at resonance at v = f · l1. The sliding-mode law feeds the body's \
+         motion back through the suspension; with a large Γ and little low-pass (τ) it cancels the \
+         damping of the wheel-hop modes (the wheels then bounce on their tyres almost undamped: ζ ≈ \
+         0.005 with the paper's gains on the calibrated car). When a speed of the sweep puts f = v/l1 \
+         near such a mode, the harmonic drives it at resonance and the seat sees it: that is the \
+         controlled car's seat a_w peak at 25 m/s in results/study_road_classes_calibrated (25 m/s / \
+         {l1} m = {:.1} Hz, next to the paper's gains' 10.7 Hz wheel-hop mode, resonant at {:.1} m/s), \
+         which the passive car (ζ ≈ 0.26) does not show.\n",
+        25.0 / l1,
+        10.7 * l1
+    ));
+    let mut designs: Vec<(String, crate::model::ControlParams)> =
+        vec![("passive".into(), crate::model::ControlParams::passive())];
+    for c in &r.checks {
+        if c.name != "passive" {
+            designs.push((c.name.clone(), c.control));
+        }
+    }
+    w(&mut s, "Least damped oscillatory modes (0.5–20 Hz) of the linearised closed loop, and the speed at which the harmonic excites each:\n".into());
+    w(&mut s, "| design | frequency (Hz) | ζ (-) | dominant | resonant speed v = f·l1 (m/s) | (km/h) |\n|---|---|---|---|---|---|".into());
+    for (name, ctrl) in &designs {
+        for m in resonance::modes(&problem.scn.model, ctrl, l1, 4) {
+            w(&mut s, format!(
+                "| {name} | {:.2} | {:.4} | {} | {:.1} | {:.0} |",
+                m.freq_hz, m.zeta, m.dominant, m.speed_mps, m.speed_mps * 3.6
+            ));
+        }
+    }
+    w(&mut s, String::new());
+
+    // Cost.
+    let wk = &r.work;
+    w(&mut s, "## Cost\n".into());
+    w(&mut s, format!(
+        "This command evaluated {} candidates ({} rejected as unstable, never simulated) and {} \
+         instances ({:.3e} instance-steps) in {} backend batches: {:.1} s in the backend, {:.1} s \
+         wall; {:.3} candidates/s and {:.3e} instance-steps/s of the optimiser's batches (compare \
+         `ridesweep bench` on the same machine: results/bench/). Replayed generations of a resumed \
+         search cost nothing.\n",
+        wk.candidates,
+        wk.rejected_unstable,
+        wk.instances,
+        wk.instance_steps as f64,
+        wk.batches,
+        wk.compute_s,
+        r.wall_s,
+        if wk.compute_s > 0.0 { wk.candidates as f64 / wk.compute_s } else { 0.0 },
+        if wk.compute_s > 0.0 { wk.instance_steps as f64 / wk.compute_s } else { 0.0 },
+    ));
+    w(&mut s, format!(
+        "Files: history.csv (every candidate), {}best.toml (the chosen values as a config overlay), \
+         manifest.json (config, seeds, version {} at {}, adapter).",
+        if r.fronts.is_empty() { "" } else { "front.csv, front_history.csv, " },
+        env!("CARGO_PKG_VERSION"),
+        crate::sweep::identity::git_commit()
+    ));
+    write_atomic(&out.join("report.md"), s.as_bytes())
+        .map_err(|e| match e {
+            Error::Io { path, source } => Error::Io { path, source },
+            e => e,
+        })
+}
+
+/// The names of the designs a check holds (for tests).
+pub fn check_names(c: &[Checked]) -> Vec<String> {
+    c.iter().map(|c| c.name.clone()).collect()
+}

@@ -1,0 +1,160 @@
+//! Loading an optimisation config: the file's `[sweep]` (the road distribution) and
+//! `[optimize]` tables, checked together; every error names the file, the key and its line.
+
+use std::path::{Path, PathBuf};
+
+use crate::config::optimize::{validate_optimize, OptimizeConfig, DESIGN_NAMES};
+use crate::config::{key_line, Config, ControllerKind};
+use crate::error::{Error, Result};
+use crate::sweep::SweepConfig;
+
+use super::columns::Column;
+
+/// A loaded, checked optimisation config.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// The whole config.
+    pub cfg: Config,
+    /// Its `[sweep]` (validated as for `run`).
+    pub sw: SweepConfig,
+    /// Its `[optimize]`.
+    pub opt: OptimizeConfig,
+    /// The file.
+    pub path: PathBuf,
+}
+
+/// Line of a dotted `optimize.…` key in `text`: a `[[optimize.constraint]]` entry's field
+/// (`optimize.constraint.NAME.field`) inside the block whose name is NAME; otherwise the key
+/// or its nearest parent that the file spells out.
+pub fn optimize_key_line(text: &str, key: &str) -> Option<usize> {
+    if let Some(rest) = key.strip_prefix("optimize.constraint.") {
+        let (name, field) = rest.split_once('.').unwrap_or((rest, "name"));
+        let mut block_start = None;
+        let mut found = None;
+        for (i, line) in text.lines().enumerate() {
+            let t = line.trim();
+            if t.starts_with('[') {
+                if found.is_some() {
+                    break;
+                }
+                block_start = (t == "[[optimize.constraint]]").then_some(i + 1);
+                continue;
+            }
+            if let (Some(start), Some((k, v))) = (block_start, t.split_once('=')) {
+                let (k, v) = (k.trim(), v.trim());
+                if k == "name" && v.trim_matches('"') == name {
+                    found = Some(start);
+                }
+                if found.is_some() && k == field {
+                    return Some(i + 1);
+                }
+            }
+        }
+        return found.or_else(|| key_line(text, "optimize.constraint"));
+    }
+    let mut k = key.to_string();
+    loop {
+        if let Some(l) = key_line(text, &k) {
+            return Some(l);
+        }
+        match k.rfind('.') {
+            Some(i) => k.truncate(i),
+            None => return None,
+        }
+    }
+}
+
+fn checks(cfg: &Config, sw: &SweepConfig, opt: &OptimizeConfig) -> Result<()> {
+    validate_optimize(opt)?;
+    if cfg.controller.kind != ControllerKind::SlidingMode {
+        return Err(Error::param(
+            "controller.kind",
+            "the design variables are sliding-mode settings: set controller.kind = \
+             \"sliding_mode\" (the passive car is evaluated as the reference anyway)",
+        ));
+    }
+    let family = |n: &str| n.split('[').next().unwrap_or(n).to_string();
+    for (name, spec) in &sw.params.0 {
+        let designed = opt
+            .variables
+            .keys()
+            .any(|v| family(v) == family(name));
+        if designed {
+            return Err(Error::param(
+                format!("sweep.params.{name}"),
+                format!(
+                    "`{name}` is a design variable in [optimize.variables]: remove it from \
+                     [sweep.params] (which gives the road distribution)"
+                ),
+            ));
+        }
+        if DESIGN_NAMES.contains(&name.as_str()) && spec.is_swept() {
+            return Err(Error::param(
+                format!("sweep.params.{name}"),
+                "the optimiser's uncertainty is the road (c or class, speed): a controller \
+                 setting may be fixed here, not drawn",
+            ));
+        }
+    }
+    if !sw.scenario.is_empty() {
+        return Err(Error::param(
+            "sweep.scenario",
+            "the optimiser makes its own candidates (and the passive reference): remove the \
+             [[sweep.scenario]] entries",
+        ));
+    }
+    Column::resolve("optimize.objective.metric", &opt.objective.metric)?;
+    for c in &opt.constraints {
+        Column::resolve(&format!("optimize.constraint.{}.metric", c.name), &c.metric)?;
+    }
+    Ok(())
+}
+
+/// Loads and checks `path`.
+pub fn load(path: &Path) -> Result<Loaded> {
+    let (cfg, sw) = crate::sweep::load(path, None)?;
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let opt = cfg.optimize.clone().ok_or_else(|| Error::Config {
+        file: path.to_path_buf(),
+        key: "optimize".into(),
+        line: None,
+        message: "no [optimize] table: nothing to optimise (see configs/study_gain_design.toml)"
+            .into(),
+    })?;
+    checks(&cfg, &sw, &opt).map_err(|e| match e {
+        Error::InvalidParameter { key, message } => {
+            let line = if key.starts_with("optimize") {
+                optimize_key_line(&text, &key)
+            } else {
+                key_line(&text, &key)
+            };
+            Error::Config {
+                file: path.to_path_buf(),
+                key,
+                line,
+                message,
+            }
+        }
+        other => other,
+    })?;
+    Ok(Loaded {
+        cfg,
+        sw,
+        opt,
+        path: path.to_path_buf(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constraint_fields_are_found_in_their_block() {
+        let text = "[optimize]\nseed = 1\n[[optimize.constraint]]\nname = \"a\"\np = 0.1\n\
+                    [[optimize.constraint]]\nname = \"b\"\nmetric = \"x\"\np = 2.0\n";
+        assert_eq!(optimize_key_line(text, "optimize.constraint.b.p"), Some(9));
+        assert_eq!(optimize_key_line(text, "optimize.constraint.a.p"), Some(5));
+        assert_eq!(optimize_key_line(text, "optimize.seed"), Some(2));
+    }
+}
