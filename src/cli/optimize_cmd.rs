@@ -78,7 +78,8 @@ pub fn run_with_backend(args: &OptimizeArgs, backend: &dyn Backend) -> anyhow::R
         (Some(_), Some(c)) => format!(
             "best {} = {} out of sample ({})",
             loaded.opt.objective.label(),
-            c.objective.map_or("—".into(), |o| format!("{:.4}", o.value)),
+            c.objective
+                .map_or("—".into(), |o| format!("{:.4}", o.value)),
             if c.judgement.feasible() {
                 "every constraint holds"
             } else {

@@ -302,7 +302,10 @@ fn prob(key: &str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 && v < 1.0 {
         Ok(())
     } else {
-        Err(Error::param(key, format!("{v} must lie strictly between 0 and 1")))
+        Err(Error::param(
+            key,
+            format!("{v} must lie strictly between 0 and 1"),
+        ))
     }
 }
 
@@ -364,13 +367,19 @@ pub fn validate_optimize(o: &OptimizeConfig) -> Result<()> {
         }
     }
     if o.population() < 2 {
-        return Err(Error::param("optimize.population", "needs at least 2 candidates"));
+        return Err(Error::param(
+            "optimize.population",
+            "needs at least 2 candidates",
+        ));
     }
     if o.generations == 0 {
         return Err(Error::param("optimize.generations", "needs at least 1"));
     }
     if o.roads < 2 {
-        return Err(Error::param("optimize.roads", "needs at least 2 roads per candidate"));
+        return Err(Error::param(
+            "optimize.roads",
+            "needs at least 2 roads per candidate",
+        ));
     }
     if let Some(m) = o.roads_max {
         if m < o.roads {
@@ -387,12 +396,18 @@ pub fn validate_optimize(o: &OptimizeConfig) -> Result<()> {
         ));
     }
     if o.out_of_sample_roads < 2 {
-        return Err(Error::param("optimize.out_of_sample_roads", "needs at least 2 roads"));
+        return Err(Error::param(
+            "optimize.out_of_sample_roads",
+            "needs at least 2 roads",
+        ));
     }
     if !(o.sigma0.is_finite() && o.sigma0 > 0.0 && o.sigma0 <= 1.0) {
         return Err(Error::param(
             "optimize.sigma0",
-            format!("{} must lie in (0, 1] (unit cube of the variables)", o.sigma0),
+            format!(
+                "{} must lie in (0, 1] (unit cube of the variables)",
+                o.sigma0
+            ),
         ));
     }
     if !(o.stability_margin.is_finite() && o.stability_margin >= 0.0) {
@@ -467,10 +482,7 @@ pub fn validate_optimize(o: &OptimizeConfig) -> Result<()> {
                         ))
                     }
                     (None, None) => {
-                        return Err(Error::param(
-                            &key,
-                            "needs `limit` or `limit_vs_passive`",
-                        ))
+                        return Err(Error::param(&key, "needs `limit` or `limit_vs_passive`"))
                     }
                     (Some(l), None) if !l.is_finite() => {
                         return Err(Error::param(format!("{key}.limit"), "must be finite"))

@@ -34,8 +34,14 @@ pub const TABLE: [(&str, &str); 8] = [
     ("seat.a_w", "comfort: seat a_w"),
     ("seat.vdv", "seat VDV"),
     ("max_travel.peak", "largest corner's peak travel"),
-    ("max_actuator_force.peak", "largest corner's peak actuator force"),
-    ("max_tyre_force.rms", "largest corner's rms dynamic tyre force"),
+    (
+        "max_actuator_force.peak",
+        "largest corner's peak actuator force",
+    ),
+    (
+        "max_tyre_force.rms",
+        "largest corner's rms dynamic tyre force",
+    ),
     ("seat.seat_pct", "SEAT (a_w form)"),
     ("seat.a8", "A(8) at the daily exposure time"),
     ("seat.hours_to_eav", "hours to the EU action value"),
@@ -54,7 +60,10 @@ pub fn table_measure(metric: &str) -> RiskSpec {
 /// A table metric's estimate for a design's rows (None if any diverged).
 pub fn table_value(problem: &Problem, rows: &[Row], metric: &str) -> Result<Option<Estimate>> {
     let col = Column::resolve("table", metric)?;
-    let xs: Option<Vec<f64>> = rows.iter().map(|r| r.as_ref().map(|m| col.value(m))).collect();
+    let xs: Option<Vec<f64>> = rows
+        .iter()
+        .map(|r| r.as_ref().map(|m| col.value(m)))
+        .collect();
     match xs {
         Some(xs) => Ok(Some(risk::estimate(
             &table_measure(metric),
@@ -81,16 +90,17 @@ pub fn check(
     let controls: Vec<ControlParams> = designs.iter().map(|d| problem.control(&d.1)).collect();
     let mut jobs: Vec<Job> = controls
         .iter()
-        .map(|c| Job {
-            control: *c,
-            roads,
-        })
+        .map(|c| Job { control: *c, roads })
         .collect();
     jobs.push(Job {
         control: ControlParams::passive(),
         roads,
     });
-    let msg = format!("{what}: {} designs + passive on {} fresh roads", designs.len(), roads.len());
+    let msg = format!(
+        "{what}: {} designs + passive on {} fresh roads",
+        designs.len(),
+        roads.len()
+    );
     let mut results = run_jobs(problem, backend, &mut jobs, work, show, msg)?;
     let passive_rows = results.pop().unwrap_or_default();
     let objective = |rows: &[Row]| -> Result<Option<Estimate>> {

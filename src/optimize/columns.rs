@@ -83,6 +83,9 @@ mod tests {
         let e = Column::resolve("optimize.objective.metric", "seat.aw")
             .unwrap_err()
             .to_string();
-        assert!(e.contains("optimize.objective.metric") && e.contains("seat.aw"), "{e}");
+        assert!(
+            e.contains("optimize.objective.metric") && e.contains("seat.aw"),
+            "{e}"
+        );
     }
 }

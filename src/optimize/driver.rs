@@ -164,8 +164,8 @@ fn open_folder(out: &Path, id: &Identity, resume: bool) -> Result<FolderLock> {
             )));
         }
     } else {
-        let text = serde_json::to_string_pretty(id)
-            .map_err(|e| Error::Other(format!("identity: {e}")))?;
+        let text =
+            serde_json::to_string_pretty(id).map_err(|e| Error::Other(format!("identity: {e}")))?;
         write_atomic(&path, text.as_bytes())?;
     }
     Ok(lock)
@@ -268,8 +268,13 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
     )?;
 
     // Fronts, warm-started from the main search's best (or the start).
-    let warm = best_row.as_ref().map_or(start.clone(), |b| b.values.clone());
-    let front_n = opt.front.out_of_sample_roads.unwrap_or(opt.out_of_sample_roads);
+    let warm = best_row
+        .as_ref()
+        .map_or(start.clone(), |b| b.values.clone());
+    let front_n = opt
+        .front
+        .out_of_sample_roads
+        .unwrap_or(opt.out_of_sample_roads);
     let mut fronts = Vec::new();
     let mut all_front_rows: Vec<Evaluated> = Vec::new();
     for (fi, f) in o.fronts.iter().enumerate() {
@@ -339,7 +344,11 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
         for f in &fronts {
             for p in &f.points {
                 if let Some(b) = &p.best {
-                    designs.push((f.spec.label(p.limit), b.values.clone(), p.constraints.clone()));
+                    designs.push((
+                        f.spec.label(p.limit),
+                        b.values.clone(),
+                        p.constraints.clone(),
+                    ));
                 }
             }
         }

@@ -129,7 +129,8 @@ impl<'a> Problem<'a> {
         let objective = Column::resolve("optimize.objective.metric", &opt.objective.metric)?;
         let mut columns = BTreeMap::new();
         for c in &opt.constraints {
-            let col = Column::resolve(&format!("optimize.constraint.{}.metric", c.name), &c.metric)?;
+            let col =
+                Column::resolve(&format!("optimize.constraint.{}.metric", c.name), &c.metric)?;
             columns.insert(c.metric.clone(), col);
         }
         let plan = crate::sweep::Plan::new(cfg, &road_sweep(sw, 1, sw.seed))?;

@@ -63,18 +63,28 @@ impl FrontSpec {
 
     /// The constraints with NAME's limit set to `limit`: a chance constraint's threshold
     /// `above`, a risk constraint's `limit_vs_passive` factor or `limit`.
-    pub fn constraints_at(&self, cons: &[ConstraintSpec], limit: f64) -> Result<Vec<ConstraintSpec>> {
+    pub fn constraints_at(
+        &self,
+        cons: &[ConstraintSpec],
+        limit: f64,
+    ) -> Result<Vec<ConstraintSpec>> {
         let mut out = cons.to_vec();
-        let c = out.iter_mut().find(|c| c.name == self.name).ok_or_else(|| {
-            Error::param(
-                "--front",
-                format!(
-                    "no constraint named `{}` (the config names: {})",
-                    self.name,
-                    cons.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
-                ),
-            )
-        })?;
+        let c = out
+            .iter_mut()
+            .find(|c| c.name == self.name)
+            .ok_or_else(|| {
+                Error::param(
+                    "--front",
+                    format!(
+                        "no constraint named `{}` (the config names: {})",
+                        self.name,
+                        cons.iter()
+                            .map(|c| c.name.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                )
+            })?;
         if c.is_chance() {
             c.above = Some(limit);
         } else if c.limit_vs_passive.is_some() {

@@ -39,7 +39,9 @@ pub struct Evaluated {
 impl Evaluated {
     /// Simulated, nothing diverged and every constraint holds on its estimate.
     pub fn feasible_estimate(&self) -> bool {
-        self.judgement.as_ref().is_some_and(|j| j.feasible_estimate())
+        self.judgement
+            .as_ref()
+            .is_some_and(|j| j.feasible_estimate())
     }
 
     /// The objective (NaN when not simulated).
@@ -61,8 +63,15 @@ pub fn header(vars: &[String], units: &[&str], cons: &[ConstraintSpec]) -> Strin
             .map(|(v, u)| format!("{v} ({u})").replace(',', ";")),
     );
     h.extend(
-        ["max_re_per_s", "rk4_limit_s", "stable", "simulated", "diverged", "objective"]
-            .map(String::from),
+        [
+            "max_re_per_s",
+            "rk4_limit_s",
+            "stable",
+            "simulated",
+            "diverged",
+            "objective",
+        ]
+        .map(String::from),
     );
     for c in cons {
         for s in ["value", "upper", "limit", "holds"] {
@@ -143,8 +152,7 @@ pub fn read(path: &Path, header: &str, d: usize, n_cons: usize) -> Result<Vec<Ev
     if lines.next() != Some(header) {
         return Err(bad(
             1,
-            "the header differs from this configuration's (other variables or constraints)"
-                .into(),
+            "the header differs from this configuration's (other variables or constraints)".into(),
         ));
     }
     let mut out = Vec::new();

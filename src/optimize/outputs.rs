@@ -17,9 +17,8 @@ use super::validate::Loaded;
 
 /// `to` relative to folder `from` (both made absolute first).
 pub fn relative(from: &Path, to: &Path) -> Result<PathBuf> {
-    let abs = |p: &Path| -> Result<PathBuf> {
-        std::fs::canonicalize(p).map_err(|e| Error::io(p, e))
-    };
+    let abs =
+        |p: &Path| -> Result<PathBuf> { std::fs::canonicalize(p).map_err(|e| Error::io(p, e)) };
     let (from, to) = (abs(from)?, abs(to)?);
     let a: Vec<Component> = from.components().collect();
     let b: Vec<Component> = to.components().collect();
@@ -70,14 +69,19 @@ pub fn constraint_text(problem: &Problem, c: &Checked, k: usize) -> String {
 /// `best.toml`: `base` = the config's own base (resolved from the output folder), the
 /// config file's own sections except `[sweep]` and `[optimize]`, and the chosen values in
 /// `[controller]`, each with a comment (value, objective, constraints).
-pub fn best_toml(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Result<Option<String>> {
+pub fn best_toml(
+    loaded: &Loaded,
+    out: &Path,
+    problem: &Problem,
+    r: &Results,
+) -> Result<Option<String>> {
     let Some(best) = &r.best else {
         return Ok(None);
     };
     let path = &loaded.path;
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    let mut top: toml::Table = toml::from_str(&text)
-        .map_err(|e| crate::config::load::toml_error(&text, path, e))?;
+    let mut top: toml::Table =
+        toml::from_str(&text).map_err(|e| crate::config::load::toml_error(&text, path, e))?;
     let base = top.remove("base");
     top.remove("sweep");
     top.remove("optimize");
@@ -97,11 +101,13 @@ pub fn best_toml(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) ->
     let mut s = String::new();
     s.push_str(&format!(
         "# ridesweep optimize: the best design of {} ({} generations, seed {}).\n",
-        path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default(),
+        path.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default(),
         r.rows.iter().map(|e| e.generation + 1).max().unwrap_or(0),
         loaded.opt.seed
     ));
-    s.push_str("# A config overlay without [sweep]: use it as the `base` of a sweep on other roads.\n");
+    s.push_str("# A config overlay with no sweep section: use it as the `base` of a sweep on other roads.\n");
     let best_check = r.checks.iter().find(|c| c.name == "best");
     let obj_label = loaded.opt.objective.label();
     let u = unit_of(&loaded.opt.objective.metric);
@@ -138,9 +144,7 @@ pub fn best_toml(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) ->
     }
     if !top.is_empty() {
         s.push('\n');
-        s.push_str(
-            &toml::to_string(&top).map_err(|e| Error::Other(format!("best.toml: {e}")))?,
-        );
+        s.push_str(&toml::to_string(&top).map_err(|e| Error::Other(format!("best.toml: {e}")))?);
     }
     s.push_str("\n[controller]\n");
     if !ctl.is_empty() {
@@ -150,15 +154,28 @@ pub fn best_toml(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) ->
     for f in &families {
         let (line, unit) = match f.as_str() {
             "gamma" => (
-                format!("gamma = [{}, {}, {}]", num_toml(ctrl.gamma[0]), num_toml(ctrl.gamma[1]), num_toml(ctrl.gamma[2])),
+                format!(
+                    "gamma = [{}, {}, {}]",
+                    num_toml(ctrl.gamma[0]),
+                    num_toml(ctrl.gamma[1]),
+                    num_toml(ctrl.gamma[2])
+                ),
                 "1/s",
             ),
             "alpha" => (
-                format!("alpha = [{}, {}, {}]", num_toml(ctrl.alpha[0]), num_toml(ctrl.alpha[1]), num_toml(ctrl.alpha[2])),
+                format!(
+                    "alpha = [{}, {}, {}]",
+                    num_toml(ctrl.alpha[0]),
+                    num_toml(ctrl.alpha[1]),
+                    num_toml(ctrl.alpha[2])
+                ),
                 "1/s",
             ),
             "tau" => (format!("tau = {}", num_toml(ctrl.tau)), "s"),
-            _ => (format!("force_limit = {}", num_toml(ctrl.force_limit)), "N per corner"),
+            _ => (
+                format!("force_limit = {}", num_toml(ctrl.force_limit)),
+                "N per corner",
+            ),
         };
         let ranges: Vec<String> = problem
             .space
@@ -349,5 +366,8 @@ pub fn write_all(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) ->
     if !r.fronts.is_empty() {
         write_atomic(&out.join("front.csv"), front_csv(problem, r).as_bytes())?;
     }
-    write_atomic(&out.join("manifest.json"), manifest(loaded, problem, r)?.as_bytes())
+    write_atomic(
+        &out.join("manifest.json"),
+        manifest(loaded, problem, r)?.as_bytes(),
+    )
 }

@@ -12,7 +12,9 @@ use crate::plot_style::{colour, draw_legend, plot_error};
 fn span(v: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = v
         .filter(|x| x.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
@@ -112,7 +114,10 @@ pub fn front(
     let c = colour(0);
     chart
         .draw_series(pts.iter().filter(|p| p.1.is_finite()).map(|p| {
-            PathElement::new(vec![(p.0, p.2.max(ylo)), (p.0, p.3.min(yhi))], c.stroke_width(2))
+            PathElement::new(
+                vec![(p.0, p.2.max(ylo)), (p.0, p.3.min(yhi))],
+                c.stroke_width(2),
+            )
         }))
         .map_err(&e)?;
     chart
@@ -134,7 +139,10 @@ pub fn front(
     if let Some(pv) = passive {
         let cp = colour(1);
         chart
-            .draw_series(LineSeries::new(vec![(xlo, pv), (xhi, pv)], cp.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                vec![(xlo, pv), (xhi, pv)],
+                cp.stroke_width(2),
+            ))
             .map_err(&e)?
             .label("passive car, out of sample")
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], cp.stroke_width(2)));

@@ -69,41 +69,48 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         &mut s,
         format!(
             "# Robust design: {}\n",
-            loaded.path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+            loaded
+                .path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default()
         ),
     );
-    w(&mut s, format!(
-        "Minimise **{obj}** ({u}) over the road distribution of `[sweep.params]`, by CMA-ES \
+    w(
+        &mut s,
+        format!(
+            "Minimise **{obj}** ({u}) over the road distribution of `[sweep.params]`, by CMA-ES \
          (population {}, {} generations, seed {}); every candidate of a generation drives the \
          same roads (common random numbers), {} → {} roads per candidate. Design variables: {}. \
          Candidates whose linearised closed loop has Re λ > −{} 1/s (or whose RK4 step limit is \
          below dt) are rejected without simulation. Backend: {} ({}).\n",
-        opt.population(),
-        opt.generations,
-        opt.seed,
-        opt.roads_at(0),
-        opt.roads_at(opt.generations.saturating_sub(1)),
-        problem
-            .space
-            .names
-            .iter()
-            .zip(&problem.space.vars)
-            .map(|(n, v)| format!(
-                "{n} ∈ [{}, {}] {} ({})",
-                f4(v.lo),
-                f4(v.hi),
-                crate::sweep::config::param_unit(n),
-                match v.scale {
-                    crate::config::optimize::Scale::Linear => "linear",
-                    crate::config::optimize::Scale::Log => "log",
-                }
-            ))
-            .collect::<Vec<_>>()
-            .join("; "),
-        opt.stability_margin,
-        r.backend.kind,
-        r.backend.device
-    ));
+            opt.population(),
+            opt.generations,
+            opt.seed,
+            opt.roads_at(0),
+            opt.roads_at(opt.generations.saturating_sub(1)),
+            problem
+                .space
+                .names
+                .iter()
+                .zip(&problem.space.vars)
+                .map(|(n, v)| format!(
+                    "{n} ∈ [{}, {}] {} ({})",
+                    f4(v.lo),
+                    f4(v.hi),
+                    crate::sweep::config::param_unit(n),
+                    match v.scale {
+                        crate::config::optimize::Scale::Linear => "linear",
+                        crate::config::optimize::Scale::Log => "log",
+                    }
+                ))
+                .collect::<Vec<_>>()
+                .join("; "),
+            opt.stability_margin,
+            r.backend.kind,
+            r.backend.device
+        ),
+    );
     if !opt.constraints.is_empty() {
         w(&mut s, "Constraints:\n".into());
         for c in &opt.constraints {
@@ -122,7 +129,14 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
                     (_, Some(f)) => format!("{} × the passive car's on the same roads", f4(f)),
                     _ => "—".into(),
                 };
-                w(&mut s, format!("- `{}`: {} ≤ {lim} (estimate on common roads)", c.name, c.risk().label()));
+                w(
+                    &mut s,
+                    format!(
+                        "- `{}`: {} ≤ {lim} (estimate on common roads)",
+                        c.name,
+                        c.risk().label()
+                    ),
+                );
             }
         }
         w(&mut s, String::new());
@@ -134,7 +148,9 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
     match (&r.best, get("best")) {
         (Some(b), Some(c)) => {
             let holds = c.judgement.feasible();
-            w(&mut s, format!(
+            w(
+                &mut s,
+                format!(
                 "Best design: {}. Out of sample ({} fresh roads) {obj} = {} {u} ({} % interval), \
                  against {} {u} for the start and {} {u} for the passive car. {}\n",
                 values_text(problem, &b.values),
@@ -151,27 +167,41 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
                     format!("**Out of sample the best design does not hold {}**: the search's \
                              estimates on fewer roads were too optimistic.", bad.join(", "))
                 }
-            ));
+            ),
+            );
             if let (Some(pb), Some(po)) = (c.objective, get("passive").and_then(|c| c.objective)) {
                 let sep = pb.upper < po.lower;
-                w(&mut s, format!(
-                    "Against the passive car: {:+.1} % on {obj}; the intervals {}.\n",
-                    100.0 * (pb.value / po.value - 1.0),
-                    if sep { "do not overlap" } else { "overlap (the improvement is not shown)" }
-                ));
+                w(
+                    &mut s,
+                    format!(
+                        "Against the passive car: {:+.1} % on {obj}; the intervals {}.\n",
+                        100.0 * (pb.value / po.value - 1.0),
+                        if sep {
+                            "do not overlap"
+                        } else {
+                            "overlap (the improvement is not shown)"
+                        }
+                    ),
+                );
             }
         }
         _ => {
             let (name, k, n) = r.binding.clone().unwrap_or(("—".into(), 0, 0));
-            w(&mut s, format!(
+            w(
+                &mut s,
+                format!(
                 "**Infeasible: constraint `{name}` binds.** No candidate of the search held every \
                  constraint on its estimates ({name} was violated by {k} of the {n} simulated \
                  candidates); no best design is written (no best.toml).\n"
-            ));
+            ),
+            );
         }
     }
     if let Some(t) = &r.terminated {
-        w(&mut s, format!("The optimiser stopped before the last generation: {t}.\n"));
+        w(
+            &mut s,
+            format!("The optimiser stopped before the last generation: {t}.\n"),
+        );
     }
 
     // Convergence.
@@ -203,51 +233,85 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         .filter(|e| e.feasible_estimate())
         .map(|e| (e.generation, e.objective()))
         .collect();
-    plots::convergence(&out.join("convergence.svg"), &format!("{obj} ({u})"), &pts, &best_so_far)?;
+    plots::convergence(
+        &out.join("convergence.svg"),
+        &format!("{obj} ({u})"),
+        &pts,
+        &best_so_far,
+    )?;
     w(&mut s, "## Convergence\n".into());
     w(&mut s, "![convergence](convergence.svg)\n".into());
     w(&mut s, table);
 
     // The optimiser's curse.
-    w(&mut s, "## In sample against out of sample (the optimiser's curse)\n".into());
-    w(&mut s, format!(
-        "The best of many noisy estimates looks better than it is; the answer is its value on \
+    w(
+        &mut s,
+        "## In sample against out of sample (the optimiser's curse)\n".into(),
+    );
+    w(
+        &mut s,
+        format!(
+            "The best of many noisy estimates looks better than it is; the answer is its value on \
          {} fresh roads (seed stream `OutOfSample`) that no candidate drove.\n",
-        r.oos_roads
-    ));
+            r.oos_roads
+        ),
+    );
     w(&mut s, format!("| design | values | in sample {obj} ({u}) | out of sample {obj} ({u}, {} % interval) | every constraint holds out of sample |\n|---|---|---|---|---|", 100.0 * level));
-    let start_in = r
-        .rows
-        .iter()
-        .filter(|e| e.generation == 0)
-        .min_by(|a, b| {
-            let d = |e: &&super::history::Evaluated| {
-                e.values.iter().zip(&r.start).map(|(x, y)| ((x - y) / y.abs().max(1e-12)).powi(2)).sum::<f64>()
-            };
-            d(a).total_cmp(&d(b))
-        });
+    let start_in = r.rows.iter().filter(|e| e.generation == 0).min_by(|a, b| {
+        let d = |e: &&super::history::Evaluated| {
+            e.values
+                .iter()
+                .zip(&r.start)
+                .map(|(x, y)| ((x - y) / y.abs().max(1e-12)).powi(2))
+                .sum::<f64>()
+        };
+        d(a).total_cmp(&d(b))
+    });
     let _ = start_in;
     for c in &r.checks {
         let ins = match c.name.as_str() {
-            "best" => r.best.as_ref().map_or("—".into(), |b| format!("{} ({} roads)", f4(b.objective()), b.roads)),
+            "best" => r.best.as_ref().map_or("—".into(), |b| {
+                format!("{} ({} roads)", f4(b.objective()), b.roads)
+            }),
             _ => "not searched".into(),
         };
-        w(&mut s, format!(
-            "| {} | {} | {ins} | {} | {} |",
-            c.name,
-            c.values.as_ref().map_or("passive suspension".into(), |v| values_text(problem, v)),
-            est(c.objective),
-            if c.judgement.feasible() { "yes" } else { "no" }
-        ));
+        w(
+            &mut s,
+            format!(
+                "| {} | {} | {ins} | {} | {} |",
+                c.name,
+                c.values
+                    .as_ref()
+                    .map_or("passive suspension".into(), |v| values_text(problem, v)),
+                est(c.objective),
+                if c.judgement.feasible() { "yes" } else { "no" }
+            ),
+        );
     }
     w(&mut s, String::new());
     for c in &r.checks {
-        w(&mut s, format!("- **{}**: {}", c.name, (0..opt.constraints.len()).map(|k| constraint_text(problem, c, k)).collect::<Vec<_>>().join("; ")));
+        w(
+            &mut s,
+            format!(
+                "- **{}**: {}",
+                c.name,
+                (0..opt.constraints.len())
+                    .map(|k| constraint_text(problem, c, k))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ),
+        );
     }
     w(&mut s, String::new());
 
     // Start vs best vs passive table.
-    w(&mut s, format!("## Start, best and passive on {} fresh roads\n", r.oos_roads));
+    w(
+        &mut s,
+        format!(
+            "## Start, best and passive on {} fresh roads\n",
+            r.oos_roads
+        ),
+    );
     w(&mut s, format!("95 % quantile across roads (5 % for hours, where fewer is worse), with its {} % distribution-free interval.\n", 100.0 * level));
     let mut head = String::from("| criterion | unit |");
     let mut rule = String::from("|---|---|");
@@ -269,13 +333,23 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
 
     // Fronts.
     for f in &r.fronts {
-        w(&mut s, format!("## Front over `{}`: {}\n", f.spec.name, f.spec.what(&opt.constraints)));
-        w(&mut s, format!(
+        w(
+            &mut s,
+            format!(
+                "## Front over `{}`: {}\n",
+                f.spec.name,
+                f.spec.what(&opt.constraints)
+            ),
+        );
+        w(
+            &mut s,
+            format!(
             "Each point: the search repeated with that limit ({} generations of {}, warm-started \
              from the main search's best, {} roads), its best checked on {} fresh roads (the same \
              for every point).\n",
             opt.front.generations, opt.population(), opt.roads_max(), r.front_oos_roads
-        ));
+        ),
+        );
         let img = format!("front_{}.svg", f.spec.name);
         let mut pts = Vec::new();
         w(&mut s, format!("| limit | status | values | out of sample {obj} ({u}) | P95 tyre load (N) | P95 travel (m) | constraints out of sample |\n|---|---|---|---|---|---|---|"));
@@ -285,28 +359,62 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
                     let t = table_value(problem, &c.rows, "max_tyre_force.rms")?;
                     let tr = table_value(problem, &c.rows, "max_travel.peak")?;
                     if let Some(o) = c.objective {
-                        pts.push((p.limit, o.value, o.lower, o.upper, format!("  tyre {:.0} N", t.map_or(f64::NAN, |t| t.value))));
+                        pts.push((
+                            p.limit,
+                            o.value,
+                            o.lower,
+                            o.upper,
+                            format!("  tyre {:.0} N", t.map_or(f64::NAN, |t| t.value)),
+                        ));
                     }
                     (
-                        if c.judgement.feasible() { "feasible" } else { "infeasible out of sample" }.to_string(),
+                        if c.judgement.feasible() {
+                            "feasible"
+                        } else {
+                            "infeasible out of sample"
+                        }
+                        .to_string(),
                         values_text(problem, &b.values),
                         est(c.objective),
                         f4(t.map_or(f64::NAN, |t| t.value)),
                         f4(tr.map_or(f64::NAN, |t| t.value)),
-                        c.judgement.constraints.iter().zip(&p.constraints)
-                            .map(|(v, k)| format!("{} {}", k.name, if v.holds { "holds" } else { "violated" }))
-                            .collect::<Vec<_>>().join(", "),
+                        c.judgement
+                            .constraints
+                            .iter()
+                            .zip(&p.constraints)
+                            .map(|(v, k)| {
+                                format!("{} {}", k.name, if v.holds { "holds" } else { "violated" })
+                            })
+                            .collect::<Vec<_>>()
+                            .join(", "),
                     )
                 }
                 _ => (
-                    format!("infeasible: `{}` binds", p.binding.as_ref().map_or("—".into(), |b| b.0.clone())),
-                    "—".into(), "—".into(), "—".into(), "—".into(), "—".into(),
+                    format!(
+                        "infeasible: `{}` binds",
+                        p.binding.as_ref().map_or("—".into(), |b| b.0.clone())
+                    ),
+                    "—".into(),
+                    "—".into(),
+                    "—".into(),
+                    "—".into(),
+                    "—".into(),
                 ),
             };
-            w(&mut s, format!("| {} | {status} | {vals} | {o} | {tyre} | {travel} | {cons} |", f4(p.limit)));
+            w(
+                &mut s,
+                format!(
+                    "| {} | {status} | {vals} | {o} | {tyre} | {travel} | {cons} |",
+                    f4(p.limit)
+                ),
+            );
         }
         w(&mut s, String::new());
-        let passive = f.passive.as_ref().and_then(|c| c.objective).map(|o| o.value);
+        let passive = f
+            .passive
+            .as_ref()
+            .and_then(|c| c.objective)
+            .map(|o| o.value);
         plots::front(
             &out.join(&img),
             &format!("{obj} against the limit of `{}`", f.spec.name),
@@ -319,7 +427,10 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
     }
 
     // Resonances.
-    w(&mut s, "## Where lightly damped closed-loop modes come from\n".into());
+    w(
+        &mut s,
+        "## Where lightly damped closed-loop modes come from\n".into(),
+    );
     let l1 = loaded.cfg.road.l1;
     w(&mut s, format!(
         "The road's harmonic undulation H1 = A_d cos(2π l / l1 + φ) with l1 = {l1} m (`road.l1`, \
@@ -346,10 +457,17 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
     w(&mut s, "| design | frequency (Hz) | ζ (-) | dominant | resonant speed v = f·l1 (m/s) | (km/h) |\n|---|---|---|---|---|---|".into());
     for (name, ctrl) in &designs {
         for m in resonance::modes(&problem.scn.model, ctrl, l1, 4) {
-            w(&mut s, format!(
-                "| {name} | {:.2} | {:.4} | {} | {:.1} | {:.0} |",
-                m.freq_hz, m.zeta, m.dominant, m.speed_mps, m.speed_mps * 3.6
-            ));
+            w(
+                &mut s,
+                format!(
+                    "| {name} | {:.2} | {:.4} | {} | {:.1} | {:.0} |",
+                    m.freq_hz,
+                    m.zeta,
+                    m.dominant,
+                    m.speed_mps,
+                    m.speed_mps * 3.6
+                ),
+            );
         }
     }
     w(&mut s, String::new());
@@ -357,7 +475,9 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
     // Cost.
     let wk = &r.work;
     w(&mut s, "## Cost\n".into());
-    w(&mut s, format!(
+    w(
+        &mut s,
+        format!(
         "This command evaluated {} candidates ({} rejected as unstable, never simulated) and {} \
          instances ({:.3e} instance-steps) in {} backend batches: {:.1} s in the backend, {:.1} s \
          wall; {:.3} candidates/s and {:.3e} instance-steps/s of the optimiser's batches (compare \
@@ -372,7 +492,8 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         r.wall_s,
         if wk.compute_s > 0.0 { wk.candidates as f64 / wk.compute_s } else { 0.0 },
         if wk.compute_s > 0.0 { wk.instance_steps as f64 / wk.compute_s } else { 0.0 },
-    ));
+    ),
+    );
     w(&mut s, format!(
         "Files: history.csv (every candidate), {}best.toml (the chosen values as a config overlay), \
          manifest.json (config, seeds, version {} at {}, adapter).",
@@ -380,11 +501,10 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         env!("CARGO_PKG_VERSION"),
         crate::sweep::identity::git_commit()
     ));
-    write_atomic(&out.join("report.md"), s.as_bytes())
-        .map_err(|e| match e {
-            Error::Io { path, source } => Error::Io { path, source },
-            e => e,
-        })
+    write_atomic(&out.join("report.md"), s.as_bytes()).map_err(|e| match e {
+        Error::Io { path, source } => Error::Io { path, source },
+        e => e,
+    })
 }
 
 /// The names of the designs a check holds (for tests).

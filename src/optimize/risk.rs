@@ -21,7 +21,9 @@ fn sorted(xs: &[f64]) -> Result<Vec<f64>> {
         return Err(Error::Other("a risk measure of no road".into()));
     }
     if let Some(x) = xs.iter().find(|x| !x.is_finite()) {
-        return Err(Error::Other(format!("a risk measure of a non-finite value {x}")));
+        return Err(Error::Other(format!(
+            "a risk measure of a non-finite value {x}"
+        )));
     }
     let mut s = xs.to_vec();
     s.sort_by(f64::total_cmp);
@@ -30,7 +32,8 @@ fn sorted(xs: &[f64]) -> Result<Vec<f64>> {
 
 fn cvar_sorted(s: &[f64], q: f64) -> f64 {
     // The worst ⌈(1 − q) n⌉ values (at least one).
-    let k = (((1.0 - q) * s.len() as f64).ceil() as usize).clamp(1, s.len());
+    // (1 − q)·n rounded up, forgiving the binary representation of q (1 − 0.95 ≠ 0.05).
+    let k = (((1.0 - q) * s.len() as f64 - 1e-9).ceil() as usize).clamp(1, s.len());
     s[s.len() - k..].iter().sum::<f64>() / k as f64
 }
 
@@ -39,8 +42,9 @@ pub fn measure(spec: &RiskSpec, xs: &[f64]) -> Result<f64> {
     let s = sorted(xs)?;
     Ok(match spec.measure {
         Measure::Mean => s.iter().sum::<f64>() / s.len() as f64,
-        Measure::Quantile => stats::quantile_sorted(&s, spec.q())
-            .map_err(|e| Error::Other(e.to_string()))?,
+        Measure::Quantile => {
+            stats::quantile_sorted(&s, spec.q()).map_err(|e| Error::Other(e.to_string()))?
+        }
         Measure::Cvar => cvar_sorted(&s, spec.q()),
     })
 }
@@ -80,7 +84,9 @@ pub fn estimate(spec: &RiskSpec, xs: &[f64], level: f64, seed: u32) -> Result<Es
             let b = Binomial::new(spec.q(), n as u64).map_err(|e| Error::Other(e.to_string()))?;
             // P(x_(j) ≤ ξ_q) = P(B ≥ j): the lower rank is the largest j with
             // P(B ≤ j − 1) ≤ α/2, the upper the smallest j with P(B ≤ j − 1) ≥ 1 − α/2.
-            let lo_rank = (1..=n).take_while(|&j| b.cdf(j as u64 - 1) <= alpha / 2.0).last();
+            let lo_rank = (1..=n)
+                .take_while(|&j| b.cdf(j as u64 - 1) <= alpha / 2.0)
+                .last();
             let hi_rank = (1..=n).find(|&j| b.cdf(j as u64 - 1) >= 1.0 - alpha / 2.0);
             (
                 lo_rank.map_or(f64::NEG_INFINITY, |j| s[j - 1]),
@@ -92,11 +98,8 @@ pub fn estimate(spec: &RiskSpec, xs: &[f64], level: f64, seed: u32) -> Result<Es
             let mut r = vec![0.0; n];
             for b in 0..CVAR_RESAMPLES {
                 for (i, ri) in r.iter_mut().enumerate() {
-                    let u = uniform_f64_hi(
-                        seed,
-                        Stream::OptimizeBootstrap as u32,
-                        (b * n + i) as u64,
-                    );
+                    let u =
+                        uniform_f64_hi(seed, Stream::OptimizeBootstrap as u32, (b * n + i) as u64);
                     *ri = s[((u * n as f64) as usize).min(n - 1)];
                 }
                 r.sort_by(f64::total_cmp);

@@ -165,7 +165,9 @@ pub fn search(
     let margin = problem.opt.stability_margin;
     let needs_passive = problem.needs_passive(&spec.constraints);
     let stop_after: Option<usize> = if spec.hook {
-        std::env::var(STOP_AFTER_ENV).ok().and_then(|v| v.parse().ok())
+        std::env::var(STOP_AFTER_ENV)
+            .ok()
+            .and_then(|v| v.parse().ok())
     } else {
         None
     };

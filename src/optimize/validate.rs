@@ -75,10 +75,7 @@ fn checks(cfg: &Config, sw: &SweepConfig, opt: &OptimizeConfig) -> Result<()> {
     }
     let family = |n: &str| n.split('[').next().unwrap_or(n).to_string();
     for (name, spec) in &sw.params.0 {
-        let designed = opt
-            .variables
-            .keys()
-            .any(|v| family(v) == family(name));
+        let designed = opt.variables.keys().any(|v| family(v) == family(name));
         if designed {
             return Err(Error::param(
                 format!("sweep.params.{name}"),
@@ -112,8 +109,28 @@ fn checks(cfg: &Config, sw: &SweepConfig, opt: &OptimizeConfig) -> Result<()> {
 
 /// Loads and checks `path`.
 pub fn load(path: &Path) -> Result<Loaded> {
-    let (cfg, sw) = crate::sweep::load(path, None)?;
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let mut cfg = crate::config::parse_config(&text, path)?;
+    let mut sw = cfg.sweep.clone().ok_or_else(|| Error::Config {
+        file: path.to_path_buf(),
+        key: "sweep".into(),
+        line: None,
+        message: "no [sweep] section: the optimiser needs its road distribution                   ([sweep.params] c or class, speed; seed)"
+            .into(),
+    })?;
+    // The optimiser sets the road counts itself; `instances` is only needed by the checks.
+    let roads = cfg.optimize.as_ref().map_or(1, |o| o.roads_max());
+    sw.instances = Some(sw.instances.unwrap_or(roads));
+    crate::sweep::validate::validate_sweep(&cfg, &sw).map_err(|e| match e {
+        Error::InvalidParameter { key, message } => Error::Config {
+            file: path.to_path_buf(),
+            line: key_line(&text, &key),
+            key,
+            message,
+        },
+        other => other,
+    })?;
+    cfg.sweep = Some(sw.clone());
     let opt = cfg.optimize.clone().ok_or_else(|| Error::Config {
         file: path.to_path_buf(),
         key: "optimize".into(),
