@@ -268,8 +268,14 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
     )?;
 
     // Fronts, warm-started from the main search's best (or the start).
+    // Nothing feasible: from the least infeasible candidate (lowest fitness), not the start.
     let warm = best_row
         .as_ref()
+        .or_else(|| {
+            rows.iter()
+                .filter(|e| e.judgement.is_some())
+                .min_by(|a, b| a.fitness.total_cmp(&b.fitness))
+        })
         .map_or(start.clone(), |b| b.values.clone());
     let front_n = opt
         .front

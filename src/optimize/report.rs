@@ -195,6 +195,23 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
                  candidates); no best design is written (no best.toml).\n"
             ),
             );
+            let sim: Vec<&super::evaluate::Judgement> =
+                r.rows.iter().filter_map(|e| e.judgement.as_ref()).collect();
+            for (k, c) in opt.constraints.iter().enumerate() {
+                let v = sim
+                    .iter()
+                    .filter(|j| j.diverged == 0 && !j.constraints[k].holds_estimate)
+                    .count();
+                w(
+                    &mut s,
+                    format!(
+                        "- `{}` violated (on its estimate) by {v} of {} simulated candidates",
+                        c.name,
+                        sim.len()
+                    ),
+                );
+            }
+            w(&mut s, String::new());
         }
     }
     if let Some(t) = &r.terminated {
@@ -494,13 +511,17 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         if wk.compute_s > 0.0 { wk.instance_steps as f64 / wk.compute_s } else { 0.0 },
     ),
     );
-    w(&mut s, format!(
-        "Files: history.csv (every candidate), {}best.toml (the chosen values as a config overlay), \
-         manifest.json (config, seeds, version {} at {}, adapter).",
+    w(
+        &mut s,
+        format!(
+        "Files: history.csv (every candidate), {}{}manifest.json (config, seeds, version {} at {}, \
+         adapter).",
         if r.fronts.is_empty() { "" } else { "front.csv, front_history.csv, " },
+        if r.best.is_some() { "best.toml (the chosen values as a config overlay), " } else { "" },
         env!("CARGO_PKG_VERSION"),
         crate::sweep::identity::git_commit()
-    ));
+    ),
+    );
     write_atomic(&out.join("report.md"), s.as_bytes()).map_err(|e| match e {
         Error::Io { path, source } => Error::Io { path, source },
         e => e,
