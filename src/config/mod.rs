@@ -4,6 +4,7 @@
 
 pub mod controller_kind;
 pub mod load;
+pub mod optimize;
 pub mod road_class;
 pub mod schema;
 pub mod sweep_schema;
