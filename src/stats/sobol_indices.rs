@@ -106,7 +106,10 @@ pub fn sobol_indices(out: &SaltelliOutputs, opts: &SobolOptions) -> StatsResult<
         what: "sobol indices: outputs f(A), f(B)".into(),
     })?;
 
-    let boot: Vec<Estimate> = (0..opts.resamples)
+    // Every resample is estimated and the failures are named afterwards, lowest index
+    // first: a short-circuiting parallel collect would name whichever failure a thread
+    // met first, so the same run could report a different resample each time.
+    let estimates: Vec<Option<Estimate>> = (0..opts.resamples)
         .into_par_iter()
         .map(|r| {
             let rows: Vec<usize> = (0..n)
@@ -116,11 +119,20 @@ pub fn sobol_indices(out: &SaltelliOutputs, opts: &SobolOptions) -> StatsResult<
                     ((u * n as f64) as usize).min(n - 1)
                 })
                 .collect();
-            estimate(out, &rows).ok_or_else(|| StatsError::ZeroVariance {
-                what: format!("sobol indices: bootstrap resample {r}"),
-            })
+            estimate(out, &rows)
         })
-        .collect::<StatsResult<_>>()?;
+        .collect();
+    let failed: Vec<usize> = (0..estimates.len()).filter(|&r| estimates[r].is_none()).collect();
+    if let Some(&first) = failed.first() {
+        return Err(StatsError::ZeroVariance {
+            what: format!(
+                "sobol indices: bootstrap resample {first} (of {} resamples, {} without variance)",
+                opts.resamples,
+                failed.len()
+            ),
+        });
+    }
+    let boot: Vec<Estimate> = estimates.into_iter().flatten().collect();
 
     let d = out.fab.len();
     let ci = |pick: fn(&Estimate, usize) -> f64, i: usize| -> StatsResult<[f64; 2]> {

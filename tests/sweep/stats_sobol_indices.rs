@@ -7,7 +7,9 @@
 
 use std::f64::consts::PI;
 
-use ridesweep::stats::{saltelli, sobol_indices, SobolIndices, SobolOptions, StatsError};
+use ridesweep::stats::{
+    saltelli, sobol_indices, SaltelliOutputs, SobolIndices, SobolOptions, StatsError,
+};
 
 const A: f64 = 7.0;
 const B: f64 = 0.1;
@@ -174,4 +176,32 @@ fn bad_outputs_are_refused() {
         sobol_indices(&design.split_outputs(&y).unwrap(), &opts),
         Err(StatsError::Resamples { .. })
     ));
+}
+
+#[test]
+fn a_resample_without_variance_is_named_the_same_way_every_time() {
+    // Four base rows: a bootstrap resample that draws one row four times (p = 1/64) has
+    // no variance, so about 15 of the 1000 fail. The parallel bootstrap used to name
+    // whichever failure a thread met first (study_gains' report said resample 166 in one
+    // run and 515 in the next); it must name the lowest and say how many failed.
+    let out = SaltelliOutputs {
+        fa: vec![0.1, 0.7, 0.3, 0.9],
+        fb: vec![0.5, 0.2, 0.8, 0.4],
+        fab: vec![vec![0.3, 0.6, 0.1, 0.7], vec![0.9, 0.4, 0.2, 0.5]],
+    };
+    let message = || match sobol_indices(&out, &SobolOptions::default()) {
+        Err(StatsError::ZeroVariance { what }) => what,
+        other => panic!("expected a resample without variance, got {other:?}"),
+    };
+    let first = message();
+    assert!(first.contains("(of 1000 resamples, "), "{first}");
+    let failed: usize = first
+        .rsplit_once(", ")
+        .and_then(|(_, t)| t.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no failure count in {first}"));
+    assert!((2..=60).contains(&failed), "about 15 of 1000 should fail: {first}");
+    for _ in 0..8 {
+        assert_eq!(message(), first);
+    }
 }
