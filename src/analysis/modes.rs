@@ -13,6 +13,8 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use serde::Serialize;
 
+use crate::error::Result;
+
 use super::mechanics::{mechanical_matrices, MechanicalMatrices};
 use super::sanity::{sanity_report, SanityReport};
 use crate::integrate::{max_stable_step, rk4_step_limit};
@@ -135,8 +137,8 @@ pub fn eigenvector(a: &DMatrix<f64>, lambda: Complex64) -> DVector<Complex64> {
 /// The eigenvalues of the state matrix with their dominant degree of freedom, conjugate
 /// pairs reported once, ascending |λ|. `inertia` weights the position part of each
 /// eigenvector (kinetic-energy-like share m_i |q_i|², as the velocity part is λ q).
-pub fn state_eigen(lin: &LinearModel, inertia: &[f64; N_DOF]) -> Vec<Eigen> {
-    let lambdas: Vec<Complex64> = lin.a.complex_eigenvalues().iter().copied().collect();
+pub fn state_eigen(lin: &LinearModel, inertia: &[f64; N_DOF]) -> Result<Vec<Eigen>> {
+    let lambdas = crate::model::eigen::eigenvalues(&lin.a)?;
     let mut out: Vec<Eigen> = lambdas
         .iter()
         .filter(|l| l.im >= 0.0)
@@ -162,18 +164,19 @@ pub fn state_eigen(lin: &LinearModel, inertia: &[f64; N_DOF]) -> Vec<Eigen> {
         })
         .collect();
     out.sort_by(|a, b| a.abs.total_cmp(&b.abs));
-    out
+    Ok(out)
 }
 
 /// The full report for controller `ctrl` (the undamped modes are always the passive
 /// structure's: the controller is not a spring but a feedback law with its own states).
-pub fn modal_report(desc: &ModelDescription, ctrl: &ControlParams) -> ModalReport {
+pub fn modal_report(desc: &ModelDescription, ctrl: &ControlParams) -> Result<ModalReport> {
+    ctrl.check()?;
     let mech = mechanical_matrices(desc);
     let lin = linearise(desc, ctrl);
-    let lambdas: Vec<Complex64> = lin.a.complex_eigenvalues().iter().copied().collect();
-    let eigenvalues = state_eigen(&lin, &desc.inertia);
+    let lambdas = crate::model::eigen::eigenvalues(&lin.a)?;
+    let eigenvalues = state_eigen(&lin, &desc.inertia)?;
     let unstable = eigenvalues.iter().filter(|e| e.unstable).cloned().collect();
-    ModalReport {
+    Ok(ModalReport {
         controller: if ctrl.active {
             "sliding-mode"
         } else {
@@ -186,7 +189,7 @@ pub fn modal_report(desc: &ModelDescription, ctrl: &ControlParams) -> ModalRepor
         eigenvalues,
         unstable,
         sanity: sanity_report(desc),
-    }
+    })
 }
 
 impl Eigen {

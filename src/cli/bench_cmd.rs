@@ -57,6 +57,23 @@ fn stage_json(t: &GpuTiming) -> serde_json::Value {
 
 /// Runs the command.
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
+    // Counts checked before anything is allocated or run.
+    super::common::check_instance_count("--instances", args.instances)?;
+    let sizes: Vec<usize> = match args.scan.trim() {
+        "" | "none" => Vec::new(),
+        list => list
+            .split(',')
+            .map(|v| match v.trim().parse::<usize>() {
+                Ok(n) if n > 0 => {
+                    super::common::check_instance_count("--scan", n)?;
+                    Ok(n)
+                }
+                _ => Err(anyhow::anyhow!(
+                    "--scan: `{v}` is not a positive instance count (give e.g. 256,1024 or none)"
+                )),
+            })
+            .collect::<anyhow::Result<_>>()?,
+    };
     let mut cfg = load_config(&args.config)?;
     if let Some(steps) = args.steps {
         cfg.simulation.duration_s = steps as f64 * cfg.simulation.dt_s;
@@ -104,18 +121,6 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let peak = measure_fma_peak(both.backend.context())?;
     let threads = rayon::current_num_threads();
 
-    let sizes: Vec<usize> = match args.scan.trim() {
-        "" | "none" => Vec::new(),
-        list => list
-            .split(',')
-            .map(|v| match v.trim().parse::<usize>() {
-                Ok(n) if n > 0 => Ok(n),
-                _ => Err(anyhow::anyhow!(
-                    "--scan: `{v}` is not a positive instance count (give e.g. 256,1024 or none)"
-                )),
-            })
-            .collect::<anyhow::Result<_>>()?,
-    };
     // The scan: GPU only, pipelines already built by a warm-up instance.
     let mut scan = Vec::new();
     if !sizes.is_empty() {

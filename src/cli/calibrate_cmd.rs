@@ -60,7 +60,7 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
     smc.active = true;
     let mut passive = smc;
     passive.active = false;
-    let limits = (fitted.step_limit(&passive), fitted.step_limit(&smc));
+    let limits = (fitted.step_limit(&passive)?, fitted.step_limit(&smc)?);
     let limit = limits.0.min(limits.1);
     let new_dt = (scn.dt > 0.8 * limit).then(|| round_step_below(limit));
     let out_dir = args

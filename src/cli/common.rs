@@ -23,3 +23,27 @@ impl ControllerChoice {
         }
     }
 }
+
+/// Most instances `validate` and `bench` run at once: they hold every instance's
+/// parameters, metric rows and road grids of both paths in memory (a sweep streams them
+/// batch by batch instead). 2²⁰ instances are minutes of GPU time already.
+pub const MAX_HELD_INSTANCES: usize = 1 << 20;
+
+/// Refuses an instance count of `flag` that the generator's counters cannot index (the
+/// size error `run` gives) or that would not fit in memory.
+pub fn check_instance_count(flag: &str, n: usize) -> anyhow::Result<()> {
+    let limit = crate::sweep::validate::MAX_POINTS;
+    if n as u64 > limit {
+        anyhow::bail!(
+            "{flag} {n}: more than the generator's counters can index (at most {limit} \
+             sample points)"
+        );
+    }
+    if n > MAX_HELD_INSTANCES {
+        anyhow::bail!(
+            "{flag} {n}: more than the {MAX_HELD_INSTANCES} instances this command holds in \
+             memory at once (run a sweep with `ridesweep run` for more)"
+        );
+    }
+    Ok(())
+}

@@ -57,10 +57,22 @@ pub fn parse_duration_s(text: &str) -> Result<f64, String> {
         return Err(format!("`{text}`: give a unit, h, min or s (e.g. 8h)"));
     }
     let (num, unit) = t.split_at(num.len());
+    if num.trim().is_empty() {
+        return Err(format!(
+            "`{text}`: no number before the unit (give a finite number of h, min or s, e.g. 8h)"
+        ));
+    }
     let value: f64 = num
         .trim()
         .parse()
         .map_err(|_| format!("`{text}`: `{}` is not a number", num.trim()))?;
+    // `1e400` parses to inf and `nan` to NaN: neither is a duration.
+    if !value.is_finite() {
+        return Err(format!(
+            "`{text}`: `{}` is not a finite number (a daily exposure is at most 24 h)",
+            num.trim()
+        ));
+    }
     let scale = match unit.trim() {
         "h" => 3600.0,
         "min" => 60.0,
@@ -69,11 +81,14 @@ pub fn parse_duration_s(text: &str) -> Result<f64, String> {
     };
     let s = value * scale;
     if !(s.is_finite() && s > 0.0) {
-        Err(format!("`{text}`: the exposure must be positive"))
+        Err(format!(
+            "`{text}`: the exposure must be positive and at most 24 h, got {} s",
+            crate::config::bounds::show(s)
+        ))
     } else if s > 24.0 * 3600.0 {
         Err(format!(
-            "`{text}`: a daily exposure is at most 24 h (got {:.4e} h)",
-            s / 3600.0
+            "`{text}`: a daily exposure is at most 24 h (got {} h)",
+            crate::config::bounds::show(s / 3600.0)
         ))
     } else {
         Ok(s)
@@ -155,6 +170,16 @@ pub struct Iso2631Report {
 /// Runs the command: evaluates, then prints the tables or the JSON to stdout.
 pub fn run(args: &Iso2631Args) -> anyhow::Result<()> {
     let report = evaluate(args)?;
+    // As `run` warns of a short evaluation window: MTVV's 1 s running window and the 1 Hz
+    // band need at least 1 s of record.
+    if report.duration_s < 1.0 {
+        eprintln!(
+            "WARNING: {}: only {:.3} s evaluated: MTVV's 1 s running window and the 1 Hz band \
+             are not resolved (give a record of at least 1 s)",
+            args.file.display(),
+            report.duration_s
+        );
+    }
     let eu = crate::iso2631::exposure::eu_channels(
         report.channels.iter().map(|c| {
             use crate::iso2631::exposure::{K_XY, K_Z};

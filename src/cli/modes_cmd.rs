@@ -45,7 +45,8 @@ pub fn run(args: &ModesArgs) -> anyhow::Result<()> {
         ControllerChoice::SlidingMode => ctrl.active = true,
         ControllerChoice::Config => {}
     }
-    let report = modal_report(&scn.model, &ctrl);
+    let report = modal_report(&scn.model, &ctrl)
+        .map_err(|e| crate::config::load::in_config(&args.config, e))?;
     if args.json {
         crate::outln!(
             "{}",

@@ -51,6 +51,9 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     if let Some(w) = scn.short_window_warning(p.speed) {
         eprintln!("{w}");
     }
+    if let Some(w) = scn.road_resolution_warning(p.speed) {
+        eprintln!("{w}");
+    }
     crate::sweep::fsio::claim_output_dir(&args.out, "simulate", args.force)?;
     let path = args.out.join("history.csv");
     let tmp = args.out.join(".history.csv.partial");

@@ -17,7 +17,7 @@ use crate::gpu::backend::GpuOptions;
 use crate::gpu::validation::{compare, run_both, sample_instances};
 use crate::gpu::validation_report::{junit_xml, summary_markdown, ValidationRun};
 use crate::sim::Scenario;
-use crate::sweep::fsio::write_atomic;
+use crate::sweep::fsio::write_named_file;
 
 /// Compare the GPU with the CPU reference on random instances around a config.
 ///
@@ -90,6 +90,11 @@ fn check_replaceable(path: &Path, mark: &str, force: bool) -> anyhow::Result<()>
     if !path.exists() || force {
         return Ok(());
     }
+    // A device or FIFO (/dev/null, /dev/stdout) is written as it is, never read (reading
+    // /dev/zero would not end) nor replaced.
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        return Ok(());
+    }
     let text = std::fs::read_to_string(path).unwrap_or_default();
     let ours = text.trim().is_empty()
         || text
@@ -108,6 +113,17 @@ fn check_replaceable(path: &Path, mark: &str, force: bool) -> anyhow::Result<()>
 
 /// Runs the command; [`CheckFailed`] (exit 1) when a difference exceeds the tolerance.
 pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
+    super::common::check_instance_count("--instances", args.instances)?;
+    if let (Some(j), Some(m)) = (&args.junit, &args.summary) {
+        if crate::sweep::fsio::same_file(j, m) {
+            anyhow::bail!(
+                "--junit {} and --summary {} name the same file: one would overwrite the \
+                 other; give two files",
+                j.display(),
+                m.display()
+            );
+        }
+    }
     if let Some(p) = &args.junit {
         check_replaceable(p, JUNIT_MARK, args.force)?;
     }
@@ -155,10 +171,10 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
     };
     let passed = report.passed();
     if let Some(p) = &args.junit {
-        write_atomic(p, junit_xml(&report)?.as_bytes())?;
+        write_named_file(p, junit_xml(&report)?.as_bytes())?;
     }
     if let Some(p) = &args.summary {
-        write_atomic(p, summary_markdown(&report).as_bytes())?;
+        write_named_file(p, summary_markdown(&report).as_bytes())?;
     }
     if args.json {
         let max: serde_json::Map<String, serde_json::Value> = cmp

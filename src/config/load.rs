@@ -155,6 +155,18 @@ pub fn toml_error(text: &str, file: &Path, e: toml::de::Error) -> Error {
     }
 }
 
+/// `rel` read beside the file `file` names: beside the file itself, not beside a
+/// symbolic link to it (a config reached through a link builds on its own neighbours).
+/// A file that is no link keeps its path as given, so that messages name it as the user did.
+fn beside(file: &Path, rel: &Path) -> PathBuf {
+    let is_link = std::fs::symlink_metadata(file).is_ok_and(|m| m.file_type().is_symlink());
+    let real = match is_link {
+        true => std::fs::canonicalize(file).unwrap_or_else(|_| file.to_path_buf()),
+        false => file.to_path_buf(),
+    };
+    real.parent().unwrap_or(Path::new(".")).join(rel)
+}
+
 /// How deep `base = "…"` chains may go (a cycle would otherwise never end).
 const MAX_BASE_DEPTH: usize = 8;
 
@@ -178,7 +190,7 @@ fn config_sources(text: &str, file: &Path) -> Result<Vec<(PathBuf, String, toml:
         };
         sources.push((path.clone(), text, table));
         let Some(base) = base else { break };
-        let next = path.parent().unwrap_or(Path::new(".")).join(&base);
+        let next = beside(&path, Path::new(&base));
         let same = |a: &Path, b: &Path| match (a.canonicalize(), b.canonicalize()) {
             (Ok(x), Ok(y)) => x == y,
             _ => a == b,
@@ -340,7 +352,12 @@ pub fn parse_config(text: &str, file: &Path) -> Result<Config> {
         // A profile path is relative to the file that names it (like `base`).
         if p.is_relative() {
             let (declared_in, _) = locate(&sources, "road.profile");
-            *p = declared_in.parent().unwrap_or(Path::new(".")).join(&*p);
+            *p = beside(&declared_in, p);
+        }
+        // Absolute, so that run.json names the same file from any working folder (a
+        // resume or merge run elsewhere); a missing file is reported where it is read.
+        if let Ok(abs) = std::fs::canonicalize(&*p) {
+            *p = abs;
         }
     }
     validate(&cfg).map_err(|e| match e {
@@ -559,6 +576,8 @@ pub fn validate(cfg: &Config) -> Result<()> {
             ));
         }
     }
+    // Signs and finiteness above; the range of a road vehicle here.
+    super::bounds::check(cfg)?;
     if s.duration_s / s.dt_s > 1e9 {
         return Err(Error::param(
             "simulation.duration_s",

@@ -1,5 +1,6 @@
 //! Configuration files: schema, loading and validation.
 
+pub mod bounds;
 pub mod load;
 pub mod schema;
 

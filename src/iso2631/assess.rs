@@ -124,6 +124,12 @@ impl AssessmentLimits {
                 "needs ≥ 2 entries, as many as fdp_flat_ms2",
             );
         }
+        if d.iter().any(|v| !v.is_finite()) || a.iter().any(|v| !v.is_finite()) {
+            return bad(
+                "fdp_durations_h",
+                "the FDP table's durations (h) and boundaries (m/s²) must be finite numbers",
+            );
+        }
         if d.windows(2).any(|w| !(w[0] > 0.0 && w[1] > w[0])) {
             return bad(
                 "fdp_durations_h",
@@ -150,6 +156,9 @@ impl AssessmentLimits {
             ("health_k_xy", self.health_k_xy),
             ("health_k_z", self.health_k_z),
             ("motion_sickness_km", self.motion_sickness_km),
+            ("crest_factor_max", self.crest_factor_max),
+            ("mtvv_ratio_max", self.mtvv_ratio_max),
+            ("vdv_ratio_max", self.vdv_ratio_max),
         ];
         for (key, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -160,6 +169,37 @@ impl AssessmentLimits {
             || self.health_vdv_upper < self.health_vdv_lower
         {
             return bad("health_upper_8h_ms2", "upper bound below lower bound");
+        }
+        // Each comfort range [lo, hi] m/s²: lo finite and ≥ 0, hi above it (the last may be
+        // open, inf), and the ranges ascending, or a_w would fall in none or in two.
+        let r = &self.comfort_ranges_ms2;
+        let range_ok = |[lo, hi]: [f64; 2]| lo.is_finite() && lo >= 0.0 && hi > lo;
+        if let Some(i) = r.iter().position(|&x| !range_ok(x)) {
+            return Err(Error::param(
+                "iso2631.limits.comfort_ranges_ms2",
+                format!(
+                    "range {} is [{}, {}] m/s²: each needs a finite lower end ≥ 0 and an upper \
+                     end above it",
+                    i + 1,
+                    r[i][0],
+                    r[i][1]
+                ),
+            ));
+        }
+        if let Some(i) = r.windows(2).position(|w| !(w[1][0] > w[0][0] && w[1][1] > w[0][1])) {
+            return Err(Error::param(
+                "iso2631.limits.comfort_ranges_ms2",
+                format!(
+                    "ranges {} and {} descend ([{}, {}] then [{}, {}] m/s²): give them in \
+                     ascending order",
+                    i + 1,
+                    i + 2,
+                    r[i][0],
+                    r[i][1],
+                    r[i + 1][0],
+                    r[i + 1][1]
+                ),
+            ));
         }
         Ok(())
     }

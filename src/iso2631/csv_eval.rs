@@ -92,7 +92,21 @@ pub fn evaluate_csv_columns(
     start_s: f64,
     columns: &[String],
 ) -> Result<CsvEvaluation> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    // The file is read twice (the rate first); a pipe or terminal (`/dev/stdin`) cannot be
+    // rewound, so it is read into memory once instead of failing with "Illegal seek".
+    let regular = file.metadata().map(|m| m.is_file()).unwrap_or(false);
+    if !regular {
+        let mut bytes = Vec::new();
+        file.read_to_end(&mut bytes).map_err(|e| Error::io(path, e))?;
+        return evaluate_csv_reader(
+            std::io::Cursor::new(bytes),
+            path,
+            weighting,
+            start_s,
+            columns,
+        );
+    }
     evaluate_csv_reader(
         std::io::BufReader::new(file),
         path,
@@ -204,12 +218,19 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
         if split_header(h).0.is_empty() {
             return Err(err(Some(1), format!("column {} has no name", i + 1)));
         }
-        if let Some(j) = headers.iter().take(i).position(|g| g == h) {
+        // By name, whatever the units: `t [s],t` has two time columns.
+        let name = split_header(h).0;
+        if let Some(j) = headers
+            .iter()
+            .take(i)
+            .position(|g| split_header(g).0 == name)
+        {
             return Err(err(
                 Some(1),
                 format!(
-                    "column `{h}` appears twice (columns {} and {})",
+                    "column `{name}` appears twice (columns {} `{}` and {} `{h}`)",
                     j + 1,
+                    &headers[j],
                     i + 1
                 ),
             ));
@@ -446,13 +467,22 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
         channels.push(CsvChannel { name, metrics });
     }
     if design.accumulated_counts(rows).weighted == 0 {
+        // Either the start time is past the record, or the record is shorter than one
+        // sample of the decimated weighting stage (a 1 GHz file of a few thousand rows).
+        let why = if start_s > t_first {
+            format!("start time {} s leaves no samples", short(start_s))
+        } else {
+            format!(
+                "{rows} rows at {} Hz span {} s, shorter than one sample of the weighting \
+                 stage ({} Hz): too short to evaluate",
+                short(1.0 / dt),
+                short(t_prev - t_first),
+                short(design.weighting_rate_hz())
+            )
+        };
         return Err(err(
             None,
-            format!(
-                "start time {start_s} s leaves no samples (record {} s to {} s)",
-                short(t_first),
-                short(t_prev)
-            ),
+            format!("{why} (record {} s to {} s)", short(t_first), short(t_prev)),
         ));
     }
     Ok(CsvEvaluation {
@@ -471,6 +501,13 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
 fn short(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
+    }
+    // Very large or small magnitudes in exponent form (never 300 digits for 1e±300).
+    if !(1e-6..1e9).contains(&x.abs()) {
+        let e = format!("{x:.9e}");
+        let (mantissa, exp) = e.split_once('e').unwrap_or((&e, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        return format!("{mantissa}e{exp}");
     }
     let digits = (9 - x.abs().log10().floor() as i32).max(0) as usize;
     let s = format!("{x:.digits$}");

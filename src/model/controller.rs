@@ -41,6 +41,20 @@ impl ControlParams {
             force_limit: f64::INFINITY,
         }
     }
+
+    /// Refuses a sliding-mode setting outside a controller's range (τ = 0 makes its
+    /// low-pass pole infinite; the linearisation would hold inf and the eigen-solver spin).
+    /// The config is checked when it loads; this catches settings made elsewhere (a CLI
+    /// `--controller sliding-mode` on a passive config, a swept τ or Γ).
+    pub fn check(&self) -> crate::error::Result<()> {
+        use crate::config::bounds::{each_within, within, GAIN_PER_S, TAU_S};
+        if !self.active {
+            return Ok(());
+        }
+        within("controller.tau", self.tau, TAU_S, "s")?;
+        each_within("controller.gamma", &self.gamma, GAIN_PER_S, "1/s")?;
+        each_within("controller.alpha", &self.alpha, GAIN_PER_S, "1/s")
+    }
 }
 
 /// The sliding variables σ_y, σ_θ, σ_α from positions q and velocities v.

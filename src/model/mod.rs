@@ -3,6 +3,7 @@
 
 pub mod controller;
 pub mod description;
+pub mod eigen;
 pub mod linearise;
 pub mod rhs;
 

@@ -62,15 +62,20 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
         d.cfg.simulation.duration_s,
         d.cfg.simulation.dt_s
     );
+    // The timings are those of the command(s) that computed: a resumed run's earlier,
+    // interrupted command is not counted (its batches are said as taken over).
     w!(
         s,
-        "| backend time | {} s ({} instances/s) |",
+        "| backend time | {} s for the {} instances computed by this run's command ({} instances/s; {} batches computed, {} taken over from an interrupted run) |",
         fmt(info.compute_s),
+        info.instances_computed,
         fmt(if info.compute_s > 0.0 {
-            d.records.len() as f64 / info.compute_s
+            info.instances_computed as f64 / info.compute_s
         } else {
             0.0
-        })
+        }),
+        info.batches_computed,
+        info.batches_resumed
     );
     // A window too short for MTVV's 1 s and the 1 Hz band is said where the numbers are.
     let slowest = d

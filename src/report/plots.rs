@@ -35,9 +35,15 @@ pub fn histograms(
     series: &[(String, Vec<f64>)],
 ) -> Result<()> {
     let e = err(path);
-    let Some((lo, hi)) = finite_range(series.iter().flat_map(|(_, v)| v.iter().copied())) else {
-        return Ok(());
-    };
+    // No finite value at all (every instance diverged, or an empty shard): an empty chart
+    // that says so, so the report's link is never dangling and the folder's writer, which
+    // renames what this writes, always finds a file.
+    let (title, (lo, hi)) =
+        match finite_range(series.iter().flat_map(|(_, v)| v.iter().copied())) {
+            Some(r) => (title.to_string(), r),
+            None => (format!("{title}: no finite values"), (0.0, 1.0)),
+        };
+    let title = title.as_str();
     let bins = 30usize;
     let w = (hi - lo) / bins as f64;
     let counts: Vec<Vec<usize>> = series

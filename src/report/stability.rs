@@ -57,14 +57,14 @@ pub fn stability_section(s: &mut String, d: &Derived) -> Result<()> {
         .par_iter()
         .map(|(c, idx)| {
             let max_re = scn
-                .eigenvalues(c)
+                .eigenvalues(c)?
                 .iter()
                 .map(|l| l.re)
                 .fold(f64::NEG_INFINITY, f64::max);
             let div = idx.iter().filter(|i| diverged.contains(i)).count();
-            (c.tau, max_re, idx.len(), div)
+            Ok((c.tau, max_re, idx.len(), div))
         })
-        .collect();
+        .collect::<Result<_>>()?;
     let mut taus: Vec<f64> = rows.iter().map(|r| r.0).collect();
     taus.sort_by(f64::total_cmp);
     taus.dedup();

@@ -8,11 +8,21 @@ use super::markdown::report;
 use crate::error::Result;
 use crate::sweep::finished::FinishedRun;
 use crate::sweep::fsio::{create_dir, write_atomic};
+use crate::sweep::lock::FolderLock;
 use crate::sweep::output::derive;
 
 /// Writes `dir/report.md` and `dir/plots/` of the finished run in `dir`; returns the
 /// report's path.
+///
+/// Takes the folder's lock for the time it reads and writes (`run.lock`, as `run` does): a
+/// `report` while a `run --resume` or another `report` works on the same folder is refused
+/// with the holder's name, instead of both writing the same plots.
 pub fn write_report(dir: &Path) -> Result<PathBuf> {
+    let _lock = if dir.is_dir() {
+        Some(FolderLock::acquire(dir)?)
+    } else {
+        None
+    };
     let run = FinishedRun::load(dir)?;
     let d = derive(&run.cfg, &run.sw, &run.plan, &run.records)?;
     let plots = dir.join("plots");

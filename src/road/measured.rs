@@ -23,6 +23,21 @@ use crate::error::{Error, Result};
 /// exactly the short waves that excite the wheels.
 pub const GAP_FACTOR: f64 = 10.0;
 
+/// Largest distance or elevation magnitude a profile may hold, m.
+pub const MAX_ABS_M: f64 = 1e8;
+
+/// The separator a line without commas seems to use (semicolons, tabs), said as a person
+/// reads it.
+fn other_separator(line: &str) -> Option<&'static str> {
+    if line.contains(';') {
+        Some("semicolons (`;`)")
+    } else if line.contains('\t') {
+        Some("tabs")
+    } else {
+        None
+    }
+}
+
 /// A measured profile: distances and the elevations of both tracks.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MeasuredProfile {
@@ -57,16 +72,35 @@ impl MeasuredProfile {
         let mut tracks = [Vec::new(), Vec::new()];
         let mut columns = None;
         let mut lines = Vec::new();
+        // A byte-order mark is not part of the first cell (it would be an invisible
+        // character in every message about it).
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let mut first = true;
         for (i, raw) in text.lines().enumerate() {
             let line = i + 1;
             let l = raw.trim();
             if l.is_empty() || l.starts_with('#') {
                 continue;
             }
+            if !l.contains(',') {
+                if let Some(found) = other_separator(l) {
+                    return Err(bad(
+                        file,
+                        Some(line),
+                        format!(
+                            "the rows are separated by {found}, not commas: a profile's rows are \
+                             comma-separated, distance_m,left_m[,right_m] (`.` as the decimal point)"
+                        ),
+                    ));
+                }
+            }
             let cells: Vec<&str> = l.split(',').map(str::trim).collect();
             let parsed: Vec<Option<f64>> = cells.iter().map(|c| c.parse::<f64>().ok()).collect();
-            if distance.is_empty() && columns.is_none() && parsed.iter().all(|v| v.is_none()) {
-                continue; // header
+            // Only the first row may be a header; a later row of words is an error below.
+            let header = first && parsed.iter().all(|v| v.is_none());
+            first = false;
+            if header {
+                continue;
             }
             let n = *columns.get_or_insert(cells.len());
             if !(2..=3).contains(&cells.len()) || cells.len() != n {
@@ -83,6 +117,19 @@ impl MeasuredProfile {
             let mut v = [0.0; 3];
             for (k, (cell, p)) in cells.iter().zip(&parsed).enumerate() {
                 match p {
+                    // Beyond 1e8 m no road is that long, nor any elevation that high: such
+                    // values make the model's results overflow.
+                    Some(x) if x.is_finite() && x.abs() > MAX_ABS_M => {
+                        return Err(bad(
+                            file,
+                            Some(line),
+                            format!(
+                                "column {}: {cell} m is beyond ±{MAX_ABS_M:e} m (are the values \
+                                 in m?)",
+                                k + 1
+                            ),
+                        ))
+                    }
                     Some(x) if x.is_finite() => v[k] = *x,
                     _ => {
                         return Err(bad(

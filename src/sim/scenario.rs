@@ -67,6 +67,13 @@ mod control_serde {
     }
 }
 
+/// Most samples one synthetic road grid may hold: 2²⁶ (512 MiB of f64), a 60 s drive at
+/// 30 m/s on the paper's grid holds 1.8e5.
+pub const MAX_ROAD_SAMPLES: u64 = 1 << 26;
+
+/// Fewest RK4 steps in which the road's shortest wavelength may pass before a run warns.
+pub const MIN_STEPS_PER_WAVELENGTH: f64 = 4.0;
+
 /// A configuration compiled for integration.
 #[derive(Clone, Debug)]
 pub struct Scenario {
@@ -116,12 +123,51 @@ impl Scenario {
         Ok(scn)
     }
 
-    /// Refuses a speed whose drive a measured profile cannot hold (synthetic roads always can).
+    /// Refuses a speed whose drive a measured profile cannot hold, or whose synthetic road
+    /// grid would be larger than [`MAX_ROAD_SAMPLES`] — checked here, before any grid is
+    /// allocated (a speed of 1e8 m/s or l_min = 1e-9 m would ask for terabytes).
     pub fn check_road(&self, speed: f64) -> Result<()> {
-        match &self.measured {
-            Some(m) => m.check_length(self.road_length(speed), speed),
-            None => Ok(()),
+        if let Some(m) = &self.measured {
+            return m.check_length(self.road_length(speed), speed);
         }
+        let samples = self.road_length(speed) / self.road.dx;
+        if !(samples <= MAX_ROAD_SAMPLES as f64) {
+            let r = &self.config.road;
+            return Err(Error::param(
+                "simulation.speed_mps",
+                format!(
+                    "a drive of {} s at {speed} m/s on a road grid of {:.3e} m (road.l_min {} m / \
+                     road.samples_per_min_wavelength {}) needs {samples:.3e} road samples, more \
+                     than the {MAX_ROAD_SAMPLES} ({} MiB of f64) one road may hold: lower the \
+                     speed or the duration, or raise road.l_min",
+                    self.config.simulation.duration_s,
+                    self.road.dx,
+                    r.l_min,
+                    r.samples_per_min_wavelength,
+                    MAX_ROAD_SAMPLES * 8 >> 20
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// A warning when the road's shortest wavelength passes in fewer than
+    /// [`MIN_STEPS_PER_WAVELENGTH`] steps at speed V: RK4 then samples the road's input
+    /// too coarsely and the result has not converged in dt (the step-limit check only
+    /// looks at the model's own eigenvalues, not at the road's frequencies).
+    pub fn road_resolution_warning(&self, speed: f64) -> Option<String> {
+        let l_min = self.config.road.l_min;
+        let steps = l_min / (speed * self.dt);
+        (steps < MIN_STEPS_PER_WAVELENGTH).then(|| {
+            format!(
+                "WARNING: at {speed} m/s the road's shortest wavelength road.l_min = {l_min} m \
+                 passes in {steps:.2} steps of {} s (fewer than {MIN_STEPS_PER_WAVELENGTH}): the \
+                 road input is not resolved and the result has not converged; lower \
+                 simulation.dt_s below {:.3e} s or the speed",
+                self.dt,
+                l_min / (speed * MIN_STEPS_PER_WAVELENGTH)
+            )
+        })
     }
 
     /// The config's unevenness C (given directly or from the class), m³.
@@ -216,24 +262,22 @@ impl Scenario {
         speed * (self.steps as f64 + 1.0) * self.dt + 4.0 * self.road.dx
     }
 
-    /// Eigenvalues of the linearised model with controller `ctrl`.
-    pub fn eigenvalues(&self, ctrl: &ControlParams) -> Vec<Complex64> {
-        linearise(&self.model, ctrl)
-            .a
-            .complex_eigenvalues()
-            .iter()
-            .copied()
-            .collect()
+    /// Eigenvalues of the linearised model with controller `ctrl` (an error, never a hang,
+    /// for a controller without a time constant or a matrix the solver cannot resolve).
+    pub fn eigenvalues(&self, ctrl: &ControlParams) -> Result<Vec<Complex64>> {
+        ctrl.check()?;
+        crate::model::eigen::eigenvalues(&linearise(&self.model, ctrl).a)
     }
 
     /// The RK4 step limit (s) for controller `ctrl`, from the linearised model's eigenvalues.
-    pub fn step_limit(&self, ctrl: &ControlParams) -> f64 {
-        rk4_step_limit(&self.eigenvalues(ctrl))
+    pub fn step_limit(&self, ctrl: &ControlParams) -> Result<f64> {
+        Ok(rk4_step_limit(&self.eigenvalues(ctrl)?))
     }
 
     /// Refuses a step beyond the RK4 stability limit of the linearised model, stating it.
     pub fn check_step(&self, ctrl: &ControlParams) -> Result<()> {
-        let limit = self.step_limit(ctrl);
+        let eigenvalues = self.eigenvalues(ctrl)?;
+        let limit = rk4_step_limit(&eigenvalues);
         if self.dt > limit {
             let which = if ctrl.active {
                 "sliding-mode"
@@ -248,7 +292,7 @@ impl Scenario {
                      (10 % margin)",
                     self.dt,
                     limit,
-                    self.eigenvalues(ctrl)
+                    eigenvalues
                         .iter()
                         .map(|l| l.norm())
                         .fold(0.0, f64::max),

@@ -54,6 +54,37 @@ fn input_err(file: &Path, msg: impl Into<String>) -> Error {
     }
 }
 
+/// Refuses a table whose rows are not the instances of the run.json's plan: an index past
+/// the plan's end, or a row whose scenario is not the one the plan puts at its index (a
+/// run.json edited to another scenario would otherwise report n = 0 and drop the rows).
+fn check_rows_match(table: &Path, plan: &Plan, records: &[Record]) -> Result<()> {
+    for r in records {
+        if r.index >= plan.len() {
+            return Err(input_err(
+                table,
+                format!(
+                    "instance {} is past the end of run.json's plan ({} instances): the table \
+                     and run.json are of different runs",
+                    r.index,
+                    plan.len()
+                ),
+            ));
+        }
+        let expected = &plan.scenarios[plan.split(r.index).1].name;
+        if &r.scenario != expected {
+            return Err(input_err(
+                table,
+                format!(
+                    "instance {} is of scenario `{}`, run.json's plan puts `{expected}` there: \
+                     the table and run.json are of different runs",
+                    r.index, r.scenario
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl FinishedRun {
     /// Reads the finished run in `dir`; refuses a folder that is not a ridesweep run, is
     /// not finished (no `manifest.json`) or lacks its `instances.csv` (the committed
@@ -89,6 +120,7 @@ impl FinishedRun {
             .clone()
             .ok_or_else(|| input_err(&dir.join("run.json"), "its config has no [sweep] section"))?;
         let plan = Plan::new(&cfg, &sw)?;
+        check_rows_match(&table, &plan, &records)?;
         if records.len() as u64 != manifest.counts.here {
             return Err(input_err(
                 &table,
@@ -117,6 +149,7 @@ impl FinishedRun {
             backends: m.backends.clone(),
             wall_s: m.timings.wall_s,
             compute_s: m.timings.compute_s,
+            instances_computed: m.timings.instances_computed,
             batches_computed: m.timings.batches_computed,
             batches_resumed: m.timings.batches_resumed,
             total_instances: m.counts.total,

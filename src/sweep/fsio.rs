@@ -52,6 +52,61 @@ pub fn write_atomic_with(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -
     Ok(())
 }
 
+/// Writes a file the user named on the command line (`--junit`, `--summary`): through a
+/// symbolic link to the file it names (the link stays a link), into a device or FIFO as
+/// that device (`/dev/stdout`, `/dev/null`: never replaced by a regular file), and
+/// atomically otherwise.
+pub fn write_named_file(path: &Path, bytes: &[u8]) -> Result<()> {
+    let target = resolve_links(path)?;
+    match fs::metadata(&target) {
+        Ok(m) if !m.is_file() && !m.is_dir() => fs::OpenOptions::new()
+            .write(true)
+            .open(&target)
+            .and_then(|mut f| f.write_all(bytes).and_then(|()| f.flush()))
+            .map_err(|e| Error::io(&target, e)),
+        _ => write_atomic(&target, bytes),
+    }
+}
+
+/// The file `path` names after following its symbolic links (each relative link read
+/// beside the link); `path` itself when it is not a link. A loop of links is an error.
+pub fn resolve_links(path: &Path) -> Result<std::path::PathBuf> {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let to = fs::read_link(&p).map_err(|e| Error::io(&p, e))?;
+                p = match p.parent() {
+                    Some(dir) if to.is_relative() => dir.join(to),
+                    _ => to,
+                };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(Error::Other(format!(
+        "{}: too many levels of symbolic links",
+        path.display()
+    )))
+}
+
+/// Whether two paths name the same file (after links; for files not yet there, the same
+/// folder and name).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    let key = |p: &Path| -> Option<std::path::PathBuf> {
+        let p = resolve_links(p).ok()?;
+        if let Ok(c) = fs::canonicalize(&p) {
+            return Some(c);
+        }
+        let dir = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        Some(fs::canonicalize(dir).ok()?.join(p.file_name()?))
+    };
+    match (key(a), key(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
+    }
+}
+
 /// FNV-1a, 64 bit: a small, stable, dependency-free hash of a run's identity (not a
 /// security measure: it tells runs apart, it does not authenticate them).
 pub fn fnv1a64(bytes: &[u8]) -> u64 {

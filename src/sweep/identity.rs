@@ -69,10 +69,18 @@ impl RunIdentity {
 /// changing them and running `--resume` re-derives the reports without rerunning. The
 /// batch size is left out too: the results do not depend on it (a resumed run keeps the
 /// batch size it started with, see [`RunIdentity::batch`]).
+///
+/// A measured profile (`road.profile`) enters by its contents, not its path: a profile
+/// edited between two parts of a run is another run (its roads differ), and the same file
+/// named by a relative or an absolute path, from another working folder, is the same run.
 pub fn identity_key(cfg: &Config, sw: &SweepConfig) -> serde_json::Value {
+    let mut road = serde_json::json!(cfg.road);
+    if let (Some(path), Some(obj)) = (&cfg.road.profile, road.as_object_mut()) {
+        obj.insert("profile".into(), serde_json::json!(profile_digest(path)));
+    }
     serde_json::json!({
         "model": cfg.model,
-        "road": cfg.road,
+        "road": road,
         "controller": cfg.controller,
         "simulation": cfg.simulation,
         "sweep": {
@@ -83,6 +91,15 @@ pub fn identity_key(cfg: &Config, sw: &SweepConfig) -> serde_json::Value {
             "scenario": sw.scenario,
         },
     })
+}
+
+/// The measured profile's identity: its length in bytes and the FNV-1a hash of its bytes
+/// (a file that cannot be read has none, and so matches no run that could read it).
+fn profile_digest(path: &Path) -> String {
+    match std::fs::read(path) {
+        Ok(bytes) => format!("{} bytes, fnv1a64 {:016x}", bytes.len(), fnv1a64(&bytes)),
+        Err(e) => format!("unreadable: {e}"),
+    }
 }
 
 /// Hash of [`identity_key`]: two runs with equal hashes compute the same instance table.
@@ -177,9 +194,13 @@ pub fn git_commit() -> String {
 pub struct Timings {
     /// Wall time of the command that wrote the manifest.
     pub wall_s: f64,
-    /// Backend time over all batches, including those of interrupted earlier sessions
-    /// (from the journal; batches whose journal line was lost count 0).
+    /// Backend time of the batches the command that wrote the manifest computed (an
+    /// interrupted earlier command's are not this run's timings; summed over shards after
+    /// a merge).
     pub compute_s: f64,
+    /// Instances those batches held (absent in manifests of older versions: 0).
+    #[serde(default)]
+    pub instances_computed: u64,
     /// Instances per second of backend time.
     pub instances_per_s: f64,
     /// Batches computed by this command.

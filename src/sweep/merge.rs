@@ -161,6 +161,7 @@ pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
         backends: shards.iter().flat_map(|s| s.2.backends.clone()).collect(),
         wall_s: shards.iter().map(|s| s.2.timings.wall_s).sum(),
         compute_s: shards.iter().map(|s| s.2.timings.compute_s).sum(),
+        instances_computed: shards.iter().map(|s| s.2.timings.instances_computed).sum(),
         batches_computed: shards.iter().map(|s| s.2.timings.batches_computed).sum(),
         batches_resumed: shards.iter().map(|s| s.2.timings.batches_resumed).sum(),
         total_instances: plan.len(),

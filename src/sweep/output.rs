@@ -30,8 +30,10 @@ pub struct FinishInfo {
     pub backends: Vec<BackendInfo>,
     /// Wall time of this command, s.
     pub wall_s: f64,
-    /// Backend time, s.
+    /// Backend time of the batches this command computed, s.
     pub compute_s: f64,
+    /// Instances this command computed (those of resumed batches are not in `compute_s`).
+    pub instances_computed: u64,
     /// Batches computed now.
     pub batches_computed: usize,
     /// Batches resumed.
@@ -256,8 +258,9 @@ pub fn finish(
         timings: Timings {
             wall_s: info.wall_s,
             compute_s: info.compute_s,
+            instances_computed: info.instances_computed,
             instances_per_s: if info.compute_s > 0.0 {
-                records.len() as f64 / info.compute_s
+                info.instances_computed as f64 / info.compute_s
             } else {
                 0.0
             },

@@ -8,7 +8,7 @@
 //! are derived from it, `manifest.json` is written last, and the parts go (the report
 //! follows, from `crate::report`, called by the run command).
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -241,22 +241,34 @@ fn check_window(
     warned: &mut bool,
 ) -> Result<()> {
     let mut slowest: Option<(u64, f64)> = None;
+    let mut fastest: Option<(u64, f64)> = None;
     for &i in instances {
         let speed = plan.params(sw, i)?.speed;
         if slowest.is_none_or(|(_, s)| speed < s) {
             slowest = Some((i, speed));
         }
+        if fastest.is_none_or(|(_, s)| speed > s) {
+            fastest = Some((i, speed));
+        }
     }
+    let mut warnings = Vec::new();
     if let Some((i, speed)) = slowest {
         scn.check_window(speed)
             .map_err(|e| Error::Other(format!("instance {i} (the slowest, {speed} m/s): {e}")))?;
-        if let Some(w) = scn.short_window_warning(speed) {
-            if !*warned {
-                eprintln!("{w}");
-            }
-            *warned = true;
+        warnings.extend(scn.short_window_warning(speed));
+    }
+    // The road grid grows with the speed: its size is checked before any is allocated.
+    if let Some((i, speed)) = fastest {
+        scn.check_road(speed)
+            .map_err(|e| Error::Other(format!("instance {i} (the fastest, {speed} m/s): {e}")))?;
+        warnings.extend(scn.road_resolution_warning(speed));
+    }
+    if !*warned {
+        for w in &warnings {
+            eprintln!("{w}");
         }
     }
+    *warned |= !warnings.is_empty();
     Ok(())
 }
 
@@ -338,116 +350,41 @@ pub fn run_sweep(
     let started = Instant::now();
     let plan = Plan::new(cfg, sw)?;
     let scn = Scenario::new(cfg.clone())?;
-    let n_instances = opts.shard.count(plan.len());
-    let preflight = n_instances <= PREFLIGHT_INSTANCES as u64;
-    let mut warned = false;
-    if preflight {
-        let instances = opts.shard.instances(plan.len());
-        check_stability(&scn, &plan, sw, &instances)?;
-        check_window(&scn, &plan, sw, &instances, &mut warned)?;
-    }
+    let mut ctx = Batches {
+        scn: &scn,
+        plan: &plan,
+        sw,
+        preflight: opts.shard.count(plan.len()) <= PREFLIGHT_INSTANCES as u64,
+        warned: false,
+    };
+    ctx.check_before_claim(opts.shard)?;
     let id = RunIdentity::new(cfg, sw, opts.shard, plan.len())?;
     let dir = &opts.out;
     let (_lock, id) = claim(dir, &id, opts.resume, &backend.info())?;
     let table = dir.join("instances.csv");
-    let journal_path = dir.join("journal.jsonl");
     // One batch's indices at a time, made when needed (a shard of 10⁷ instances is never
     // listed whole).
     let batches = opts.shard.batches(plan.len(), id.batch.max(1));
-    let (mut computed, mut resumed) = (0, 0);
-    if !table.exists() {
-        create_dir(&dir.join("parts"))?;
-        verify_parts(dir, &batches)?;
-        let pb = progress_bar(n_instances, opts.progress);
-        let max = backend.max_batch(&scn).max(1);
-        for k in 0..batches.len() {
-            let idx = batches.get(k);
-            let path = part_path(dir, k);
-            if path.exists() {
-                resumed += 1;
-                pb.inc(idx.len() as u64);
-                continue;
-            }
-            if !preflight {
-                check_stability(&scn, &plan, sw, &idx)?;
-                check_window(&scn, &plan, sw, &idx, &mut warned)?;
-            }
-            let t0 = Instant::now();
-            let mut text = String::new();
-            let mut diverged = 0;
-            for sub in idx.chunks(max) {
-                let params = sub
-                    .iter()
-                    .map(|&i| plan.params(sw, i))
-                    .collect::<Result<Vec<InstanceParams>>>()?;
-                let base = pb.position();
-                let steps = scn.steps.max(1);
-                let len = sub.len() as u64;
-                let report = |done: u64| pb.set_position(base + (done / steps).min(len));
-                let out = backend.run_batch(&scn, &params, &report)?;
-                check_outcomes(&scn, &params, sub, &out)?;
-                for (&i, o) in sub.iter().zip(&out) {
-                    diverged += o.metrics.is_err() as u64;
-                    text.push_str(&row(&plan, sw, i, o)?);
-                    text.push('\n');
-                }
-                pb.set_position(base + len);
-            }
-            write_atomic(&path, text.as_bytes())?;
-            let line = serde_json::json!({
-                "batch": k,
-                "first": idx[0],
-                "instances": idx.len(),
-                "diverged": diverged,
-                "seconds": t0.elapsed().as_secs_f64(),
-                "backend": backend.info().kind,
-            });
-            // The journal is advisory (timings); the part file is what counts as done.
-            let mut j = std::fs::OpenOptions::new()
-                .create(true)
-                .append(true)
-                .open(&journal_path)
-                .map_err(|e| Error::io(&journal_path, e))?;
-            writeln!(j, "{line}").map_err(|e| Error::io(&journal_path, e))?;
-            computed += 1;
+    let work = if table.exists() {
+        Work {
+            resumed: batches.len(),
+            ..Work::default()
         }
-        pb.finish_and_clear();
-        // The parts joined into the table one at a time (never the whole table in memory).
-        write_atomic_with(&table, |tmp| {
-            let file = std::fs::File::create(tmp).map_err(|e| Error::io(tmp, e))?;
-            let mut out = std::io::BufWriter::new(file);
-            writeln!(out, "{}", header()).map_err(|e| Error::io(tmp, e))?;
-            for k in 0..batches.len() {
-                let path = part_path(dir, k);
-                let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
-                let expected = batches.get(k).len();
-                if text.lines().count() != expected {
-                    return Err(Error::Input {
-                        file: path,
-                        line: None,
-                        message: format!(
-                            "holds {} rows, expected {expected}",
-                            text.lines().count()
-                        ),
-                    });
-                }
-                out.write_all(text.as_bytes())
-                    .map_err(|e| Error::io(tmp, e))?;
-            }
-            out.flush().map_err(|e| Error::io(tmp, e))
-        })?;
     } else {
-        resumed = batches.len();
-    }
+        let n = opts.shard.count(plan.len());
+        let work = ctx.compute(backend, dir, &batches, progress_bar(n, opts.progress))?;
+        join_parts(dir, &table, &batches)?;
+        work
+    };
     let records = super::table::read_table(&table)?;
-    let compute_s = read_journal_seconds(&journal_path);
     let info = FinishInfo {
         shards: vec![opts.shard],
         backends: vec![backend.info()],
         wall_s: started.elapsed().as_secs_f64(),
-        compute_s,
-        batches_computed: computed,
-        batches_resumed: resumed,
+        compute_s: work.seconds,
+        instances_computed: work.instances,
+        batches_computed: work.computed,
+        batches_resumed: work.resumed,
         total_instances: plan.len(),
     };
     let diverged = records.iter().filter(|r| r.metrics.is_none()).count() as u64;
@@ -457,8 +394,172 @@ pub fn run_sweep(
     Ok(RunReport {
         instances: records.len() as u64,
         diverged,
-        computed_batches: computed,
-        resumed_batches: resumed,
+        computed_batches: work.computed,
+        resumed_batches: work.resumed,
+    })
+}
+
+/// What this command computed: batches computed and taken over, the instances it
+/// computed and their backend time, s (an earlier, interrupted command's batches and time
+/// are not this run's timings).
+#[derive(Clone, Copy, Debug, Default)]
+struct Work {
+    computed: usize,
+    resumed: usize,
+    instances: u64,
+    seconds: f64,
+}
+
+/// A shard's batches and what checking them needs.
+struct Batches<'a> {
+    scn: &'a Scenario,
+    plan: &'a Plan,
+    sw: &'a SweepConfig,
+    /// Whether the whole shard is checked before the folder is claimed.
+    preflight: bool,
+    /// Whether a window or road warning was printed already.
+    warned: bool,
+}
+
+impl Batches<'_> {
+    /// The checks made before the folder is touched: the road grid at the fastest speed
+    /// the sweep can sample (always: nothing is allocated or locked before it), and for a
+    /// small enough shard the step limit and window of every instance.
+    fn check_before_claim(&mut self, shard: Shard) -> Result<()> {
+        if let Some(v) = fastest_speed(self.scn, self.sw) {
+            self.scn
+                .check_road(v)
+                .map_err(|e| Error::Other(format!("the fastest speed sampled, {v} m/s: {e}")))?;
+        }
+        if self.preflight {
+            let instances = shard.instances(self.plan.len());
+            check_stability(self.scn, self.plan, self.sw, &instances)?;
+            check_window(self.scn, self.plan, self.sw, &instances, &mut self.warned)?;
+        }
+        Ok(())
+    }
+
+    /// Computes every batch without a part file into `dir/parts/`, journaling each.
+    fn compute(
+        &mut self,
+        backend: &dyn Backend,
+        dir: &Path,
+        batches: &ShardBatches,
+        pb: ProgressBar,
+    ) -> Result<Work> {
+        create_dir(&dir.join("parts"))?;
+        // The folder is listed once: a shard of 10⁷ one-instance batches is not 10⁷ stats.
+        let done = verify_parts(dir, batches)?;
+        let journal_path = dir.join("journal.jsonl");
+        let max = backend.max_batch(self.scn).max(1);
+        let mut work = Work::default();
+        for k in 0..batches.len() {
+            let idx = batches.get(k);
+            if done.contains(&k) {
+                work.resumed += 1;
+                pb.inc(idx.len() as u64);
+                continue;
+            }
+            if !self.preflight {
+                check_stability(self.scn, self.plan, self.sw, &idx)?;
+                check_window(self.scn, self.plan, self.sw, &idx, &mut self.warned)?;
+            }
+            let t0 = Instant::now();
+            let (text, diverged) = self.run_batch(backend, &idx, max, &pb)?;
+            write_atomic(&part_path(dir, k), text.as_bytes())?;
+            let seconds = t0.elapsed().as_secs_f64();
+            let line = serde_json::json!({
+                "batch": k,
+                "first": idx[0],
+                "instances": idx.len(),
+                "diverged": diverged,
+                "seconds": seconds,
+                "backend": backend.info().kind,
+            });
+            // The journal is advisory; the part file is what counts as done.
+            let mut j = std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(&journal_path)
+                .map_err(|e| Error::io(&journal_path, e))?;
+            writeln!(j, "{line}").map_err(|e| Error::io(&journal_path, e))?;
+            work.computed += 1;
+            work.instances += idx.len() as u64;
+            work.seconds += seconds;
+        }
+        pb.finish_and_clear();
+        Ok(work)
+    }
+
+    /// One batch through the backend in sub-batches of at most `max`: its rows and how
+    /// many of them diverged.
+    fn run_batch(
+        &self,
+        backend: &dyn Backend,
+        idx: &[u64],
+        max: usize,
+        pb: &ProgressBar,
+    ) -> Result<(String, u64)> {
+        let (scn, plan, sw) = (self.scn, self.plan, self.sw);
+        let mut text = String::new();
+        let mut diverged = 0;
+        for sub in idx.chunks(max) {
+            let params = sub
+                .iter()
+                .map(|&i| plan.params(sw, i))
+                .collect::<Result<Vec<InstanceParams>>>()?;
+            let base = pb.position();
+            let steps = scn.steps.max(1);
+            let len = sub.len() as u64;
+            let report = |done: u64| pb.set_position(base + (done / steps).min(len));
+            let out = backend.run_batch(scn, &params, &report)?;
+            check_outcomes(scn, &params, sub, &out)?;
+            for (&i, o) in sub.iter().zip(&out) {
+                diverged += o.metrics.is_err() as u64;
+                text.push_str(&row(plan, sw, i, o)?);
+                text.push('\n');
+            }
+            pb.set_position(base + len);
+        }
+        Ok((text, diverged))
+    }
+}
+
+/// The fastest speed the sweep can sample, m/s, where its parameter has an upper end (a
+/// normal distribution has none: its instances are checked batch by batch).
+fn fastest_speed(scn: &Scenario, sw: &SweepConfig) -> Option<f64> {
+    use super::config::ParamSpec;
+    let base = scn.config.simulation.speed_mps;
+    match sw.params.0.get("speed") {
+        None => Some(base),
+        Some(ParamSpec::Fixed(v)) => Some(*v),
+        Some(ParamSpec::Uniform { hi, .. } | ParamSpec::LogUniform { hi, .. }) => Some(*hi),
+        Some(ParamSpec::List(v)) => v.iter().copied().reduce(f64::max),
+        Some(_) => None,
+    }
+}
+
+/// The parts joined into the table one at a time (never the whole table in memory).
+fn join_parts(dir: &Path, table: &Path, batches: &ShardBatches) -> Result<()> {
+    write_atomic_with(table, |tmp| {
+        let file = std::fs::File::create(tmp).map_err(|e| Error::io(tmp, e))?;
+        let mut out = std::io::BufWriter::new(file);
+        writeln!(out, "{}", header()).map_err(|e| Error::io(tmp, e))?;
+        for k in 0..batches.len() {
+            let path = part_path(dir, k);
+            let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+            let expected = batches.get(k).len();
+            if text.lines().count() != expected {
+                return Err(Error::Input {
+                    file: path,
+                    line: None,
+                    message: format!("holds {} rows, expected {expected}", text.lines().count()),
+                });
+            }
+            out.write_all(text.as_bytes())
+                .map_err(|e| Error::io(tmp, e))?;
+        }
+        out.flush().map_err(|e| Error::io(tmp, e))
     })
 }
 
@@ -494,37 +595,43 @@ fn part_problem(path: &Path, text: &str, idx: &[u64]) -> Option<String> {
 
 /// Checks every finished part file when a run starts (before any batch is computed), so
 /// that a damaged one is found at once: it is removed, said so, and its batch recomputed.
-fn verify_parts(dir: &Path, batches: &ShardBatches) -> Result<()> {
-    for k in 0..batches.len() {
-        let path = part_path(dir, k);
-        if !path.exists() {
+/// Returns the batches whose part files are good. `parts/` is listed once (a stat per
+/// batch took minutes for 10⁷ one-instance batches before anything was written).
+fn verify_parts(dir: &Path, batches: &ShardBatches) -> Result<HashSet<usize>> {
+    let parts = dir.join("parts");
+    let mut done = HashSet::new();
+    for entry in std::fs::read_dir(&parts).map_err(|e| Error::io(&parts, e))? {
+        let entry = entry.map_err(|e| Error::io(&parts, e))?;
+        let name = entry.file_name();
+        let Some(k) = name
+            .to_str()
+            .and_then(|n| n.strip_prefix("part-")?.strip_suffix(".csv")?.parse::<usize>().ok())
+            .filter(|&k| k < batches.len() && name.to_str() == Some(&format!("part-{k:06}.csv")))
+        else {
             continue;
-        }
+        };
+        let path = part_path(dir, k);
         let idx = batches.get(k);
         let text = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
         let problem = match String::from_utf8(text) {
             Ok(t) => part_problem(&path, &t, &idx),
             Err(_) => Some("is not UTF-8 text".into()),
         };
-        if let Some(p) = problem {
-            eprintln!(
-                "{}: {p}; removing it, batch {k} (instances {}…{}) is computed again",
-                path.display(),
-                idx[0],
-                idx[idx.len() - 1]
-            );
-            std::fs::remove_file(&path).map_err(|e| Error::io(&path, e))?;
+        match problem {
+            None => {
+                done.insert(k);
+            }
+            Some(p) => {
+                eprintln!(
+                    "{}: {p}; removing it, batch {k} (instances {}…{}) is computed again",
+                    path.display(),
+                    idx[0],
+                    idx[idx.len() - 1]
+                );
+                std::fs::remove_file(&path).map_err(|e| Error::io(&path, e))?;
+            }
         }
     }
-    Ok(())
+    Ok(done)
 }
 
-/// Sum of the `seconds` of the journal's lines (0 if it is missing or unreadable).
-pub fn read_journal_seconds(path: &Path) -> f64 {
-    std::fs::read_to_string(path)
-        .unwrap_or_default()
-        .lines()
-        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
-        .filter_map(|v| v["seconds"].as_f64())
-        .sum()
-}

@@ -20,8 +20,20 @@ fn domain(name: &str) -> (f64, bool) {
     }
 }
 
-/// Checks one value of parameter `name` against its domain.
+/// Checks one value of parameter `name` against its domain, and against the range a road
+/// vehicle can have (`config::bounds`: a speed of 1e8 m/s would ask for a terabyte road).
 pub fn check_value(key: &str, name: &str, v: f64) -> Result<()> {
+    use crate::config::bounds as b;
+    let range = match name.split('[').next().unwrap_or(name) {
+        "speed" => Some((b::SPEED_MPS, "m/s")),
+        "tau" => Some((b::TAU_S, "s")),
+        "c" => Some((b::UNEVENNESS_M3, "m³")),
+        "gamma" | "alpha" => Some((b::GAIN_PER_S, "1/s")),
+        _ => None,
+    };
+    if let (Some((r, unit)), true) = (range, v.is_finite()) {
+        b::within(key, v, r, unit)?;
+    }
     let (lo, open) = domain(name);
     if !v.is_finite() || v < lo || (open && v == lo) {
         let rel = if open { ">" } else { "≥" };
@@ -112,6 +124,15 @@ fn check_spec(cfg: &Config, name: &str, spec: &ParamSpec, sampling: Sampling) ->
     }
 }
 
+/// The most sample points a sweep may have: each point's roads and draws are indexed by
+/// the generator's 32-bit counters, 64 counters per point.
+pub const MAX_POINTS: u64 = u32::MAX as u64 / 64;
+
+/// The most bootstrap resamples of the Sobol' intervals: 10⁵ put the 2.5 % percentile's
+/// Monte Carlo error far below the interval's width; more only costs memory (each resample
+/// holds a copy of the index estimates).
+pub const MAX_RESAMPLES: usize = 100_000;
+
 /// Checks the sweep section `sw` of config `cfg`.
 pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
     for key in ["c", "class"] {
@@ -123,6 +144,17 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
             ));
         }
     }
+    check_instances(sw)?;
+    for (name, spec) in &sw.params.0 {
+        check_spec(cfg, name, spec, sw.sampling)?;
+    }
+    check_dimensions(sw)?;
+    check_scenarios(cfg, sw)?;
+    check_outputs(sw)
+}
+
+/// The instance count and batch size.
+fn check_instances(sw: &SweepConfig) -> Result<()> {
     match (sw.sampling, sw.instances) {
         (Sampling::Grid, _) => {}
         (_, None) => {
@@ -140,10 +172,13 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
                 "zero instances: a sweep needs at least one",
             ));
         }
-        if n > u32::MAX as u64 / 64 {
+        if n > MAX_POINTS {
             return Err(Error::param(
                 "sweep.instances",
-                format!("{n} is more than the generator's counters can index"),
+                format!(
+                    "{n} is more than the generator's counters can index (at most {MAX_POINTS} \
+                     sample points)"
+                ),
             ));
         }
         if sw.sampling == Sampling::Saltelli && n < 2 {
@@ -165,9 +200,11 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
             ));
         }
     }
-    for (name, spec) in &sw.params.0 {
-        check_spec(cfg, name, spec, sw.sampling)?;
-    }
+    Ok(())
+}
+
+/// The number of swept dimensions and the grid's cells.
+fn check_dimensions(sw: &SweepConfig) -> Result<()> {
     let d = swept_names(sw).len();
     let (max, what) = match sw.sampling {
         Sampling::Random | Sampling::LatinHypercube => (MAX_RANDOM_DIM, "random/latin_hypercube"),
@@ -188,7 +225,7 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
         ));
     }
     if sw.sampling == Sampling::Grid {
-        let cells = grid_levels(sw)?.iter().product::<usize>() as u64;
+        let cells = grid_cells(sw)?;
         if let Some(n) = sw.instances {
             if n % cells != 0 {
                 return Err(Error::param(
@@ -199,6 +236,11 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
         }
     }
 
+    Ok(())
+}
+
+/// The scenarios: names, overrides that [sweep.params] also sets, controller values.
+fn check_scenarios(cfg: &Config, sw: &SweepConfig) -> Result<()> {
     let mut names = BTreeSet::new();
     for (k, s) in sw.scenario.iter().enumerate() {
         let key = format!("sweep.scenario[{k}]");
@@ -258,6 +300,11 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
         }
     }
 
+    Ok(())
+}
+
+/// The exceedance thresholds, sensitivity outputs and report settings.
+fn check_outputs(sw: &SweepConfig) -> Result<()> {
     let metrics = metric_names();
     let known = |key: &str, m: &str| -> Result<()> {
         if metrics.iter().any(|n| n == m) {
@@ -314,10 +361,57 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
             "at least 100 bootstrap resamples are needed for percentile intervals",
         ));
     }
+    if sw.sensitivity.resamples > MAX_RESAMPLES {
+        return Err(Error::param(
+            "sweep.sensitivity.resamples",
+            format!(
+                "{} bootstrap resamples is more than the {MAX_RESAMPLES} the intervals can use",
+                sw.sensitivity.resamples
+            ),
+        ));
+    }
+    if sw.report.metrics.is_empty() {
+        return Err(Error::param(
+            "sweep.report.metrics",
+            "an empty list would leave the report's tables and histograms empty: name the \
+             metric columns to show (e.g. [\"seat.a_w\"]), or leave the key out for the defaults",
+        ));
+    }
     for m in &sw.report.metrics {
         known("sweep.report.metrics", m)?;
     }
+    for &h in &sw.report.fdp_curves_h {
+        if !(h.is_finite() && h > 0.0 && h <= 24.0) {
+            return Err(Error::param(
+                "sweep.report.fdp_curves_h",
+                format!(
+                    "exposure time {} h is outside (0, 24] h, where the FDP boundaries are defined",
+                    crate::config::bounds::show(h)
+                ),
+            ));
+        }
+    }
     Ok(())
+}
+
+/// The number of cells of the grid (the product of the levels), refused beyond
+/// [`MAX_POINTS`] before it can overflow.
+pub fn grid_cells(sw: &SweepConfig) -> Result<u64> {
+    let levels = grid_levels(sw)?;
+    let cells = levels
+        .iter()
+        .try_fold(1u64, |acc, &l| acc.checked_mul(l as u64).filter(|&c| c <= MAX_POINTS));
+    cells.ok_or_else(|| {
+        let shown: Vec<String> = levels.iter().map(|l| l.to_string()).collect();
+        Error::param(
+            "sweep.params",
+            format!(
+                "grid sampling: {} levels make more cells than the generator's counters can \
+                 index (at most {MAX_POINTS} sample points)",
+                shown.join(" × ")
+            ),
+        )
+    })
 }
 
 /// Number of levels of each swept parameter on a grid.
