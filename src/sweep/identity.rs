@@ -36,6 +36,11 @@ pub struct RunIdentity {
     /// a resume with another backend is refused rather than mixing their rows).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub backend: Option<BackendInfo>,
+    /// The measured profile's contents when the run started ([`profile_digest`]): a
+    /// resume after the file changed is refused naming `road.profile` (the config, which
+    /// names the file by path, cannot tell).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<String>,
     /// The configuration as parsed (with any `--instances` override applied), as TOML:
     /// unlike JSON, TOML writes ±∞ (e.g. open-ended ISO ranges) and reads it back.
     pub config_toml: String,
@@ -51,6 +56,7 @@ impl RunIdentity {
             batch: sw.batch,
             total_instances,
             backend: None,
+            profile: cfg.road.profile.as_deref().map(profile_digest),
             config_toml: toml::to_string(cfg)
                 .map_err(|e| Error::Other(format!("config cannot be written as TOML: {e}")))?,
         })
@@ -95,7 +101,7 @@ pub fn identity_key(cfg: &Config, sw: &SweepConfig) -> serde_json::Value {
 
 /// The measured profile's identity: its length in bytes and the FNV-1a hash of its bytes
 /// (a file that cannot be read has none, and so matches no run that could read it).
-fn profile_digest(path: &Path) -> String {
+pub fn profile_digest(path: &Path) -> String {
     match std::fs::read(path) {
         Ok(bytes) => format!("{} bytes, fnv1a64 {:016x}", bytes.len(), fnv1a64(&bytes)),
         Err(e) => format!("unreadable: {e}"),

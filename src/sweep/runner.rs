@@ -88,73 +88,89 @@ fn claim(
     }
     create_dir(dir)?;
     let lock = FolderLock::acquire(dir)?;
-    match read_identity(dir)? {
+    let in_force = match read_identity(dir)? {
         Some(old) => {
-            if old.config_hash != id.config_hash || old.shard != id.shard {
-                let mut what = Vec::new();
-                if old.shard != id.shard {
-                    what.push(format!("shard {} there, {} here", old.shard, id.shard));
-                }
-                if old.config_hash != id.config_hash {
-                    let keys = match (old.config(), id.config()) {
-                        (Ok(a), Ok(b)) => match (&a.sweep, &b.sweep) {
-                            (Some(sa), Some(sb)) => {
-                                differing_keys(&identity_key(&a, sa), &identity_key(&b, sb))
-                            }
-                            _ => Vec::new(),
-                        },
-                        _ => Vec::new(),
-                    };
-                    what.push(if keys.is_empty() {
-                        format!(
-                            "config hash {} there, {} here",
-                            old.config_hash, id.config_hash
-                        )
-                    } else {
-                        format!("different settings: {}", keys.join(", "))
-                    });
-                }
-                return refuse(format!(
-                    "holds another run ({}); choose another --out",
-                    what.join("; ")
-                ));
-            }
-            if !resume {
-                return refuse(
-                    "already holds this run; pass --resume to continue or re-derive it, or \
-                     choose another --out"
-                        .into(),
-                );
-            }
-            if let Some(b) = &old.backend {
-                if b.kind != backend.kind {
-                    return refuse(format!(
-                        "its batches were computed by the {} backend ({}), this command uses \
-                         the {} backend ({}); resume with --backend {}, so that the table is \
-                         not a mix of both",
-                        b.kind, b.device, backend.kind, backend.device, b.kind
-                    ));
-                }
+            if let Some(why) = not_resumable(&old, id, resume, backend) {
+                return refuse(why);
             }
             // The report settings may have changed (they are not in the hash); the batch
             // size and backend stay those the run started with.
-            let kept = RunIdentity {
+            RunIdentity {
                 batch: old.batch,
                 backend: old.backend.clone().or_else(|| Some(backend.clone())),
                 ..id.clone()
-            };
-            write_identity(dir, &kept)?;
-            Ok((lock, kept))
+            }
         }
-        None => {
-            let fresh = RunIdentity {
-                backend: Some(backend.clone()),
-                ..id.clone()
-            };
-            write_identity(dir, &fresh)?;
-            Ok((lock, fresh))
+        None => RunIdentity {
+            backend: Some(backend.clone()),
+            ..id.clone()
+        },
+    };
+    write_identity(dir, &in_force)?;
+    Ok((lock, in_force))
+}
+
+/// Why the run `old` found in a folder cannot be continued by this one (`id`, `resume`,
+/// `backend`), or None when it can.
+fn not_resumable(
+    old: &RunIdentity,
+    id: &RunIdentity,
+    resume: bool,
+    backend: &BackendInfo,
+) -> Option<String> {
+    if old.config_hash != id.config_hash || old.shard != id.shard {
+        let mut what = Vec::new();
+        if old.shard != id.shard {
+            what.push(format!("shard {} there, {} here", old.shard, id.shard));
         }
+        if old.config_hash != id.config_hash {
+            let keys = differences(old, id);
+            what.push(if keys.is_empty() {
+                format!(
+                    "config hash {} there, {} here",
+                    old.config_hash, id.config_hash
+                )
+            } else {
+                format!("different settings: {}", keys.join(", "))
+            });
+        }
+        return Some(format!(
+            "holds another run ({}); choose another --out",
+            what.join("; ")
+        ));
     }
+    if !resume {
+        return Some(
+            "already holds this run; pass --resume to continue or re-derive it, or choose \
+             another --out"
+                .into(),
+        );
+    }
+    match &old.backend {
+        Some(b) if b.kind != backend.kind => Some(format!(
+            "its batches were computed by the {} backend ({}), this command uses the {} \
+             backend ({}); resume with --backend {}, so that the table is not a mix of both",
+            b.kind, b.device, backend.kind, backend.device, b.kind
+        )),
+        _ => None,
+    }
+}
+
+/// The dotted keys whose settings differ between two runs' identities; a measured profile
+/// whose contents changed under the same path is named as such.
+fn differences(old: &RunIdentity, id: &RunIdentity) -> Vec<String> {
+    let mut keys = match (old.config(), id.config()) {
+        (Ok(a), Ok(b)) => match (&a.sweep, &b.sweep) {
+            (Some(sa), Some(sb)) => differing_keys(&identity_key(&a, sa), &identity_key(&b, sb)),
+            _ => Vec::new(),
+        },
+        _ => Vec::new(),
+    };
+    if old.profile != id.profile {
+        keys.retain(|k| k != "road.profile");
+        keys.push("road.profile (the file's contents changed)".into());
+    }
+    keys
 }
 
 /// Refuses a time step beyond the RK4 limit of any controller setting of the shard,
