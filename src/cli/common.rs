@@ -32,17 +32,24 @@ pub const MAX_HELD_INSTANCES: usize = 1 << 20;
 /// Refuses an instance count of `flag` that the generator's counters cannot index (the
 /// size error `run` gives) or that would not fit in memory.
 pub fn check_instance_count(flag: &str, n: usize) -> anyhow::Result<()> {
-    let limit = crate::sweep::validate::MAX_POINTS;
-    if n as u64 > limit {
-        anyhow::bail!(
-            "{flag} {n}: more than the generator's counters can index (at most {limit} \
-             sample points)"
-        );
-    }
+    check_counter_limit(flag, n as u64)?;
     if n > MAX_HELD_INSTANCES {
         anyhow::bail!(
             "{flag} {n}: more than the {MAX_HELD_INSTANCES} instances this command holds in \
              memory at once (run a sweep with `ridesweep run` for more)"
+        );
+    }
+    Ok(())
+}
+
+/// Refuses an instance count of `flag` that the generator's counters cannot index (what
+/// `sweep.instances` refuses), naming the flag rather than the config key it overrides.
+pub fn check_counter_limit(flag: &str, n: u64) -> anyhow::Result<()> {
+    let limit = crate::sweep::validate::MAX_POINTS;
+    if n > limit {
+        anyhow::bail!(
+            "{flag} {n}: more than the generator's counters can index (at most {limit} \
+             sample points)"
         );
     }
     Ok(())

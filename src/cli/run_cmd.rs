@@ -52,6 +52,9 @@ impl RunArgs {
 
 /// Runs the sweep with `backend` (the CLI picks it from `--backend`; tests pass a fake).
 pub fn run_with_backend(args: &RunArgs, backend: &dyn Backend) -> anyhow::Result<()> {
+    if let Some(n) = args.instances {
+        super::common::check_counter_limit("--instances", n)?;
+    }
     let (cfg, sw) = sweep::load(&args.config, args.instances)?;
     let opts = RunOptions {
         out: args.out_dir(),
@@ -80,7 +83,11 @@ pub type BackendFactory = fn(BackendArg) -> anyhow::Result<Box<dyn Backend>>;
 
 /// Runs `ridesweep run` with the backend that `factory` makes for `--backend`.
 pub fn run_with_factory(args: &RunArgs, factory: BackendFactory) -> anyhow::Result<()> {
-    // The config is checked before a backend (possibly a GPU) is started.
+    // The config is checked before a backend (possibly a GPU) is started; an --instances
+    // beyond the counters is said of the flag, not of the key it overrides.
+    if let Some(n) = args.instances {
+        super::common::check_counter_limit("--instances", n)?;
+    }
     sweep::load(&args.config, args.instances)?;
     let backend = factory(args.backend)?;
     run_with_backend(args, backend.as_ref())

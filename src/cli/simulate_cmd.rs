@@ -133,7 +133,8 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
                 io_err = Some(e);
             }
         }
-    })?;
+    })
+    .with_context(|| format!("{}: its instance (seed {})", args.config.display(), args.seed))?;
     if let Some(e) = io_err {
         return Err(e).with_context(|| format!("writing {}", tmp.display()));
     }

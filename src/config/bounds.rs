@@ -28,8 +28,13 @@ pub const SPEED_MPS: (f64, f64) = (1e-3, 1e3);
 pub const WAVELENGTH_M: (f64, f64) = (1e-4, 1e5);
 /// Unevenness index C, m³ (class H is ≈ 4e-3 m³).
 pub const UNEVENNESS_M3: (f64, f64) = (0.0, 1.0);
+/// Waviness w of the road's PSD (ISO 8608: 2; measured roads 1.5–3.5).
+pub const WAVINESS: (f64, f64) = (0.1, 10.0);
 /// Samples per shortest wavelength of the road grid.
 pub const SAMPLES_PER_WAVELENGTH: (u32, u32) = (4, 4096);
+/// The RK4 step, s: beyond 10 ms no step resolves the 80 Hz band the assessment needs;
+/// below 1 µs a drive of a minute is 6e7 steps, far below any step limit the model has.
+pub const STEP_S: (f64, f64) = (1e-6, 1e-2);
 /// Daily exposure, h (a day has 24).
 pub const DAILY_EXPOSURE_H: (f64, f64) = (0.0, 24.0);
 
@@ -38,13 +43,17 @@ pub fn within(key: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<()>
     if v.is_finite() && v >= lo && v <= hi {
         return Ok(());
     }
+    let u = |x: f64| match unit {
+        "" => show(x),
+        _ => format!("{} {unit}", show(x)),
+    };
     Err(Error::param(
         key,
         format!(
-            "{} {unit} is outside the range a road vehicle can have, [{}, {}] {unit}",
-            show(v),
+            "{} is outside the range a road vehicle can have, [{}, {}]",
+            u(v),
             show(lo),
-            show(hi)
+            u(hi)
         ),
     ))
 }
@@ -107,6 +116,7 @@ pub fn check(cfg: &Config) -> Result<()> {
     if let Some(c) = r.c {
         within("road.c", c, UNEVENNESS_M3, "m³")?;
     }
+    within("road.w", r.w, WAVINESS, "")?;
     for (k, v) in [("road.l_min", r.l_min), ("road.l_max", r.l_max), ("road.l1", r.l1)] {
         within(k, v, WAVELENGTH_M, "m")?;
     }
@@ -125,6 +135,7 @@ pub fn check(cfg: &Config) -> Result<()> {
         within("controller.tau", c.tau, TAU_S, "s")?;
     }
 
+    within("simulation.dt_s", cfg.simulation.dt_s, STEP_S, "s")?;
     within(
         "simulation.speed_mps",
         cfg.simulation.speed_mps,

@@ -193,6 +193,12 @@ fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u
     }
     let mut settings: Vec<(u64, ControlParams, u64)> = distinct.into_values().collect();
     settings.sort_by_key(|(i, _, _)| *i);
+    // A setting outside a controller's range (a sampled τ of 0) is said as such, with its
+    // key, before the step limits are computed from it.
+    for (i, c, n) in &settings {
+        c.check()
+            .map_err(|e| about(e, format!("instance {i} ({n} instances with its setting)")))?;
+    }
     let failures: Vec<(u64, ControlParams, u64, Error)> = settings
         .par_iter()
         .filter_map(|(i, c, n)| scn.check_step(c).err().map(|e| (*i, *c, *n, e)))
@@ -245,6 +251,18 @@ fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u
     Err(Error::Other(format!("{msg}: {e}")))
 }
 
+/// `e` said of `what` (an instance, a speed), keeping the key of a parameter error so that
+/// the caller can name the config file and line that set it.
+fn about(e: Error, what: String) -> Error {
+    match e {
+        Error::InvalidParameter { key, message } => Error::InvalidParameter {
+            key,
+            message: format!("{what}: {message}"),
+        },
+        other => Error::Other(format!("{what}: {other}")),
+    }
+}
+
 /// Refuses a shard whose slowest instance would have an empty evaluation window (the
 /// metrics start is latest at the lowest speed), naming it; warns when it is short.
 /// `warned`: whether the short-window warning was printed already (checked per batch, a
@@ -270,13 +288,13 @@ fn check_window(
     let mut warnings = Vec::new();
     if let Some((i, speed)) = slowest {
         scn.check_window(speed)
-            .map_err(|e| Error::Other(format!("instance {i} (the slowest, {speed} m/s): {e}")))?;
+            .map_err(|e| about(e, format!("instance {i} (the slowest, {speed} m/s)")))?;
         warnings.extend(scn.short_window_warning(speed));
     }
     // The road grid grows with the speed: its size is checked before any is allocated.
     if let Some((i, speed)) = fastest {
         scn.check_road(speed)
-            .map_err(|e| Error::Other(format!("instance {i} (the fastest, {speed} m/s): {e}")))?;
+            .map_err(|e| about(e, format!("instance {i} (the fastest, {speed} m/s)")))?;
         warnings.extend(scn.road_resolution_warning(speed));
     }
     if !*warned {
@@ -445,7 +463,7 @@ impl Batches<'_> {
         if let Some(v) = fastest_speed(self.scn, self.sw) {
             self.scn
                 .check_road(v)
-                .map_err(|e| Error::Other(format!("the fastest speed sampled, {v} m/s: {e}")))?;
+                .map_err(|e| about(e, format!("the fastest speed sampled, {v} m/s")))?;
         }
         if self.preflight {
             let instances = shard.instances(self.plan.len());
