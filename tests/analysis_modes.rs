@@ -16,7 +16,7 @@ fn paper() -> Scenario {
 #[test]
 fn body_and_front_wheel_modes_match_model_md() {
     let s = paper();
-    let r = modal_report(&s.model, &s.base_control());
+    let r = modal_report(&s.model, &s.base_control()).unwrap();
     for m in &r.modes {
         println!(
             "{:>8.4} Hz  ζ {:>7.4}  {}",
@@ -61,7 +61,7 @@ fn body_and_front_wheel_modes_match_model_md() {
 #[test]
 fn fastest_eigenvalue_and_rk4_limit() {
     let s = paper();
-    let r = modal_report(&s.model, &s.base_control());
+    let r = modal_report(&s.model, &s.base_control()).unwrap();
     // model.md: fastest eigenvalue about 7.4e3 1/s, RK4 limit about 0.37 ms.
     assert!(
         (7.3e3..7.5e3).contains(&r.fastest_eigenvalue_per_s),
@@ -83,7 +83,7 @@ fn fastest_eigenvalue_and_rk4_limit() {
     let textbook = 2.785_293_563 / r.fastest_eigenvalue_per_s;
     assert!((r.rk4_dt_limit_s / textbook - 1.0).abs() < 1e-6);
     // The paper config's step 2.5e-4 s is below it; the scenario agrees with us.
-    assert!((s.step_limit(&s.base_control()) - r.rk4_dt_limit_s).abs() < 1e-12);
+    assert!((s.step_limit(&s.base_control()).unwrap() - r.rk4_dt_limit_s).abs() < 1e-12);
     assert!(r.unstable.is_empty(), "passive model must be stable");
     assert!(r.eigenvalues.iter().all(|e| e.re < 0.0));
 }
@@ -94,7 +94,7 @@ fn sliding_mode_loop_at_tau_0_01_is_flagged_unstable() {
     let mut c = s.base_control();
     c.active = true;
     assert_eq!(c.tau, 0.01);
-    let r = modal_report(&s.model, &c);
+    let r = modal_report(&s.model, &c).unwrap();
     assert!(!r.unstable.is_empty(), "expected an unstable pole");
     let worst = r
         .unstable
@@ -136,7 +136,7 @@ fn undamped_modes_of_a_two_mass_chain() {
 #[test]
 fn sanity_report_matches_hand_load_paths() {
     let s = paper();
-    let r = modal_report(&s.model, &s.base_control()).sanity;
+    let r = modal_report(&s.model, &s.base_control()).unwrap().sanity;
     let g = ridesweep::analysis::sanity::G;
     let cfg = &s.config.model;
     let occupant: f64 = cfg.m_body.iter().sum();
@@ -197,7 +197,7 @@ fn sanity_report_matches_hand_load_paths() {
 #[test]
 fn json_has_the_documented_keys() {
     let s = paper();
-    let r = modal_report(&s.model, &s.base_control());
+    let r = modal_report(&s.model, &s.base_control()).unwrap();
     let v = serde_json::to_value(&r).unwrap();
     for key in [
         "rk4_dt_limit_s",

@@ -72,7 +72,7 @@ fn calibrated_config_keeps_the_rk4_step_inside_its_limit() {
     let mut ctrl = scn.base_control();
     for active in [false, true] {
         ctrl.active = active;
-        let limit = scn.step_limit(&ctrl);
+        let limit = scn.step_limit(&ctrl).unwrap();
         assert!(
             scn.dt < limit,
             "dt {} vs limit {limit} (active {active})",

@@ -46,7 +46,7 @@ fn calibrated_studies_use_the_calibrated_occupant_60_s_and_a_stable_tau() {
             let mut ctrl = scn.base_control();
             ctrl.active = true;
             ctrl.tau = tau;
-            let r = modal_report(&scn.model, &ctrl);
+            let r = modal_report(&scn.model, &ctrl).unwrap();
             assert!(
                 r.unstable.is_empty(),
                 "{name}: τ = {tau} s unstable: {:?}",

@@ -31,9 +31,6 @@ pub fn check_value(key: &str, name: &str, v: f64) -> Result<()> {
         "gamma" | "alpha" => Some((b::GAIN_PER_S, "1/s")),
         _ => None,
     };
-    if let (Some((r, unit)), true) = (range, v.is_finite()) {
-        b::within(key, v, r, unit)?;
-    }
     let (lo, open) = domain(name);
     if !v.is_finite() || v < lo || (open && v == lo) {
         let rel = if open { ">" } else { "≥" };
@@ -45,7 +42,10 @@ pub fn check_value(key: &str, name: &str, v: f64) -> Result<()> {
             ),
         ));
     }
-    Ok(())
+    match range {
+        Some((r, unit)) => b::within(key, v, r, unit),
+        None => Ok(()),
+    }
 }
 
 /// The canonical dimension order of the swept parameters (see `PARAM_NAMES`).

@@ -47,7 +47,7 @@ pub fn item3_failures(m: &ModelConfig) -> Vec<String> {
     }
     // Vehicle modes: body bounce ≈ 1.2 Hz (it drops to ≈ 1.14 Hz because the occupant now
     // rides with the body below the seat's resonance: ±0.1 Hz), wheels ≈ 9.5 Hz.
-    let r = modal_report(&desc, &ControlParams::passive());
+    let r = modal_report(&desc, &ControlParams::passive()).unwrap();
     let bounce = r
         .modes
         .iter()
