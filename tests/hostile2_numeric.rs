@@ -192,6 +192,7 @@ fn item22_messages_name_the_input_and_the_rule() {
         ("1e400h", "not a finite number"),
         ("nanh", "no number before the unit"),
         ("1e300h", "at most 24 h"),
+        ("1e-300h", "at least 1 s"),
     ];
     for (v, rule) in cases {
         let o = ridesweep(&["iso2631", s(&csv), "--exposure", v], QUICK_S);

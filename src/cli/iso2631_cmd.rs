@@ -80,9 +80,10 @@ pub fn parse_duration_s(text: &str) -> Result<f64, String> {
         u => return Err(format!("`{text}`: unknown unit `{u}` (use h, min or s)")),
     };
     let s = value * scale;
-    if !(s.is_finite() && s > 0.0) {
+    // Below a second no exposure is a working day's (and 1e-300 h would print 300 digits).
+    if !(s.is_finite() && s >= 1.0) {
         Err(format!(
-            "`{text}`: the exposure must be positive and at most 24 h, got {} s",
+            "`{text}`: a daily exposure must be at least 1 s and at most 24 h, got {} s",
             crate::config::bounds::show(s)
         ))
     } else if s > 24.0 * 3600.0 {

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use super::fsio::{create_dir, write_atomic};
 use super::identity::{read_identity, write_identity, RunIdentity, Timings};
+use super::lock::FolderLock;
 use super::output::{finish, FinishInfo};
 use super::plan::Plan;
 use super::shard::Shard;
@@ -28,25 +29,74 @@ fn input_err(dir: &Path, msg: impl Into<String>) -> Error {
     }
 }
 
+/// A shard folder as merge reads it.
+type ShardFolder = (PathBuf, RunIdentity, ShardManifest);
+
 /// Merges the complete shard folders `dirs` into `out` (which must be new or empty).
 /// Returns the number of instances.
 pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
     if dirs.is_empty() {
         return Err(Error::Other("merge: no shard folders given".into()));
     }
-    let mut shards: Vec<(PathBuf, RunIdentity, ShardManifest)> = Vec::new();
-    for dir in dirs {
-        let id = read_identity(dir)?
-            .ok_or_else(|| input_err(dir, "not a ridesweep run folder (run.json missing)"))?;
-        let mpath = dir.join("manifest.json");
-        let text = std::fs::read_to_string(&mpath)
-            .map_err(|_| input_err(dir, "the shard is not complete (no manifest.json); finish it with `ridesweep run … --resume`"))?;
-        let m: ShardManifest = serde_json::from_str(&text)
-            .map_err(|e| input_err(&mpath, format!("unreadable manifest: {e}")))?;
-        shards.push((dir.clone(), id, m));
+    let shards = dirs.iter().map(|d| read_shard(d)).collect::<Result<Vec<_>>>()?;
+    check_shards(&shards)?;
+    if out.exists()
+        && std::fs::read_dir(out)
+            .map_err(|e| Error::io(out, e))?
+            .count()
+            > 0
+    {
+        return Err(Error::Other(format!(
+            "{}: is not empty; merge writes only into a new or empty folder (nothing was overwritten)",
+            out.display()
+        )));
     }
+    let rows = gather_rows(&shards)?;
     let first = shards[0].1.clone();
-    for (dir, id, _) in &shards {
+    let cfg = first.config()?;
+    let sw = cfg
+        .sweep
+        .clone()
+        .ok_or_else(|| Error::Other("merge: the run's config has no [sweep] section".into()))?;
+    let plan = Plan::new(&cfg, &sw)?;
+    create_dir(out)?;
+    // Held while the merged folder is written: another command there is refused.
+    let _lock = FolderLock::acquire(out)?;
+    let id = RunIdentity {
+        shard: Shard::WHOLE,
+        ..first.clone()
+    };
+    write_identity(out, &id)?;
+    let mut text = header();
+    text.push('\n');
+    for (_, line) in &rows {
+        text.push_str(line);
+        text.push('\n');
+    }
+    let table = out.join("instances.csv");
+    write_atomic(&table, text.as_bytes())?;
+    let records = read_table(&table)?;
+    let info = merged_info(&shards, plan.len());
+    finish(out, &cfg, &sw, &plan, &records, &info)?;
+    Ok(records.len() as u64)
+}
+
+/// A complete shard folder: its identity and manifest.
+fn read_shard(dir: &Path) -> Result<ShardFolder> {
+    let id = read_identity(dir)?
+        .ok_or_else(|| input_err(dir, "not a ridesweep run folder (run.json missing)"))?;
+    let mpath = dir.join("manifest.json");
+    let text = std::fs::read_to_string(&mpath)
+        .map_err(|_| input_err(dir, "the shard is not complete (no manifest.json); finish it with `ridesweep run … --resume`"))?;
+    let m: ShardManifest = serde_json::from_str(&text)
+        .map_err(|e| input_err(&mpath, format!("unreadable manifest: {e}")))?;
+    Ok((dir.to_path_buf(), id, m))
+}
+
+/// Refuses shards of different runs or shard counts, a shard given twice or missing.
+fn check_shards(shards: &[ShardFolder]) -> Result<()> {
+    let first = &shards[0].1;
+    for (dir, id, _) in shards {
         if id.config_hash != first.config_hash {
             return Err(input_err(
                 dir,
@@ -89,19 +139,13 @@ pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
             missing.join(", ")
         )));
     }
-    if out.exists()
-        && std::fs::read_dir(out)
-            .map_err(|e| Error::io(out, e))?
-            .count()
-            > 0
-    {
-        return Err(Error::Other(format!(
-            "{}: is not empty; merge writes only into a new or empty folder (nothing was overwritten)",
-            out.display()
-        )));
-    }
+    Ok(())
+}
+
+/// Every shard's rows, in instance order; each instance exactly once, each in its shard.
+fn gather_rows(shards: &[ShardFolder]) -> Result<Vec<(u64, String)>> {
     let mut rows: Vec<(u64, String)> = Vec::new();
-    for (dir, id, _) in &shards {
+    for (dir, id, _) in shards {
         let table = dir.join("instances.csv");
         for r in read_table(&table)? {
             if !id.shard.holds(r.index) {
@@ -124,48 +168,29 @@ pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
             )));
         }
     }
-    if rows.len() as u64 != first.total_instances {
+    let total = shards[0].1.total_instances;
+    if rows.len() as u64 != total {
         return Err(Error::Other(format!(
-            "merge: {} instances found, the run has {}",
-            rows.len(),
-            first.total_instances
+            "merge: {} instances found, the run has {total}",
+            rows.len()
         )));
     }
-    let cfg = first.config()?;
-    let sw = cfg
-        .sweep
-        .clone()
-        .ok_or_else(|| Error::Other("merge: the run's config has no [sweep] section".into()))?;
-    let plan = Plan::new(&cfg, &sw)?;
-    create_dir(out)?;
-    let id = RunIdentity {
-        shard: Shard::WHOLE,
-        ..first.clone()
-    };
-    write_identity(out, &id)?;
-    let mut text = header();
-    text.push('\n');
-    for (_, line) in &rows {
-        text.push_str(line);
-        text.push('\n');
-    }
-    let table = out.join("instances.csv");
-    write_atomic(&table, text.as_bytes())?;
-    let records = read_table(&table)?;
-    let info = FinishInfo {
-        shards: {
-            let mut s: Vec<Shard> = shards.iter().map(|s| s.1.shard).collect();
-            s.sort_by_key(|s| s.k);
-            s
-        },
+    Ok(rows)
+}
+
+/// The merged folder's facts: shards in order, their backends, summed timings.
+fn merged_info(shards: &[ShardFolder], total_instances: u64) -> FinishInfo {
+    let mut order: Vec<Shard> = shards.iter().map(|s| s.1.shard).collect();
+    order.sort_by_key(|s| s.k);
+    let sum = |f: fn(&ShardManifest) -> f64| shards.iter().map(|s| f(&s.2)).sum::<f64>();
+    FinishInfo {
+        shards: order,
         backends: shards.iter().flat_map(|s| s.2.backends.clone()).collect(),
-        wall_s: shards.iter().map(|s| s.2.timings.wall_s).sum(),
-        compute_s: shards.iter().map(|s| s.2.timings.compute_s).sum(),
+        wall_s: sum(|m| m.timings.wall_s),
+        compute_s: sum(|m| m.timings.compute_s),
         instances_computed: shards.iter().map(|s| s.2.timings.instances_computed).sum(),
         batches_computed: shards.iter().map(|s| s.2.timings.batches_computed).sum(),
         batches_resumed: shards.iter().map(|s| s.2.timings.batches_resumed).sum(),
-        total_instances: plan.len(),
-    };
-    finish(out, &cfg, &sw, &plan, &records, &info)?;
-    Ok(records.len() as u64)
+        total_instances,
+    }
 }
