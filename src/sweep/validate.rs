@@ -305,17 +305,6 @@ fn check_scenarios(cfg: &Config, sw: &SweepConfig) -> Result<()> {
 
 /// The exceedance thresholds, sensitivity outputs and report settings.
 fn check_outputs(sw: &SweepConfig) -> Result<()> {
-    let metrics = metric_names();
-    let known = |key: &str, m: &str| -> Result<()> {
-        if metrics.iter().any(|n| n == m) {
-            Ok(())
-        } else {
-            Err(Error::param(
-                key,
-                format!("unknown metric column `{m}` (e.g. seat.a_w, pelvis.fdp_hours)"),
-            ))
-        }
-    };
     let e = &sw.exceedance;
     if !(e.level > 0.0 && e.level < 1.0) {
         return Err(Error::param(
@@ -347,13 +336,13 @@ fn check_outputs(sw: &SweepConfig) -> Result<()> {
     }
     for (k, x) in e.extra.iter().enumerate() {
         let key = format!("sweep.exceedance.extra[{k}]");
-        known(&key, &x.metric)?;
+        known_metric(&key, &x.metric)?;
         if x.above.is_some() == x.below.is_some() {
             return Err(Error::param(key, "give exactly one of `above` and `below`"));
         }
     }
     for m in &sw.sensitivity.outputs {
-        known("sweep.sensitivity.outputs", m)?;
+        known_metric("sweep.sensitivity.outputs", m)?;
     }
     if sw.sampling == Sampling::Saltelli && sw.sensitivity.resamples < 100 {
         return Err(Error::param(
@@ -361,6 +350,11 @@ fn check_outputs(sw: &SweepConfig) -> Result<()> {
             "at least 100 bootstrap resamples are needed for percentile intervals",
         ));
     }
+    check_report(sw)
+}
+
+/// The bootstrap's size and the report's metrics and FDP curves.
+fn check_report(sw: &SweepConfig) -> Result<()> {
     if sw.sensitivity.resamples > MAX_RESAMPLES {
         return Err(Error::param(
             "sweep.sensitivity.resamples",
@@ -378,7 +372,7 @@ fn check_outputs(sw: &SweepConfig) -> Result<()> {
         ));
     }
     for m in &sw.report.metrics {
-        known("sweep.report.metrics", m)?;
+        known_metric("sweep.report.metrics", m)?;
     }
     for &h in &sw.report.fdp_curves_h {
         if !(h.is_finite() && h > 0.0 && h <= 24.0) {
@@ -392,6 +386,18 @@ fn check_outputs(sw: &SweepConfig) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Refuses `m` at `key` unless it is a metric column.
+fn known_metric(key: &str, m: &str) -> Result<()> {
+    if metric_names().iter().any(|n| n == m) {
+        Ok(())
+    } else {
+        Err(Error::param(
+            key,
+            format!("unknown metric column `{m}` (e.g. seat.a_w, pelvis.fdp_hours)"),
+        ))
+    }
 }
 
 /// The number of cells of the grid (the product of the levels), refused beyond
