@@ -47,14 +47,15 @@ pub fn within(key: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<()>
         "" => show(x),
         _ => format!("{} {unit}", show(x)),
     };
+    // Why the range is what it is, as the reader needs it.
+    let why = match key.split('.').next() {
+        Some("assessment") => "the range of a daily exposure (a day has 24 h)",
+        Some("simulation") if key.ends_with("dt_s") => "the range of an RK4 step that resolves the 80 Hz band",
+        _ => "the range a road vehicle and its occupant can have",
+    };
     Err(Error::param(
         key,
-        format!(
-            "{} is outside the range a road vehicle can have, [{}, {}]",
-            u(v),
-            show(lo),
-            u(hi)
-        ),
+        format!("{} is outside {why}, [{}, {}]", u(v), show(lo), u(hi)),
     ))
 }
 
