@@ -11,7 +11,14 @@ use hostile2_support::{ridesweep, s};
 
 /// validate on 2 instances of 1 s (a few seconds on llvmpipe).
 fn validate(extra: &[&str]) -> hostile2_support::Outcome {
-    let mut args = vec!["validate", "configs/paper.toml", "--instances", "2", "--duration", "1.0"];
+    let mut args = vec![
+        "validate",
+        "configs/paper.toml",
+        "--instances",
+        "2",
+        "--duration",
+        "1.0",
+    ];
     args.extend_from_slice(extra);
     ridesweep(&args, 300.0)
 }
@@ -43,11 +50,18 @@ fn item4_outputs_go_through_links_and_into_devices() {
         .args([s(&dev), "c", "1", "3"])
         .status()
         .is_ok_and(|st| st.success());
-    let junit = if made { dev.clone() } else { t.path().join("junit.xml") };
+    let junit = if made {
+        dev.clone()
+    } else {
+        t.path().join("junit.xml")
+    };
     let o = validate(&["--summary", s(&link), "--junit", s(&junit)]);
     assert!(o.code == Some(0) || o.code == Some(1), "{o:?}");
     assert!(
-        std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(),
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink(),
         "the link was replaced by a file"
     );
     let text = std::fs::read_to_string(&target).expect("the link's target written");
@@ -60,7 +74,11 @@ fn item4_outputs_go_through_links_and_into_devices() {
     }
 }
 
-fn profile(dir: &Path, name: &str, text: &str) -> ridesweep::Result<ridesweep::road::MeasuredProfile> {
+fn profile(
+    dir: &Path,
+    name: &str,
+    text: &str,
+) -> ridesweep::Result<ridesweep::road::MeasuredProfile> {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
     ridesweep::road::MeasuredProfile::load(&p)
@@ -75,8 +93,12 @@ fn item18_profiles_say_which_separator_they_use() {
             .collect()
     };
     for (name, sep, said) in [("semi.csv", ";", "semicolons"), ("tab.csv", "\t", "tabs")] {
-        let e = profile(t.path(), name, &format!("distance_m{sep}left_m{sep}right_m\n{}", rows(sep)))
-            .expect_err(name);
+        let e = profile(
+            t.path(),
+            name,
+            &format!("distance_m{sep}left_m{sep}right_m\n{}", rows(sep)),
+        )
+        .expect_err(name);
         let m = e.to_string();
         assert!(m.contains(said) && m.contains(name), "{m}");
         assert!(!m.contains("0 data rows"), "{m}");
@@ -86,7 +108,12 @@ fn item18_profiles_say_which_separator_they_use() {
         .expect("a BOM before the data rows");
     assert_eq!(p.distance.len(), 50);
     // A second row of words is an error, not a second header.
-    let e = profile(t.path(), "words.csv", &format!("d,l,r\n{}x,y,z\n", rows(","))).expect_err("words");
+    let e = profile(
+        t.path(),
+        "words.csv",
+        &format!("d,l,r\n{}x,y,z\n", rows(",")),
+    )
+    .expect_err("words");
     assert!(e.to_string().contains("not a finite number"), "{e}");
 }
 
@@ -97,12 +124,20 @@ fn item19_a_config_through_a_link_builds_on_the_files_neighbours() {
     let elsewhere = t.path().join("elsewhere");
     std::fs::create_dir_all(&real).unwrap();
     std::fs::create_dir_all(&elsewhere).unwrap();
-    std::fs::copy(hostile2_support::repo().join("configs/paper.toml"), real.join("paper.toml")).unwrap();
-    std::fs::write(real.join("study.toml"), "base = \"paper.toml\"\n[simulation]\nduration_s = 2.0\n")
-        .unwrap();
+    std::fs::copy(
+        hostile2_support::repo().join("configs/paper.toml"),
+        real.join("paper.toml"),
+    )
+    .unwrap();
+    std::fs::write(
+        real.join("study.toml"),
+        "base = \"paper.toml\"\n[simulation]\nduration_s = 2.0\n",
+    )
+    .unwrap();
     let link = elsewhere.join("study.toml");
     symlink(real.join("study.toml"), &link).unwrap();
-    let cfg = ridesweep::config::load_config(&link).expect("base read beside the file, not the link");
+    let cfg =
+        ridesweep::config::load_config(&link).expect("base read beside the file, not the link");
     assert_eq!(cfg.simulation.duration_s, 2.0);
     ridesweep(&["modes", s(&link)], 60.0).ok("modes through a link");
 }

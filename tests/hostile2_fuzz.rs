@@ -46,8 +46,12 @@ const DEFAULT_SEED: u64 = 17;
 
 /// Runs `cases` (or `RIDESWEEP_FUZZ_CASES`) cases of `strategy` through `property`; panics
 /// with the shrunk failing case and how to reproduce it.
-fn fuzz<S: Strategy>(name: &str, cases: u32, strategy: S, property: impl Fn(S::Value) -> Result<(), TestCaseError>)
-where
+fn fuzz<S: Strategy>(
+    name: &str,
+    cases: u32,
+    strategy: S,
+    property: impl Fn(S::Value) -> Result<(), TestCaseError>,
+) where
     S::Value: std::fmt::Debug,
 {
     let cases = std::env::var("RIDESWEEP_FUZZ_CASES")
@@ -69,8 +73,10 @@ where
         max_shrink_time: 120_000,
         ..Config::default()
     };
-    let mut runner =
-        TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes));
+    let mut runner = TestRunner::new_with_rng(
+        config,
+        TestRng::from_seed(RngAlgorithm::ChaCha, &seed_bytes),
+    );
     let t0 = std::time::Instant::now();
     if let Err(e) = runner.run(&strategy, property) {
         panic!(
@@ -78,7 +84,10 @@ where
              test in tests/hostile2_*.rs:\n{e}"
         );
     }
-    eprintln!("fuzz `{name}`: {cases} cases passed in {:.1} s", t0.elapsed().as_secs_f64());
+    eprintln!(
+        "fuzz `{name}`: {cases} cases passed in {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
 }
 
 // ------------------------------------------------------------------------------------------
@@ -191,14 +200,22 @@ fn has_token(text: &str, tokens: &[&str]) -> bool {
 
 /// The property: exit 0 with finite output, or exit 2 naming one of `names`.
 fn judge(o: &Outcome, what: &str, names: &[&str], out_dirs: &[&Path]) -> Result<(), TestCaseError> {
-    let fail = |why: String| Err(TestCaseError::fail(format!("{why}\n  case: {what}\n  stderr: {}", o.stderr)));
+    let fail = |why: String| {
+        Err(TestCaseError::fail(format!(
+            "{why}\n  case: {what}\n  stderr: {}",
+            o.stderr
+        )))
+    };
     if let Some(c) = o.crashed() {
         return fail(c);
     }
     match o.code {
         Some(0) => {
             if has_token(&o.stdout, &["NaN", "nan", "inf"]) {
-                return fail(format!("exit 0 with a non-finite value on stdout:\n{}", o.stdout));
+                return fail(format!(
+                    "exit 0 with a non-finite value on stdout:\n{}",
+                    o.stdout
+                ));
             }
             for d in out_dirs {
                 if let Some(why) = non_finite_in(d) {
@@ -299,10 +316,16 @@ fn overlay(dir: &Path, table: &str, line: &str, extra: &str) -> PathBuf {
     let base = repo().join("configs/paper.toml");
     let mut text = format!("base = \"{}\"\n", base.display());
     if table == "simulation" {
-        let dur = if line.starts_with("duration_s") { "" } else { "duration_s = 1.0\n" };
+        let dur = if line.starts_with("duration_s") {
+            ""
+        } else {
+            "duration_s = 1.0\n"
+        };
         text.push_str(&format!("[simulation]\n{dur}{line}\n"));
     } else {
-        text.push_str(&format!("[simulation]\nduration_s = 1.0\n[{table}]\n{line}\n"));
+        text.push_str(&format!(
+            "[simulation]\nduration_s = 1.0\n[{table}]\n{line}\n"
+        ));
     }
     text.push_str(extra);
     let p = dir.join("fuzz.toml");
@@ -363,24 +386,54 @@ fn fuzz_sweep_keys_through_run() {
         // `instances = 100000000` is past the counters (refused); any other valid count
         // generated is 1 or 2.
         let t = tempfile::tempdir().unwrap();
-        let line = tpl.replace("{v}", &v.toml()).replace("{{", "{").replace("}}", "}");
+        let line = tpl
+            .replace("{v}", &v.toml())
+            .replace("{{", "{")
+            .replace("}}", "}");
         let (head, tail) = match line.split_once('\n') {
             Some((h, rest)) => (String::new(), format!("{h}\n{rest}")),
             None => (line.clone(), String::new()),
         };
-        let instances = if head.starts_with("instances") { "" } else { "instances = 2\n" };
-        let batch = if head.starts_with("batch") { "" } else { "batch = 1\n" };
-        let controller = if smc { "sliding_mode\"\ntau = 0.1" } else { "passive\"" };
+        let instances = if head.starts_with("instances") {
+            ""
+        } else {
+            "instances = 2\n"
+        };
+        let batch = if head.starts_with("batch") {
+            ""
+        } else {
+            "batch = 1\n"
+        };
+        let controller = if smc {
+            "sliding_mode\"\ntau = 0.1"
+        } else {
+            "passive\""
+        };
         let sweep = format!(
             "[sweep]\n{instances}{batch}{head}\n[[sweep.scenario]]\nname = \"s\"\ncontroller = \"{controller}\n{tail}\n"
         );
         let base = repo().join("configs/paper.toml");
-        let text = format!("base = \"{}\"\n[simulation]\nduration_s = 1.0\n{sweep}", base.display());
+        let text = format!(
+            "base = \"{}\"\n[simulation]\nduration_s = 1.0\n{sweep}",
+            base.display()
+        );
         let cfg = t.path().join("fuzz.toml");
         std::fs::write(&cfg, &text).unwrap();
         let out = t.path().join("out");
-        let o = run_case(&["run".into(), s(&cfg), "--out".into(), s(&out), "--backend".into(), "cpu".into()]);
-        judge(&o, &format!("ridesweep run on\n{text}"), &["fuzz.toml", "paper.toml"], &[&out])
+        let o = run_case(&[
+            "run".into(),
+            s(&cfg),
+            "--out".into(),
+            s(&out),
+            "--backend".into(),
+            "cpu".into(),
+        ]);
+        judge(
+            &o,
+            &format!("ridesweep run on\n{text}"),
+            &["fuzz.toml", "paper.toml"],
+            &[&out],
+        )
     });
 }
 
@@ -388,7 +441,12 @@ fn fuzz_sweep_keys_through_run() {
 // Command-line counts and sizes.
 
 /// One command line with a hostile count or size; `names` are what a refusal must name.
-fn cli_case(which: usize, a: &Num, b: &Num, dir: &Path) -> (Vec<String>, Vec<String>, Option<PathBuf>) {
+fn cli_case(
+    which: usize,
+    a: &Num,
+    b: &Num,
+    dir: &Path,
+) -> (Vec<String>, Vec<String>, Option<PathBuf>) {
     let cfg = "configs/paper.toml".to_string();
     let out = dir.join("out");
     let csv = hostile2_support::sine_csv(dir, "rec.csv", "t,seat", 1000.0, 2.0);
@@ -399,7 +457,9 @@ fn cli_case(which: usize, a: &Num, b: &Num, dir: &Path) -> (Vec<String>, Vec<Str
         let mut it = args.iter().peekable();
         while let Some(a) = it.next() {
             match (a.starts_with("--"), it.peek()) {
-                (true, Some(v)) if !v.starts_with("--") => out.push(format!("{a}={}", it.next().unwrap())),
+                (true, Some(v)) if !v.starts_with("--") => {
+                    out.push(format!("{a}={}", it.next().unwrap()))
+                }
                 _ => out.push(a.to_string()),
             }
         }
@@ -412,19 +472,44 @@ fn cli_case(which: usize, a: &Num, b: &Num, dir: &Path) -> (Vec<String>, Vec<Str
             Some(out),
         ),
         1 => (
-            own(&["freq", &cfg, "--fmin", &v(a), "--fmax", &v(b), "--out", &s(&out)]),
+            own(&[
+                "freq",
+                &cfg,
+                "--fmin",
+                &v(a),
+                "--fmax",
+                &v(b),
+                "--out",
+                &s(&out),
+            ]),
             vec!["--fmin".into(), "--fmax".into()],
             Some(out),
         ),
         2 => (
-            own(&["simulate", &cfg, "--every", &v(a), "--seed", &v(b), "--out", &s(&out)]),
+            own(&[
+                "simulate",
+                &cfg,
+                "--every",
+                &v(a),
+                "--seed",
+                &v(b),
+                "--out",
+                &s(&out),
+            ]),
             vec!["--every".into(), "--seed".into()],
             Some(out),
         ),
         // validate and bench: only counts that are refused before any GPU work (an
         // accepted one is a GPU run of that size, not a hostile input).
         3 => (
-            own(&["validate", &cfg, "--instances", &invalid_count(a), "--duration", &v(b)]),
+            own(&[
+                "validate",
+                &cfg,
+                "--instances",
+                &invalid_count(a),
+                "--duration",
+                &v(b),
+            ]),
             vec!["--instances".into(), "--duration".into()],
             None,
         ),
@@ -435,12 +520,26 @@ fn cli_case(which: usize, a: &Num, b: &Num, dir: &Path) -> (Vec<String>, Vec<Str
         ),
         5 => (
             // One entry always refused: a valid scan would be a GPU run.
-            own(&["bench", &cfg, "--instances", "1", "--scan", &format!("{},{}", v(a), invalid_count(b))]),
+            own(&[
+                "bench",
+                &cfg,
+                "--instances",
+                "1",
+                "--scan",
+                &format!("{},{}", v(a), invalid_count(b)),
+            ]),
             vec!["--instances".into(), "--scan".into()],
             None,
         ),
         6 => (
-            own(&["iso2631", &s(&csv), "--exposure", &format!("{}h", v(a)), "--start", &v(b)]),
+            own(&[
+                "iso2631",
+                &s(&csv),
+                "--exposure",
+                &format!("{}h", v(a)),
+                "--start",
+                &v(b),
+            ]),
             vec!["--exposure".into(), "--start".into(), "rec.csv".into()],
             None,
         ),
@@ -458,7 +557,18 @@ fn cli_case(which: usize, a: &Num, b: &Num, dir: &Path) -> (Vec<String>, Vec<Str
             )
             .unwrap();
             (
-                own(&["run", &s(&study), "--out", &s(&out), "--backend", "cpu", "--instances", &invalid_count(a), "--shard", &format!("{}/{}", v(b), v(a))]),
+                own(&[
+                    "run",
+                    &s(&study),
+                    "--out",
+                    &s(&out),
+                    "--backend",
+                    "cpu",
+                    "--instances",
+                    &invalid_count(a),
+                    "--shard",
+                    &format!("{}/{}", v(b), v(a)),
+                ]),
                 vec!["--instances".into(), "--shard".into()],
                 Some(out),
             )
@@ -479,15 +589,20 @@ fn invalid_count(n: &Num) -> String {
 #[test]
 fn fuzz_command_line_counts_and_sizes() {
     let strategy = (0usize..9, hostile_num(), hostile_num());
-    fuzz("command-line counts and sizes", 400, strategy, |(which, a, b)| {
-        let t = tempfile::tempdir().unwrap();
-        let (args, names, out) = cli_case(which, &a, &b, t.path());
-        let o = run_case(&args);
-        let names: Vec<&str> = names.iter().map(String::as_str).collect();
-        // clap's own refusals ("invalid value '…' for '--points <POINTS>'") name the flag.
-        let outs: Vec<&Path> = out.iter().map(PathBuf::as_path).collect();
-        judge(&o, &format!("ridesweep {}", args.join(" ")), &names, &outs)
-    });
+    fuzz(
+        "command-line counts and sizes",
+        400,
+        strategy,
+        |(which, a, b)| {
+            let t = tempfile::tempdir().unwrap();
+            let (args, names, out) = cli_case(which, &a, &b, t.path());
+            let o = run_case(&args);
+            let names: Vec<&str> = names.iter().map(String::as_str).collect();
+            // clap's own refusals ("invalid value '…' for '--points <POINTS>'") name the flag.
+            let outs: Vec<&Path> = out.iter().map(PathBuf::as_path).collect();
+            judge(&o, &format!("ridesweep {}", args.join(" ")), &names, &outs)
+        },
+    );
 }
 
 // ------------------------------------------------------------------------------------------
@@ -497,7 +612,11 @@ fn fuzz_command_line_counts_and_sizes() {
 #[derive(Clone, Debug)]
 enum Mutation {
     /// Cell `cell` of line `line` replaced by `token`.
-    Cell { line: usize, cell: usize, token: &'static str },
+    Cell {
+        line: usize,
+        cell: usize,
+        token: &'static str,
+    },
     DropLine(usize),
     DoubleLine(usize),
     SwapLines(usize, usize),
@@ -515,7 +634,8 @@ enum Mutation {
 
 fn mutation(headers: &'static [&'static str]) -> impl Strategy<Value = Mutation> {
     let token = prop::sample::select(vec![
-        "nan", "NaN", "inf", "-inf", "1e400", "-1e400", "1e300", "1e-320", "", "abc", "1,2", "0x10", "  ", "1e",
+        "nan", "NaN", "inf", "-inf", "1e400", "-1e400", "1e300", "1e-320", "", "abc", "1,2",
+        "0x10", "  ", "1e",
     ]);
     prop_oneof![
         4 => (0usize..4000, 0usize..4, token).prop_map(|(line, cell, token)| Mutation::Cell { line, cell, token }),
@@ -587,14 +707,28 @@ fn fuzz_malformed_iso2631_csv() {
         let p = hostile2_support::sine_csv(t.path(), "b.csv", "t,seat,floor", 500.0, 3.0);
         std::fs::read_to_string(p).unwrap()
     };
-    const HEADERS: &[&str] = &["t,seat", "t [s],t,seat", "t,seat,seat", "t,,seat", "seat,floor,t", "t [ms],seat,floor", "t,seat [N],floor [N]", ""];
+    const HEADERS: &[&str] = &[
+        "t,seat",
+        "t [s],t,seat",
+        "t,seat,seat",
+        "t,,seat",
+        "seat,floor,t",
+        "t [ms],seat,floor",
+        "t,seat [N],floor [N]",
+        "",
+    ];
     let strategy = prop::collection::vec(mutation(HEADERS), 1..4);
     fuzz("malformed iso2631 CSV", 300, strategy, |muts| {
         let t = tempfile::tempdir().unwrap();
         let p = t.path().join("rec.csv");
         std::fs::write(&p, apply(&base, &muts)).unwrap();
         let o = run_case(&["iso2631".into(), s(&p), "--json".into()]);
-        judge(&o, &format!("ridesweep iso2631 rec.csv after {muts:?}"), &["rec.csv"], &[])
+        judge(
+            &o,
+            &format!("ridesweep iso2631 rec.csv after {muts:?}"),
+            &["rec.csv"],
+            &[],
+        )
     });
 }
 
@@ -605,7 +739,14 @@ fn fuzz_malformed_road_profile() {
         let p = hostile2_support::profile_csv(t.path(), "b.csv", 200.0, 1.0);
         std::fs::read_to_string(p).unwrap()
     };
-    const HEADERS: &[&str] = &["distance_m,left_m", "distance_m;left_m;right_m", "d,l,r,x", "# comment", "1,2,3", ""];
+    const HEADERS: &[&str] = &[
+        "distance_m,left_m",
+        "distance_m;left_m;right_m",
+        "d,l,r,x",
+        "# comment",
+        "1,2,3",
+        "",
+    ];
     let strategy = prop::collection::vec(mutation(HEADERS), 1..4);
     fuzz("malformed road profile", 300, strategy, |muts| {
         let t = tempfile::tempdir().unwrap();
@@ -613,6 +754,11 @@ fn fuzz_malformed_road_profile() {
         std::fs::write(&p, apply(&base, &muts)).unwrap();
         let cfg = overlay(t.path(), "road", "profile = \"road.csv\"", "");
         let o = run_case(&["modes".into(), s(&cfg)]);
-        judge(&o, &format!("ridesweep modes with [road] profile after {muts:?}"), &["road.csv"], &[])
+        judge(
+            &o,
+            &format!("ridesweep modes with [road] profile after {muts:?}"),
+            &["road.csv"],
+            &[],
+        )
     });
 }

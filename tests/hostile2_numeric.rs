@@ -26,7 +26,11 @@ fn item2_tau_zero_and_huge_values_are_refused_never_hang() {
     }
     let cases: [(&str, (&str, &str), &str); 4] = [
         ("τ = 1e-300 s", ("tau = ", "tau = 1e-300"), "controller.tau"),
-        ("Γ = 1e300 1/s", ("gamma = ", "gamma = [1e300, 500.0, 500.0]"), "controller.gamma[0]"),
+        (
+            "Γ = 1e300 1/s",
+            ("gamma = ", "gamma = [1e300, 500.0, 500.0]"),
+            "controller.gamma[0]",
+        ),
         ("m5 = 1e100 kg", ("m5 = ", "m5 = 1e100"), "model.m5"),
         ("m5 = 1e308 kg", ("m5 = ", "m5 = 1e308"), "model.m5"),
     ];
@@ -82,7 +86,11 @@ fn item6_instance_counts_beyond_the_counters_get_runs_size_error() {
     ];
     for args in cases {
         let o = ridesweep(args, QUICK_S);
-        let flag = if args.contains(&"--scan") { "--scan" } else { "--instances" };
+        let flag = if args.contains(&"--scan") {
+            "--scan"
+        } else {
+            "--instances"
+        };
         o.refused_with(&format!("{args:?}"), &[flag, "counters"]);
     }
     // Below the counters' limit but beyond what validate holds in memory at once.
@@ -100,8 +108,10 @@ fn item10_a_daily_exposure_beyond_24_h_is_refused_by_the_config() {
             &[("daily_exposure_h", &format!("daily_exposure_h = {v}"))],
             "",
         );
-        ridesweep(&["modes", s(&cfg)], QUICK_S)
-            .refused_with(&format!("daily_exposure_h = {v}"), &["assessment.daily_exposure_h", "24"]);
+        ridesweep(&["modes", s(&cfg)], QUICK_S).refused_with(
+            &format!("daily_exposure_h = {v}"),
+            &["assessment.daily_exposure_h", "24"],
+        );
     }
 }
 
@@ -111,7 +121,11 @@ fn item13_a_record_shorter_than_1_s_is_warned_of() {
     let short = sine_csv(t.path(), "short.csv", "t,seat", 1000.0, 0.3);
     let o = ridesweep(&["iso2631", s(&short)], QUICK_S);
     o.ok("iso2631 on 0.3 s");
-    assert!(o.stderr.contains("WARNING") && o.stderr.contains("1 s"), "{}", o.stderr);
+    assert!(
+        o.stderr.contains("WARNING") && o.stderr.contains("1 s"),
+        "{}",
+        o.stderr
+    );
     let long = sine_csv(t.path(), "long.csv", "t,seat", 1000.0, 3.0);
     let o = ridesweep(&["iso2631", s(&long)], QUICK_S);
     o.ok("iso2631 on 3 s");
@@ -144,8 +158,18 @@ fn item15_absurd_finite_inputs_are_errors_naming_the_input_not_nan() {
         ridesweep(&args, QUICK_S).refused_with(&format!("{args:?}"), &["model.k_body[0]"]);
     }
     assert!(!overlay.exists());
-    ridesweep(&["freq", "configs/paper.toml", "--fmin", "1e-100", "--out", s(&t.path().join("f"))], QUICK_S)
-        .refused_with("--fmin 1e-100", &["--fmin"]);
+    ridesweep(
+        &[
+            "freq",
+            "configs/paper.toml",
+            "--fmin",
+            "1e-100",
+            "--out",
+            s(&t.path().join("f")),
+        ],
+        QUICK_S,
+    )
+    .refused_with("--fmin 1e-100", &["--fmin"]);
     // A profile ×1e300: refused naming the file.
     let p = profile_csv(t.path(), "huge.csv", 400.0, 1e300);
     let line = format!("tracks = \"independent\"\nprofile = \"{}\"", s(&p));
@@ -158,8 +182,11 @@ fn item16_freq_refuses_its_range_before_writing_anything() {
     let t = tempfile::tempdir().unwrap();
     for (flag, v) in [("--points", "2"), ("--fmax", "inf"), ("--fmin", "nan")] {
         let out = t.path().join(format!("f{}", flag.trim_start_matches('-')));
-        ridesweep(&["freq", "configs/paper.toml", flag, v, "--out", s(&out)], QUICK_S)
-            .refused_with(&format!("freq {flag} {v}"), &[flag]);
+        ridesweep(
+            &["freq", "configs/paper.toml", flag, v, "--out", s(&out)],
+            QUICK_S,
+        )
+        .refused_with(&format!("freq {flag} {v}"), &[flag]);
         assert!(!out.exists(), "freq {flag} {v}: nothing written");
     }
 }
@@ -168,11 +195,27 @@ fn item16_freq_refuses_its_range_before_writing_anything() {
 fn item17_limits_files_with_nan_or_disordered_values_are_refused() {
     let t = tempfile::tempdir().unwrap();
     let csv = sine_csv(t.path(), "sine.csv", "t,seat", 1000.0, 3.0);
-    let default_ranges = "[[0.0, 0.315], [0.315, 0.63], [0.5, 1.0], [0.8, 1.6], [1.25, 2.5], [2.0, inf]]";
+    let default_ranges =
+        "[[0.0, 0.315], [0.315, 0.63], [0.5, 1.0], [0.8, 1.6], [1.25, 2.5], [2.0, inf]]";
     let cases = [
-        ("comfort_ranges_ms2", format!("comfort_ranges_ms2 = {}", default_ranges.replace("0.63]", "nan]"))),
-        ("comfort_ranges_ms2", format!("comfort_ranges_ms2 = {}", default_ranges.replace("[0.5, 1.0]", "[0.1, 0.2]"))),
-        ("fdp_durations_h", "fdp_durations_h = [1.0, inf]\nfdp_flat_ms2 = [1.0, 0.5]".into()),
+        (
+            "comfort_ranges_ms2",
+            format!(
+                "comfort_ranges_ms2 = {}",
+                default_ranges.replace("0.63]", "nan]")
+            ),
+        ),
+        (
+            "comfort_ranges_ms2",
+            format!(
+                "comfort_ranges_ms2 = {}",
+                default_ranges.replace("[0.5, 1.0]", "[0.1, 0.2]")
+            ),
+        ),
+        (
+            "fdp_durations_h",
+            "fdp_durations_h = [1.0, inf]\nfdp_flat_ms2 = [1.0, 0.5]".into(),
+        ),
         ("crest_factor_max", "crest_factor_max = nan".into()),
         ("mtvv_ratio_max", "mtvv_ratio_max = -1.0".into()),
     ];

@@ -66,7 +66,11 @@ fn item1_a_run_whose_every_instance_diverged_has_a_report_and_diverged_csv() {
 #[test]
 fn item1_an_empty_shard_finishes_cleanly_and_merges() {
     let t = tempfile::tempdir().unwrap();
-    let cfg = write_config(t.path(), "s.toml", &ONE_SMC.replace("instances = 6", "instances = 1"));
+    let cfg = write_config(
+        t.path(),
+        "s.toml",
+        &ONE_SMC.replace("instances = 6", "instances = 1"),
+    );
     // One instance in three shards: shards 2/3 and 3/3 hold none.
     let dirs: Vec<_> = (1..=3).map(|k| t.path().join(format!("s{k}"))).collect();
     for (k, d) in dirs.iter().enumerate() {
@@ -79,14 +83,43 @@ fn item1_an_empty_shard_finishes_cleanly_and_merges() {
     ridesweep::report::write_report(&merged).expect("the merged report");
 
     // Through the binary, as the issue found it: `--shard 30/30` of a 24-point sweep.
-    let cfg = write_config(t.path(), "b.toml", &ONE_SMC.replace("instances = 6", "instances = 24"));
+    let cfg = write_config(
+        t.path(),
+        "b.toml",
+        &ONE_SMC.replace("instances = 6", "instances = 24"),
+    );
     let out = t.path().join("b30");
-    let o = ridesweep(&["run", s(&cfg), "--out", s(&out), "--backend", "cpu", "--shard", "30/30"], 120.0);
+    let o = ridesweep(
+        &[
+            "run",
+            s(&cfg),
+            "--out",
+            s(&out),
+            "--backend",
+            "cpu",
+            "--shard",
+            "30/30",
+        ],
+        120.0,
+    );
     o.ok("run --shard 30/30");
     assert!(out.join("report.md").exists());
     ridesweep(&["report", s(&out)], 60.0).ok("report DIR of an empty shard");
-    ridesweep(&["run", s(&cfg), "--out", s(&out), "--backend", "cpu", "--shard", "30/30", "--resume"], 120.0)
-        .ok("--resume of an empty shard");
+    ridesweep(
+        &[
+            "run",
+            s(&cfg),
+            "--out",
+            s(&out),
+            "--backend",
+            "cpu",
+            "--shard",
+            "30/30",
+            "--resume",
+        ],
+        120.0,
+    )
+    .ok("--resume of an empty shard");
 }
 
 /// A one-instance sweep on the measured profile `p.csv` beside the config.
@@ -123,12 +156,34 @@ fn item3_the_identity_is_the_profiles_contents_not_its_path() {
         .args(["run", "s.toml", "--out", "out", "--backend", "cpu"]);
     run_limited(c, None, 300.0).ok("run with a relative profile path");
     // …and the same run resumed from elsewhere with absolute ones: the same run.
-    let o = ridesweep(&["run", s(&cfg), "--out", s(&out), "--backend", "cpu", "--resume"], 300.0);
+    let o = ridesweep(
+        &[
+            "run",
+            s(&cfg),
+            "--out",
+            s(&out),
+            "--backend",
+            "cpu",
+            "--resume",
+        ],
+        300.0,
+    );
     o.ok("the same run resumed from another working folder");
 
     // The profile's contents change: another run, refused, naming the profile.
     profile_csv(t.path(), "p.csv", 400.0, 2.0);
-    let o = ridesweep(&["run", s(&cfg), "--out", s(&out), "--backend", "cpu", "--resume"], 300.0);
+    let o = ridesweep(
+        &[
+            "run",
+            s(&cfg),
+            "--out",
+            s(&out),
+            "--backend",
+            "cpu",
+            "--resume",
+        ],
+        300.0,
+    );
     o.refused_with("resume after the profile changed", &["road.profile"]);
 }
 
@@ -171,14 +226,20 @@ fn item5_item8_grids_beyond_the_counters_are_refused_before_anything_runs() {
     );
     let cfg = write_config(t.path(), "a.toml", &two);
     let out = t.path().join("a");
-    ridesweep(&["run", s(&cfg), "--out", s(&out), "--backend", "cpu"], 60.0)
-        .refused_with("2³² × 2³² grid", &["sweep.params", "counters"]);
+    ridesweep(
+        &["run", s(&cfg), "--out", s(&out), "--backend", "cpu"],
+        60.0,
+    )
+    .refused_with("2³² × 2³² grid", &["sweep.params", "counters"]);
     assert!(!out.exists(), "nothing written");
     // Item 8: 10⁸ levels without `instances`: the counters' limit, not a 10⁸-instance run.
     let cfg = write_config(t.path(), "b.toml", &GRID.replace("LEVELS", "100000000"));
     let out = t.path().join("b");
-    ridesweep(&["run", s(&cfg), "--out", s(&out), "--backend", "cpu"], 60.0)
-        .refused_with("10⁸ grid levels", &["sweep.params", "counters"]);
+    ridesweep(
+        &["run", s(&cfg), "--out", s(&out), "--backend", "cpu"],
+        60.0,
+    )
+    .refused_with("10⁸ grid levels", &["sweep.params", "counters"]);
     assert!(!out.exists(), "nothing written");
 }
 
@@ -187,10 +248,17 @@ fn item7_road_grids_too_large_are_refused_before_allocation_on_the_cpu_path() {
     let t = tempfile::tempdir().unwrap();
     let sweep = "[sweep]\ninstances = 1\nsampling = \"random\"\n[[sweep.scenario]]\nname = \"p\"\ncontroller = \"passive\"\n";
     let cases: [(&str, &[(&str, &str)], &str); 4] = [
-        ("speed 1e8 m/s", &[("speed_mps", "speed_mps = 1e8")], "simulation.speed_mps"),
+        (
+            "speed 1e8 m/s",
+            &[("speed_mps", "speed_mps = 1e8")],
+            "simulation.speed_mps",
+        ),
         (
             "4e9 samples per wavelength",
-            &[("samples_per_min_wavelength", "samples_per_min_wavelength = 4000000000")],
+            &[(
+                "samples_per_min_wavelength",
+                "samples_per_min_wavelength = 4000000000",
+            )],
             "road.samples_per_min_wavelength",
         ),
         ("l_min 1e-9 m", &[("l_min", "l_min = 1e-9")], "road.l_min"),
@@ -201,7 +269,10 @@ fn item7_road_grids_too_large_are_refused_before_allocation_on_the_cpu_path() {
                 ("speed_mps", "speed_mps = 1000.0"),
                 ("duration_s", "duration_s = 600.0"),
                 ("l_min", "l_min = 1e-4"),
-                ("samples_per_min_wavelength", "samples_per_min_wavelength = 4096"),
+                (
+                    "samples_per_min_wavelength",
+                    "samples_per_min_wavelength = 4096",
+                ),
             ],
             "road samples",
         ),
@@ -209,8 +280,11 @@ fn item7_road_grids_too_large_are_refused_before_allocation_on_the_cpu_path() {
     for (what, edits, needle) in cases {
         let cfg = paper_with(t.path(), "c.toml", edits, sweep);
         let out = t.path().join("out");
-        ridesweep(&["run", s(&cfg), "--out", s(&out), "--backend", "cpu"], 60.0)
-            .refused_with(&format!("run, {what}"), &[needle]);
+        ridesweep(
+            &["run", s(&cfg), "--out", s(&out), "--backend", "cpu"],
+            60.0,
+        )
+        .refused_with(&format!("run, {what}"), &[needle]);
         assert!(!out.exists(), "{what}: no run.lock or parts/ left behind");
         let sim = t.path().join("sim");
         ridesweep(&["simulate", s(&cfg), "--out", s(&sim)], 60.0)
@@ -251,7 +325,11 @@ resamples = 100000000
     let cfg = write_config(t.path(), "a.toml", saltelli);
     let e = sweep::load(&cfg, None).expect_err("10⁸ resamples");
     assert!(e.to_string().contains("sweep.sensitivity.resamples"), "{e}");
-    let cfg = write_config(t.path(), "b.toml", &format!("{ONE_SMC}\n[sweep.report]\nmetrics = []\n"));
+    let cfg = write_config(
+        t.path(),
+        "b.toml",
+        &format!("{ONE_SMC}\n[sweep.report]\nmetrics = []\n"),
+    );
     let e = sweep::load(&cfg, None).expect_err("metrics = []");
     assert!(e.to_string().contains("sweep.report.metrics"), "{e}");
     let cfg = write_config(
@@ -295,8 +373,10 @@ fn item20_a_run_json_of_another_run_is_an_error_not_an_empty_report() {
     let text = read(&run).replace("name = \\\"smc\\\"", "name = \\\"other\\\"");
     assert!(text.contains("other"), "the scenario's name is in run.json");
     std::fs::write(&run, text).unwrap();
-    ridesweep(&["report", s(&out)], 60.0)
-        .refused_with("report of a table of another scenario", &["instances.csv", "scenario"]);
+    ridesweep(&["report", s(&out)], 60.0).refused_with(
+        "report of a table of another scenario",
+        &["instances.csv", "scenario"],
+    );
 }
 
 #[test]
@@ -323,11 +403,20 @@ fn item21_a_resumed_runs_timings_are_of_this_run() {
     ridesweep::report::write_report(&out).unwrap();
     let m: serde_json::Value = serde_json::from_str(&read(&out.join("manifest.json"))).unwrap();
     let compute = m["timings"]["compute_s"].as_f64().unwrap();
-    assert!(compute < 100.0, "backend time {compute} s includes the old journal");
+    assert!(
+        compute < 100.0,
+        "backend time {compute} s includes the old journal"
+    );
     assert_eq!(m["timings"]["instances_computed"], 80 - 32, "{m}");
     let report = read(&out.join("report.md"));
-    let line = report.lines().find(|l| l.starts_with("| backend time")).unwrap();
-    assert!(!line.contains("2000") && line.contains("48 instances"), "{line}");
+    let line = report
+        .lines()
+        .find(|l| l.starts_with("| backend time"))
+        .unwrap();
+    assert!(
+        !line.contains("2000") && line.contains("48 instances"),
+        "{line}"
+    );
 }
 
 #[test]
@@ -343,9 +432,20 @@ fn item24_a_road_too_fast_for_the_step_is_warned_of() {
     let sim = t.path().join("sim");
     let o = ridesweep(&["simulate", s(&cfg), "--out", s(&sim)], 300.0);
     o.ok("simulate at 100 m/s");
-    assert!(o.stderr.contains("WARNING") && o.stderr.contains("road.l_min"), "{}", o.stderr);
+    assert!(
+        o.stderr.contains("WARNING") && o.stderr.contains("road.l_min"),
+        "{}",
+        o.stderr
+    );
     let out = t.path().join("run");
-    let o = ridesweep(&["run", s(&cfg), "--out", s(&out), "--backend", "cpu"], 300.0);
+    let o = ridesweep(
+        &["run", s(&cfg), "--out", s(&out), "--backend", "cpu"],
+        300.0,
+    );
     o.ok("run at 100 m/s");
-    assert!(o.stderr.contains("WARNING") && o.stderr.contains("road.l_min"), "{}", o.stderr);
+    assert!(
+        o.stderr.contains("WARNING") && o.stderr.contains("road.l_min"),
+        "{}",
+        o.stderr
+    );
 }

@@ -50,7 +50,9 @@ pub fn within(key: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<()>
     // Why the range is what it is, as the reader needs it.
     let why = match key.split('.').next() {
         Some("assessment") => "the range of a daily exposure (a day has 24 h)",
-        Some("simulation") if key.ends_with("dt_s") => "the range of an RK4 step that resolves the 80 Hz band",
+        Some("simulation") if key.ends_with("dt_s") => {
+            "the range of an RK4 step that resolves the 80 Hz band"
+        }
         _ => "the range a road vehicle and its occupant can have",
     };
     Err(Error::param(
@@ -118,7 +120,11 @@ pub fn check(cfg: &Config) -> Result<()> {
         within("road.c", c, UNEVENNESS_M3, "m³")?;
     }
     within("road.w", r.w, WAVINESS, "")?;
-    for (k, v) in [("road.l_min", r.l_min), ("road.l_max", r.l_max), ("road.l1", r.l1)] {
+    for (k, v) in [
+        ("road.l_min", r.l_min),
+        ("road.l_max", r.l_max),
+        ("road.l1", r.l1),
+    ] {
         within(k, v, WAVELENGTH_M, "m")?;
     }
     let (lo, hi) = SAMPLES_PER_WAVELENGTH;
