@@ -2,6 +2,7 @@
 //! is read into — the `[sweep]` table's too (`sweep_schema`) — and the ISO 8608 class
 //! table a `class` is read through (`road_class`), so it imports nothing above it.
 
+pub mod bounds;
 pub mod controller_kind;
 pub mod load;
 pub mod optimize;

@@ -36,6 +36,11 @@ pub struct RunIdentity {
     /// a resume with another backend is refused rather than mixing their rows).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub backend: Option<BackendInfo>,
+    /// The measured profile's contents when the run started ([`profile_digest`]): a
+    /// resume after the file changed is refused naming `road.profile` (the config, which
+    /// names the file by path, cannot tell).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<String>,
     /// The configuration as parsed (with any `--instances` override applied), as TOML:
     /// unlike JSON, TOML writes ±∞ (e.g. open-ended ISO ranges) and reads it back.
     pub config_toml: String,
@@ -51,6 +56,7 @@ impl RunIdentity {
             batch: sw.batch,
             total_instances,
             backend: None,
+            profile: cfg.road.profile.as_deref().map(profile_digest),
             config_toml: toml::to_string(cfg)
                 .map_err(|e| Error::Other(format!("config cannot be written as TOML: {e}")))?,
         })
@@ -69,10 +75,18 @@ impl RunIdentity {
 /// changing them and running `--resume` re-derives the reports without rerunning. The
 /// batch size is left out too: the results do not depend on it (a resumed run keeps the
 /// batch size it started with, see [`RunIdentity::batch`]).
+///
+/// A measured profile (`road.profile`) enters by its contents, not its path: a profile
+/// edited between two parts of a run is another run (its roads differ), and the same file
+/// named by a relative or an absolute path, from another working folder, is the same run.
 pub fn identity_key(cfg: &Config, sw: &SweepConfig) -> serde_json::Value {
+    let mut road = serde_json::json!(cfg.road);
+    if let (Some(path), Some(obj)) = (&cfg.road.profile, road.as_object_mut()) {
+        obj.insert("profile".into(), serde_json::json!(profile_digest(path)));
+    }
     serde_json::json!({
         "model": cfg.model,
-        "road": cfg.road,
+        "road": road,
         "controller": cfg.controller,
         "simulation": cfg.simulation,
         "sweep": {
@@ -83,6 +97,15 @@ pub fn identity_key(cfg: &Config, sw: &SweepConfig) -> serde_json::Value {
             "scenario": sw.scenario,
         },
     })
+}
+
+/// The measured profile's identity: its length in bytes and the FNV-1a hash of its bytes
+/// (a file that cannot be read has none, and so matches no run that could read it).
+pub fn profile_digest(path: &Path) -> String {
+    match std::fs::read(path) {
+        Ok(bytes) => format!("{} bytes, fnv1a64 {:016x}", bytes.len(), fnv1a64(&bytes)),
+        Err(e) => format!("unreadable: {e}"),
+    }
 }
 
 /// Hash of [`identity_key`]: two runs with equal hashes compute the same instance table.
@@ -177,9 +200,13 @@ pub fn git_commit() -> String {
 pub struct Timings {
     /// Wall time of the command that wrote the manifest.
     pub wall_s: f64,
-    /// Backend time over all batches, including those of interrupted earlier sessions
-    /// (from the journal; batches whose journal line was lost count 0).
+    /// Backend time of the batches the command that wrote the manifest computed (an
+    /// interrupted earlier command's are not this run's timings; summed over shards after
+    /// a merge).
     pub compute_s: f64,
+    /// Instances those batches held (absent in manifests of older versions: 0).
+    #[serde(default)]
+    pub instances_computed: u64,
     /// Instances per second of backend time.
     pub instances_per_s: f64,
     /// Batches computed by this command.

@@ -21,6 +21,17 @@ mod binary_hostile;
 mod errors_hostile;
 mod force_hostile;
 
+// Issue 17's second round, one named test per item: runs, shards and reports
+// (`run_hostile`), absurd numbers and flags (`numeric_hostile`), links, devices and CSV
+// separators (`files_hostile`); the proptest fuzz suite over every numeric key, count flag
+// and malformed CSV (`fuzz_hostile`); their harness with a time limit per case
+// (`hostile_support`)
+mod files_hostile;
+mod fuzz_hostile;
+mod hostile_support;
+mod numeric_hostile;
+mod run_hostile;
+
 // `ridesweep iso2631 FILE.csv`
 mod iso2631;
 mod iso2631_eu;
