@@ -173,7 +173,15 @@ impl<'a> Problem<'a> {
 
     /// The stability filter: eigenvalues of the linearised closed loop (microseconds).
     pub fn stability(&self, ctrl: &ControlParams) -> Stability {
-        let eig = self.scn.eigenvalues(ctrl);
+        // A closed loop whose eigen-solve does not converge (the bounded solver's error) is
+        // treated as unstable: it is never simulated.
+        let Ok(eig) = self.scn.eigenvalues(ctrl) else {
+            return Stability {
+                max_re: f64::INFINITY,
+                step_limit: 0.0,
+                stable: false,
+            };
+        };
         let max_re = eig.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
         let step_limit = crate::integrate::rk4_step_limit(&eig);
         Stability {

@@ -473,7 +473,14 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
     w(&mut s, "Least damped oscillatory modes (0.5–20 Hz) of the linearised closed loop, and the speed at which the harmonic excites each:\n".into());
     w(&mut s, "| design | frequency (Hz) | ζ (-) | dominant | resonant speed v = f·l1 (m/s) | (km/h) |\n|---|---|---|---|---|---|".into());
     for (name, ctrl) in &designs {
-        for m in resonance::modes(&problem.scn.model, ctrl, l1, 4) {
+        let modes = match resonance::modes(&problem.scn.model, ctrl, l1, 4) {
+            Ok(modes) => modes,
+            Err(e) => {
+                w(&mut s, format!("| {name} | – | – | eigen-solve failed: {e} | – | – |"));
+                continue;
+            }
+        };
+        for m in modes {
             w(
                 &mut s,
                 format!(

@@ -25,8 +25,13 @@ pub const LIGHT_ZETA: f64 = 0.1;
 
 /// The oscillatory modes (Im λ > 0) with ζ < [`LIGHT_ZETA`] or frequency within 0.5–20 Hz,
 /// at most `max` of them, least damped first; l1 is the harmonic's wavelength, m.
-pub fn modes(desc: &ModelDescription, ctrl: &ControlParams, l1: f64, max: usize) -> Vec<ModeLine> {
-    let rep = modal_report(desc, ctrl);
+pub fn modes(
+    desc: &ModelDescription,
+    ctrl: &ControlParams,
+    l1: f64,
+    max: usize,
+) -> crate::error::Result<Vec<ModeLine>> {
+    let rep = modal_report(desc, ctrl)?;
     let mut out: Vec<ModeLine> = rep
         .eigenvalues
         .iter()
@@ -40,5 +45,5 @@ pub fn modes(desc: &ModelDescription, ctrl: &ControlParams, l1: f64, max: usize)
         .collect();
     out.sort_by(|a, b| a.zeta.total_cmp(&b.zeta));
     out.truncate(max);
-    out
+    Ok(out)
 }

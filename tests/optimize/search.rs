@@ -3,7 +3,6 @@
 //! gives the same best; a constraint that cannot hold says "infeasible"; an unstable
 //! candidate is never simulated; the output folder is refused to another run.
 
-use crate::common;
 use crate::fake;
 
 use fake::{args, best_value, write_config, FakeOpt, GAMMA_OPT, TAU_OPT};
@@ -127,6 +126,7 @@ fn an_unstable_candidate_is_never_simulated() {
     for p in seen.iter().filter(|p| p.control.active) {
         let max_re = scn
             .eigenvalues(&p.control)
+            .expect("a simulated candidate's eigen-solve converges")
             .iter()
             .map(|l| l.re)
             .fold(f64::NEG_INFINITY, f64::max);
