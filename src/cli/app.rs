@@ -7,6 +7,7 @@ use super::bench_cmd::{self, BenchArgs};
 use super::biodynamics_cmd::{self, BiodynamicsArgs};
 use super::calibrate_cmd::{self, CalibrateArgs};
 use super::devices_cmd::{self, DevicesArgs};
+use super::export_cmd::{self, ExportArgs};
 use super::freq_cmd::{self, FreqArgs};
 use super::iso2631_cmd::{self, Iso2631Args};
 use super::merge_cmd::{self, MergeArgs};
@@ -57,6 +58,9 @@ pub enum Command {
     Run(RunArgs),
     /// Combine the shard folders of one sweep into exactly the unsharded result.
     Merge(MergeArgs),
+    /// Convert a finished run's instance table between CSV and Apache Parquet (typed
+    /// columns, the run's identity in the file's metadata; for pandas, polars, DuckDB).
+    Export(ExportArgs),
     /// Write the report (report.md and plots/) of a finished run folder again from its
     /// results, computing nothing (e.g. after a change to the report code).
     Report(ReportArgs),
@@ -94,6 +98,7 @@ pub fn main_entry() -> std::process::ExitCode {
         Command::Devices(a) => devices_cmd::run(a),
         Command::Merge(a) => merge_cmd::run(a),
         Command::Report(a) => report_cmd::run(a),
+        Command::Export(a) => export_cmd::run(a),
         Command::Iso2631(a) => iso2631_cmd::run(a),
     };
     super::exit::exit_code(result)

@@ -7,6 +7,7 @@ pub mod calibrate_cmd;
 pub mod common;
 pub mod devices_cmd;
 pub mod exit;
+pub mod export_cmd;
 pub mod freq_cmd;
 pub mod iso2631_cmd;
 pub mod merge_cmd;

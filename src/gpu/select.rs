@@ -3,7 +3,7 @@
 use super::backend::{GpuBackend, GpuOptions};
 use super::context::{GpuContext, NO_ADAPTER_HINT};
 use crate::error::{Error, Result};
-use crate::sim::{Backend, CpuBackend};
+use crate::sim::{Backend, CpuBackend, SyntheticBackend};
 
 /// Which backend the user asked for.
 #[derive(
@@ -26,6 +26,9 @@ pub enum BackendChoice {
     Gpu,
     /// The f64 CPU path.
     Cpu,
+    /// A rehearsal, not physics: closed-form metric rows (`sim::synthetic_backend`), to run
+    /// the pipeline at 10⁵…10⁸ instances and check its statistics against known answers.
+    Synthetic,
 }
 
 /// The backend for `kind`. `Auto` without an adapter prints one line to stderr saying how
@@ -38,6 +41,7 @@ pub fn select_backend(kind: BackendChoice) -> Result<Box<dyn Backend>> {
 pub fn select_backend_with(kind: BackendChoice, options: GpuOptions) -> Result<Box<dyn Backend>> {
     match kind {
         BackendChoice::Cpu => Ok(Box::new(CpuBackend::default())),
+        BackendChoice::Synthetic => Ok(Box::new(SyntheticBackend)),
         BackendChoice::Gpu => Ok(Box::new(GpuBackend::new(GpuContext::new()?, options))),
         BackendChoice::Auto => match GpuContext::new() {
             Ok(ctx) => Ok(Box::new(GpuBackend::new(ctx, options))),

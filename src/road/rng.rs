@@ -33,6 +33,9 @@ pub enum Stream {
     Sampling = 17,
     /// Bootstrap resampling in the sensitivity analysis.
     Bootstrap = 18,
+    /// The rehearsal backend's lognormal factors (`sim::synthetic_backend`; seed = road seed,
+    /// counter = 2·pair, 2·pair + 1).
+    Synthetic = 19,
 }
 
 /// `lowbias32` integer mixer (Wellons, "Prospecting for hash functions", 2018).

@@ -6,6 +6,7 @@ pub mod evaluate;
 pub mod metrics;
 pub mod road_columns;
 pub mod scenario;
+pub mod synthetic_backend;
 pub mod vehicle_ode;
 
 pub use backend::{Backend, BackendInfo, Divergence, InstanceOutcome};
@@ -13,4 +14,5 @@ pub use cpu_backend::{run_instance_cpu, CpuBackend};
 pub use evaluate::InstanceEvaluator;
 pub use metrics::{metric_names, Channel, ChannelAt, CornerAccumulators, CHANNELS};
 pub use scenario::{InstanceParams, Scenario};
+pub use synthetic_backend::SyntheticBackend;
 pub use vehicle_ode::{integrate_instance, road_grid, Sample, VehicleOde};

@@ -68,6 +68,10 @@ pub enum StatsError {
         /// Points asked for.
         found: u64,
     },
+    /// Two partial aggregates that cannot be combined (a sketch of another accuracy, e.g.
+    /// from another version of the program).
+    #[error("{what}: cannot merge: {why}")]
+    Merge { what: &'static str, why: String },
     #[error("full grid: the product of the levels overflows")]
     GridTooLarge,
     /// A grid dimension with zero levels.

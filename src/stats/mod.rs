@@ -1,6 +1,8 @@
 //! Statistics and sampling: proportion intervals, summaries, designs of experiments in
 //! the unit hypercube with parameter transforms, Sobol' sensitivity indices, rank
-//! correlation and standardised regression coefficients.
+//! correlation and standardised regression coefficients; statistics that parts and shards
+//! compute apart and merge (`mergeable`: moments, event counts; `sketch`: quantiles in
+//! bounded memory).
 //!
 //! Every random draw comes from [`crate::road::rng`] (streams `Sampling` and
 //! `Bootstrap`), so all results are reproducible from their seeds.
@@ -9,8 +11,10 @@ pub mod correlation;
 pub mod error;
 pub mod intervals;
 mod joe_kuo;
+pub mod mergeable;
 pub mod saltelli;
 pub mod sampling;
+pub mod sketch;
 pub mod sobol_indices;
 pub mod sobol_seq;
 pub mod summary;
@@ -21,6 +25,7 @@ pub use error::{StatsError, StatsResult};
 pub use intervals::{
     clopper_pearson, proportion, rule_of_three, wilson, IntervalMethod, Proportion, DEFAULT_LEVEL,
 };
+pub use mergeable::{EventCount, Moments};
 pub use saltelli::{
     saltelli, SaltelliDesign, SaltelliLayout, SaltelliOutputs, SaltelliSampler, MAX_SALTELLI_DIM,
 };
@@ -28,6 +33,7 @@ pub use sampling::{
     full_grid, full_grid_ends, grid_cells, grid_point_ends, latin_hypercube, random, random_point,
     Design, KeyedPermutation, LatinHypercube, MAX_RANDOM_DIM,
 };
+pub use sketch::QuantileSketch;
 pub use sobol_indices::{sobol_indices, SobolIndices, SobolOptions, DEFAULT_RESAMPLES};
 pub use sobol_seq::{sobol, sobol_scrambled, SobolSequence, MAX_SOBOL_DIM};
 pub use summary::{mean, quantile, quantile_sorted, std_dev, summarize, variance, Summary};

@@ -9,7 +9,7 @@ use super::identity::{read_identity, Counts, Timings};
 use super::output::FinishInfo;
 use super::plan::Plan;
 use super::shard::Shard;
-use super::table::{read_table, Record};
+use super::table::Record;
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::sim::BackendInfo;
@@ -75,14 +75,15 @@ impl FinishedRun {
             message: format!("not a ridesweep manifest: {e}"),
         })?;
         let table = dir.join("instances.csv");
-        if !table.exists() {
+        if !table.exists() && !dir.join(super::parquet_table::PARQUET_FILE).exists() {
             return Err(input_err(
                 &table,
                 "missing: the report is derived from the instance table (committed studies \
                  leave it out; regenerate the study with its command in README.md)",
             ));
         }
-        let records = read_table(&table)?;
+        // instances.csv, or instances.parquet where only that is left (`ridesweep export`).
+        let (table, records) = super::parquet_table::read_run_table(dir)?;
         let cfg = id.config()?;
         let sw = cfg
             .sweep

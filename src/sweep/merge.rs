@@ -102,8 +102,9 @@ pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
     }
     let mut rows: Vec<(u64, String)> = Vec::new();
     for (dir, id, _) in &shards {
-        let table = dir.join("instances.csv");
-        for r in read_table(&table)? {
+        // A shard's table may be its CSV or its Parquet export.
+        let (table, records) = super::parquet_table::read_run_table(dir)?;
+        for r in records {
             if !id.shard.holds(r.index) {
                 return Err(input_err(
                     &table,

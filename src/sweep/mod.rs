@@ -10,7 +10,7 @@
 //! - [`runner`]: batches, part files, `--resume`, `--shard`; [`merge`]: shards → one run.
 //! - [`table`]: `instances.csv`; [`summary`], [`sensitivity`]: statistics;
 //!   [`output`]: what is written; [`finished`]: a finished folder read back;
-//!   [`number`]: numbers for people. The report itself is `crate::report`.
+//!   [`number`]: numbers for people; [`parquet_table`]: the table as Apache Parquet. The report itself is `crate::report`.
 
 pub mod config_file;
 pub mod finished;
@@ -21,6 +21,7 @@ pub mod merge;
 pub mod number;
 pub mod output;
 pub mod param_text;
+pub mod parquet_table;
 pub mod plan;
 pub mod runner;
 pub mod sensitivity;

@@ -17,6 +17,7 @@ mod common;
 mod stats_correlation;
 mod stats_intervals;
 mod stats_sampling;
+mod stats_sketch;
 mod stats_sobol_indices;
 mod stats_summary;
 mod stats_transform;
@@ -25,6 +26,9 @@ mod stats_transform;
 mod plan_memory;
 mod plan_results;
 
+// src/sweep/: the instance table as Parquet, `ridesweep export`
+mod parquet_table;
+
 // src/sweep/: configs, running, resuming, sharding, statistics
 mod sweep_bad_configs;
 mod sweep_cpu_end_to_end;
@@ -32,6 +36,7 @@ mod sweep_hostile;
 mod sweep_reproducible;
 mod sweep_statistics;
 mod sweep_studies;
+mod synthetic_backend;
 
 // src/report/
 mod report_hostile;

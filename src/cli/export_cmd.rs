@@ -1,0 +1,106 @@
+//! `ridesweep export DIR --to csv|parquet`: a finished run's instance table converted
+//! between `instances.csv` and `instances.parquet` (same columns, same values; see
+//! `sweep::parquet_table`).
+
+use std::path::PathBuf;
+
+use crate::error::Error;
+use crate::sweep::identity::read_identity;
+use crate::sweep::parquet_table::{
+    csv_to_parquet, identity_metadata, parquet_to_csv, read_metadata, META_PREFIX, PARQUET_FILE,
+};
+
+/// The table format to write.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TableFormat {
+    /// `instances.csv`: text, one line per instance (what `run` writes; every tool reads it).
+    Csv,
+    /// `instances.parquet`: typed columns (f64, u64, dictionary-encoded categories),
+    /// Snappy-compressed, the run's identity in its metadata. Pays from about 10⁴
+    /// instances (9 kB of CSV each) and for pandas/polars/DuckDB, which read one column
+    /// without parsing the rest.
+    Parquet,
+}
+
+/// Options of `ridesweep export`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct ExportArgs {
+    /// A finished run folder (of `ridesweep run` or `ridesweep merge`: its run.json and
+    /// manifest.json are read, and the table in the other format).
+    pub dir: PathBuf,
+    /// The format to write: `parquet` reads DIR/instances.csv and writes
+    /// DIR/instances.parquet; `csv` the reverse.
+    #[arg(long, value_enum)]
+    pub to: TableFormat,
+    /// Where to write the table instead of DIR (a file that exists is refused: export
+    /// never replaces a file it did not write).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Runs `ridesweep export`.
+pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
+    let dir = &args.dir;
+    let id = read_identity(dir)?.ok_or_else(|| Error::Input {
+        file: dir.join(crate::sweep::identity::RUN_FILE),
+        line: None,
+        message: "missing: not a ridesweep run folder".into(),
+    })?;
+    let manifest = dir.join("manifest.json");
+    if !manifest.exists() {
+        return Err(Error::Input {
+            file: manifest,
+            line: None,
+            message: "missing: the run has not finished (finish it with `ridesweep run --resume`)"
+                .into(),
+        }
+        .into());
+    }
+    let (from, default_to) = match args.to {
+        TableFormat::Parquet => (dir.join("instances.csv"), dir.join(PARQUET_FILE)),
+        TableFormat::Csv => (dir.join(PARQUET_FILE), dir.join("instances.csv")),
+    };
+    let to = args.out.clone().unwrap_or(default_to);
+    if to.exists() {
+        return Err(Error::Input {
+            file: to,
+            line: None,
+            message: "exists; export never replaces a file: remove it or choose --out".into(),
+        }
+        .into());
+    }
+    let rows = match args.to {
+        TableFormat::Parquet => csv_to_parquet(&from, &to, &identity_metadata(&id))?,
+        TableFormat::Csv => {
+            // A table of another run is refused, not mixed into this folder.
+            let key = format!("{META_PREFIX}config_hash");
+            let hash = read_metadata(&from)?
+                .into_iter()
+                .find(|(k, _)| *k == key)
+                .map(|(_, v)| v);
+            if hash.as_deref() != Some(id.config_hash.as_str()) {
+                return Err(Error::Input {
+                    file: from,
+                    line: None,
+                    message: format!(
+                        "its config hash {} is not this run's {} (a table of another run?)",
+                        hash.unwrap_or_else(|| "(none)".into()),
+                        id.config_hash
+                    ),
+                }
+                .into());
+            }
+            parquet_to_csv(&from, &to)?
+        }
+    };
+    let bytes = |p: &std::path::Path| std::fs::metadata(p).map(|m| m.len()).unwrap_or(0);
+    eprintln!(
+        "{}: {rows} instances, {} bytes (from {}, {} bytes: {:.1} %)",
+        to.display(),
+        bytes(&to),
+        from.display(),
+        bytes(&from),
+        100.0 * bytes(&to) as f64 / bytes(&from).max(1) as f64
+    );
+    Ok(())
+}
