@@ -143,25 +143,68 @@ impl QuantileSketch {
         }
     }
 
-    /// The serialised form (JSON), for shards to carry.
+    /// The serialised form (JSON), for shards to carry. Every float is carried as its
+    /// exact bit pattern (`"f64:<16 hex digits>"`): JSON's decimal floats do not always
+    /// parse back to the same f64, and a sketch whose γ moved by one ulp could no longer be
+    /// merged.
     pub fn to_json(&self) -> String {
-        serde_json::to_string(self).expect("a sketch of finite values serialises")
+        let v = serde_json::to_value(self).expect("a sketch of finite values serialises");
+        serde_json::to_string(&floats_to_bits(v)).expect("a JSON value serialises")
     }
 
-    /// Reads [`QuantileSketch::to_json`]'s form back; `what` names its origin in errors.
+    /// Reads [`QuantileSketch::to_json`]'s form back; refused (with the reason) when it is
+    /// not a sketch or was made with another accuracy.
     pub fn from_json(text: &str) -> StatsResult<Self> {
-        let s: QuantileSketch = serde_json::from_str(text).map_err(|e| StatsError::Merge {
+        let bad = |why: String| StatsError::Merge {
             what: "quantile sketch",
-            why: format!("not a sketch: {e}"),
-        })?;
+            why,
+        };
+        let v: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| bad(format!("not JSON: {e}")))?;
+        let v = bits_to_floats(v).map_err(bad)?;
+        let s: QuantileSketch =
+            serde_json::from_value(v).map_err(|e| bad(format!("not a sketch: {e}")))?;
         if let Some(why) = s.sketch.as_ref().and_then(foreign) {
-            return Err(StatsError::Merge {
-                what: "quantile sketch",
-                why,
-            });
+            return Err(bad(why));
         }
         Ok(s)
     }
+}
+
+const BITS_TAG: &str = "f64:";
+
+fn floats_to_bits(v: serde_json::Value) -> serde_json::Value {
+    use serde_json::Value;
+    match v {
+        Value::Number(n) if n.is_f64() => {
+            let x = n.as_f64().expect("is_f64");
+            Value::String(format!("{BITS_TAG}{:016x}", x.to_bits()))
+        }
+        Value::Array(a) => Value::Array(a.into_iter().map(floats_to_bits).collect()),
+        Value::Object(o) => Value::Object(o.into_iter().map(|(k, v)| (k, floats_to_bits(v))).collect()),
+        v => v,
+    }
+}
+
+fn bits_to_floats(v: serde_json::Value) -> Result<serde_json::Value, String> {
+    use serde_json::Value;
+    Ok(match v {
+        Value::String(s) if s.starts_with(BITS_TAG) => {
+            let bits = u64::from_str_radix(&s[BITS_TAG.len()..], 16)
+                .map_err(|_| format!("`{s}` is not a float's bit pattern"))?;
+            let x = f64::from_bits(bits);
+            Value::Number(
+                serde_json::Number::from_f64(x).ok_or_else(|| format!("`{s}` is not finite"))?,
+            )
+        }
+        Value::Array(a) => Value::Array(a.into_iter().map(bits_to_floats).collect::<Result<_, _>>()?),
+        Value::Object(o) => Value::Object(
+            o.into_iter()
+                .map(|(k, v)| bits_to_floats(v).map(|v| (k, v)))
+                .collect::<Result<_, _>>()?,
+        ),
+        v => v,
+    })
 }
 
 /// Why a sketch's configuration is not this version's, if it is not.

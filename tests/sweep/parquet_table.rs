@@ -125,8 +125,9 @@ fn parquet_round_trip_of_a_cpu_run_and_its_size() {
         .unwrap();
     let (csv, pq) = round_trip(&out);
     check_types_and_categories(&out);
+    // Six rows: the file's fixed cost (465 columns' schema, statistics and footer) is larger
+    // than the rows; the size is printed, not judged (the synthetic run below is).
     eprintln!("CPU run, 6 instances: instances.csv {csv} B, instances.parquet {pq} B ({:.1} %)", 100.0 * pq as f64 / csv as f64);
-    assert!(pq < csv);
 }
 
 #[test]

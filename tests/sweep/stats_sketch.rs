@@ -40,9 +40,9 @@ fn assert_within_stated_error(xs: &[f64], s: &QuantileSketch, what: &str) {
         // and therefore close to the interpolated (type-7) quantile of stats::quantile
         let t7 = quantile(xs, q).unwrap();
         let next = sorted[(r + 1).min(sorted.len() - 1)];
+        let (lo, hi) = (exact.min(next), exact.max(next));
         assert!(
-            got >= exact.min(next) * (1.0 - RELATIVE_ERROR) - 1e-300
-                && got <= exact.max(next) * (1.0 + RELATIVE_ERROR),
+            got >= lo - RELATIVE_ERROR * lo.abs() && got <= hi + RELATIVE_ERROR * hi.abs(),
             "{what}: q = {q}: sketch {got} vs type-7 {t7}"
         );
     }
