@@ -138,7 +138,8 @@ pub fn synthetic_metrics(scn: &Scenario, p: &InstanceParams) -> Vec<f64> {
             corners.peak[q][c] = 3.0 * r;
         }
     }
-    let iri = [1, 2].map(|k| IRI_REF * (p.c / C_REF).sqrt() * (0.1 * standard_normal(p.road_seed, k)).exp());
+    let iri = [1, 2]
+        .map(|k| IRI_REF * (p.c / C_REF).sqrt() * (0.1 * standard_normal(p.road_seed, k)).exp());
     finish_metrics_with_iri(scn, &channels, &corners, iri)
 }
 
@@ -192,7 +193,10 @@ mod tests {
         let var = z.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
         // 5 standard errors: 5/√n for the mean, 5·√(2/n) for the variance.
         assert!(mean.abs() < 5.0 / (n as f64).sqrt(), "mean {mean}");
-        assert!((var - 1.0).abs() < 5.0 * (2.0 / n as f64).sqrt(), "var {var}");
+        assert!(
+            (var - 1.0).abs() < 5.0 * (2.0 / n as f64).sqrt(),
+            "var {var}"
+        );
     }
 
     #[test]

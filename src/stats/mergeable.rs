@@ -141,7 +141,11 @@ impl EventCount {
     }
 
     /// The proportion and its interval at `level` (None without trials).
-    pub fn proportion(&self, method: IntervalMethod, level: f64) -> StatsResult<Option<Proportion>> {
+    pub fn proportion(
+        &self,
+        method: IntervalMethod,
+        level: f64,
+    ) -> StatsResult<Option<Proportion>> {
         if self.trials == 0 {
             return Ok(None);
         }

@@ -109,12 +109,10 @@ impl QuantileSketch {
         }
         match &self.sketch {
             None => Ok(None),
-            Some(s) => s
-                .quantile(q)
-                .map_err(|e| StatsError::Merge {
-                    what: "quantile sketch",
-                    why: e.to_string(),
-                }),
+            Some(s) => s.quantile(q).map_err(|e| StatsError::Merge {
+                what: "quantile sketch",
+                why: e.to_string(),
+            }),
         }
     }
 
@@ -181,7 +179,9 @@ fn floats_to_bits(v: serde_json::Value) -> serde_json::Value {
             Value::String(format!("{BITS_TAG}{:016x}", x.to_bits()))
         }
         Value::Array(a) => Value::Array(a.into_iter().map(floats_to_bits).collect()),
-        Value::Object(o) => Value::Object(o.into_iter().map(|(k, v)| (k, floats_to_bits(v))).collect()),
+        Value::Object(o) => {
+            Value::Object(o.into_iter().map(|(k, v)| (k, floats_to_bits(v))).collect())
+        }
         v => v,
     }
 }
@@ -197,7 +197,11 @@ fn bits_to_floats(v: serde_json::Value) -> Result<serde_json::Value, String> {
                 serde_json::Number::from_f64(x).ok_or_else(|| format!("`{s}` is not finite"))?,
             )
         }
-        Value::Array(a) => Value::Array(a.into_iter().map(bits_to_floats).collect::<Result<_, _>>()?),
+        Value::Array(a) => Value::Array(
+            a.into_iter()
+                .map(bits_to_floats)
+                .collect::<Result<_, _>>()?,
+        ),
         Value::Object(o) => Value::Object(
             o.into_iter()
                 .map(|(k, v)| bits_to_floats(v).map(|v| (k, v)))
@@ -229,6 +233,9 @@ mod tests {
         let s = QuantileSketch::new();
         let t = QuantileSketch::from_json(&s.to_json()).unwrap();
         assert_eq!(t.quantile(0.5).unwrap(), None);
-        assert!(matches!(s.quantile(1.5), Err(StatsError::Probability { .. })));
+        assert!(matches!(
+            s.quantile(1.5),
+            Err(StatsError::Probability { .. })
+        ));
     }
 }

@@ -69,9 +69,7 @@ pub fn column_kind(name: &str) -> ColumnKind {
     match name {
         "index" | "point" | "road_index" | "steps" | "diverged_step" => ColumnKind::U64,
         "road_seed" => ColumnKind::U32,
-        "scenario" | "controller" | "class" | "status" | "diverged_message" => {
-            ColumnKind::Category
-        }
+        "scenario" | "controller" | "class" | "status" | "diverged_message" => ColumnKind::Category,
         _ => ColumnKind::F64,
     }
 }
@@ -101,11 +99,17 @@ pub fn schema() -> SchemaRef {
 /// who only wants those.
 pub fn identity_metadata(id: &RunIdentity) -> Vec<(String, String)> {
     let mut m = vec![
-        ("program".to_string(), format!("ridesweep {}", env!("CARGO_PKG_VERSION"))),
+        (
+            "program".to_string(),
+            format!("ridesweep {}", env!("CARGO_PKG_VERSION")),
+        ),
         ("layout".to_string(), id.layout.to_string()),
         ("config_hash".to_string(), id.config_hash.clone()),
         ("shard".to_string(), id.shard.to_string()),
-        ("total_instances".to_string(), id.total_instances.to_string()),
+        (
+            "total_instances".to_string(),
+            id.total_instances.to_string(),
+        ),
     ];
     if let Some(b) = &id.backend {
         m.push(("backend".to_string(), format!("{} on {}", b.kind, b.device)));
@@ -151,7 +155,8 @@ impl Builder {
             Builder::U64(b) => b.append_value(field.parse().map_err(|_| "an integer")?),
             Builder::U32(b) => b.append_value(field.parse().map_err(|_| "a 32-bit integer")?),
             Builder::Category(b) => {
-                b.append(field).map_err(|_| "a category (too many distinct values)")?;
+                b.append(field)
+                    .map_err(|_| "a category (too many distinct values)")?;
             }
             Builder::F64(b) => b.append_value(field.parse().map_err(|_| "a number")?),
         }
@@ -214,7 +219,8 @@ pub fn csv_to_parquet(csv: &Path, parquet: &Path, metadata: &[(String, String)])
         let out = File::create(tmp).map_err(|e| Error::io(tmp, e))?;
         let mut w = ArrowWriter::try_new(BufWriter::new(out), schema.clone(), Some(props))
             .map_err(|e| pq_err(tmp, e))?;
-        let mut builders: Vec<Builder> = names.iter().map(|n| Builder::new(column_kind(n))).collect();
+        let mut builders: Vec<Builder> =
+            names.iter().map(|n| Builder::new(column_kind(n))).collect();
         let mut in_group = 0usize;
         let flush = |builders: &mut Vec<Builder>,
                      w: &mut ArrowWriter<BufWriter<File>>|
@@ -265,8 +271,7 @@ pub fn csv_to_parquet(csv: &Path, parquet: &Path, metadata: &[(String, String)])
 pub fn read_metadata(parquet: &Path) -> Result<Vec<(String, String)>> {
     let f = File::open(parquet).map_err(|e| Error::io(parquet, e))?;
     let b = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
-    Ok(b
-        .metadata()
+    Ok(b.metadata()
         .file_metadata()
         .key_value_metadata()
         .map(|kv| {
@@ -309,10 +314,7 @@ impl Column<'_> {
 /// Calls `each(line)` with every row of the Parquet table `parquet` as the CSV line
 /// `instances.csv` holds for it (no newline), in file order, one row group in memory at a
 /// time. Refused, naming the file, when its columns are not this version's.
-pub fn for_each_line(
-    parquet: &Path,
-    mut each: impl FnMut(&str) -> Result<()>,
-) -> Result<u64> {
+pub fn for_each_line(parquet: &Path, mut each: impl FnMut(&str) -> Result<()>) -> Result<u64> {
     let f = File::open(parquet).map_err(|e| Error::io(parquet, e))?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
     let expected = schema();

@@ -7,7 +7,9 @@ use std::path::Path;
 use crate::common::sweep_fake::*;
 use ridesweep::cli::export_cmd::{self, ExportArgs, TableFormat};
 use ridesweep::cli::run_cmd::{self, BackendArg};
-use ridesweep::sweep::parquet_table::{read_metadata, schema, ColumnKind, column_kind, PARQUET_FILE};
+use ridesweep::sweep::parquet_table::{
+    column_kind, read_metadata, schema, ColumnKind, PARQUET_FILE,
+};
 
 fn export(dir: &Path, to: TableFormat, out: Option<&Path>) -> anyhow::Result<()> {
     export_cmd::run(&ExportArgs {
@@ -29,7 +31,10 @@ fn round_trip(dir: &Path) -> (u64, u64) {
     }
     assert_eq!(a, b, "byte for byte");
     let len = |p: &Path| std::fs::metadata(p).unwrap().len();
-    (len(&dir.join("instances.csv")), len(&dir.join(PARQUET_FILE)))
+    (
+        len(&dir.join("instances.csv")),
+        len(&dir.join(PARQUET_FILE)),
+    )
 }
 
 /// The file's own schema: every column named as in the CSV header with its documented
@@ -103,7 +108,10 @@ fn parquet_round_trip_of_a_run_with_diverged_rows_equals_the_csv() {
     let meta = read_metadata(&out.join(PARQUET_FILE)).unwrap();
     let run: serde_json::Value = serde_json::from_str(&read(&out.join("run.json"))).unwrap();
     let get = |k: &str| meta.iter().find(|(m, _)| m == k).map(|(_, v)| v.clone());
-    assert_eq!(get("ridesweep.config_hash").unwrap(), run["config_hash"].as_str().unwrap());
+    assert_eq!(
+        get("ridesweep.config_hash").unwrap(),
+        run["config_hash"].as_str().unwrap()
+    );
     assert_eq!(get("ridesweep.shard").as_deref(), Some("1/1"));
     assert!(get("ridesweep.backend").unwrap().starts_with("fake on"));
     // Export never replaces a file it did not write.
@@ -121,13 +129,19 @@ fn parquet_round_trip_of_a_cpu_run_and_its_size() {
         .replace("batch = 16", "batch = 4");
     let cfg = write_config(t.path(), "s.toml", &sweep);
     let out = t.path().join("o");
-    run_cmd::run_with_backend(&run_args(&cfg, &out), &ridesweep::sim::CpuBackend::default())
-        .unwrap();
+    run_cmd::run_with_backend(
+        &run_args(&cfg, &out),
+        &ridesweep::sim::CpuBackend::default(),
+    )
+    .unwrap();
     let (csv, pq) = round_trip(&out);
     check_types_and_categories(&out);
     // Six rows: the file's fixed cost (465 columns' schema, statistics and footer) is larger
     // than the rows; the size is printed, not judged (the synthetic run below is).
-    eprintln!("CPU run, 6 instances: instances.csv {csv} B, instances.parquet {pq} B ({:.1} %)", 100.0 * pq as f64 / csv as f64);
+    eprintln!(
+        "CPU run, 6 instances: instances.csv {csv} B, instances.parquet {pq} B ({:.1} %)",
+        100.0 * pq as f64 / csv as f64
+    );
 }
 
 #[test]
@@ -142,7 +156,10 @@ fn parquet_size_of_a_synthetic_run() {
     args.backend = BackendArg::Synthetic;
     run_cmd::run_with_factory(&args, run_cmd::default_backend).unwrap();
     let (csv, pq) = round_trip(&out);
-    eprintln!("synthetic run, 4000 instances: instances.csv {csv} B, instances.parquet {pq} B ({:.1} %)", 100.0 * pq as f64 / csv as f64);
+    eprintln!(
+        "synthetic run, 4000 instances: instances.csv {csv} B, instances.parquet {pq} B ({:.1} %)",
+        100.0 * pq as f64 / csv as f64
+    );
     assert!(pq < csv);
 }
 
@@ -162,6 +179,52 @@ fn a_bad_table_is_refused_with_its_line() {
     std::fs::write(&p, lines.join("\n") + "\n").unwrap();
     let e = export(&out, TableFormat::Parquet, None).unwrap_err();
     let msg = format!("{e:#}");
-    assert!(msg.contains("line 4") && msg.contains("road_index") && msg.contains("seven"), "{msg}");
+    assert!(
+        msg.contains("line 4") && msg.contains("road_index") && msg.contains("seven"),
+        "{msg}"
+    );
     assert!(!out.join(PARQUET_FILE).exists(), "nothing left behind");
+}
+
+/// A run folder whose table is only `instances.parquet` (exported, the CSV removed).
+fn parquet_only(dir: &Path) {
+    export(dir, TableFormat::Parquet, None).unwrap();
+    std::fs::remove_file(dir.join("instances.csv")).unwrap();
+}
+
+#[test]
+fn report_and_merge_read_a_parquet_table() {
+    let t = tempfile::tempdir().unwrap();
+    let cfg = write_config(t.path(), "s.toml", TWO_SCENARIOS);
+    // The whole run: its report, then the same report from its Parquet table alone.
+    let whole = t.path().join("whole");
+    run_cmd::run_with_backend(&run_args(&cfg, &whole), &Fake::new()).unwrap();
+    let report = read(&whole.join("report.md"));
+    let csv = read(&whole.join("instances.csv"));
+    parquet_only(&whole);
+    ridesweep::report::write_report(&whole).unwrap();
+    assert_eq!(
+        read(&whole.join("report.md")),
+        report,
+        "report from the Parquet table"
+    );
+    // Two shards, one of them as Parquet: the merge equals the unsharded CSV.
+    let mut dirs = Vec::new();
+    for k in 1..=2 {
+        let d = t.path().join(format!("s{k}"));
+        let mut a = run_args(&cfg, &d);
+        a.shard = format!("{k}/2").parse().unwrap();
+        run_cmd::run_with_backend(&a, &Fake::new()).unwrap();
+        if k == 2 {
+            parquet_only(&d);
+        }
+        dirs.push(d);
+    }
+    let merged = t.path().join("merged");
+    ridesweep::sweep::merge_runs(&dirs, &merged).unwrap();
+    assert_eq!(
+        read(&merged.join("instances.csv")),
+        csv,
+        "merge from a Parquet shard"
+    );
 }

@@ -58,7 +58,10 @@ fn sketch_of(xs: &[f64]) -> QuantileSketch {
 fn sketch_quantiles_of_uniform_lognormal_and_point_mass_within_stated_error() {
     let uni: Vec<f64> = uniforms(1, 100_000).iter().map(|u| 2.0 + 3.0 * u).collect();
     assert_within_stated_error(&uni, &sketch_of(&uni), "uniform(2, 5)");
-    let logn: Vec<f64> = normals(2, 100_000).iter().map(|z| (0.3 * z - 1.2).exp()).collect();
+    let logn: Vec<f64> = normals(2, 100_000)
+        .iter()
+        .map(|z| (0.3 * z - 1.2).exp())
+        .collect();
     assert_within_stated_error(&logn, &sketch_of(&logn), "lognormal(-1.2, 0.3)");
     // a heavy lognormal spanning many decades
     let wide: Vec<f64> = normals(3, 50_000).iter().map(|z| (3.0 * z).exp()).collect();
@@ -88,7 +91,11 @@ fn sketch_merged_from_parts_equals_sketch_of_union_and_survives_serialisation() 
     assert_eq!(merged.excluded(), 1, "a NaN is counted apart, not added");
     for q in QS {
         // the same bins with the same counts: identical answers
-        assert_eq!(merged.quantile(q).unwrap(), whole.quantile(q).unwrap(), "q = {q}");
+        assert_eq!(
+            merged.quantile(q).unwrap(),
+            whole.quantile(q).unwrap(),
+            "q = {q}"
+        );
     }
     assert_within_stated_error(&xs, &merged, "merged lognormal");
     assert!(QuantileSketch::from_json("{\"sketch\": 3}").is_err());
@@ -130,7 +137,12 @@ fn moments_and_counts_merged_from_parts_equal_single_pass() {
     assert_eq!((merged.n, merged.excluded), (one.n, one.excluded));
     assert_eq!((merged.min, merged.max), (one.min, one.max));
     // To rounding: the mean to 1e-13 relative, the variance to 1e-10 relative.
-    assert!((merged.mean - one.mean).abs() <= 1e-13 * one.mean.abs(), "{} {}", merged.mean, one.mean);
+    assert!(
+        (merged.mean - one.mean).abs() <= 1e-13 * one.mean.abs(),
+        "{} {}",
+        merged.mean,
+        one.mean
+    );
     let (v1, v2) = (one.variance().unwrap(), merged.variance().unwrap());
     assert!((v1 - v2).abs() <= 1e-10 * v1, "{v1} {v2}");
     // and against the library's two-pass summary of the same values
@@ -138,6 +150,9 @@ fn moments_and_counts_merged_from_parts_equal_single_pass() {
     assert!((s.mean - one.mean).abs() <= 1e-12 * s.mean.abs());
     let sd = s.std.unwrap();
     assert!((sd - one.std_dev().unwrap()).abs() <= 1e-10 * sd);
-    let p = ev.proportion(ridesweep::stats::IntervalMethod::Wilson, 0.95).unwrap().unwrap();
+    let p = ev
+        .proportion(ridesweep::stats::IntervalMethod::Wilson, 0.95)
+        .unwrap()
+        .unwrap();
     assert!(p.lower <= p.estimate && p.estimate <= p.upper);
 }

@@ -37,14 +37,24 @@ fn summary_row(dir: &std::path::Path, scenario: &str, name: &str) -> Vec<(String
     let mut lines = text.lines();
     let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
     let row = lines
-        .map(|l| head.iter().cloned().zip(l.split(',').map(String::from)).collect::<Vec<_>>())
+        .map(|l| {
+            head.iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect::<Vec<_>>()
+        })
         .find(|r| r[0].1 == scenario && r[2].1 == name)
         .unwrap_or_else(|| panic!("no summary row {scenario} / {name}"));
     row
 }
 
 fn get(row: &[(String, String)], col: &str) -> f64 {
-    row.iter().find(|(k, _)| k == col).unwrap().1.parse().unwrap()
+    row.iter()
+        .find(|(k, _)| k == col)
+        .unwrap()
+        .1
+        .parse()
+        .unwrap()
 }
 
 #[test]
@@ -75,13 +85,19 @@ fn synthetic_sweep_runs_end_to_end_and_matches_its_closed_form() {
         let dq = 3.29 * (0.25 / n).sqrt();
         let lo = median * (SIGMA * std_normal.inverse_cdf(0.5 - dq)).exp();
         let hi = median * (SIGMA * std_normal.inverse_cdf(0.5 + dq)).exp();
-        assert!(lo < p50 && p50 < hi, "{scenario}: p50 {p50} outside [{lo}, {hi}] around {median}");
+        assert!(
+            lo < p50 && p50 < hi,
+            "{scenario}: p50 {p50} outside [{lo}, {hi}] around {median}"
+        );
         // The exceedance probability against 1 − Φ((ln 0.315 − ln median)/σ), within the
         // summary's own 95 % Wilson interval.
         let ex = summary_row(&out, scenario, "seat.a_w > 0.315");
         let p_true = 1.0 - std_normal.cdf(((0.315f64).ln() - median.ln()) / SIGMA);
         let (l, u) = (get(&ex, "lower"), get(&ex, "upper"));
-        assert!(l <= p_true && p_true <= u, "{scenario}: P = {p_true} outside [{l}, {u}]");
+        assert!(
+            l <= p_true && p_true <= u,
+            "{scenario}: P = {p_true} outside [{l}, {u}]"
+        );
     }
 }
 
@@ -89,17 +105,27 @@ fn synthetic_sweep_runs_end_to_end_and_matches_its_closed_form() {
 fn synthetic_rows_are_reproducible_and_scale_with_root_c_and_speed() {
     use ridesweep::sim::synthetic_backend::synthetic_metrics;
     use ridesweep::sim::{metric_names, Scenario};
-    let cfg = ridesweep::config::load::parse_config(&config_text(""), std::path::Path::new("paper.toml"))
-        .unwrap();
+    let cfg =
+        ridesweep::config::load::parse_config(&config_text(""), std::path::Path::new("paper.toml"))
+            .unwrap();
     let scn = Scenario::new(cfg).unwrap();
     let k = metric_names().iter().position(|n| n == "seat.a_w").unwrap();
     let p = scn.base_instance(12345).unwrap();
     let a = synthetic_metrics(&scn, &p);
-    assert_eq!(a, synthetic_metrics(&scn, &p), "a pure function of the instance");
+    assert_eq!(
+        a,
+        synthetic_metrics(&scn, &p),
+        "a pure function of the instance"
+    );
     assert!(a.iter().all(|x| !x.is_nan()), "no column is NaN");
     let mut q = p;
     q.c *= 4.0;
     q.speed *= 0.5; // √(4 · 0.5) = √2
     let b = synthetic_metrics(&scn, &q);
-    assert!((b[k] / a[k] - 2f64.sqrt()).abs() < 1e-12, "{} / {}", b[k], a[k]);
+    assert!(
+        (b[k] / a[k] - 2f64.sqrt()).abs() < 1e-12,
+        "{} / {}",
+        b[k],
+        a[k]
+    );
 }
