@@ -22,7 +22,11 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
     let sw = d.sw;
     let n_div = d.records.iter().filter(|r| r.metrics.is_none()).count();
     w!(s, "# Sweep report\n");
-    if info.backends.iter().any(|b| b.kind == crate::sim::synthetic_backend::SYNTHETIC_KIND) {
+    if info
+        .backends
+        .iter()
+        .any(|b| b.kind == crate::sim::synthetic_backend::SYNTHETIC_KIND)
+    {
         w!(s, "> **Synthetic: not physics.** A rehearsal backend wrote these rows from a closed-form function of each instance's parameters (`--backend synthetic`); no number below describes a vehicle.\n");
     }
     w!(s, "| | |\n|---|---|");
