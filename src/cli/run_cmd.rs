@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use crate::sim::Backend;
 use crate::sweep::{self, RunOptions, Shard};
 
-/// Which backend integrates the instances (`--backend auto|gpu|cpu`).
+/// Which backend integrates the instances (`--backend auto|gpu|cpu|synthetic`; the last
+/// is a rehearsal with closed-form rows, not physics).
 pub use crate::gpu::BackendChoice as BackendArg;
 
 /// Options of `ridesweep run`.
