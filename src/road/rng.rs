@@ -38,6 +38,9 @@ pub enum Stream {
     OutOfSample = 19,
     /// Bootstrap resampling of the optimiser's CVaR intervals.
     OptimizeBootstrap = 20,
+    /// The rehearsal backend's lognormal factors (`sim::synthetic_backend`; seed = road seed,
+    /// counter = 2·pair, 2·pair + 1).
+    Synthetic = 21,
 }
 
 /// `lowbias32` integer mixer (Wellons, "Prospecting for hash functions", 2018).
