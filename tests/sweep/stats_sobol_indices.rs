@@ -180,13 +180,13 @@ fn bad_outputs_are_refused() {
 
 #[test]
 fn a_resample_without_variance_is_named_the_same_way_every_time() {
-    // Four base rows: a bootstrap resample that draws one row four times (p = 1/64) has
-    // no variance, so about 15 of the 1000 fail. The parallel bootstrap used to name
+    // Four base rows with f(A) = f(B) row by row: a bootstrap resample that draws one row
+    // four times (p = 1/64) has no variance, so about 15 of the 1000 fail. The parallel bootstrap used to name
     // whichever failure a thread met first (study_gains' report said resample 166 in one
     // run and 515 in the next); it must name the lowest and say how many failed.
     let out = SaltelliOutputs {
         fa: vec![0.1, 0.7, 0.3, 0.9],
-        fb: vec![0.5, 0.2, 0.8, 0.4],
+        fb: vec![0.1, 0.7, 0.3, 0.9],
         fab: vec![vec![0.3, 0.6, 0.1, 0.7], vec![0.9, 0.4, 0.2, 0.5]],
     };
     let message = || match sobol_indices(&out, &SobolOptions::default()) {
