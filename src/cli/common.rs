@@ -54,3 +54,19 @@ pub fn check_counter_limit(flag: &str, n: u64) -> anyhow::Result<()> {
     }
     Ok(())
 }
+
+/// A command's output folder: `out` when given, else `results/<config file stem>` (or
+/// `results/<fallback>` for a config path without a stem).
+pub fn out_dir_or_default(
+    out: Option<&std::path::Path>,
+    config: &std::path::Path,
+    fallback: &str,
+) -> std::path::PathBuf {
+    out.map(std::path::Path::to_path_buf).unwrap_or_else(|| {
+        let stem = config
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| fallback.into());
+        std::path::PathBuf::from("results").join(stem)
+    })
+}

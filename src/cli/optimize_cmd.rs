@@ -49,14 +49,7 @@ impl clap::builder::ValueParserFactory for FrontSpec {
 impl OptimizeArgs {
     /// The output folder: --out, or results/<config file stem>.
     pub fn out_dir(&self) -> PathBuf {
-        self.out.clone().unwrap_or_else(|| {
-            let stem = self
-                .config
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "optimize".into());
-            PathBuf::from("results").join(stem)
-        })
+        super::common::out_dir_or_default(self.out.as_deref(), &self.config, "optimize")
     }
 }
 

@@ -40,14 +40,7 @@ pub struct RunArgs {
 impl RunArgs {
     /// The output folder: --out, or results/<config file stem>.
     pub fn out_dir(&self) -> PathBuf {
-        self.out.clone().unwrap_or_else(|| {
-            let stem = self
-                .config
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "sweep".into());
-            PathBuf::from("results").join(stem)
-        })
+        super::common::out_dir_or_default(self.out.as_deref(), &self.config, "sweep")
     }
 }
 

@@ -35,18 +35,15 @@ use crate::error::{Error, Result};
 
 /// Names of the parameters a design variable may be (the controller settings a
 /// `[sweep.params]` entry sets; C and speed belong to the road distribution, not the design).
-pub const DESIGN_NAMES: [&str; 10] = [
-    "gamma",
-    "gamma[0]",
-    "gamma[1]",
-    "gamma[2]",
-    "alpha",
-    "alpha[0]",
-    "alpha[1]",
-    "alpha[2]",
-    "tau",
-    "force_limit",
-];
+pub const DESIGN_NAMES: &[&str] = design_names();
+
+/// `[sweep.params]`'s names less the road distribution's (`c`, `speed` before them, `class`
+/// after), so that the two lists cannot drift apart.
+const fn design_names() -> &'static [&'static str] {
+    let (_, after_road) = super::sweep_schema::PARAM_NAMES.split_at(2);
+    let (controller, _) = after_road.split_at(after_road.len() - 1);
+    controller
+}
 
 /// The `[optimize]` table.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

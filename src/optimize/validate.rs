@@ -121,15 +121,7 @@ pub fn load(path: &Path) -> Result<Loaded> {
     // The optimiser sets the road counts itself; `instances` is only needed by the checks.
     let roads = cfg.optimize.as_ref().map_or(1, |o| o.roads_max());
     sw.instances = Some(sw.instances.unwrap_or(roads));
-    crate::sweep::validate::validate_sweep(&cfg, &sw).map_err(|e| match e {
-        Error::InvalidParameter { key, message } => Error::Config {
-            file: path.to_path_buf(),
-            line: key_line(&text, &key),
-            key,
-            message,
-        },
-        other => other,
-    })?;
+    crate::sweep::config_file::validate_sweep_of_file(path, &text, &cfg, &sw)?;
     cfg.sweep = Some(sw.clone());
     let opt = cfg.optimize.clone().ok_or_else(|| Error::Config {
         file: path.to_path_buf(),

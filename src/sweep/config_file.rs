@@ -30,15 +30,26 @@ pub fn load(path: &Path, instances: Option<u64>) -> Result<(Config, SweepConfig)
         sw.report.compare_with = Some(dir.to_string_lossy().into_owned());
         sw.report.compare_with_dir = Some(dir);
     }
-    super::validate::validate_sweep(&cfg, &sw).map_err(|e| match e {
+    validate_sweep_of_file(path, &text, &cfg, &sw)?;
+    cfg.sweep = Some(sw.clone());
+    Ok((cfg, sw))
+}
+
+/// The sweep's checks of a config read from `path` (whose text is `text`): a rejected value
+/// is reported against the file and the line that sets its key.
+pub fn validate_sweep_of_file(
+    path: &Path,
+    text: &str,
+    cfg: &Config,
+    sw: &SweepConfig,
+) -> Result<()> {
+    super::validate::validate_sweep(cfg, sw).map_err(|e| match e {
         Error::InvalidParameter { key, message } => Error::Config {
             file: path.to_path_buf(),
-            line: key_line(&text, &key),
+            line: key_line(text, &key),
             key,
             message,
         },
         other => other,
-    })?;
-    cfg.sweep = Some(sw.clone());
-    Ok((cfg, sw))
+    })
 }
