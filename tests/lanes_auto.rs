@@ -4,8 +4,8 @@
 //!
 //! Its own binary (not in a test crate): it sets RIDESWEEP_BENCH_RECORD, which is process-wide.
 
-use ridesweep::sim::lanes::auto::{prefer_cpu_path, write_record, BenchRecord};
 use ridesweep::sim::cpu_backend::cpu_model_name;
+use ridesweep::sim::lanes::auto::{prefer_cpu_path, write_record, BenchRecord};
 use wgpu::DeviceType;
 
 #[test]
@@ -15,7 +15,10 @@ fn auto_follows_the_bench_record() {
     std::env::set_var("RIDESWEEP_BENCH_RECORD", dir.path().join("record.json"));
     let adapter = "llvmpipe (test)";
     let no_record = prefer_cpu_path(DeviceType::Cpu, adapter).unwrap_err();
-    assert!(no_record.contains("no `ridesweep bench` record"), "{no_record}");
+    assert!(
+        no_record.contains("no `ridesweep bench` record"),
+        "{no_record}"
+    );
     let mut r = BenchRecord {
         cpu: cpu_model_name(),
         adapter: adapter.into(),
@@ -27,7 +30,10 @@ fn auto_follows_the_bench_record() {
     };
     write_record(&r).unwrap();
     let why = prefer_cpu_path(DeviceType::Cpu, adapter).expect("CPU measured faster");
-    assert!(why.contains("2.00× faster") && why.contains("--backend gpu"), "{why}");
+    assert!(
+        why.contains("2.00× faster") && why.contains("--backend gpu"),
+        "{why}"
+    );
     // A hardware adapter, another adapter, another CPU: the shaders.
     assert!(prefer_cpu_path(DeviceType::DiscreteGpu, adapter).is_err());
     assert!(prefer_cpu_path(DeviceType::Cpu, "SwiftShader").is_err());

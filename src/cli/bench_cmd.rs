@@ -15,8 +15,8 @@ use crate::gpu::backend::{GpuBackend, GpuOptions, GpuTiming};
 use crate::gpu::peak::measure_fma_peak;
 use crate::gpu::validation::{run_both, sample_instances_on_roads};
 use crate::gpu::GpuContext;
-use crate::sim::lanes::{flops, measure_cpu_peak, StageTimes};
 use crate::sim::evaluate::evaluator_design;
+use crate::sim::lanes::{flops, measure_cpu_peak, StageTimes};
 use crate::sim::{Backend, CpuBackend, Scenario};
 
 /// Time the GPU against the CPU reference on the same work.

@@ -134,7 +134,13 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             }
         }
     })
-    .with_context(|| format!("{}: its instance (seed {})", args.config.display(), args.seed))?;
+    .with_context(|| {
+        format!(
+            "{}: its instance (seed {})",
+            args.config.display(),
+            args.seed
+        )
+    })?;
     if let Some(e) = io_err {
         return Err(e).with_context(|| format!("writing {}", tmp.display()));
     }

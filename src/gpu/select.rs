@@ -56,7 +56,10 @@ pub fn select_backend_with(kind: BackendChoice, options: GpuOptions) -> Result<B
                     Ok(Box::new(CpuBackend::default()))
                 }
                 Err(why) => {
-                    eprintln!("ridesweep: --backend auto: the GPU path on {}: {why}", ctx.describe());
+                    eprintln!(
+                        "ridesweep: --backend auto: the GPU path on {}: {why}",
+                        ctx.describe()
+                    );
                     Ok(Box::new(GpuBackend::new(ctx, options)))
                 }
             },

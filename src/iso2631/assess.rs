@@ -186,7 +186,10 @@ impl AssessmentLimits {
                 ),
             ));
         }
-        if let Some(i) = r.windows(2).position(|w| !(w[1][0] > w[0][0] && w[1][1] > w[0][1])) {
+        if let Some(i) = r
+            .windows(2)
+            .position(|w| !(w[1][0] > w[0][0] && w[1][1] > w[0][1]))
+        {
             return Err(Error::param(
                 "iso2631.limits.comfort_ranges_ms2",
                 format!(

@@ -98,7 +98,8 @@ pub fn evaluate_csv_columns(
     let regular = file.metadata().map(|m| m.is_file()).unwrap_or(false);
     if !regular {
         let mut bytes = Vec::new();
-        file.read_to_end(&mut bytes).map_err(|e| Error::io(path, e))?;
+        file.read_to_end(&mut bytes)
+            .map_err(|e| Error::io(path, e))?;
         return evaluate_csv_reader(
             std::io::Cursor::new(bytes),
             path,

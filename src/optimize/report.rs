@@ -476,7 +476,10 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         let modes = match resonance::modes(&problem.scn.model, ctrl, l1, 4) {
             Ok(modes) => modes,
             Err(e) => {
-                w(&mut s, format!("| {name} | – | – | eigen-solve failed: {e} | – | – |"));
+                w(
+                    &mut s,
+                    format!("| {name} | – | – | eigen-solve failed: {e} | – | – |"),
+                );
                 continue;
             }
         };

@@ -38,11 +38,10 @@ pub fn histograms(
     // No finite value at all (every instance diverged, or an empty shard): an empty chart
     // that says so, so the report's link is never dangling and the folder's writer, which
     // renames what this writes, always finds a file.
-    let (title, (lo, hi)) =
-        match finite_range(series.iter().flat_map(|(_, v)| v.iter().copied())) {
-            Some(r) => (title.to_string(), r),
-            None => (format!("{title}: no finite values"), (0.0, 1.0)),
-        };
+    let (title, (lo, hi)) = match finite_range(series.iter().flat_map(|(_, v)| v.iter().copied())) {
+        Some(r) => (title.to_string(), r),
+        None => (format!("{title}: no finite values"), (0.0, 1.0)),
+    };
     let title = title.as_str();
     let bins = 30usize;
     let w = (hi - lo) / bins as f64;

@@ -139,7 +139,11 @@ impl RoadGrid {
         let right = if table.phi0_left == table.phi0_right {
             left.clone()
         } else {
-            unit_track(model, table, random_part(model, table, &table.phi0_right, n))
+            unit_track(
+                model,
+                table,
+                random_part(model, table, &table.phi0_right, n),
+            )
         };
         RoadGrid {
             dx: model.dx,

@@ -166,7 +166,8 @@ impl Backend for CpuBackend {
                                 index: i as u64,
                             })
                             .collect();
-                        let outcomes = crate::sim::lanes::run_group(scn, &group, self.stages.as_deref());
+                        let outcomes =
+                            crate::sim::lanes::run_group(scn, &group, self.stages.as_deref());
                         let d = done.fetch_add(scn.steps * chunk.len() as u64, Ordering::Relaxed)
                             + scn.steps * chunk.len() as u64;
                         progress(d);

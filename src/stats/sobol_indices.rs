@@ -122,7 +122,9 @@ pub fn sobol_indices(out: &SaltelliOutputs, opts: &SobolOptions) -> StatsResult<
             estimate(out, &rows)
         })
         .collect();
-    let failed: Vec<usize> = (0..estimates.len()).filter(|&r| estimates[r].is_none()).collect();
+    let failed: Vec<usize> = (0..estimates.len())
+        .filter(|&r| estimates[r].is_none())
+        .collect();
     if let Some(&first) = failed.first() {
         return Err(StatsError::ZeroVariance {
             what: format!(

@@ -98,7 +98,10 @@ pub fn same_file(a: &Path, b: &Path) -> bool {
         if let Ok(c) = fs::canonicalize(&p) {
             return Some(c);
         }
-        let dir = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let dir = p
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
         Some(fs::canonicalize(dir).ok()?.join(p.file_name()?))
     };
     match (key(a), key(b)) {

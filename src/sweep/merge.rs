@@ -38,7 +38,10 @@ pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
     if dirs.is_empty() {
         return Err(Error::Other("merge: no shard folders given".into()));
     }
-    let shards = dirs.iter().map(|d| read_shard(d)).collect::<Result<Vec<_>>>()?;
+    let shards = dirs
+        .iter()
+        .map(|d| read_shard(d))
+        .collect::<Result<Vec<_>>>()?;
     check_shards(&shards)?;
     if out.exists()
         && std::fs::read_dir(out)

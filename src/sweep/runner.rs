@@ -639,7 +639,12 @@ fn verify_parts(dir: &Path, batches: &ShardBatches) -> Result<HashSet<usize>> {
         let name = entry.file_name();
         let Some(k) = name
             .to_str()
-            .and_then(|n| n.strip_prefix("part-")?.strip_suffix(".csv")?.parse::<usize>().ok())
+            .and_then(|n| {
+                n.strip_prefix("part-")?
+                    .strip_suffix(".csv")?
+                    .parse::<usize>()
+                    .ok()
+            })
             .filter(|&k| k < batches.len() && name.to_str() == Some(&format!("part-{k:06}.csv")))
         else {
             continue;
@@ -668,4 +673,3 @@ fn verify_parts(dir: &Path, batches: &ShardBatches) -> Result<HashSet<usize>> {
     }
     Ok(done)
 }
-

@@ -404,9 +404,9 @@ fn known_metric(key: &str, m: &str) -> Result<()> {
 /// [`MAX_POINTS`] before it can overflow.
 pub fn grid_cells(sw: &SweepConfig) -> Result<u64> {
     let levels = grid_levels(sw)?;
-    let cells = levels
-        .iter()
-        .try_fold(1u64, |acc, &l| acc.checked_mul(l as u64).filter(|&c| c <= MAX_POINTS));
+    let cells = levels.iter().try_fold(1u64, |acc, &l| {
+        acc.checked_mul(l as u64).filter(|&c| c <= MAX_POINTS)
+    });
     cells.ok_or_else(|| {
         let shown: Vec<String> = levels.iter().map(|l| l.to_string()).collect();
         Error::param(

@@ -10,7 +10,11 @@ use ridesweep::sweep::{load, Plan};
 
 /// The first `take` instances of the first batch of study `name`, with the scenario (its
 /// drive shortened to `duration_s` where given, to keep the scalar reference quick).
-fn first_batch(name: &str, take: usize, duration_s: Option<f64>) -> (Scenario, Vec<InstanceParams>) {
+fn first_batch(
+    name: &str,
+    take: usize,
+    duration_s: Option<f64>,
+) -> (Scenario, Vec<InstanceParams>) {
     let path = common::repo().join("configs").join(name);
     let (mut cfg, sw) = load(&path, None).unwrap_or_else(|e| panic!("{name}: {e}"));
     let plan = Plan::new(&cfg, &sw).unwrap();
@@ -55,7 +59,11 @@ fn assert_bitwise(what: &str, lanes: &[InstanceOutcome], reference: &[InstanceOu
                 }
             }
             (Err(x), Err(y)) => assert_eq!(x, y, "{what} #{i}"),
-            _ => panic!("{what} #{i}: {:?} vs {:?}", a.metrics.is_ok(), b.metrics.is_ok()),
+            _ => panic!(
+                "{what} #{i}: {:?} vs {:?}",
+                a.metrics.is_ok(),
+                b.metrics.is_ok()
+            ),
         }
     }
 }
@@ -65,7 +73,9 @@ fn paper_study_first_batch_equals_the_scalar_path_bit_for_bit() {
     // 10 instances: two full lane groups and a short one (its spare lanes repeat a member).
     let (scn, batch) = first_batch("study_paper.toml", 10, None);
     assert!(batch.iter().any(|p| p.control.active) && batch.iter().any(|p| !p.control.active));
-    let lanes = CpuBackend::default().run_batch(&scn, &batch, &|_| {}).unwrap();
+    let lanes = CpuBackend::default()
+        .run_batch(&scn, &batch, &|_| {})
+        .unwrap();
     assert_bitwise("study_paper", &lanes, &scalar(&scn, &batch));
 }
 
@@ -73,7 +83,9 @@ fn paper_study_first_batch_equals_the_scalar_path_bit_for_bit() {
 fn calibrated_study_first_batch_equals_the_scalar_path_bit_for_bit() {
     // 61 s drives shortened to 3 s (metrics from 0.5 s + axle delay): the same arithmetic.
     let (scn, batch) = first_batch("study_paper_calibrated.toml", 8, Some(3.0));
-    let lanes = CpuBackend::default().run_batch(&scn, &batch, &|_| {}).unwrap();
+    let lanes = CpuBackend::default()
+        .run_batch(&scn, &batch, &|_| {})
+        .unwrap();
     assert_bitwise("study_paper_calibrated", &lanes, &scalar(&scn, &batch));
 }
 
@@ -81,8 +93,14 @@ fn calibrated_study_first_batch_equals_the_scalar_path_bit_for_bit() {
 fn road_class_study_mixed_speeds_and_roughness_equal_the_scalar_path() {
     // Lanes of one group at different speeds (metrics starts), C and controllers.
     let (scn, batch) = first_batch("study_road_classes_calibrated.toml", 8, Some(2.0));
-    let lanes = CpuBackend::default().run_batch(&scn, &batch, &|_| {}).unwrap();
-    assert_bitwise("study_road_classes_calibrated", &lanes, &scalar(&scn, &batch));
+    let lanes = CpuBackend::default()
+        .run_batch(&scn, &batch, &|_| {})
+        .unwrap();
+    assert_bitwise(
+        "study_road_classes_calibrated",
+        &lanes,
+        &scalar(&scn, &batch),
+    );
 }
 
 #[test]
@@ -95,9 +113,14 @@ fn a_diverging_lane_stops_alone_and_as_the_scalar_path_does() {
     batch[1].control.gamma = [1e7; 3];
     batch[2].control.active = true;
     batch[2].control.tau = 0.1;
-    let lanes = CpuBackend::default().run_batch(&scn, &batch, &|_| {}).unwrap();
+    let lanes = CpuBackend::default()
+        .run_batch(&scn, &batch, &|_| {})
+        .unwrap();
     let reference = scalar(&scn, &batch);
-    assert!(reference[1].metrics.is_err(), "the test instance must diverge");
+    assert!(
+        reference[1].metrics.is_err(),
+        "the test instance must diverge"
+    );
     assert!(reference[0].metrics.is_ok() && reference[2].metrics.is_ok());
     assert_bitwise("divergence", &lanes, &reference);
 }

@@ -8,10 +8,10 @@ use crate::common;
 use pulp::{Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use ridesweep::iso2631::{Evaluator, EvaluatorConfig, EvaluatorDesign, Weighting};
+use ridesweep::model::{rhs, ControlParams, N_STATE};
 use ridesweep::sim::lanes::iso::{LaneChannel, LaneCoefficients};
 use ridesweep::sim::lanes::rhs::{lane_rhs, LaneControl};
 use ridesweep::sim::lanes::simd::{lanes, mask_from_fn, V};
-use ridesweep::model::{rhs, ControlParams, N_STATE};
 
 struct RhsCase {
     seed: u64,
@@ -35,15 +35,23 @@ impl WithSimd for RhsCase {
                     c.tau = rng.random_range(0.01..0.3);
                     c.x_ref = std::array::from_fn(|_| rng.random_range(-0.01..0.01));
                     c.v_ref = std::array::from_fn(|_| rng.random_range(-0.01..0.01));
-                    c.force_limit = if l % 2 == 0 { f64::INFINITY } else { rng.random_range(10.0..500.0) };
+                    c.force_limit = if l % 2 == 0 {
+                        f64::INFINITY
+                    } else {
+                        rng.random_range(10.0..500.0)
+                    };
                     c
                 })
                 .collect();
             let xs: Vec<[f64; N_STATE]> = (0..w)
                 .map(|_| std::array::from_fn(|_| rng.random_range(-0.05..0.05)))
                 .collect();
-            let zs: Vec<[f64; 4]> = (0..w).map(|_| std::array::from_fn(|_| rng.random_range(-0.02..0.02))).collect();
-            let zds: Vec<[f64; 4]> = (0..w).map(|_| std::array::from_fn(|_| rng.random_range(-0.5..0.5))).collect();
+            let zs: Vec<[f64; 4]> = (0..w)
+                .map(|_| std::array::from_fn(|_| rng.random_range(-0.02..0.02)))
+                .collect();
+            let zds: Vec<[f64; 4]> = (0..w)
+                .map(|_| std::array::from_fn(|_| rng.random_range(-0.5..0.5)))
+                .collect();
             let ctl = LaneControl::new(simd, desc, &ctrl);
             let x: [V<S>; N_STATE] = std::array::from_fn(|i| V::from_fn(simd, |l| xs[l][i]));
             let z: [V<S>; 4] = std::array::from_fn(|c| V::from_fn(simd, |l| zs[l][c]));
@@ -59,7 +67,10 @@ impl WithSimd for RhsCase {
                 for c in 0..4 {
                     assert_eq!(ex.actuator[c].lane(l).to_bits(), e.actuator[c].to_bits());
                     assert_eq!(ex.travel[c].lane(l).to_bits(), e.travel[c].to_bits());
-                    assert_eq!(ex.tyre_force[c].lane(l).to_bits(), e.tyre_force[c].to_bits());
+                    assert_eq!(
+                        ex.tyre_force[c].lane(l).to_bits(),
+                        e.tyre_force[c].to_bits()
+                    );
                 }
                 checked += 1;
             }

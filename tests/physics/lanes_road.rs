@@ -11,17 +11,26 @@ use ridesweep::road::RoadGrid;
 fn lane_roads_equal_the_scalar_synthesis_bit_for_bit() {
     let scn = common::scenario_with(|_| {});
     let model = &scn.road;
-    let tables: Vec<_> = [3u32, 17, 99, 1234, 77777].iter().map(|&s| model.phase_table(s)).collect();
+    let tables: Vec<_> = [3u32, 17, 99, 1234, 77777]
+        .iter()
+        .map(|&s| model.phase_table(s))
+        .collect();
     let lengths = [100.0, 37.5, 140.25, 12.0, 100.0];
     let roads: Vec<_> = tables.iter().zip(lengths).collect();
-    let lane = ridesweep::sim::lanes::road::unit_roads(model, &roads.iter().map(|(t, l)| (*t, *l)).collect::<Vec<_>>());
+    let lane = ridesweep::sim::lanes::road::unit_roads(
+        model,
+        &roads.iter().map(|(t, l)| (*t, *l)).collect::<Vec<_>>(),
+    );
     for ((table, length), got) in roads.iter().zip(&lane) {
         let want = RoadGrid::synthesize_unit(model, table, *length);
         assert_eq!(got.dx.to_bits(), want.dx.to_bits());
         for k in 0..2 {
             assert_eq!(got.tracks[k].len(), want.tracks[k].len());
             for (j, (a, b)) in got.tracks[k].iter().zip(&want.tracks[k]).enumerate() {
-                assert!(a.to_bits() == b.to_bits(), "track {k} sample {j}: {a:e} vs {b:e}");
+                assert!(
+                    a.to_bits() == b.to_bits(),
+                    "track {k} sample {j}: {a:e} vs {b:e}"
+                );
             }
         }
     }

@@ -200,7 +200,10 @@ fn a_resample_without_variance_is_named_the_same_way_every_time() {
         .and_then(|(_, t)| t.split(' ').next())
         .and_then(|n| n.parse().ok())
         .unwrap_or_else(|| panic!("no failure count in {first}"));
-    assert!((2..=60).contains(&failed), "about 15 of 1000 should fail: {first}");
+    assert!(
+        (2..=60).contains(&failed),
+        "about 15 of 1000 should fail: {first}"
+    );
     for _ in 0..8 {
         assert_eq!(message(), first);
     }

@@ -82,9 +82,11 @@ pub fn prefer_cpu_path(
         ));
     };
     if r.cpu != cpu_model_name() || r.adapter != adapter || r.lanes != lanes {
-        return Err("a software adapter; the bench record is of another CPU, adapter or lane \
+        return Err(
+            "a software adapter; the bench record is of another CPU, adapter or lane \
                     width (run `ridesweep bench` again)"
-            .into());
+                .into(),
+        );
     }
     let ratio = r.cpu_instance_steps_per_s / r.gpu_instance_steps_per_s;
     let measured = format!(
@@ -97,6 +99,8 @@ pub fn prefer_cpu_path(
              measured {ratio:.2}× faster ({measured}); `--backend gpu` forces the shaders"
         ))
     } else {
-        Err(format!("a software adapter, measured faster than the CPU path ({measured})"))
+        Err(format!(
+            "a software adapter, measured faster than the CPU path ({measured})"
+        ))
     }
 }

@@ -32,7 +32,9 @@ impl<S: Simd> LaneEvaluator<S> {
         let zero = V::splat(simd, 0.0);
         LaneEvaluator {
             coeffs: LaneCoefficients::new(simd, design),
-            channels: (0..CHANNELS.len()).map(|_| LaneChannel::new(simd)).collect(),
+            channels: (0..CHANNELS.len())
+                .map(|_| LaneChannel::new(simd))
+                .collect(),
             terms: CHANNELS.iter().map(|c| c.terms(&scn.model)).collect(),
             sum_sq: [[zero; 4]; 3],
             peak: [[zero; 4]; 3],

@@ -63,6 +63,9 @@ pub fn iso_flops(desc: &ModelDescription, design: &EvaluatorDesign) -> f64 {
         let dec = if k < NUM_DECIMATORS { 3.0 * TICK } else { 0.0 };
         per_channel += rate * (bands + wf + dec);
     }
-    let inputs: f64 = CHANNELS.iter().map(|c| 2.0 * c.terms(desc).len() as f64).sum();
+    let inputs: f64 = CHANNELS
+        .iter()
+        .map(|c| 2.0 * c.terms(desc).len() as f64)
+        .sum();
     CHANNELS.len() as f64 * per_channel + inputs + 12.0 * 3.0
 }

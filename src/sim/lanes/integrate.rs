@@ -10,9 +10,9 @@ use pulp::{Simd, WithSimd};
 use std::time::Instant;
 
 use super::evaluate::LaneEvaluator;
-use super::stages::StageTimes;
 use super::rhs::{lane_rhs, LaneControl};
 use super::simd::{as_slice_mut, lanes, mask_from_fn, V};
+use super::stages::StageTimes;
 use crate::model::{ControlParams, N_STATE};
 use crate::road::grid::{RoadScale, CORNER_TRACK};
 use crate::road::RoadGrid;
@@ -106,10 +106,19 @@ fn corner_roads<S: Simd>(
         let mut on = [false; MAX_LANES];
         let mut unscaled = [false; MAX_LANES];
         for (l, m) in lanes.iter().enumerate() {
-            let dist = m.params.speed * t - if corner >= 2 { scn.model.wheelbase } else { 0.0 };
+            let dist = m.params.speed * t
+                - if corner >= 2 {
+                    scn.model.wheelbase
+                } else {
+                    0.0
+                };
             let sc = &scales[l];
             unscaled[l] = *sc == RoadScale::NONE;
-            let (wl, dwl) = if unscaled[l] { (1.0, 0.0) } else { sc.window(dist) };
+            let (wl, dwl) = if unscaled[l] {
+                (1.0, 0.0)
+            } else {
+                sc.window(dist)
+            };
             on[l] = dist > 0.0 && !(wl == 0.0 && dwl == 0.0);
             if !on[l] {
                 continue;

@@ -79,9 +79,9 @@ pub fn measure_cpu_peak() -> CpuPeak {
         let seconds = t0.elapsed().as_secs_f64();
         let lanes = runs.first().map_or(1, |r| r.1);
         assert!(runs.iter().all(|r| r.0.is_finite()));
-        let flops =
-            (threads as u64 * PEAK_ITERATIONS * PEAK_CHAINS as u64 * lanes as u64 * 2) as f64
-                / seconds;
+        let flops = (threads as u64 * PEAK_ITERATIONS * PEAK_CHAINS as u64 * lanes as u64 * 2)
+            as f64
+            / seconds;
         if flops > best.flops {
             best = CpuPeak {
                 flops,
