@@ -240,6 +240,51 @@ fn write_properties(w: &mut XmlWriter, run: &ValidationRun) -> std::io::Result<(
     Ok(())
 }
 
+/// How one `<testcase>` ended.
+enum CaseOutcome {
+    Passed,
+    /// Nothing to compare: a `<skipped>` element carrying the case's text.
+    Skipped,
+    /// A `<failure>` with this message and type.
+    Failed {
+        message: String,
+        kind: &'static str,
+    },
+}
+
+/// One `<testcase>` named `name`: its outcome element, then the text as `<system-out>`.
+fn write_case(
+    w: &mut XmlWriter,
+    name: &str,
+    outcome: &CaseOutcome,
+    text: &str,
+) -> std::io::Result<()> {
+    w.create_element("testcase")
+        .with_attribute(("classname", JUNIT_CLASS))
+        .with_attribute(("name", name))
+        .with_attribute(("time", "0"))
+        .write_inner_content(|w| {
+            match outcome {
+                CaseOutcome::Passed => {}
+                CaseOutcome::Skipped => {
+                    w.create_element("skipped")
+                        .with_attribute(("message", text))
+                        .write_empty()?;
+                }
+                CaseOutcome::Failed { message, kind } => {
+                    w.create_element("failure")
+                        .with_attribute(("message", message.as_str()))
+                        .with_attribute(("type", *kind))
+                        .write_text_content(BytesText::new(text))?;
+                }
+            }
+            w.create_element("system-out")
+                .write_text_content(BytesText::new(text))?;
+            Ok(())
+        })?;
+    Ok(())
+}
+
 /// The `<testcase>` of metric family `f`: skipped where no instance computed it, a
 /// `<failure>` where its worst difference exceeds the tolerance.
 fn write_family_case(
@@ -247,33 +292,22 @@ fn write_family_case(
     run: &ValidationRun,
     f: &FamilyResult,
 ) -> std::io::Result<()> {
-    let text = run.case_text(f);
-    w.create_element("testcase")
-        .with_attribute(("classname", JUNIT_CLASS))
-        .with_attribute(("name", f.family.as_str()))
-        .with_attribute(("time", "0"))
-        .write_inner_content(|w| {
-            if f.worst.is_none() {
-                w.create_element("skipped")
-                    .with_attribute(("message", text.as_str()))
-                    .write_empty()?;
-            } else if !f.passed(run.tolerance) {
-                let msg = format!(
-                    "{}: {:.3e} > tolerance {:e}",
-                    f.metric,
-                    f.worst.unwrap_or(f64::NAN),
-                    run.tolerance
-                );
-                w.create_element("failure")
-                    .with_attribute(("message", msg.as_str()))
-                    .with_attribute(("type", "ToleranceExceeded"))
-                    .write_text_content(BytesText::new(&text))?;
-            }
-            w.create_element("system-out")
-                .write_text_content(BytesText::new(&text))?;
-            Ok(())
-        })?;
-    Ok(())
+    let outcome = if f.worst.is_none() {
+        CaseOutcome::Skipped
+    } else if !f.passed(run.tolerance) {
+        CaseOutcome::Failed {
+            message: format!(
+                "{}: {:.3e} > tolerance {:e}",
+                f.metric,
+                f.worst.unwrap_or(f64::NAN),
+                run.tolerance
+            ),
+            kind: "ToleranceExceeded",
+        }
+    } else {
+        CaseOutcome::Passed
+    };
+    write_case(w, f.family.as_str(), &outcome, &run.case_text(f))
 }
 
 /// The divergence-agreement `<testcase>`: a `<failure>` listing (up to ten) instances that
@@ -294,22 +328,15 @@ fn write_divergence_case(w: &mut XmlWriter, run: &ValidationRun) -> std::io::Res
             if m.len() > 10 { "; …" } else { "" }
         )
     };
-    w.create_element("testcase")
-        .with_attribute(("classname", JUNIT_CLASS))
-        .with_attribute(("name", "divergence agreement"))
-        .with_attribute(("time", "0"))
-        .write_inner_content(|w| {
-            if !m.is_empty() {
-                w.create_element("failure")
-                    .with_attribute(("message", text.as_str()))
-                    .with_attribute(("type", "DivergenceMismatch"))
-                    .write_text_content(BytesText::new(&text))?;
-            }
-            w.create_element("system-out")
-                .write_text_content(BytesText::new(&text))?;
-            Ok(())
-        })?;
-    Ok(())
+    let outcome = if m.is_empty() {
+        CaseOutcome::Passed
+    } else {
+        CaseOutcome::Failed {
+            message: text.clone(),
+            kind: "DivergenceMismatch",
+        }
+    };
+    write_case(w, "divergence agreement", &outcome, &text)
 }
 
 /// A short Markdown summary (e.g. for `$GITHUB_STEP_SUMMARY`): the verdict, the run, and
