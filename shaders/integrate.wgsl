@@ -1,7 +1,7 @@
 // Time integration: one invocation per instance, classical RK4 in f32, at most
 // `globals.chunk_steps` steps per dispatch (the state persists in `states` between
 // dispatches). The time loop is the only loop of the stage: the right-hand side, the state
-// updates and the accumulators are written out straight-line by `src/gpu/codegen.rs`, so a
+// updates and the accumulators are written out straight-line by the folder `src/gpu/codegen/` (`generate.rs`), so a
 // dispatch runs chunk_steps loop iterations per invocation, which the host keeps under
 // llvmpipe's 65 535-iteration cut-off. Each sample's channel accelerations go to `acc_out`
 // for the ISO stage (`iso_eval.wgsl`), dispatched after each integrate dispatch. The

@@ -30,7 +30,9 @@ pub struct OptimizeArgs {
     /// An ε-constraint front: NAME=LO..HI:N steps the limit of the constraint named NAME
     /// (a chance constraint's threshold `above`, a risk constraint's `limit` or
     /// `limit_vs_passive`) over N values from LO to HI and repeats the search at each,
-    /// warm-started from the main search's best; each point is checked out of sample.
+    /// warm-started from the previous point's best or least-infeasible candidate (the first
+    /// from the main search's); each point's candidate is checked out of sample, feasible or
+    /// not, so that every point of front.csv carries numbers.
     /// May be given more than once. Example: --front travel=0.05..0.12:4
     #[arg(long, value_parser = clap::value_parser!(FrontSpec))]
     pub front: Vec<FrontSpec>,

@@ -13,6 +13,10 @@
 //! out_of_sample_roads = 320     # fresh roads for the honest answer
 //! objective = { metric = "seat.a_w", measure = "quantile", q = 0.95 }
 //!
+//! [optimize.front]              # ε-constraint fronts (`--front NAME=LO..HI:N`)
+//! generations = 2               # per point, warm-started from the previous point
+//! out_of_sample_roads = 320     # fresh roads of every point's check
+//!
 //! [optimize.variables]
 //! gamma = { lo = 50.0, hi = 1000.0, scale = "log", start = 500.0 }   # 1/s
 //!
@@ -253,14 +257,18 @@ impl ConstraintSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FrontConfig {
-    /// Generations of each front point's search, warm-started from the main search's best
-    /// (mean there, step `sigma0 / 2`). Default 2: the main search has found the region;
-    /// a few generations move along the front.
+    /// Generations of each front point's search (≥ 1), each point warm-started from the
+    /// previous point's best or least-infeasible candidate (the first point from the main
+    /// search's), mean there, step `sigma0 / 2`. Default 2: the warm start has found the
+    /// region; a few generations move along the front.
     #[serde(default = "default_front_generations")]
     pub generations: usize,
-    /// Fresh roads per front point's out-of-sample check. Default: `out_of_sample_roads`.
-    #[serde(default)]
-    pub out_of_sample_roads: Option<u64>,
+    /// Fresh roads of the fronts' out-of-sample check (every point of every front on the
+    /// same roads, with the passive car), count. Default 320: with no exceedance the 95 %
+    /// rule-of-three upper bound is 3/320 < 1 %, so a 1 % chance constraint can be shown
+    /// to hold at a front point; 100 roads cannot show a 1 % bound at all (3/100 = 3 %).
+    #[serde(default = "default_oos")]
+    pub out_of_sample_roads: u64,
 }
 
 fn default_front_generations() -> usize {
@@ -271,7 +279,7 @@ impl Default for FrontConfig {
     fn default() -> Self {
         FrontConfig {
             generations: default_front_generations(),
-            out_of_sample_roads: None,
+            out_of_sample_roads: default_oos(),
         }
     }
 }
@@ -498,13 +506,17 @@ pub fn validate_optimize(o: &OptimizeConfig) -> Result<()> {
             }
         }
     }
-    if let Some(n) = o.front.out_of_sample_roads {
-        if n < 2 {
-            return Err(Error::param(
-                "optimize.front.out_of_sample_roads",
-                "needs at least 2 roads",
-            ));
-        }
+    if o.front.out_of_sample_roads < 2 {
+        return Err(Error::param(
+            "optimize.front.out_of_sample_roads",
+            "needs at least 2 roads",
+        ));
+    }
+    if o.front.generations == 0 {
+        return Err(Error::param(
+            "optimize.front.generations",
+            "needs at least 1 per front point",
+        ));
     }
     Ok(())
 }
@@ -527,6 +539,10 @@ mod tests {
         validate_optimize(&o).unwrap();
         assert_eq!(o.population(), 4);
         assert_eq!(o.roads_at(5), 32);
+        // 320 fresh roads: the rule-of-three bound 3/320 < 1 % can show a 1 % constraint.
+        assert_eq!(o.front.out_of_sample_roads, 320);
+        assert!(3.0 / o.front.out_of_sample_roads as f64 <= 0.01);
+        assert_eq!(o.front.generations, 2);
         o.roads = 10;
         o.roads_max = Some(40);
         o.roads_growth = 2.0;
@@ -561,5 +577,8 @@ mod tests {
             "[[constraint]]\nname = \"t\"\nmetric = \"x\"\nabove = 0.1\np = 0.01\nlimit = 3.0\n",
         );
         assert!(validate_optimize(&o).is_err());
+        let o = table("[front]\ngenerations = 0\n");
+        let e = validate_optimize(&o).unwrap_err().to_string();
+        assert!(e.contains("optimize.front.generations"), "{e}");
     }
 }

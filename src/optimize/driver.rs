@@ -18,7 +18,7 @@ use super::check::{check, Checked};
 use super::evaluate::{out_of_sample_seed, Problem};
 use super::front::FrontSpec;
 use super::history::{self, Evaluated};
-use super::search::{best, binding, search, PassiveCache, SearchSpec, Work};
+use super::search::{best, binding, chosen, search, Chosen, PassiveCache, SearchSpec, Work};
 use super::validate::Loaded;
 
 /// Options of one `optimize` command.
@@ -61,10 +61,48 @@ pub struct FrontPoint {
     pub rows: Vec<Evaluated>,
     /// Its best (feasible on the estimates), if any.
     pub best: Option<Evaluated>,
+    /// The candidate that stands for the point: its best, else its least-infeasible one
+    /// (None only if no candidate was simulated without diverging).
+    pub chosen: Option<(Evaluated, Chosen)>,
     /// What binds when nothing is feasible.
     pub binding: Option<(String, usize, usize)>,
-    /// Its out-of-sample check.
+    /// The chosen candidate's out-of-sample check (feasible or not).
     pub check: Option<Checked>,
+}
+
+impl FrontPoint {
+    /// Its chosen candidate holds every constraint out of sample.
+    pub fn feasible(&self) -> bool {
+        self.check.as_ref().is_some_and(|c| c.judgement.feasible())
+    }
+
+    /// What its chosen candidate fails out of sample: the constraints that do not hold (in
+    /// the table's order), `divergence` if an instance diverged, `stability` if no candidate
+    /// was simulated without diverging. Empty when feasible.
+    pub fn binds(&self) -> Vec<String> {
+        match &self.check {
+            None => vec![self.binding.as_ref().map_or("stability".to_string(), |b| {
+                b.0.split(' ').next().unwrap_or("stability").to_string()
+            })],
+            Some(c) if c.judgement.diverged > 0 => vec!["divergence".into()],
+            Some(c) => self
+                .constraints
+                .iter()
+                .zip(&c.judgement.constraints)
+                .filter(|(_, v)| !v.holds)
+                .map(|(k, _)| k.name.clone())
+                .collect(),
+        }
+    }
+
+    /// `feasible`, or `infeasible (binds: travel, road_holding)`.
+    pub fn status(&self) -> String {
+        if self.feasible() {
+            "feasible".into()
+        } else {
+            format!("infeasible (binds: {})", self.binds().join(", "))
+        }
+    }
 }
 
 /// One front.
@@ -267,25 +305,19 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
         "out of sample",
     )?;
 
-    // Fronts, warm-started from the main search's best (or the start).
-    // Nothing feasible: from the least infeasible candidate (lowest fitness), not the start.
-    let warm = best_row
-        .as_ref()
-        .or_else(|| {
-            rows.iter()
-                .filter(|e| e.judgement.is_some())
-                .min_by(|a, b| a.fitness.total_cmp(&b.fitness))
-        })
-        .map_or(start.clone(), |b| b.values.clone());
-    let front_n = opt
-        .front
-        .out_of_sample_roads
-        .unwrap_or(opt.out_of_sample_roads);
+    // Fronts: each point warm-started from the previous point's chosen candidate (its best,
+    // else its least infeasible), the first from the main search's (or the start).
+    let main_warm = chosen(&rows).map_or(start.clone(), |(b, _)| b.values.clone());
+    let front_n = opt.front.out_of_sample_roads;
     let mut fronts = Vec::new();
     let mut all_front_rows: Vec<Evaluated> = Vec::new();
     for (fi, f) in o.fronts.iter().enumerate() {
-        let mut points = Vec::new();
+        let mut points: Vec<FrontPoint> = Vec::new();
         for (k, limit) in f.limits().into_iter().enumerate() {
+            let warm = points
+                .last()
+                .and_then(|p| p.chosen.as_ref())
+                .map_or(main_warm.clone(), |(e, _)| e.values.clone());
             let cons = f.constraints_at(&opt.constraints, limit)?;
             let spec = SearchSpec {
                 label: f.label(limit),
@@ -328,11 +360,13 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
             } else {
                 None
             };
+            let ch = chosen(&prows).map(|(e, c)| (e.clone(), c));
             points.push(FrontPoint {
                 limit,
                 constraints: cons,
                 rows: prows,
                 best: b,
+                chosen: ch,
                 binding: bind,
                 check: None,
             });
@@ -344,12 +378,13 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
         });
     }
     if !fronts.is_empty() {
-        // Every front point's best on the same fresh roads, in one batch.
+        // Every front point's chosen candidate (feasible or not) on the same fresh roads, in
+        // one batch: an infeasible point still shows what it costs.
         let roads = problem.roads(front_n, out_of_sample_seed(loaded.sw.seed, 1))?;
         let mut designs = Vec::new();
         for f in &fronts {
             for p in &f.points {
-                if let Some(b) = &p.best {
+                if let Some((b, _)) = &p.chosen {
                     designs.push((
                         f.spec.label(p.limit),
                         b.values.clone(),

@@ -1,6 +1,7 @@
 //! ε-constraint fronts (`--front NAME=LO..HI:N`): the search repeated with constraint NAME's
-//! limit stepped over N values, each point warm-started from the main search's best and
-//! checked out of sample.
+//! limit stepped over N values, each point warm-started from the previous point's best or
+//! least-infeasible candidate (the first from the main search's) and that candidate checked
+//! out of sample, feasible or not.
 
 use std::str::FromStr;
 
@@ -98,6 +99,16 @@ impl FrontSpec {
     /// The label of point `limit` (history rows, front.csv).
     pub fn label(&self, limit: f64) -> String {
         format!("front:{}={}", self.name, limit)
+    }
+
+    /// The unit of the stepped limit: the metric's for a threshold or a plain limit,
+    /// `× passive` for a multiple of the passive car's value.
+    pub fn limit_unit(&self, cons: &[ConstraintSpec]) -> String {
+        match cons.iter().find(|c| c.name == self.name) {
+            Some(c) if !c.is_chance() && c.limit_vs_passive.is_some() => "× passive".into(),
+            Some(c) => super::columns::unit_of(&c.metric).to_string(),
+            None => "-".into(),
+        }
     }
 
     /// What the stepped value is, for people.

@@ -216,72 +216,77 @@ fn num_toml(x: f64) -> String {
     }
 }
 
-/// `front.csv`: one row per front point.
-pub fn front_csv(problem: &Problem, r: &Results) -> String {
-    let mut s = String::from("front,limit,status");
-    for n in &problem.space.names {
-        s.push_str(&format!(",{n}"));
-    }
-    s.push_str(",in_sample_objective,oos_objective,oos_lower,oos_upper");
+/// `front.csv`: one row per front point, numbers whether it is feasible or not: its chosen
+/// candidate (`best`, else `least_infeasible`), that candidate's variables and in-sample
+/// objective, and its out-of-sample objective with interval, constraints and tyre / travel
+/// P95. `status` is `feasible` or `infeasible (binds: …)` (quoted: it may hold commas).
+pub fn front_csv(problem: &Problem, r: &Results) -> Result<String> {
+    let mut head: Vec<String> = ["front", "limit", "status", "chosen"]
+        .map(String::from)
+        .to_vec();
+    head.extend(problem.space.names.iter().cloned());
+    head.extend(
+        [
+            "in_sample_objective",
+            "oos_objective",
+            "oos_lower",
+            "oos_upper",
+        ]
+        .map(String::from),
+    );
     for c in &problem.opt.constraints {
-        s.push_str(&format!(",{0}.value,{0}.upper,{0}.limit,{0}.holds", c.name));
+        for f in ["value", "upper", "limit", "holds"] {
+            head.push(format!("{}.{f}", c.name));
+        }
     }
-    s.push_str(",oos_tyre_p95_n,oos_travel_p95_m\n");
+    head.extend(["oos_tyre_p95_n", "oos_travel_p95_m"].map(String::from));
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let csv_err = |e: csv::Error| Error::Other(format!("front.csv: {e}"));
+    w.write_record(&head).map_err(csv_err)?;
+    let dim = problem.space.dim();
+    let n_cons = problem.opt.constraints.len();
     for f in &r.fronts {
         for p in &f.points {
-            let status = match (&p.best, &p.check) {
-                (Some(_), Some(c)) if c.judgement.feasible() => "feasible",
-                (Some(_), Some(_)) => "infeasible_out_of_sample",
-                _ => "infeasible",
-            };
-            s.push_str(&format!("{},{},{status}", f.spec.name, num(p.limit)));
-            match &p.best {
-                Some(b) => {
-                    for v in &b.values {
-                        s.push_str(&format!(",{}", num(*v)));
-                    }
-                    s.push_str(&format!(",{}", num(b.objective())));
+            let mut row = vec![f.spec.name.clone(), num(p.limit), p.status()];
+            match &p.chosen {
+                Some((e, how)) => {
+                    row.push(how.name().into());
+                    row.extend(e.values.iter().map(|v| num(*v)));
+                    row.push(num(e.objective()));
                 }
-                None => s.push_str(&",".repeat(problem.space.dim() + 1)),
+                None => {
+                    row.push(String::new());
+                    row.extend(std::iter::repeat_n(String::new(), dim + 1));
+                }
             }
             match &p.check {
                 Some(c) => {
                     let o = c.objective;
-                    s.push_str(&format!(
-                        ",{},{},{}",
-                        o.map_or(String::new(), |o| num(o.value)),
-                        o.map_or(String::new(), |o| num(o.lower)),
-                        o.map_or(String::new(), |o| num(o.upper))
-                    ));
+                    row.push(o.map_or(String::new(), |o| num(o.value)));
+                    row.push(o.map_or(String::new(), |o| num(o.lower)));
+                    row.push(o.map_or(String::new(), |o| num(o.upper)));
                     for v in &c.judgement.constraints {
-                        s.push_str(&format!(
-                            ",{},{},{},{}",
+                        row.extend([
                             num(v.value),
                             num(v.upper),
                             num(v.limit),
-                            v.holds as u8
-                        ));
+                            (v.holds as u8).to_string(),
+                        ]);
                     }
-                    let t = super::check::table_value(problem, &c.rows, "max_tyre_force.rms")
-                        .ok()
-                        .flatten();
-                    let tr = super::check::table_value(problem, &c.rows, "max_travel.peak")
-                        .ok()
-                        .flatten();
-                    s.push_str(&format!(
-                        ",{},{}",
-                        t.map_or(String::new(), |t| num(t.value)),
-                        tr.map_or(String::new(), |t| num(t.value))
-                    ));
+                    for m in ["max_tyre_force.rms", "max_travel.peak"] {
+                        let t = super::check::table_value(problem, &c.rows, m)?;
+                        row.push(t.map_or(String::new(), |t| num(t.value)));
+                    }
                 }
-                None => {
-                    s.push_str(&",".repeat(3 + 4 * problem.opt.constraints.len() + 2));
-                }
+                None => row.extend(std::iter::repeat_n(String::new(), 3 + 4 * n_cons + 2)),
             }
-            s.push('\n');
+            w.write_record(&row).map_err(csv_err)?;
         }
     }
-    s
+    let bytes = w
+        .into_inner()
+        .map_err(|e| Error::Other(format!("front.csv: {e}")))?;
+    String::from_utf8(bytes).map_err(|e| Error::Other(format!("front.csv: {e}")))
 }
 
 /// `manifest.json`.
@@ -342,7 +347,13 @@ pub fn manifest(loaded: &Loaded, problem: &Problem, r: &Results) -> Result<Strin
             "constraint": f.spec.name,
             "points": f.points.iter().map(|p| json!({
                 "limit": p.limit,
-                "best": p.best.as_ref().map(|b| b.values.clone()),
+                "status": p.status(),
+                "chosen": p.chosen.as_ref().map(|(e, how)| json!({
+                    "how": how.name(),
+                    "values": e.values,
+                    "in_sample_objective": e.objective(),
+                    "roads": e.roads,
+                })),
                 "check": p.check.as_ref().map(checked),
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
@@ -364,7 +375,7 @@ pub fn write_all(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) ->
         }
     }
     if !r.fronts.is_empty() {
-        write_atomic(&out.join("front.csv"), front_csv(problem, r).as_bytes())?;
+        write_atomic(&out.join("front.csv"), front_csv(problem, r)?.as_bytes())?;
     }
     write_atomic(
         &out.join("manifest.json"),

@@ -1,6 +1,7 @@
 //! The optimiser's SVG charts: convergence (every feasible candidate's in-sample objective
 //! and the best so far, by generation) and an ε-constraint front (out-of-sample objective
-//! with its interval against the stepped limit, each point labelled with its tyre load).
+//! with its interval against the stepped limit, each point labelled with its tyre load;
+//! infeasible points hollow).
 
 use std::path::Path;
 
@@ -76,24 +77,40 @@ pub fn convergence(
     Ok(())
 }
 
-/// One front point: limit, out-of-sample objective [lower, upper], its label (tyre load).
-pub type FrontPoint = (f64, f64, f64, f64, String);
+/// One front point on the chart.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrontMark {
+    /// The stepped limit (x).
+    pub limit: f64,
+    /// Out-of-sample objective.
+    pub value: f64,
+    /// Its interval.
+    pub lower: f64,
+    /// Its interval.
+    pub upper: f64,
+    /// Label next to the point (tyre load).
+    pub label: String,
+    /// Every constraint holds out of sample: a filled marker; otherwise a hollow one.
+    pub feasible: bool,
+}
 
-/// A front: objective against the stepped limit, with the passive car's objective as a line.
+/// A front: objective against the stepped limit, with the passive car's objective as a line;
+/// feasible points filled, infeasible ones (the least-infeasible candidate, or a best that
+/// fails out of sample) hollow.
 pub fn front(
     path: &Path,
     title: &str,
     x_label: &str,
     y_label: &str,
-    pts: &[FrontPoint],
+    pts: &[FrontMark],
     passive: Option<f64>,
 ) -> Result<()> {
     let e = plot_error(path);
-    let (xlo, xhi) = span(pts.iter().map(|p| p.0));
+    let (xlo, xhi) = span(pts.iter().map(|p| p.limit));
     let (ylo, yhi) = span(
         pts.iter()
-            .flat_map(|p| [p.1, p.2, p.3])
-            .chain(passive.into_iter()),
+            .flat_map(|p| [p.value, p.lower, p.upper])
+            .chain(passive),
     );
     let root = SVGBackend::new(path, (760, 440)).into_drawing_area();
     root.fill(&WHITE).map_err(&e)?;
@@ -111,29 +128,46 @@ pub fn front(
         .y_desc(y_label)
         .draw()
         .map_err(&e)?;
+    let shown: Vec<&FrontMark> = pts.iter().filter(|p| p.value.is_finite()).collect();
     let c = colour(0);
+    let ci = colour(3);
     chart
-        .draw_series(pts.iter().filter(|p| p.1.is_finite()).map(|p| {
+        .draw_series(shown.iter().map(|p| {
             PathElement::new(
-                vec![(p.0, p.2.max(ylo)), (p.0, p.3.min(yhi))],
-                c.stroke_width(2),
+                vec![(p.limit, p.lower.max(ylo)), (p.limit, p.upper.min(yhi))],
+                if p.feasible { c } else { ci }.stroke_width(2),
             )
         }))
         .map_err(&e)?;
+    if shown.iter().any(|p| p.feasible) {
+        chart
+            .draw_series(
+                shown
+                    .iter()
+                    .filter(|p| p.feasible)
+                    .map(|p| Circle::new((p.limit, p.value), 4, c.filled())),
+            )
+            .map_err(&e)?
+            .label("feasible: best design, out of sample (interval)")
+            .legend(move |(x, y)| Circle::new((x + 9, y), 4, c.filled()));
+    }
+    if shown.iter().any(|p| !p.feasible) {
+        chart
+            .draw_series(
+                shown
+                    .iter()
+                    .filter(|p| !p.feasible)
+                    .map(|p| Circle::new((p.limit, p.value), 5, ci.stroke_width(2))),
+            )
+            .map_err(&e)?
+            .label("infeasible (hollow): least-infeasible design, out of sample")
+            .legend(move |(x, y)| Circle::new((x + 9, y), 5, ci.stroke_width(2)));
+    }
     chart
         .draw_series(
-            pts.iter()
-                .filter(|p| p.1.is_finite())
-                .map(|p| Circle::new((p.0, p.1), 4, c.filled())),
-        )
-        .map_err(&e)?
-        .label("best design, out of sample (interval)")
-        .legend(move |(x, y)| Circle::new((x + 9, y), 3, c.filled()));
-    chart
-        .draw_series(
-            pts.iter()
-                .filter(|p| p.1.is_finite())
-                .map(|p| Text::new(p.4.clone(), (p.0, p.1), ("sans-serif", 12))),
+            shown
+                .iter()
+                .map(|p| Text::new(p.label.clone(), (p.limit, p.value), ("sans-serif", 12))),
         )
         .map_err(&e)?;
     if let Some(pv) = passive {

@@ -10,7 +10,8 @@ use crate::sweep::fsio::write_atomic;
 
 use super::check::{table_measure, table_value, Checked, TABLE};
 use super::columns::unit_of;
-use super::driver::Results;
+use super::driver::{Front, FrontPoint, Results};
+use super::evaluate::ConstraintValue;
 use super::evaluate::Problem;
 use super::outputs::constraint_text;
 use super::plots;
@@ -350,83 +351,9 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
 
     // Fronts.
     for f in &r.fronts {
-        w(
-            &mut s,
-            format!(
-                "## Front over `{}`: {}\n",
-                f.spec.name,
-                f.spec.what(&opt.constraints)
-            ),
-        );
-        w(
-            &mut s,
-            format!(
-            "Each point: the search repeated with that limit ({} generations of {}, warm-started \
-             from the main search's best, {} roads), its best checked on {} fresh roads (the same \
-             for every point).\n",
-            opt.front.generations, opt.population(), opt.roads_max(), r.front_oos_roads
-        ),
-        );
+        front_section(&mut s, problem, f, r)?;
         let img = format!("front_{}.svg", f.spec.name);
-        let mut pts = Vec::new();
-        w(&mut s, format!("| limit | status | values | out of sample {obj} ({u}) | P95 tyre load (N) | P95 travel (m) | constraints out of sample |\n|---|---|---|---|---|---|---|"));
-        for p in &f.points {
-            let (status, vals, o, tyre, travel, cons) = match (&p.best, &p.check) {
-                (Some(b), Some(c)) => {
-                    let t = table_value(problem, &c.rows, "max_tyre_force.rms")?;
-                    let tr = table_value(problem, &c.rows, "max_travel.peak")?;
-                    if let Some(o) = c.objective {
-                        pts.push((
-                            p.limit,
-                            o.value,
-                            o.lower,
-                            o.upper,
-                            format!("  tyre {:.0} N", t.map_or(f64::NAN, |t| t.value)),
-                        ));
-                    }
-                    (
-                        if c.judgement.feasible() {
-                            "feasible"
-                        } else {
-                            "infeasible out of sample"
-                        }
-                        .to_string(),
-                        values_text(problem, &b.values),
-                        est(c.objective),
-                        f4(t.map_or(f64::NAN, |t| t.value)),
-                        f4(tr.map_or(f64::NAN, |t| t.value)),
-                        c.judgement
-                            .constraints
-                            .iter()
-                            .zip(&p.constraints)
-                            .map(|(v, k)| {
-                                format!("{} {}", k.name, if v.holds { "holds" } else { "violated" })
-                            })
-                            .collect::<Vec<_>>()
-                            .join(", "),
-                    )
-                }
-                _ => (
-                    format!(
-                        "infeasible: `{}` binds",
-                        p.binding.as_ref().map_or("—".into(), |b| b.0.clone())
-                    ),
-                    "—".into(),
-                    "—".into(),
-                    "—".into(),
-                    "—".into(),
-                    "—".into(),
-                ),
-            };
-            w(
-                &mut s,
-                format!(
-                    "| {} | {status} | {vals} | {o} | {tyre} | {travel} | {cons} |",
-                    f4(p.limit)
-                ),
-            );
-        }
-        w(&mut s, String::new());
+        let pts = front_marks(problem, f)?;
         let passive = f
             .passive
             .as_ref()
@@ -536,6 +463,200 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         Error::Io { path, source } => Error::Io { path, source },
         e => e,
     })
+}
+
+/// How much of its limit a constraint's out-of-sample verdict uses: a chance constraint's
+/// upper bound over p, a risk constraint's estimate over its limit (> 1: violated).
+fn used(spec: &crate::config::optimize::ConstraintSpec, v: &ConstraintValue) -> f64 {
+    if spec.is_chance() {
+        v.upper / v.limit
+    } else {
+        v.value / v.limit
+    }
+}
+
+/// "road_holding at 183 % of its limit, travel at 420 %" (violated), or "none violated;
+/// closest: travel at 94 % of its limit" (feasible).
+fn binding_text(p: &FrontPoint) -> String {
+    let Some(c) = &p.check else {
+        return format!("{} (no candidate simulated)", p.binds().join(", "));
+    };
+    if c.judgement.diverged > 0 {
+        return "divergence (an instance diverged)".into();
+    }
+    let pairs: Vec<(&str, f64)> = p
+        .constraints
+        .iter()
+        .zip(&c.judgement.constraints)
+        .map(|(k, v)| (k.name.as_str(), used(k, v)))
+        .collect();
+    let pct = |x: f64| {
+        if x.is_finite() {
+            format!("{:.0} %", 100.0 * x)
+        } else {
+            "∞".into()
+        }
+    };
+    let bad: Vec<String> = pairs
+        .iter()
+        .filter(|(n, _)| p.binds().iter().any(|b| b == n))
+        .map(|(n, x)| format!("`{n}` at {} of its limit", pct(*x)))
+        .collect();
+    if !bad.is_empty() {
+        return bad.join(", ");
+    }
+    match pairs
+        .iter()
+        .filter(|(_, x)| x.is_finite())
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+    {
+        Some((n, x)) => format!("none violated; closest `{n}` at {} of its limit", pct(*x)),
+        None => "none".into(),
+    }
+}
+
+/// The chart's marks: every checked point, feasible or not.
+fn front_marks(problem: &Problem, f: &Front) -> Result<Vec<plots::FrontMark>> {
+    let mut pts = Vec::new();
+    for p in &f.points {
+        let Some(c) = &p.check else { continue };
+        let Some(o) = c.objective else { continue };
+        let t = table_value(problem, &c.rows, "max_tyre_force.rms")?;
+        pts.push(plots::FrontMark {
+            limit: p.limit,
+            value: o.value,
+            lower: o.lower,
+            upper: o.upper,
+            label: format!("  tyre {:.0} N", t.map_or(f64::NAN, |t| t.value)),
+            feasible: p.feasible(),
+        });
+    }
+    Ok(pts)
+}
+
+/// A front's section: what each point is, its table, and what each step of allowance buys.
+fn front_section(s: &mut String, problem: &Problem, f: &Front, r: &Results) -> Result<()> {
+    let opt = problem.opt;
+    let obj = opt.objective.label();
+    let u = unit_of(&opt.objective.metric);
+    let lu = f.spec.limit_unit(&opt.constraints);
+    let _ = writeln!(
+        s,
+        "## Front over `{}`: {}\n",
+        f.spec.name,
+        f.spec.what(&opt.constraints)
+    );
+    let _ = writeln!(
+        s,
+        "Each point: the search repeated with that limit ({} generations of {}, {} roads), \
+         warm-started from the previous point's best or least-infeasible candidate (the first \
+         point from the main search's). The point's best (feasible on the estimates), or where \
+         nothing was, its least-infeasible candidate (smallest total relative violation, ties \
+         by the objective) is checked on {} fresh roads (the same for every point): an \
+         infeasible point still shows its numbers, marked infeasible (hollow in the chart).\n",
+        opt.front.generations,
+        opt.population(),
+        opt.roads_max(),
+        r.front_oos_roads
+    );
+    let _ = writeln!(
+        s,
+        "| limit ({lu}) | status | chosen | values | in sample {obj} ({u}) | out of sample {obj} \
+         ({u}, interval) | P95 tyre load (N) | P95 travel (m) | constraints out of sample |\n\
+         |---|---|---|---|---|---|---|---|---|"
+    );
+    for p in &f.points {
+        let (how, vals, ins) = match &p.chosen {
+            Some((e, how)) => (
+                how.name().replace('_', " "),
+                values_text(problem, &e.values),
+                format!("{} ({} roads)", f4(e.objective()), e.roads),
+            ),
+            None => ("—".into(), "—".into(), "—".into()),
+        };
+        let (o, tyre, travel, cons) = match &p.check {
+            Some(c) => {
+                let t = table_value(problem, &c.rows, "max_tyre_force.rms")?;
+                let tr = table_value(problem, &c.rows, "max_travel.peak")?;
+                (
+                    est(c.objective),
+                    f4(t.map_or(f64::NAN, |t| t.value)),
+                    f4(tr.map_or(f64::NAN, |t| t.value)),
+                    c.judgement
+                        .constraints
+                        .iter()
+                        .zip(&p.constraints)
+                        .map(|(v, k)| {
+                            format!(
+                                "{} {} ({} of limit)",
+                                k.name,
+                                if v.holds { "holds" } else { "violated" },
+                                if used(k, v).is_finite() {
+                                    format!("{:.0} %", 100.0 * used(k, v))
+                                } else {
+                                    "—".into()
+                                }
+                            )
+                        })
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                )
+            }
+            None => ("—".into(), "—".into(), "—".into(), "—".into()),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {how} | {vals} | {ins} | {o} | {tyre} | {travel} | {cons} |",
+            f4(p.limit),
+            p.status()
+        );
+    }
+    let _ = writeln!(s);
+    // What each step buys: the objective against the previous step's.
+    let _ = writeln!(
+        s,
+        "### What each step of allowance buys (`{}`)\n\n\
+         Out of sample, on the fronts' {} fresh roads; a negative change is a better {obj}.\n\n\
+         | step | limit ({lu}) | {obj} ({u}) | binding constraints | change of the limit ({lu}) \
+         | change of {obj} ({u}) | change (%) |\n|---|---|---|---|---|---|---|",
+        f.spec.name, r.front_oos_roads
+    );
+    let mut prev: Option<(f64, f64)> = None;
+    for (k, p) in f.points.iter().enumerate() {
+        let value = p
+            .check
+            .as_ref()
+            .and_then(|c| c.objective)
+            .map_or(f64::NAN, |o| o.value);
+        let (dl, dv, dp) = match prev {
+            Some((l0, v0)) => (
+                format!("{:+.4}", p.limit - l0),
+                if (value - v0).is_finite() {
+                    format!("{:+.4}", value - v0)
+                } else {
+                    "—".into()
+                },
+                if ((value - v0) / v0).is_finite() {
+                    format!("{:+.1}", 100.0 * (value / v0 - 1.0))
+                } else {
+                    "—".into()
+                },
+            ),
+            None => ("— (first step)".into(), "—".into(), "—".into()),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {}{} | {} | {dl} | {dv} | {dp} |",
+            k + 1,
+            f4(p.limit),
+            f4(value),
+            if p.feasible() { "" } else { " (infeasible)" },
+            binding_text(p)
+        );
+        prev = Some((p.limit, value));
+    }
+    let _ = writeln!(s);
+    Ok(())
 }
 
 /// The names of the designs a check holds (for tests).

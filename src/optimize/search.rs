@@ -307,6 +307,48 @@ pub fn best(rows: &[Evaluated]) -> Option<&Evaluated> {
         .min_by(|a, b| a.objective().total_cmp(&b.objective()))
 }
 
+/// The least-infeasible row: among the simulated rows where nothing diverged, the one with
+/// the smallest total relative constraint violation on its estimates (ties by the
+/// objective); None if no candidate was simulated without diverging.
+pub fn least_infeasible(rows: &[Evaluated]) -> Option<&Evaluated> {
+    rows.iter()
+        .filter_map(|e| Some((e, e.judgement.as_ref()?)))
+        .filter(|(_, j)| j.diverged == 0 && j.objective.is_finite())
+        .min_by(|(_, a), (_, b)| {
+            a.violation()
+                .total_cmp(&b.violation())
+                .then(a.objective.total_cmp(&b.objective))
+        })
+        .map(|(e, _)| e)
+}
+
+/// Which candidate of a search stands for it: its best, else its least-infeasible one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Chosen {
+    /// The lowest objective among the candidates feasible on the estimates.
+    Best,
+    /// Nothing was feasible: the smallest total violation ([`least_infeasible`]).
+    LeastInfeasible,
+}
+
+impl Chosen {
+    /// Its name in front.csv and the manifest.
+    pub fn name(self) -> &'static str {
+        match self {
+            Chosen::Best => "best",
+            Chosen::LeastInfeasible => "least_infeasible",
+        }
+    }
+}
+
+/// The candidate that stands for a search ([`Chosen`]), None if none was simulated without
+/// diverging.
+pub fn chosen(rows: &[Evaluated]) -> Option<(&Evaluated, Chosen)> {
+    best(rows)
+        .map(|b| (b, Chosen::Best))
+        .or_else(|| least_infeasible(rows).map(|e| (e, Chosen::LeastInfeasible)))
+}
+
 /// The constraint that binds when nothing is feasible: the one violated (on its estimate)
 /// by the most simulated candidates, with that count and the number simulated.
 pub fn binding(rows: &[Evaluated], cons: &[ConstraintSpec]) -> Option<(String, usize, usize)> {

@@ -13,4 +13,5 @@ mod common;
 
 mod config;
 mod fake;
+mod front;
 mod search;

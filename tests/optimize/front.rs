@@ -1,0 +1,163 @@
+//! ε-constraint fronts with the fake backend: a front whose every point is infeasible still
+//! reports numbers (the least-infeasible candidate checked out of sample) and names what
+//! binds; front points run several generations each.
+
+use crate::fake;
+
+use fake::{args, write_config, FakeOpt};
+use ridesweep::cli::optimize_cmd::run_with_backend;
+
+fn records(path: &std::path::Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let head = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|x| x.unwrap().iter().map(String::from).collect())
+        .collect();
+    (head, rows)
+}
+
+#[test]
+fn a_front_of_infeasible_points_still_has_numbers_and_names_what_binds() {
+    // The fake's seat a_w is ≥ 0.5 m/s² on every road: P(a_w > 0.1) = 1 > 1 % always, so
+    // `comfort` binds at every point whatever the travel limit.
+    let dir = tempfile::tempdir().unwrap();
+    let cons = "[[optimize.constraint]]\nname = \"comfort\"\nmetric = \"seat.a_w\"\nabove = 0.1\np = 0.01\n\n\
+                [[optimize.constraint]]\nname = \"travel\"\nmetric = \"max_travel.peak\"\nabove = 0.04\np = 0.01\n";
+    let cfg = write_config(
+        dir.path(),
+        "a.toml",
+        "",
+        &format!("{cons}\n[optimize.front]\ngenerations = 2\nout_of_sample_roads = 30\n"),
+    );
+    let text = std::fs::read_to_string(&cfg)
+        .unwrap()
+        .replace("generations = 12", "generations = 2");
+    std::fs::write(&cfg, text).unwrap();
+    let out = dir.path().join("out");
+    let front: ridesweep::optimize::FrontSpec = "travel=0.03..0.06:3".parse().unwrap();
+    let fake = FakeOpt::default();
+    run_with_backend(&args(&cfg, &out, false, vec![front]), &fake).unwrap();
+    assert!(!out.join("best.toml").exists());
+
+    let (head, rows) = records(&out.join("front.csv"));
+    let col = |n: &str| {
+        head.iter()
+            .position(|h| h == n)
+            .unwrap_or_else(|| panic!("no column {n}: {head:?}"))
+    };
+    assert_eq!(rows.len(), 3);
+    for (k, r) in rows.iter().enumerate() {
+        assert!(
+            r[col("status")].starts_with("infeasible (binds: ")
+                && r[col("status")].contains("comfort"),
+            "{r:?}"
+        );
+        assert_eq!(r[col("chosen")], "least_infeasible", "{r:?}");
+        let n = |c: &str| -> f64 {
+            r[col(c)]
+                .parse()
+                .unwrap_or_else(|_| panic!("{c} = `{}` is not a number: {r:?}", r[col(c)]))
+        };
+        let g = n("gamma");
+        assert!((50.0..=1000.0).contains(&g), "{r:?}");
+        assert!((0.1..=1.0).contains(&n("tau")), "{r:?}");
+        // The fake's a_w: 0.5 + (ln Γ/200)² + (ln τ/0.3)² ± 0.07 m/s².
+        let oos = n("oos_objective");
+        assert!(
+            oos > 0.4 && n("oos_lower") <= oos && oos <= n("oos_upper"),
+            "{r:?}"
+        );
+        assert!(n("in_sample_objective") > 0.4, "{r:?}");
+        // comfort: every road exceeds, so the estimate is 1 and it is violated.
+        assert_eq!(n("comfort.value"), 1.0, "{r:?}");
+        assert_eq!(n("comfort.limit"), 0.01, "{r:?}");
+        assert_eq!(r[col("comfort.holds")], "0", "{r:?}");
+        // travel: the fake's peak is 0.05 m · Γ/200 on every road, so P is 0 or 1 exactly.
+        let limit = 0.03 + 0.015 * k as f64;
+        let exceeds = 0.05 * g / 200.0 > limit;
+        assert_eq!(n("travel.value"), if exceeds { 1.0 } else { 0.0 }, "{r:?}");
+        assert!(
+            (n("oos_travel_p95_m") - 0.05 * g / 200.0).abs() < 1e-9,
+            "{r:?}"
+        );
+        assert_eq!(n("oos_tyre_p95_n"), 0.0, "{r:?}");
+    }
+
+    // The report shows the numbers, the binding constraint and what each step buys.
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("### What each step of allowance buys (`travel`)"),
+        "{report}"
+    );
+    assert!(
+        report.contains("`comfort` at 10000 % of its limit"),
+        "{report}"
+    );
+    assert!(
+        report.contains("change of P95") || report.contains("change of mean"),
+        "{report}"
+    );
+    // The chart marks infeasible points hollow, and its legend says so.
+    let svg = std::fs::read_to_string(out.join("front_travel.svg")).unwrap();
+    assert!(svg.contains("infeasible (hollow)"), "{svg}");
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(
+        m["fronts"][0]["points"][0]["chosen"]["how"],
+        "least_infeasible"
+    );
+}
+
+#[test]
+fn front_points_run_their_generations_and_default_to_320_fresh_roads() {
+    let dir = tempfile::tempdir().unwrap();
+    let cons = "[[optimize.constraint]]\nname = \"travel\"\nmetric = \"max_travel.peak\"\nabove = 0.04\np = 0.01\n\n\
+                [optimize.front]\ngenerations = 3\n";
+    let cfg = write_config(dir.path(), "a.toml", "", cons);
+    let text = std::fs::read_to_string(&cfg)
+        .unwrap()
+        .replace("generations = 12", "generations = 2");
+    std::fs::write(&cfg, text).unwrap();
+    let out = dir.path().join("out");
+    let front: ridesweep::optimize::FrontSpec = "travel=0.03..0.05:2".parse().unwrap();
+    let fake = FakeOpt::default();
+    run_with_backend(&args(&cfg, &out, false, vec![front]), &fake).unwrap();
+    let (head, rows) = records(&out.join("front_history.csv"));
+    let (s, g) = (
+        head.iter().position(|h| h == "search").unwrap(),
+        head.iter().position(|h| h == "generation").unwrap(),
+    );
+    for label in ["front:travel=0.03", "front:travel=0.05"] {
+        let mut gens: Vec<usize> = rows
+            .iter()
+            .filter(|r| r[s] == label)
+            .map(|r| r[g].parse().unwrap())
+            .collect();
+        gens.dedup();
+        assert_eq!(gens, [0, 1, 2], "{label}");
+    }
+    // Instances: the searches' (population 8 × 12 roads per front generation), the main
+    // out-of-sample check (start, best if any, passive on 40) and the fronts' (2 points +
+    // passive on the default 320 fresh roads).
+    let (hh, hist) = records(&out.join("history.csv"));
+    let (sim, roads) = (
+        hh.iter().position(|h| h == "simulated").unwrap(),
+        hh.iter().position(|h| h == "roads").unwrap(),
+    );
+    let searched = |rows: &[Vec<String>]| -> usize {
+        rows.iter()
+            .filter(|r| r[sim] == "1")
+            .map(|r| r[roads].parse::<usize>().unwrap())
+            .sum()
+    };
+    let m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
+    let main_checked = m["out_of_sample"].as_array().unwrap().len();
+    let seen = fake.seen.lock().unwrap().len();
+    // No constraint is relative to the passive car: the searches run no passive reference.
+    assert_eq!(
+        seen,
+        searched(&hist) + searched(&rows) + main_checked * 40 + 3 * 320
+    );
+}
