@@ -56,6 +56,10 @@ struct Instance {
     v_ref: array<f32, 3>, // m/s, rad/s, rad/s
     inv_tau: f32,         // 1/s
     force_limit: f32,     // N per corner (3e38: none)
+    k_susp_scale: f32,    // factors (-) on the suspensions' k and c and the seat's k and c:
+    b_susp_scale: f32,    // the generated RHS multiplies those links' literals by them
+    k_seat_scale: f32,
+    b_seat_scale: f32,
 }
 
 // Twin: `GpuState`. One per instance, persisted between dispatches.

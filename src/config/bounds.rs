@@ -22,6 +22,10 @@ pub const GAIN_PER_S: (f64, f64) = (0.0, 1e6);
 /// The controller's low-pass time constant τ, s: below 1 µs its pole is faster than any
 /// RK4 step the model allows.
 pub const TAU_S: (f64, f64) = (1e-6, 1e3);
+/// Factors on the passive suspension and the seat (`[sweep.params]` `*_scale`, -): a
+/// thousandth to a thousand times the file's spring or damper (beyond, the RK4 step limit
+/// or the car's statics break long before; a damper factor may be 0: no damping).
+pub const PASSIVE_SCALE: (f64, f64) = (0.0, 1e3);
 /// Forward speed, m/s (beyond 1000 m/s no road vehicle; the road grid grows with it).
 pub const SPEED_MPS: (f64, f64) = (1e-3, 1e3);
 /// Road wavelengths l_min, l_max and l1, m.

@@ -38,7 +38,7 @@ use super::controller_kind::ControllerKind;
 
 /// Names of the parameters a sweep may vary, in the canonical order in which they take
 /// the design's dimensions (so that the order of keys in the file never changes a result).
-pub const PARAM_NAMES: [&str; 13] = [
+pub const PARAM_NAMES: [&str; 17] = [
     "c",
     "speed",
     "gamma",
@@ -51,6 +51,12 @@ pub const PARAM_NAMES: [&str; 13] = [
     "alpha[2]",
     "tau",
     "force_limit",
+    // Factors on the passive suspension and the seat (`model::PassiveScales`): design
+    // variables of the car itself, 1 = the file's `[model]`.
+    "k_susp_scale",
+    "b_susp_scale",
+    "k_seat_scale",
+    "b_seat_scale",
     // Reserved so that an ISO 8608 class list may be written under its own name.
     "class",
 ];
@@ -62,6 +68,7 @@ pub fn param_unit(name: &str) -> &'static str {
         "speed" => "m/s",
         "tau" => "s",
         "force_limit" => "N per corner",
+        "k_susp_scale" | "b_susp_scale" | "k_seat_scale" | "b_seat_scale" => "-",
         _ => "1/s",
     }
 }

@@ -117,6 +117,14 @@ pub struct GpuInstance {
     pub inv_tau: f32,
     /// Per-corner force limit, N (3e38 for none).
     pub force_limit: f32,
+    /// Factor on the suspensions' stiffness (`k_susp_scale`, -; 1: the file's).
+    pub k_susp_scale: f32,
+    /// Factor on the suspensions' damping (`b_susp_scale`, -).
+    pub b_susp_scale: f32,
+    /// Factor on the seat's stiffness (`k_seat_scale`, -).
+    pub k_seat_scale: f32,
+    /// Factor on the seat's damping (`b_seat_scale`, -).
+    pub b_seat_scale: f32,
 }
 
 /// Per-instance integration state and accumulators, persisted between dispatches.

@@ -4,6 +4,7 @@
 //! it, and the GPU code generator (`gpu/codegen/rhs.rs`) writes the WGSL right-hand side from it,
 //! so the paths cannot drift apart.
 
+use super::passive_scales::LinkScale;
 use crate::config::ModelConfig;
 
 /// Number of mechanical degrees of freedom (body bounce, pitch, roll, 4 wheels, seat, 11 segments).
@@ -104,6 +105,8 @@ pub struct Link {
     pub k: f64,
     /// Damping, N·s/m.
     pub c: f64,
+    /// Which per-instance factors scale k and c (`[sweep.params]` `*_scale`).
+    pub scale: LinkScale,
 }
 
 /// The actuator of one corner: force u on the body point (+) and on the wheel (−).
@@ -154,6 +157,7 @@ impl ModelDescription {
                 upper: Point::Body { p, r },
                 k: m.k_susp[i],
                 c: m.b_susp[i],
+                scale: LinkScale::Suspension,
             });
         }
         for i in 0..4 {
@@ -163,6 +167,7 @@ impl ModelDescription {
                 upper: Point::Dof(dof_wheel(i)),
                 k: m.k_tyre[i],
                 c: m.b_tyre[i],
+                scale: LinkScale::None,
             });
         }
         let seat_arm = (m.s_y, -m.s_a);
@@ -175,6 +180,7 @@ impl ModelDescription {
             upper: Point::Dof(DOF_SEAT),
             k: m.k_seat,
             c: m.b_seat,
+            scale: LinkScale::Seat,
         });
         for (j, &parent) in SEGMENT_PARENT.iter().enumerate() {
             links.push(Link {
@@ -183,6 +189,7 @@ impl ModelDescription {
                 upper: Point::Dof(DOF_PELVIS + j),
                 k: m.k_body[j],
                 c: m.b_body[j],
+                scale: LinkScale::None,
             });
         }
         links.push(Link {
@@ -191,6 +198,7 @@ impl ModelDescription {
             upper: Point::Dof(DOF_PELVIS + 8),
             k: m.k159,
             c: m.b159,
+            scale: LinkScale::None,
         });
         let actuators = std::array::from_fn(|i| Actuator {
             body: Point::Body {

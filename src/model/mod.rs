@@ -5,9 +5,11 @@ pub mod controller;
 pub mod description;
 pub mod eigen;
 pub mod linearise;
+pub mod passive_scales;
 pub mod rhs;
 
 pub use controller::ControlParams;
 pub use description::{ModelDescription, Point, DOF_NAMES, N_CTRL, N_DOF, N_STATE};
 pub use linearise::{linearise, LinearModel};
+pub use passive_scales::{LinkScale, PassiveScales};
 pub use rhs::{rhs, RhsExtras};

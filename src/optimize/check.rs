@@ -4,13 +4,14 @@
 
 use crate::config::optimize::{ConstraintSpec, Measure, RiskSpec};
 use crate::error::Result;
-use crate::model::ControlParams;
+use crate::model::{ControlParams, PassiveScales};
 use crate::sim::Backend;
 
 use super::columns::Column;
 use super::evaluate::{Job, Judgement, Problem, Road, Row};
 use super::risk::{self, Estimate};
 use super::search::{run_jobs, Work};
+use super::space::Design;
 
 /// One design on the fresh roads.
 #[derive(Clone, Debug)]
@@ -21,6 +22,8 @@ pub struct Checked {
     pub values: Option<Vec<f64>>,
     /// Its controller.
     pub control: ControlParams,
+    /// Its passive factors.
+    pub passive: PassiveScales,
     /// Its rows, one per road.
     pub rows: Vec<Row>,
     /// Its judgement against its constraints.
@@ -87,13 +90,19 @@ pub fn check(
     show: bool,
     what: &str,
 ) -> Result<Vec<Checked>> {
-    let controls: Vec<ControlParams> = designs.iter().map(|d| problem.control(&d.1)).collect();
+    let controls: Vec<Design> = designs.iter().map(|d| problem.design(&d.1)).collect();
     let mut jobs: Vec<Job> = controls
         .iter()
-        .map(|c| Job { control: *c, roads })
+        .map(|c| Job {
+            control: c.control,
+            passive: c.passive,
+            roads,
+        })
         .collect();
+    let car = problem.passive_car();
     jobs.push(Job {
-        control: ControlParams::passive(),
+        control: car.control,
+        passive: car.passive,
         roads,
     });
     let msg = format!(
@@ -123,7 +132,8 @@ pub fn check(
         out.push(Checked {
             name: d.0.clone(),
             values: Some(d.1.clone()),
-            control,
+            control: control.control,
+            passive: control.passive,
             judgement: problem.judge(&rows, Some(&passive_rows), &d.2)?,
             objective: objective(&rows)?,
             rows,
@@ -133,7 +143,8 @@ pub fn check(
     out.push(Checked {
         name: "passive".into(),
         values: None,
-        control: ControlParams::passive(),
+        control: car.control,
+        passive: car.passive,
         judgement: problem.judge(&passive_rows, Some(&passive_rows), &cons)?,
         objective: objective(&passive_rows)?,
         rows: passive_rows,

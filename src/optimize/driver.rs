@@ -244,7 +244,7 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
     let prior = read_prior(&hist_path)?;
     let prior_front = read_prior(&front_path)?;
 
-    let start = space.start_values(&problem.base_control);
+    let start = space.start_values(&problem.base);
     let unit_of = |values: &[f64]| -> Vec<f64> {
         values
             .iter()

@@ -7,14 +7,14 @@ use std::collections::BTreeMap;
 use crate::config::optimize::{ConstraintSpec, OptimizeConfig};
 use crate::config::{Config, ControllerKind};
 use crate::error::{Error, Result};
-use crate::model::ControlParams;
+use crate::model::{ControlParams, PassiveScales};
 use crate::road::rng::{hash32, Stream};
 use crate::sim::{Backend, InstanceParams, Scenario};
 use crate::sweep::SweepConfig;
 
 use super::columns::Column;
 use super::risk;
-use super::space::Space;
+use super::space::{Design, Space};
 
 /// One road of the distribution: its seed, unevenness and speed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -44,8 +44,9 @@ pub struct Problem<'a> {
     pub space: Space,
     /// The objective's column.
     pub objective: Column,
-    /// The controller every candidate starts from (file, then fixed `[sweep.params]`).
-    pub base_control: ControlParams,
+    /// The design every candidate starts from (the file's controller and car, then the
+    /// fixed `[sweep.params]`).
+    pub base: Design,
     /// Columns of the metrics named by constraints (by metric name).
     columns: BTreeMap<String, Column>,
 }
@@ -110,10 +111,12 @@ impl Judgement {
     }
 }
 
-/// Which (controller, roads) jobs one batch runs.
+/// Which (design, roads) jobs one batch runs.
 pub struct Job<'r> {
     /// Controller setting.
     pub control: ControlParams,
+    /// Factors on the passive suspension and seat.
+    pub passive: PassiveScales,
     /// Roads.
     pub roads: &'r [Road],
 }
@@ -137,6 +140,10 @@ impl<'a> Problem<'a> {
         let pt = plan.point(0)?;
         let mut base_control = plan.control_of(&road_sweep(sw, 1, sw.seed), &pt.values, 0);
         base_control.active = cfg.controller.kind == ControllerKind::SlidingMode;
+        let base = Design {
+            control: base_control,
+            passive: pt.values.passive,
+        };
         Ok(Problem {
             cfg,
             sw,
@@ -144,7 +151,7 @@ impl<'a> Problem<'a> {
             scn,
             space: Space::new(opt),
             objective,
-            base_control,
+            base,
             columns,
         })
     }
@@ -166,16 +173,28 @@ impl<'a> Problem<'a> {
             .collect()
     }
 
-    /// The controller of design values `values`.
-    pub fn control(&self, values: &[f64]) -> ControlParams {
-        self.space.control(&self.base_control, values)
+    /// The design (controller and passive factors) of design values `values`.
+    pub fn design(&self, values: &[f64]) -> Design {
+        self.space.design(&self.base, values)
     }
 
-    /// The stability filter: eigenvalues of the linearised closed loop (microseconds).
-    pub fn stability(&self, ctrl: &ControlParams) -> Stability {
+    /// The controller of design values `values`.
+    pub fn control(&self, values: &[f64]) -> ControlParams {
+        self.design(values).control
+    }
+
+    /// The passive car of the file (its own factors, no controller): the reference of
+    /// relative constraints and of the report.
+    pub fn passive_car(&self) -> Design {
+        Design::passive_car(self.base.passive)
+    }
+
+    /// The stability filter: eigenvalues of the linearised closed loop of the scaled car
+    /// (microseconds).
+    pub fn stability(&self, d: &Design) -> Stability {
         // A closed loop whose eigen-solve does not converge (the bounded solver's error) is
         // treated as unstable: it is never simulated.
-        let Ok(eig) = self.scn.eigenvalues(ctrl) else {
+        let Ok(eig) = self.scn.scaled_for(&d.passive).eigenvalues(&d.control) else {
             return Stability {
                 max_re: f64::INFINITY,
                 step_limit: 0.0,
@@ -212,6 +231,7 @@ impl<'a> Problem<'a> {
                     } else {
                         ControlParams::passive()
                     },
+                    passive: j.passive,
                 })
             })
             .collect();

@@ -14,6 +14,7 @@ use super::columns::unit_of;
 use super::driver::Results;
 use super::evaluate::Problem;
 use super::validate::Loaded;
+use crate::model::PassiveScales;
 
 /// `to` relative to folder `from` (both made absolute first).
 pub fn relative(from: &Path, to: &Path) -> Result<PathBuf> {
@@ -89,12 +90,34 @@ pub fn best_toml(
         Some(toml::Value::Table(t)) => t,
         _ => toml::Table::new(),
     };
+    let mut model = match top.remove("model") {
+        Some(toml::Value::Table(t)) => t,
+        _ => toml::Table::new(),
+    };
     let fam = |n: &str| n.split('[').next().unwrap_or(n).to_string();
+    let is_passive = |n: &str| PassiveScales::NAMES.contains(&n);
     let families: Vec<String> = {
-        let mut f: Vec<String> = problem.space.names.iter().map(|n| fam(n)).collect();
+        let mut f: Vec<String> = problem
+            .space
+            .names
+            .iter()
+            .filter(|n| !is_passive(n))
+            .map(|n| fam(n))
+            .collect();
         f.dedup();
         f
     };
+    // The passive factors become the `[model]` values they stand for (the file's value ×
+    // the factor, as the simulation applies it).
+    let passive_names: Vec<&String> = problem
+        .space
+        .names
+        .iter()
+        .filter(|n| is_passive(n))
+        .collect();
+    for n in &passive_names {
+        model.remove(n.trim_end_matches("_scale"));
+    }
     for f in &families {
         ctl.remove(f);
     }
@@ -202,6 +225,46 @@ pub fn best_toml(
             ranges.join(", "),
             best.objective()
         ));
+    }
+    if !passive_names.is_empty() || !model.is_empty() {
+        s.push_str("\n[model]\n");
+        if !model.is_empty() {
+            s.push_str(
+                &toml::to_string(&model).map_err(|e| Error::Other(format!("best.toml: {e}")))?,
+            );
+        }
+        let d = problem.design(&best.values);
+        let m = &loaded.cfg.model;
+        for (n, x) in problem.space.names.iter().zip(&best.values) {
+            let (key, file, unit): (&str, Vec<f64>, &str) = match n.as_str() {
+                "k_susp_scale" => ("k_susp", m.k_susp.to_vec(), "N/m"),
+                "b_susp_scale" => ("b_susp", m.b_susp.to_vec(), "N·s/m"),
+                "k_seat_scale" => ("k_seat", vec![m.k_seat], "N/m"),
+                "b_seat_scale" => ("b_seat", vec![m.b_seat], "N·s/m"),
+                _ => continue,
+            };
+            let f = d.passive.get(n).unwrap_or(1.0);
+            let v: Vec<String> = file.iter().map(|k| num_toml(k * f)).collect();
+            let line = if v.len() == 1 {
+                format!("{key} = {}", v[0])
+            } else {
+                format!("{key} = [{}]", v.join(", "))
+            };
+            let var = problem
+                .space
+                .names
+                .iter()
+                .position(|k| k == n)
+                .map(|j| &problem.space.vars[j]);
+            s.push_str(&format!(
+                "{line}  # {unit}: {n} = {} × the file's {} (searched {}–{}); {obj_label} {:.4} {u} in sample\n",
+                fmt(*x),
+                file.iter().map(|k| fmt(*k)).collect::<Vec<_>>().join(", "),
+                var.map_or("—".into(), |v| fmt(v.lo)),
+                var.map_or("—".into(), |v| fmt(v.hi)),
+                best.objective()
+            ));
+        }
     }
     Ok(Some(s))
 }

@@ -390,17 +390,22 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         25.0 / l1,
         10.7 * l1
     ));
-    let mut designs: Vec<(String, crate::model::ControlParams)> =
-        vec![("passive".into(), crate::model::ControlParams::passive())];
+    let car = problem.passive_car();
+    let mut designs: Vec<(
+        String,
+        crate::model::ControlParams,
+        crate::model::PassiveScales,
+    )> = vec![("passive".into(), car.control, car.passive)];
     for c in &r.checks {
         if c.name != "passive" {
-            designs.push((c.name.clone(), c.control));
+            designs.push((c.name.clone(), c.control, c.passive));
         }
     }
     w(&mut s, "Least damped oscillatory modes (0.5–20 Hz) of the linearised closed loop, and the speed at which the harmonic excites each:\n".into());
     w(&mut s, "| design | frequency (Hz) | ζ (-) | dominant | resonant speed v = f·l1 (m/s) | (km/h) |\n|---|---|---|---|---|---|".into());
-    for (name, ctrl) in &designs {
-        let modes = match resonance::modes(&problem.scn.model, ctrl, l1, 4) {
+    for (name, ctrl, passive) in &designs {
+        // Each design's own car: its passive factors scale the suspension and seat.
+        let modes = match resonance::modes(&problem.scn.model_for(passive), ctrl, l1, 4) {
             Ok(modes) => modes,
             Err(e) => {
                 w(

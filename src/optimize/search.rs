@@ -205,16 +205,20 @@ pub fn search(
             .into_iter()
             .map(|x| {
                 let values = problem.space.values(&x);
-                let st = problem.stability(&problem.control(&values));
+                let st = problem.stability(&problem.design(&values));
                 (x, values, st)
             })
             .collect();
         let mut jobs: Vec<Job> = cands
             .iter()
             .filter(|c| c.2.stable)
-            .map(|c| Job {
-                control: problem.control(&c.1),
-                roads: &roads,
+            .map(|c| {
+                let d = problem.design(&c.1);
+                Job {
+                    control: d.control,
+                    passive: d.passive,
+                    roads: &roads,
+                }
             })
             .collect();
         let missing = if needs_passive {
@@ -224,8 +228,10 @@ pub fn search(
         };
         let n_cand_jobs = jobs.len();
         if !missing.is_empty() {
+            let car = problem.passive_car();
             jobs.push(Job {
-                control: crate::model::ControlParams::passive(),
+                control: car.control,
+                passive: car.passive,
                 roads: &missing,
             });
         }

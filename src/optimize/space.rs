@@ -1,8 +1,27 @@
 //! The design space: each variable's range and scale, the optimiser's unit cube, and how a
-//! point of it sets a controller.
+//! point of it sets a controller and the passive factors of the car.
 
 use crate::config::optimize::{OptimizeConfig, Scale, Variable};
-use crate::model::ControlParams;
+use crate::model::{ControlParams, PassiveScales};
+
+/// What a design sets: the controller and the factors on the passive suspension and seat.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Design {
+    /// The controller.
+    pub control: ControlParams,
+    /// The factors on `[model]` k_susp, b_susp, k_seat, b_seat (1: the file's).
+    pub passive: PassiveScales,
+}
+
+impl Design {
+    /// The passive car with factors `passive` (no controller).
+    pub fn passive_car(passive: PassiveScales) -> Design {
+        Design {
+            control: ControlParams::passive(),
+            passive,
+        }
+    }
+}
 
 /// The design variables in the table's (alphabetical) order.
 #[derive(Clone, Debug, PartialEq)]
@@ -66,9 +85,9 @@ impl Space {
             .collect()
     }
 
-    /// The starting values: each variable's `start`, else the controller's own value
+    /// The starting values: each variable's `start`, else the base design's own value
     /// (clamped into the range).
-    pub fn start_values(&self, base: &ControlParams) -> Vec<f64> {
+    pub fn start_values(&self, base: &Design) -> Vec<f64> {
         self.names
             .iter()
             .zip(&self.vars)
@@ -81,17 +100,21 @@ impl Space {
     }
 
     /// `base` with the values set.
-    pub fn control(&self, base: &ControlParams, values: &[f64]) -> ControlParams {
-        let mut c = *base;
+    pub fn design(&self, base: &Design, values: &[f64]) -> Design {
+        let mut d = *base;
         for (n, &x) in self.names.iter().zip(values) {
-            set(&mut c, n, x);
+            set(&mut d, n, x);
         }
-        c
+        d
     }
 }
 
-/// The controller's value of parameter `name` (the first corner's for a family).
-pub fn current(c: &ControlParams, name: &str) -> f64 {
+/// The design's value of parameter `name` (the first corner's for a controller family).
+pub fn current(d: &Design, name: &str) -> f64 {
+    let c = &d.control;
+    if let Some(x) = d.passive.get(name) {
+        return x;
+    }
     match name {
         "tau" => c.tau,
         "force_limit" => c.force_limit,
@@ -112,8 +135,13 @@ fn index_of(name: &str) -> Option<usize> {
         .and_then(|i| i.parse().ok())
 }
 
-/// Sets parameter `name` of `c` to x (`gamma` all three corners' sliding gains, `gamma[i]` one).
-pub fn set(c: &mut ControlParams, name: &str, x: f64) {
+/// Sets parameter `name` of `d` to x (`gamma` all three corners' sliding gains, `gamma[i]`
+/// one; a `*_scale` name its passive factor).
+pub fn set(d: &mut Design, name: &str, x: f64) {
+    if d.passive.set(name, x) {
+        return;
+    }
+    let c = &mut d.control;
     match name {
         "tau" => c.tau = x,
         "force_limit" => c.force_limit = x,
@@ -161,9 +189,13 @@ mod tests {
         };
         assert!((s.value(0, 0.5) - 100.0).abs() < 1e-9);
         assert!((s.unit(0, 100.0) - 0.5).abs() < 1e-12);
-        let mut c = ControlParams::passive();
+        let mut c = Design::passive_car(PassiveScales::UNIT);
         set(&mut c, "gamma[1]", 7.0);
-        assert_eq!(c.gamma[1], 7.0);
+        assert_eq!(c.control.gamma[1], 7.0);
         assert_eq!(current(&c, "gamma[1]"), 7.0);
+        set(&mut c, "b_susp_scale", 1.5);
+        assert_eq!(c.passive.b_susp, 1.5);
+        assert_eq!(c.control.alpha, ControlParams::passive().alpha);
+        assert_eq!(current(&c, "b_susp_scale"), 1.5);
     }
 }

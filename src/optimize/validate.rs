@@ -66,7 +66,12 @@ pub fn optimize_key_line(text: &str, key: &str) -> Option<usize> {
 
 fn checks(cfg: &Config, sw: &SweepConfig, opt: &OptimizeConfig) -> Result<()> {
     validate_optimize(opt)?;
-    if cfg.controller.kind != ControllerKind::SlidingMode {
+    // A design of the passive car alone (only `*_scale` variables) needs no controller.
+    let controller_vars = opt
+        .variables
+        .keys()
+        .any(|v| !crate::model::PassiveScales::NAMES.contains(&v.as_str()));
+    if controller_vars && cfg.controller.kind != ControllerKind::SlidingMode {
         return Err(Error::param(
             "controller.kind",
             "the design variables are sliding-mode settings: set controller.kind = \

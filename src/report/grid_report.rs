@@ -217,6 +217,7 @@ fn dim_label(dim: &str) -> String {
         "force_limit" => "force limit (N)".into(),
         d if d.starts_with("gamma") => format!("{d} (1/s)"),
         d if d.starts_with("alpha") => format!("{d} (1/s)"),
+        d if d.ends_with("_scale") => format!("{d} (× the file's, -)"),
         d => d.to_string(),
     }
 }

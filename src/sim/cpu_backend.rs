@@ -117,6 +117,14 @@ impl Backend for CpuBackend {
             scn.check_road(p.speed)?;
         }
         let done = AtomicU64::new(0);
+        // Lanes integrate one model description per group: the scenario of each distinct
+        // set of passive factors (`[sweep.params]` `*_scale`), made once per batch.
+        let mut scaled: HashMap<[u64; 4], std::borrow::Cow<'_, Scenario>> = HashMap::new();
+        for p in batch {
+            scaled
+                .entry(p.passive.key())
+                .or_insert_with(|| scn.scaled_for(&p.passive));
+        }
         let work = || {
             // Distinct roads in order of first appearance, synthesised ROAD_GROUP at a time:
             // the host holds at most that many grids whatever the batch size.
@@ -143,12 +151,32 @@ impl Backend for CpuBackend {
                 if let Some(st) = &self.stages {
                     st.add_road(t0.elapsed().as_nanos() as u64);
                 }
-                // Lane groups of consecutive members (one road's instances side by side),
-                // rayon over the groups: each lane equals `run_instance_on` bit for bit.
+                // Lane groups of consecutive members (one road's instances side by side) of
+                // one description (members split by their passive factors, in order of first
+                // appearance), rayon over the groups: each lane equals `run_instance_on` bit
+                // for bit.
                 let width = crate::sim::lanes::lane_width();
-                let results: Vec<(usize, InstanceOutcome)> = members
-                    .par_chunks(width)
-                    .flat_map_iter(|chunk| {
+                let mut keys: Vec<[u64; 4]> = Vec::new();
+                let mut by_key: HashMap<[u64; 4], Vec<usize>> = HashMap::new();
+                for &i in &members {
+                    by_key
+                        .entry(batch[i].passive.key())
+                        .or_insert_with_key(|k| {
+                            keys.push(*k);
+                            Vec::new()
+                        })
+                        .push(i);
+                }
+                let lane_groups: Vec<(&Scenario, &[usize])> = keys
+                    .iter()
+                    .flat_map(|k| {
+                        let s: &Scenario = scaled[k].as_ref();
+                        by_key[k].chunks(width).map(move |c| (s, c))
+                    })
+                    .collect();
+                let results: Vec<(usize, InstanceOutcome)> = lane_groups
+                    .par_iter()
+                    .flat_map_iter(|&(scn, chunk)| {
                         // A measured profile: each instance's own stretch.
                         let own: Vec<Option<RoadGrid>> = chunk
                             .iter()

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::config::{Config, ControllerKind};
 use crate::error::{Error, Result};
 use crate::integrate::rk4_step_limit;
-use crate::model::{linearise, ControlParams, ModelDescription};
+use crate::model::{linearise, ControlParams, ModelDescription, PassiveScales};
 use crate::road::spectrum::c_of_class;
 use crate::road::{MeasuredProfile, RoadModel};
 
@@ -23,6 +23,10 @@ pub struct InstanceParams {
     /// Controller setting.
     #[serde(with = "control_serde")]
     pub control: ControlParams,
+    /// Factors on the passive suspension and the seat (`[sweep.params]` `*_scale`; all 1:
+    /// the file's own model).
+    #[serde(default)]
+    pub passive: PassiveScales,
 }
 
 mod control_serde {
@@ -94,6 +98,9 @@ pub struct Scenario {
     /// The measured profile of `road.profile`, when the config names one (it replaces
     /// the synthetic road).
     pub measured: Option<std::sync::Arc<MeasuredProfile>>,
+    /// The factors `model` holds applied (all 1 for the config's own model; see
+    /// [`Scenario::scaled_for`]).
+    pub scales: PassiveScales,
 }
 
 impl Scenario {
@@ -116,6 +123,7 @@ impl Scenario {
             ramp_s: s.ramp_s,
             metrics_start_s: s.metrics_start_s,
             measured,
+            scales: PassiveScales::UNIT,
             config,
         };
         let base_speed = scn.config.simulation.speed_mps;
@@ -170,6 +178,28 @@ impl Scenario {
         })
     }
 
+    /// The model of the config with factors `s` applied (always from the config's own
+    /// `[model]`, so that a scenario scaled once is never scaled twice).
+    pub fn model_for(&self, s: &PassiveScales) -> ModelDescription {
+        if *s == self.scales {
+            return self.model.clone();
+        }
+        ModelDescription::from_config(&self.config.model).scaled(s)
+    }
+
+    /// This scenario with its model scaled by `s` (itself, borrowed, when it holds those
+    /// factors already): what the lane groups and the stability checks of instances with
+    /// factors `s` run on.
+    pub fn scaled_for(&self, s: &PassiveScales) -> std::borrow::Cow<'_, Scenario> {
+        if *s == self.scales {
+            return std::borrow::Cow::Borrowed(self);
+        }
+        let mut scn = self.clone();
+        scn.model = self.model_for(s);
+        scn.scales = *s;
+        std::borrow::Cow::Owned(scn)
+    }
+
     /// The config's unevenness C (given directly or from the class), m³.
     pub fn base_c(&self) -> Result<f64> {
         match (&self.config.road.c, &self.config.road.class) {
@@ -200,6 +230,7 @@ impl Scenario {
             c: self.base_c()?,
             speed: self.config.simulation.speed_mps,
             control: self.base_control(),
+            passive: PassiveScales::UNIT,
         })
     }
 

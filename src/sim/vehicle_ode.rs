@@ -116,8 +116,16 @@ pub fn integrate_instance(
     instance: u64,
     mut sink: impl FnMut(&Sample),
 ) -> Result<[f64; N_STATE]> {
+    // The instance's own passive factors (a scenario already scaled for them is used as is).
+    let scaled;
+    let desc = if p.passive == scn.scales {
+        &scn.model
+    } else {
+        scaled = scn.model_for(&p.passive);
+        &scaled
+    };
     let ode = VehicleOde {
-        desc: &scn.model,
+        desc,
         ctrl: p.control,
         grid,
         scale: road_scale(scn, p),

@@ -15,7 +15,7 @@ use super::config::{ParamSpec, Sampling, SweepConfig};
 use super::validate::{check_value, grid_levels, swept_names};
 use crate::config::{Config, ControllerKind};
 use crate::error::{Error, Result};
-use crate::model::ControlParams;
+use crate::model::{ControlParams, PassiveScales};
 use crate::road::rng::{hash32, Stream};
 use crate::road::spectrum::{c_of_class, class_of_gd, gd_from_c};
 use crate::sim::InstanceParams;
@@ -38,6 +38,8 @@ pub struct PointValues {
     pub tau: f64,
     /// Per-corner force limit, N (∞: none).
     pub force_limit: f64,
+    /// Factors on the passive suspension and the seat (all 1: the file's model).
+    pub passive: PassiveScales,
 }
 
 /// One sample point.
@@ -146,6 +148,7 @@ fn base_values(cfg: &Config) -> Result<PointValues> {
         alpha: ctl.alpha,
         tau: ctl.tau,
         force_limit: ctl.force_limit.unwrap_or(f64::INFINITY),
+        passive: PassiveScales::UNIT,
     })
 }
 
@@ -184,6 +187,7 @@ fn apply(road_w: f64, v: &mut PointValues, name: &str, spec: &ParamSpec, u: f64)
         "alpha" => v.alpha = [x; 3],
         "tau" => v.tau = x,
         "force_limit" => v.force_limit = x,
+        scale if v.passive.set(scale, x) => {}
         indexed => {
             let i = (indexed.as_bytes()[indexed.len() - 2] - b'0') as usize;
             if indexed.starts_with("gamma") {
@@ -476,6 +480,7 @@ impl Plan {
             } else {
                 ControlParams::passive()
             },
+            passive: pt.values.passive,
         })
     }
 }

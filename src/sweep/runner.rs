@@ -28,7 +28,7 @@ use super::shard::{Shard, ShardBatches};
 use super::table::{header, row};
 use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::model::ControlParams;
+use crate::model::{ControlParams, PassiveScales};
 use crate::sim::{metric_names, Backend, BackendInfo, InstanceOutcome, InstanceParams, Scenario};
 
 /// How to run.
@@ -173,14 +173,16 @@ fn differences(old: &RunIdentity, id: &RunIdentity) -> Vec<String> {
     keys
 }
 
-/// Refuses a time step beyond the RK4 limit of any controller setting of the shard,
-/// saying how many instances break it, the first of them, and the range of the sampled
+/// Refuses a time step beyond the RK4 limit of any controller setting of the shard, on
+/// the car its passive factors make (`[sweep.params]` `*_scale`), saying how many instances
+/// break it, the first of them (with its factors, by name), and the range of the sampled
 /// gains among them. Settings are checked once each (in parallel).
 fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u64]) -> Result<()> {
     // Per distinct setting: its first instance, the setting and how many instances have it.
-    let mut distinct: HashMap<Vec<u64>, (u64, ControlParams, u64)> = HashMap::new();
+    let mut distinct: HashMap<Vec<u64>, (u64, ControlParams, u64, PassiveScales)> = HashMap::new();
     for &i in instances {
-        let c = plan.params(sw, i)?.control;
+        let p = plan.params(sw, i)?;
+        let c = p.control;
         let key: Vec<u64> = [c.tau, c.force_limit, if c.active { 1.0 } else { 0.0 }]
             .iter()
             .chain(&c.gamma)
@@ -188,11 +190,21 @@ fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u
             .chain(&c.x_ref)
             .chain(&c.v_ref)
             .map(|x| x.to_bits())
+            .chain(p.passive.key())
             .collect();
-        distinct.entry(key).or_insert((i, c, 0)).2 += 1;
+        distinct.entry(key).or_insert((i, c, 0, p.passive)).2 += 1;
     }
-    let mut settings: Vec<(u64, ControlParams, u64)> = distinct.into_values().collect();
-    settings.sort_by_key(|(i, _, _)| *i);
+    let mut with_scales: Vec<(u64, ControlParams, u64, PassiveScales)> =
+        distinct.into_values().collect();
+    with_scales.sort_by_key(|(i, ..)| *i);
+    let scales_of = |i: u64| {
+        with_scales
+            .iter()
+            .find(|s| s.0 == i)
+            .map_or(PassiveScales::UNIT, |s| s.3)
+    };
+    let settings: Vec<(u64, ControlParams, u64)> =
+        with_scales.iter().map(|s| (s.0, s.1, s.2)).collect();
     // A setting outside a controller's range (a sampled τ of 0) is said as such, with its
     // key, before the step limits are computed from it.
     for (i, c, n) in &settings {
@@ -201,14 +213,19 @@ fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u
     }
     let failures: Vec<(u64, ControlParams, u64, Error)> = settings
         .par_iter()
-        .filter_map(|(i, c, n)| scn.check_step(c).err().map(|e| (*i, *c, *n, e)))
+        .filter_map(|(i, c, n)| {
+            scn.scaled_for(&scales_of(*i))
+                .check_step(c)
+                .err()
+                .map(|e| (*i, *c, *n, e))
+        })
         .collect();
     let Some((i, c, _, e)) = failures.iter().min_by_key(|f| f.0) else {
         return Ok(());
     };
     let (p, s) = plan.split(*i);
     let describe = |c: &ControlParams| {
-        if c.active {
+        let ctl = if c.active {
             format!(
                 "sliding-mode, Γ = {}, α = {}, τ = {} s",
                 crate::sweep::units::triple(&c.gamma, "1/s"),
@@ -217,6 +234,19 @@ fn check_stability(scn: &Scenario, plan: &Plan, sw: &SweepConfig, instances: &[u
             )
         } else {
             "passive".to_string()
+        };
+        // The factors that made this car, by their `[sweep.params]` names.
+        let s = scales_of(*i);
+        let scaled: Vec<String> = PassiveScales::NAMES
+            .iter()
+            .zip(s.values())
+            .filter(|(_, x)| *x != 1.0)
+            .map(|(n, x)| format!("sweep.params.{n} = {}", crate::sweep::number::fmt(x)))
+            .collect();
+        if scaled.is_empty() {
+            ctl
+        } else {
+            format!("{ctl}, on the car of {}", scaled.join(", "))
         }
     };
     let broken: u64 = failures.iter().map(|f| f.2).sum();

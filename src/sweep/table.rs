@@ -15,7 +15,7 @@ use crate::error::{Error, Result};
 use crate::sim::{metric_names, InstanceOutcome};
 
 /// Columns before the metrics.
-pub const LEAD_COLUMNS: [&str; 22] = [
+pub const LEAD_COLUMNS: [&str; 26] = [
     "index",
     "point",
     "scenario",
@@ -33,6 +33,10 @@ pub const LEAD_COLUMNS: [&str; 22] = [
     "alpha[2]",
     "tau",
     "force_limit",
+    "k_susp_scale",
+    "b_susp_scale",
+    "k_seat_scale",
+    "b_seat_scale",
     "status",
     "steps",
     "diverged_step",
@@ -96,6 +100,10 @@ pub fn row(plan: &Plan, sw: &SweepConfig, i: u64, o: &InstanceOutcome) -> Result
         r.push_str(&num(*x));
     }
     write!(r, ",{},{}", num(ctl.tau), num(ctl.force_limit)).expect("write to String");
+    for x in pt.values.passive.values() {
+        r.push(',');
+        r.push_str(&num(x));
+    }
     match &o.metrics {
         Ok(m) => {
             write!(r, ",ok,{},,,", o.steps_taken).expect("write to String");
@@ -141,6 +149,8 @@ pub struct Record {
     pub speed: f64,
     /// γ, α, τ, force limit in column order.
     pub control: [f64; 8],
+    /// The passive factors `k_susp_scale` … `b_seat_scale` in column order.
+    pub passive: [f64; 4],
     /// Metrics, or `None` for a diverged instance.
     pub metrics: Option<Vec<f64>>,
     /// For a diverged instance: (step, time s, message).
@@ -163,7 +173,10 @@ impl Record {
             "alpha[2]" => self.control[5],
             "tau" => self.control[6],
             "force_limit" => self.control[7],
-            _ => f64::NAN,
+            scale => crate::model::PassiveScales::NAMES
+                .iter()
+                .position(|n| *n == scale)
+                .map_or(f64::NAN, |k| self.passive[k]),
         }
     }
 }
@@ -217,14 +230,26 @@ pub fn parse_row(file: &std::path::Path, ln: usize, line: &str) -> Result<Record
     for (j, c) in control.iter_mut().enumerate() {
         *c = float(PARAM_START + 3 + j)?;
     }
-    let (metrics, divergence) = match f[17] {
+    let mut passive = [0.0; 4];
+    for (j, c) in passive.iter_mut().enumerate() {
+        *c = float(PARAM_START + 11 + j)?;
+    }
+    let status = PARAM_START + 15;
+    let (metrics, divergence) = match f[status] {
         "ok" => {
             let m = (0..n_metrics)
                 .map(|k| float(LEAD_COLUMNS.len() + k))
                 .collect::<Result<Vec<_>>>()?;
             (Some(m), None)
         }
-        "diverged" => (None, Some((int(19)?, float(20)?, f[21].to_string()))),
+        "diverged" => (
+            None,
+            Some((
+                int(status + 2)?,
+                float(status + 3)?,
+                f[status + 4].to_string(),
+            )),
+        ),
         other => {
             return Err(bad(
                 file,
@@ -242,6 +267,7 @@ pub fn parse_row(file: &std::path::Path, ln: usize, line: &str) -> Result<Record
         class: f[PARAM_START + 1].to_string(),
         speed: float(PARAM_START + 2)?,
         control,
+        passive,
         metrics,
         divergence,
         line: line.to_string(),

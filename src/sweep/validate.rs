@@ -15,7 +15,9 @@ fn domain(name: &str) -> (f64, bool) {
     match name {
         // C = 0 is a smooth road (allowed); speed, τ and the force limit must be > 0.
         "c" => (0.0, false),
-        "speed" | "tau" | "force_limit" => (0.0, true),
+        // A spring factor of 0 would take the suspension or the seat away (no static
+        // equilibrium); a damper factor of 0 is an undamped spring (allowed).
+        "speed" | "tau" | "force_limit" | "k_susp_scale" | "k_seat_scale" => (0.0, true),
         _ => (0.0, false),
     }
 }
@@ -29,6 +31,9 @@ pub fn check_value(key: &str, name: &str, v: f64) -> Result<()> {
         "tau" => Some((b::TAU_S, "s")),
         "c" => Some((b::UNEVENNESS_M3, "m³")),
         "gamma" | "alpha" => Some((b::GAIN_PER_S, "1/s")),
+        "k_susp_scale" | "b_susp_scale" | "k_seat_scale" | "b_seat_scale" => {
+            Some((b::PASSIVE_SCALE, "(factor)"))
+        }
         _ => None,
     };
     let (lo, open) = domain(name);

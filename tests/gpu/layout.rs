@@ -94,6 +94,10 @@ fn pod_structs_match_wgsl() {
             v_ref,
             inv_tau,
             force_limit,
+            k_susp_scale,
+            b_susp_scale,
+            k_seat_scale,
+            b_seat_scale,
         ]
     );
     check!(

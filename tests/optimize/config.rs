@@ -105,11 +105,11 @@ fn the_study_config_loads_with_the_papers_gains_as_its_start() {
     assert!(loaded.cfg.simulation.duration_s >= 60.0);
     let scn = ridesweep::sim::Scenario::new(loaded.cfg.clone()).unwrap();
     let p = ridesweep::optimize::evaluate::Problem::new(&loaded.cfg, &loaded.sw, o, &scn).unwrap();
-    let start = p.space.start_values(&p.base_control);
+    let start = p.space.start_values(&p.base);
     let c = p.control(&start);
     assert_eq!((c.gamma[0], c.alpha[0], c.tau), (500.0, 0.8, 0.1));
     assert!(
-        p.stability(&c).stable,
+        p.stability(&p.design(&start)).stable,
         "the paper's gains with τ = 0.1 s are stable"
     );
 }

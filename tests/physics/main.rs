@@ -23,6 +23,7 @@ mod cpu_backend;
 mod lanes_backend;
 mod lanes_kernels;
 mod lanes_road;
+mod passive_scales;
 
 // src/analysis/: the linearised model, frequency responses, the occupant's biodynamics
 mod analysis_crosscheck;

@@ -172,6 +172,10 @@ impl Backend for GpuBackend {
         batch: &[InstanceParams],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<InstanceOutcome>> {
+        // The shaders are generated from the config's own model; each instance's passive
+        // factors scale it in the generated right-hand side (`Instance.*_scale`).
+        let unscaled = scn.scaled_for(&crate::model::PassiveScales::UNIT);
+        let scn: &Scenario = &unscaled;
         check_scenario(scn, &self.options)?;
         for p in batch {
             scn.check_road(p.speed)?;

@@ -55,6 +55,12 @@ pub fn gpu_instance(scn: &Scenario, p: &InstanceParams) -> Result<GpuInstance> {
         } else {
             3e38
         },
+        // On the config's own model, which the shaders are generated from (the backend runs
+        // every batch on the unscaled scenario).
+        k_susp_scale: p.passive.k_susp as f32,
+        b_susp_scale: p.passive.b_susp as f32,
+        k_seat_scale: p.passive.k_seat as f32,
+        b_seat_scale: p.passive.b_seat as f32,
     })
 }
 

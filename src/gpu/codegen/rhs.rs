@@ -15,7 +15,7 @@ use super::chains::Chains;
 use super::emit::{lit, paren, state_array, ROAD_COMPONENTS};
 use super::points::{apply_force, position, sum_expr, velocity, Terms};
 use crate::model::description::{Point, DOF_PITCH, DOF_ROLL};
-use crate::model::{ModelDescription, N_DOF, N_STATE};
+use crate::model::{LinkScale, ModelDescription, N_DOF, N_STATE};
 
 /// The model constants, `RhsOut` and `model_rhs`, then the state helpers; returns both,
 /// the helpers also apart (their flops are counted apart).
@@ -110,9 +110,16 @@ fn link_forces(bw: &mut String, desc: &ModelDescription, chains: &Chains) -> Lin
             format!("{} - {}", paren(&zu), paren(&zl))
         });
         writeln!(bw, "    let d{li} = {d}; // {}", link.name).unwrap();
+        // The instance's passive factors on the links the description marks (the CPU
+        // multiplies k and c by them in `ModelDescription::scaled`).
+        let (k_scale, c_scale) = match link.scale {
+            LinkScale::None => ("", ""),
+            LinkScale::Suspension => (" * inst.k_susp_scale", " * inst.b_susp_scale"),
+            LinkScale::Seat => (" * inst.k_seat_scale", " * inst.b_seat_scale"),
+        };
         let mut terms = Vec::new();
         if link.k != 0.0 {
-            terms.push(format!("{} * d{li}", lit(link.k)));
+            terms.push(format!("{}{k_scale} * d{li}", lit(link.k)));
         }
         if link.c != 0.0 {
             let v = match (link.upper, link.lower) {
@@ -124,7 +131,7 @@ fn link_forces(bw: &mut String, desc: &ModelDescription, chains: &Chains) -> Lin
                 format!("{} - {}", paren(&vu), paren(&vl))
             });
             writeln!(bw, "    let v{li} = {v};").unwrap();
-            terms.push(format!("{} * v{li}", lit(link.c)));
+            terms.push(format!("{}{c_scale} * v{li}", lit(link.c)));
         }
         let f = if terms.is_empty() {
             "0.0f".to_string()
