@@ -19,6 +19,7 @@
 //!
 //! [optimize.variables]
 //! gamma = { lo = 50.0, hi = 1000.0, scale = "log", start = 500.0 }   # 1/s
+//! b_susp_scale = { lo = 0.5, hi = 2.0, scale = "log" }   # - × model.b_susp (default start 1)
 //!
 //! [[optimize.constraint]]
 //! name = "travel"
@@ -37,8 +38,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 
-/// Names of the parameters a design variable may be (the controller settings a
-/// `[sweep.params]` entry sets; C and speed belong to the road distribution, not the design).
+/// Names of the parameters a design variable may be (the controller settings and the passive
+/// suspension / seat factors `*_scale` a `[sweep.params]` entry sets; C and speed belong to
+/// the road distribution, not the design).
 pub const DESIGN_NAMES: &[&str] = design_names();
 
 /// `[sweep.params]`'s names less the road distribution's (`c`, `speed` before them, `class`

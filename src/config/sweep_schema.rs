@@ -29,6 +29,29 @@
 //! Every scenario sees the same sample points: the same road seeds and the same sampled
 //! parameters (common random roads), so that a difference between scenarios is the
 //! controller's and not road noise.
+//!
+//! The parameters ([`PARAM_NAMES`]); one not named keeps the rest of the file's value:
+//!
+//! | name | unit | default | what |
+//! |---|---|---|---|
+//! | `c` (or `class`) | m³ | `road.c` / `road.class` | unevenness index C (ISO 8608 classes by letter) |
+//! | `speed` | m/s | `simulation.speed_mps` | forward speed |
+//! | `gamma`, `gamma[i]` | 1/s | `controller.gamma` | sliding gains Γ (all three, or one) |
+//! | `alpha`, `alpha[i]` | 1/s | `controller.alpha` | α (all three, or one) |
+//! | `tau` | s | `controller.tau` | low-pass time constant of û_eq |
+//! | `force_limit` | N per corner | `controller.force_limit` (none) | actuator saturation |
+//! | `k_susp_scale` | - | 1 | factor on `model.k_susp` of all four corners (> 0) |
+//! | `b_susp_scale` | - | 1 | factor on `model.b_susp` of all four corners (≥ 0) |
+//! | `k_seat_scale` | - | 1 | factor on `model.k_seat` (> 0) |
+//! | `b_seat_scale` | - | 1 | factor on `model.b_seat` (≥ 0) |
+//!
+//! The four factors default to 1 so that a file's own `[model]` is the car unless a sweep or
+//! a design (`[optimize.variables]`) says otherwise; they are factors rather than absolute
+//! values so that one range (e.g. 0.5–2) means the same on the paper's and the calibrated
+//! car, and because the suspension has four corners with different springs that one factor
+//! scales together. At most 1000 (`config::bounds::PASSIVE_SCALE`). Every backend applies
+//! them per instance (`model::PassiveScales`), and the RK4 step limit is checked on the
+//! scaled car before anything runs.
 
 use std::collections::BTreeMap;
 

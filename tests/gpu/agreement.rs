@@ -102,3 +102,71 @@ fn paper_controller_agrees_with_cpu() {
     );
     assert!(worst.0 <= TOLERANCE);
 }
+
+/// The passive factors (`k_susp_scale` … `b_seat_scale`) reach the shaders: instances with
+/// factors in [0.6, 1.6] (each its own, stable closed loops only) agree with the CPU path
+/// within the same tolerance, and the factors move the metrics far beyond it.
+#[test]
+fn gpu_metrics_agree_with_cpu_with_passive_factors() {
+    let Some(ctx) = context() else { return };
+    let scn = scenario(paper_config(2.0));
+    let f = |i: usize, k: u32| {
+        let h = ridesweep::road::rng::hash32(2027, 97, (i as u32) * 4 + k);
+        0.6 + (h >> 8) as f64 / 16_777_216.0
+    };
+    let batch: Vec<_> = sample_instances(&scn, 48, 2027)
+        .into_iter()
+        .enumerate()
+        .map(|(i, mut p)| {
+            p.passive = ridesweep::model::PassiveScales {
+                k_susp: f(i, 0),
+                b_susp: f(i, 1),
+                k_seat: f(i, 2),
+                b_seat: f(i, 3),
+            };
+            p
+        })
+        .filter(|p| {
+            let eig = scn.scaled_for(&p.passive).eigenvalues(&p.control).unwrap();
+            eig.iter().all(|l| l.re < -1e-3)
+        })
+        .collect();
+    assert!(batch.len() >= 32, "{} stable instances", batch.len());
+    let g = GpuBackend::new(ctx, GpuOptions::default())
+        .run_batch(&scn, &batch, &|_| {})
+        .unwrap();
+    let c = CpuBackend::default()
+        .run_batch(&scn, &batch, &|_| {})
+        .unwrap();
+    let unit: Vec<_> = batch
+        .iter()
+        .map(|p| ridesweep::sim::InstanceParams {
+            passive: ridesweep::model::PassiveScales::UNIT,
+            ..*p
+        })
+        .collect();
+    let c_unit = CpuBackend::default()
+        .run_batch(&scn, &unit, &|_| {})
+        .unwrap();
+    let names = metric_names();
+    let (mut worst, mut moved) = (vec![0.0f64; names.len()], vec![0.0f64; names.len()]);
+    for ((go, co), uo) in g.iter().zip(&c).zip(&c_unit) {
+        let (gm, cm) = (go.metrics.as_ref().unwrap(), co.metrics.as_ref().unwrap());
+        fold_max(&mut worst, &relative_differences(&names, gm, cm));
+        fold_max(
+            &mut moved,
+            &relative_differences(&names, uo.metrics.as_ref().unwrap(), cm),
+        );
+    }
+    let at = |n: &str| names.iter().position(|m| m == n).unwrap();
+    let overall = worst.iter().copied().fold(0.0, f64::max);
+    println!(
+        "with factors: largest GPU/CPU relative difference {overall:.2e}; the factors move \
+         seat.a_w by up to {:.2e}, travel_1.rms by {:.2e}",
+        moved[at("seat.a_w")],
+        moved[at("travel_1.rms")]
+    );
+    assert!(overall <= TOLERANCE, "GPU/CPU differ by {overall:e}");
+    assert!(moved[at("seat.a_w")] > 100.0 * TOLERANCE);
+    assert!(moved[at("travel_1.rms")] > 100.0 * TOLERANCE);
+}

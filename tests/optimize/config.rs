@@ -113,3 +113,25 @@ fn the_study_config_loads_with_the_papers_gains_as_its_start() {
         "the paper's gains with τ = 0.1 s are stable"
     );
 }
+
+#[test]
+fn the_passive_and_controller_example_loads_with_stable_unit_factors() {
+    let loaded = ridesweep::optimize::load(
+        &common::repo().join("configs/design_passive_and_controller.toml"),
+    )
+    .unwrap();
+    let o = &loaded.opt;
+    for n in [
+        "k_susp_scale",
+        "b_susp_scale",
+        "k_seat_scale",
+        "b_seat_scale",
+    ] {
+        assert_eq!(o.variables[n].start, Some(1.0), "{n}");
+    }
+    let scn = ridesweep::sim::Scenario::new(loaded.cfg.clone()).unwrap();
+    let p = ridesweep::optimize::evaluate::Problem::new(&loaded.cfg, &loaded.sw, o, &scn).unwrap();
+    let start = p.design(&p.space.start_values(&p.base));
+    assert!(start.passive.is_unit());
+    assert!(p.stability(&start).stable, "the start design is stable");
+}

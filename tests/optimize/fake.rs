@@ -15,25 +15,38 @@ use ridesweep::sim::{
     metric_names, Backend, BackendInfo, InstanceOutcome, InstanceParams, Scenario,
 };
 
-/// The optimum of the fake objective: Γ = 200 1/s, τ = 0.3 s.
+/// The optimum of the fake objective: Γ = 200 1/s, τ = 0.3 s, b_susp_scale = 1.5.
 pub const GAMMA_OPT: f64 = 200.0;
 pub const TAU_OPT: f64 = 0.3;
+pub const B_SUSP_OPT: f64 = 1.5;
 
 fn unit(seed: u32, salt: u32) -> f64 {
     let h = ridesweep::road::rng::hash32(seed, 99, salt);
     (h >> 8) as f64 / 16_777_216.0 - 0.5
 }
 
-/// The fake's seat a_w: 0.5 + (ln Γ/200)² + (ln τ/0.3)² m/s², plus road noise common to
-/// every candidate (±0.05) and noise of the road × candidate pair (±0.02, not common).
+/// The fake's seat a_w: 0.5 + (ln Γ/200)² + (ln τ/0.3)² m/s², plus (ln b/1.5)² − (ln 1/1.5)²
+/// for the suspension damping factor b (0 at the file's b = 1, so that designs without it
+/// are unchanged), plus road noise common to every candidate (±0.05) and noise of the road ×
+/// candidate pair (±0.02, not common).
 pub fn fake_a_w(p: &InstanceParams) -> f64 {
     if !p.control.active {
         return 1.5 + 0.05 * unit(p.road_seed, 0);
     }
     let g = (p.control.gamma[0] / GAMMA_OPT).ln();
     let t = (p.control.tau / TAU_OPT).ln();
-    let pair = (p.control.gamma[0].to_bits() ^ p.control.tau.to_bits().rotate_left(17)) as u32;
-    0.5 + g * g + t * t + 0.05 * unit(p.road_seed, 0) + 0.02 * unit(p.road_seed, pair)
+    let (b, b1) = (
+        (p.passive.b_susp / B_SUSP_OPT).ln(),
+        (1.0 / B_SUSP_OPT).ln(),
+    );
+    let pair = (p.control.gamma[0].to_bits()
+        ^ p.control.tau.to_bits().rotate_left(17)
+        ^ (p.passive.b_susp.to_bits() ^ 1f64.to_bits()).rotate_left(29)) as u32;
+    0.5 + g * g
+        + t * t
+        + (b * b - b1 * b1)
+        + 0.05 * unit(p.road_seed, 0)
+        + 0.02 * unit(p.road_seed, pair)
 }
 
 /// The fake backend: records every instance; seat a_w as [`fake_a_w`], the largest corner's

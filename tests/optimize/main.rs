@@ -14,4 +14,5 @@ mod common;
 mod config;
 mod fake;
 mod front;
+mod passive;
 mod search;

@@ -185,3 +185,28 @@ fn a_step_beyond_the_rk4_limit_is_refused_before_running() {
     assert!(e.contains("RK4 stability limit"), "{e}");
     assert_eq!(fake.calls.load(std::sync::atomic::Ordering::SeqCst), 0);
 }
+
+#[test]
+fn a_seat_factor_beyond_the_rk4_limit_is_refused_naming_the_parameter() {
+    // b_seat_scale = 1000 on the paper's seat (500 → 5e5 N·s/m on 28 kg): the linearised
+    // car's RK4 step limit falls to 1.5e-4 s, below dt = 2.5e-4 s (factor 1: 3.7e-4 s).
+    let t = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        t.path(),
+        "seat.toml",
+        "[sweep]\ninstances = 4\n[sweep.params]\nb_seat_scale = { dist = \"list\", list = [1.0, 1000.0] }\n",
+    );
+    let fake = Fake::new();
+    let e = format!(
+        "{:#}",
+        run_cmd::run_with_backend(&run_args(&cfg, &t.path().join("o")), &fake).unwrap_err()
+    );
+    assert!(e.contains("RK4 stability limit"), "{e}");
+    assert!(e.contains("sweep.params.b_seat_scale = 1000"), "{e}");
+    assert!(e.contains("of 4 instances break the RK4 step limit"), "{e}");
+    assert_eq!(fake.calls.load(std::sync::atomic::Ordering::SeqCst), 0);
+    // A spring factor of 0 takes the spring away: refused with its key.
+    let e = err_of("[sweep]\ninstances = 2\n[sweep.params]\nk_susp_scale = 0.0\n");
+    assert!(e.contains("sweep.params.k_susp_scale"), "{e}");
+    assert!(e.contains("domain"), "{e}");
+}
