@@ -33,6 +33,7 @@ mod parquet_table;
 mod sweep_bad_configs;
 mod sweep_cpu_end_to_end;
 mod sweep_hostile;
+mod sweep_passive_scales;
 mod sweep_reproducible;
 mod sweep_statistics;
 mod sweep_studies;
