@@ -4,7 +4,7 @@
 //! it, and the GPU code generator (`gpu/codegen/rhs.rs`) writes the WGSL right-hand side from it,
 //! so the paths cannot drift apart.
 
-use super::passive_scales::LinkScale;
+use super::passive_scales::{LinkScale, PassiveScales};
 use crate::config::ModelConfig;
 
 /// Number of mechanical degrees of freedom (body bounce, pitch, roll, 4 wheels, seat, 11 segments).
@@ -220,5 +220,25 @@ impl ModelDescription {
     /// Index of the link named `name`, if any.
     pub fn link_index(&self, name: &str) -> Option<usize> {
         self.links.iter().position(|l| l.name == name)
+    }
+}
+
+impl ModelDescription {
+    /// The description with the scaled links' k and c multiplied by the factors (k · s
+    /// in f64, as a config whose `[model]` value were k · s would give: `k_susp_scale = 2`
+    /// equals `k_susp` doubled bit for bit).
+    pub fn scaled(&self, s: &PassiveScales) -> ModelDescription {
+        let mut d = self.clone();
+        if s.is_unit() {
+            return d;
+        }
+        for l in &mut d.links {
+            let (fk, fc) = s.of(l.scale);
+            if l.scale != LinkScale::None {
+                l.k *= fk;
+                l.c *= fc;
+            }
+        }
+        d
     }
 }

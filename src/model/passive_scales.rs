@@ -2,13 +2,11 @@
 //! `k_susp_scale`, `b_susp_scale`, `k_seat_scale`, `b_seat_scale`): dimensionless
 //! multipliers of the `[model]` values, 1 = the file's own model. The description marks
 //! which links each factor scales ([`LinkScale`]), and every path applies them from there:
-//! the CPU through [`ModelDescription::scaled`], the shaders through the generated
+//! the CPU through `ModelDescription::scaled`, the shaders through the generated
 //! right-hand side (`gpu/codegen/rhs.rs` multiplies those links' k and c literals by the
 //! instance's factors).
 
 use serde::{Deserialize, Serialize};
-
-use super::description::ModelDescription;
 
 /// Which instance factors scale a link's stiffness and damping.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -100,25 +98,5 @@ impl PassiveScales {
             LinkScale::Suspension => (self.k_susp, self.b_susp),
             LinkScale::Seat => (self.k_seat, self.b_seat),
         }
-    }
-}
-
-impl ModelDescription {
-    /// The description with the scaled links' k and c multiplied by the factors (k · s
-    /// in f64, as a config whose `[model]` value were k · s would give: `k_susp_scale = 2`
-    /// equals `k_susp` doubled bit for bit).
-    pub fn scaled(&self, s: &PassiveScales) -> ModelDescription {
-        let mut d = self.clone();
-        if s.is_unit() {
-            return d;
-        }
-        for l in &mut d.links {
-            let (fk, fc) = s.of(l.scale);
-            if l.scale != LinkScale::None {
-                l.k *= fk;
-                l.c *= fc;
-            }
-        }
-        d
     }
 }

@@ -17,7 +17,9 @@ fn swept_factors_reach_the_instances_and_the_table() {
     let (c, sw) = ridesweep::sweep::load(&cfg, None).unwrap();
     let plan = ridesweep::sweep::Plan::new(&c, &sw).unwrap();
     assert_eq!(plan.dims, ["k_susp_scale", "b_seat_scale"]);
-    let params: Vec<_> = (0..plan.len()).map(|i| plan.params(&sw, i).unwrap()).collect();
+    let params: Vec<_> = (0..plan.len())
+        .map(|i| plan.params(&sw, i).unwrap())
+        .collect();
     for p in &params {
         assert!([0.5, 2.0].contains(&p.passive.k_susp), "{:?}", p.passive);
         assert!((0.8..1.2).contains(&p.passive.b_seat), "{:?}", p.passive);
