@@ -13,4 +13,6 @@ mod common;
 
 mod config;
 mod fake;
+mod front;
+mod passive;
 mod search;
