@@ -80,7 +80,9 @@ pub fn table_value(problem: &Problem, rows: &[Row], metric: &str) -> Result<Opti
 
 /// Evaluates `designs` (name, values, constraints) and the passive car on `roads`, in one
 /// batch; returns the designs' results, then the passive car's (last, judged against the
-/// first design's constraints).
+/// first design's constraints: where the designs' constraints differ, as a front's points'
+/// do, the caller judges the passive rows against each design's own, see
+/// `driver::FrontPoint::passive`).
 pub fn check(
     problem: &Problem,
     backend: &dyn Backend,
@@ -110,6 +112,10 @@ pub fn check(
         designs.len(),
         roads.len()
     );
+    if show {
+        // The bar is hidden off a terminal; this line says what is being simulated.
+        eprintln!("{msg}");
+    }
     let mut results = run_jobs(problem, backend, &mut jobs, work, show, msg)?;
     let passive_rows = results.pop().unwrap_or_default();
     let objective = |rows: &[Row]| -> Result<Option<Estimate>> {

@@ -68,6 +68,32 @@ pub struct FrontPoint {
     pub binding: Option<(String, usize, usize)>,
     /// The chosen candidate's out-of-sample check (feasible or not).
     pub check: Option<Checked>,
+    /// The passive car on the same fresh roads, judged against THIS point's constraints
+    /// (its limits differ from point to point).
+    pub passive: Option<Checked>,
+}
+
+/// What a check fails: the constraints that do not hold (in the table's order), or
+/// `divergence` if an instance diverged. Empty when feasible.
+pub fn fails(constraints: &[ConstraintSpec], c: &Checked) -> Vec<String> {
+    if c.judgement.diverged > 0 {
+        return vec!["divergence".into()];
+    }
+    constraints
+        .iter()
+        .zip(&c.judgement.constraints)
+        .filter(|(_, v)| !v.holds)
+        .map(|(k, _)| k.name.clone())
+        .collect()
+}
+
+/// `feasible`, or `infeasible (binds: travel, road_holding)`.
+pub fn status_of(binds: &[String]) -> String {
+    if binds.is_empty() {
+        "feasible".into()
+    } else {
+        format!("infeasible (binds: {})", binds.join(", "))
+    }
 }
 
 impl FrontPoint {
@@ -84,14 +110,7 @@ impl FrontPoint {
             None => vec![self.binding.as_ref().map_or("stability".to_string(), |b| {
                 b.0.split(' ').next().unwrap_or("stability").to_string()
             })],
-            Some(c) if c.judgement.diverged > 0 => vec!["divergence".into()],
-            Some(c) => self
-                .constraints
-                .iter()
-                .zip(&c.judgement.constraints)
-                .filter(|(_, v)| !v.holds)
-                .map(|(k, _)| k.name.clone())
-                .collect(),
+            Some(c) => fails(&self.constraints, c),
         }
     }
 
@@ -100,8 +119,15 @@ impl FrontPoint {
         if self.feasible() {
             "feasible".into()
         } else {
-            format!("infeasible (binds: {})", self.binds().join(", "))
+            status_of(&self.binds())
         }
+    }
+
+    /// The passive car's status against this point's constraints (None: not checked).
+    pub fn passive_status(&self) -> Option<String> {
+        self.passive
+            .as_ref()
+            .map(|c| status_of(&fails(&self.constraints, c)))
     }
 }
 
@@ -112,7 +138,8 @@ pub struct Front {
     pub spec: FrontSpec,
     /// Its points.
     pub points: Vec<FrontPoint>,
-    /// The passive car on the fronts' fresh roads.
+    /// The passive car on the fronts' fresh roads (judged against the first point's
+    /// constraints; each point holds its own judgement in [`FrontPoint::passive`]).
     pub passive: Option<Checked>,
 }
 
@@ -143,6 +170,36 @@ pub struct Results {
     pub wall_s: f64,
     /// The backend.
     pub backend: BackendInfo,
+    /// The work of the earlier sessions that wrote this folder (from its manifest.json
+    /// when resumed; oldest first), so that a resumed folder still reports what the
+    /// search cost.
+    pub earlier: Vec<serde_json::Value>,
+}
+
+/// The earlier sessions of a folder being resumed: its manifest's own `earlier_sessions`
+/// and the session that wrote it (commit, counts, timings). Empty without a manifest (a
+/// search killed before it finished writes none).
+fn earlier_sessions(out: &Path) -> Result<Vec<serde_json::Value>> {
+    let path = out.join("manifest.json");
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+    let m: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Input {
+        file: path.clone(),
+        line: Some(e.line()),
+        message: format!("not an optimisation manifest: {e}"),
+    })?;
+    let mut out: Vec<serde_json::Value> = m["earlier_sessions"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    out.push(serde_json::json!({
+        "git_commit": m["git_commit"],
+        "counts": m["counts"],
+        "timings": m["timings"],
+    }));
+    Ok(out)
 }
 
 fn identity_of(loaded: &Loaded, backend: &BackendInfo) -> Result<Identity> {
@@ -243,6 +300,19 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
     };
     let prior = read_prior(&hist_path)?;
     let prior_front = read_prior(&front_path)?;
+    let earlier = if o.resume {
+        earlier_sessions(&o.out)?
+    } else {
+        Vec::new()
+    };
+    if o.progress && o.resume {
+        eprintln!(
+            "resume: replaying {} recorded candidates of history.csv and {} of \
+             front_history.csv (a recorded generation is not simulated again)",
+            prior.len(),
+            prior_front.len()
+        );
+    }
 
     let start = space.start_values(&problem.base);
     let unit_of = |values: &[f64]| -> Vec<f64> {
@@ -279,6 +349,13 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
         &mut |rows| history::write(&hist_path, &header, rows, n_cons),
     )?;
     history::write(&hist_path, &header, &rows, n_cons)?;
+    if o.progress && o.resume {
+        eprintln!(
+            "main search: {} candidates, {} of them evaluated now",
+            rows.len(),
+            work.candidates
+        );
+    }
     let best_row = best(&rows).cloned();
     let bind = if best_row.is_none() {
         binding(&rows, &opt.constraints)
@@ -338,6 +415,7 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
                 .cloned()
                 .collect();
             let done_before = all_front_rows.clone();
+            let evaluated_before = work.candidates;
             let (prows, _) = search(
                 &problem,
                 backend,
@@ -352,6 +430,14 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
                     history::write(&front_path, &header, &all, n_cons)
                 },
             )?;
+            if o.progress && o.resume {
+                eprintln!(
+                    "{}: {} candidates, {} of them evaluated now",
+                    spec.label,
+                    prows.len(),
+                    work.candidates - evaluated_before
+                );
+            }
             all_front_rows.extend(prows.iter().cloned());
             history::write(&front_path, &header, &all_front_rows, n_cons)?;
             let b = best(&prows).cloned();
@@ -369,6 +455,7 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
                 chosen: ch,
                 binding: bind,
                 check: None,
+                passive: None,
             });
         }
         fronts.push(Front {
@@ -408,6 +495,17 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
                 for p in &mut f.points {
                     let label = f.spec.label(p.limit);
                     p.check = checked.iter().find(|c| c.name == label).cloned();
+                    // The passive car judged against this point's limits, not the first
+                    // point's (its rows are the same; only the verdict differs).
+                    p.passive = match &passive_check {
+                        Some(pc) => {
+                            let mut c = pc.clone();
+                            c.judgement =
+                                problem.judge(&pc.rows, Some(&pc.rows), &p.constraints)?;
+                            Some(c)
+                        }
+                        None => None,
+                    };
                 }
                 f.passive = passive_check.clone();
             }
@@ -426,5 +524,6 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
         work,
         wall_s: t0.elapsed().as_secs_f64(),
         backend: info,
+        earlier,
     })
 }

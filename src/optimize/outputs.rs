@@ -283,6 +283,8 @@ fn num_toml(x: f64) -> String {
 /// candidate (`best`, else `least_infeasible`), that candidate's variables and in-sample
 /// objective, and its out-of-sample objective with interval, constraints and tyre / travel
 /// P95. `status` is `feasible` or `infeasible (binds: …)` (quoted: it may hold commas).
+/// After each point, a row `chosen = passive`: the passive car on the same fresh roads,
+/// judged against that point's limits (no variables, no in-sample objective).
 pub fn front_csv(problem: &Problem, r: &Results) -> Result<String> {
     let mut head: Vec<String> = ["front", "limit", "status", "chosen"]
         .map(String::from)
@@ -322,34 +324,58 @@ pub fn front_csv(problem: &Problem, r: &Results) -> Result<String> {
                     row.extend(std::iter::repeat_n(String::new(), dim + 1));
                 }
             }
-            match &p.check {
-                Some(c) => {
-                    let o = c.objective;
-                    row.push(o.map_or(String::new(), |o| num(o.value)));
-                    row.push(o.map_or(String::new(), |o| num(o.lower)));
-                    row.push(o.map_or(String::new(), |o| num(o.upper)));
-                    for v in &c.judgement.constraints {
-                        row.extend([
-                            num(v.value),
-                            num(v.upper),
-                            num(v.limit),
-                            (v.holds as u8).to_string(),
-                        ]);
-                    }
-                    for m in ["max_tyre_force.rms", "max_travel.peak"] {
-                        let t = super::check::table_value(problem, &c.rows, m)?;
-                        row.push(t.map_or(String::new(), |t| num(t.value)));
-                    }
-                }
-                None => row.extend(std::iter::repeat_n(String::new(), 3 + 4 * n_cons + 2)),
-            }
+            oos_fields(problem, p.check.as_ref(), n_cons, &mut row)?;
             w.write_record(&row).map_err(csv_err)?;
+            // The passive car on the same fresh roads, judged against this point's limits.
+            if let Some(c) = &p.passive {
+                let mut row = vec![
+                    f.spec.name.clone(),
+                    num(p.limit),
+                    p.passive_status().unwrap_or_default(),
+                    "passive".into(),
+                ];
+                row.extend(std::iter::repeat_n(String::new(), dim + 1));
+                oos_fields(problem, Some(c), n_cons, &mut row)?;
+                w.write_record(&row).map_err(csv_err)?;
+            }
         }
     }
     let bytes = w
         .into_inner()
         .map_err(|e| Error::Other(format!("front.csv: {e}")))?;
     String::from_utf8(bytes).map_err(|e| Error::Other(format!("front.csv: {e}")))
+}
+
+/// The out-of-sample fields of a front.csv row: objective with interval, each constraint
+/// (value, upper, limit, holds), tyre and travel P95; empty fields without a check.
+fn oos_fields(
+    problem: &Problem,
+    check: Option<&Checked>,
+    n_cons: usize,
+    row: &mut Vec<String>,
+) -> Result<()> {
+    match check {
+        Some(c) => {
+            let o = c.objective;
+            row.push(o.map_or(String::new(), |o| num(o.value)));
+            row.push(o.map_or(String::new(), |o| num(o.lower)));
+            row.push(o.map_or(String::new(), |o| num(o.upper)));
+            for v in &c.judgement.constraints {
+                row.extend([
+                    num(v.value),
+                    num(v.upper),
+                    num(v.limit),
+                    (v.holds as u8).to_string(),
+                ]);
+            }
+            for m in ["max_tyre_force.rms", "max_travel.peak"] {
+                let t = super::check::table_value(problem, &c.rows, m)?;
+                row.push(t.map_or(String::new(), |t| num(t.value)));
+            }
+        }
+        None => row.extend(std::iter::repeat_n(String::new(), 3 + 4 * n_cons + 2)),
+    }
+    Ok(())
 }
 
 /// `manifest.json`.
@@ -401,6 +427,7 @@ pub fn manifest(loaded: &Loaded, problem: &Problem, r: &Results) -> Result<Strin
             "candidates_per_s": cand_s,
             "instance_steps_per_s": steps_per_s,
         },
+        "earlier_sessions": r.earlier,
         "terminated_early": r.terminated,
         "best": r.best.as_ref().map(|b| json!({"values": b.values, "in_sample_objective": b.objective(), "roads": b.roads})),
         "infeasible_binding": r.binding.as_ref().map(|b| b.0.clone()),
@@ -418,6 +445,7 @@ pub fn manifest(loaded: &Loaded, problem: &Problem, r: &Results) -> Result<Strin
                     "roads": e.roads,
                 })),
                 "check": p.check.as_ref().map(checked),
+                "passive": p.passive.as_ref().map(checked),
             })).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
         "config": loaded.cfg,

@@ -221,6 +221,18 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
             format!("The optimiser stopped before the last generation: {t}.\n"),
         );
     }
+    if !r.fronts.is_empty() {
+        w(
+            &mut s,
+            "The fronts (each step's candidate and the passive car on the same fresh roads; a \
+             step is feasible when every constraint holds out of sample):\n"
+                .into(),
+        );
+        for f in &r.fronts {
+            w(&mut s, front_result(problem, f, r));
+        }
+        w(&mut s, String::new());
+    }
 
     // Convergence.
     let gens = r.rows.iter().map(|e| e.generation + 1).max().unwrap_or(0);
@@ -434,6 +446,28 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
     // Cost.
     let wk = &r.work;
     w(&mut s, "## Cost\n".into());
+    for (k, e) in r.earlier.iter().enumerate() {
+        let n = |p: &str| e.pointer(p).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
+        w(
+            &mut s,
+            format!(
+                "Session {} that wrote this folder (commit {}): {} candidates ({} rejected as \
+                 unstable) and {} instances ({:.3e} instance-steps) in {} backend batches: {:.1} \
+                 s in the backend, {:.1} s wall; {:.3} candidates/s and {:.3e} instance-steps/s.\n",
+                k + 1,
+                e["git_commit"].as_str().unwrap_or("unknown"),
+                n("/counts/candidates_evaluated"),
+                n("/counts/rejected_unstable"),
+                n("/counts/instances"),
+                n("/counts/instance_steps"),
+                n("/counts/batches"),
+                n("/timings/compute_s"),
+                n("/timings/wall_s"),
+                n("/timings/candidates_per_s"),
+                n("/timings/instance_steps_per_s"),
+            ),
+        );
+    }
     w(
         &mut s,
         format!(
@@ -579,52 +613,43 @@ fn front_section(s: &mut String, problem: &Problem, f: &Front, r: &Results) -> R
             ),
             None => ("—".into(), "—".into(), "—".into()),
         };
-        let (o, tyre, travel, cons) = match &p.check {
-            Some(c) => {
-                let t = table_value(problem, &c.rows, "max_tyre_force.rms")?;
-                let tr = table_value(problem, &c.rows, "max_travel.peak")?;
-                (
-                    est(c.objective),
-                    f4(t.map_or(f64::NAN, |t| t.value)),
-                    f4(tr.map_or(f64::NAN, |t| t.value)),
-                    c.judgement
-                        .constraints
-                        .iter()
-                        .zip(&p.constraints)
-                        .map(|(v, k)| {
-                            format!(
-                                "{} {} ({} of limit)",
-                                k.name,
-                                if v.holds { "holds" } else { "violated" },
-                                if used(k, v).is_finite() {
-                                    format!("{:.0} %", 100.0 * used(k, v))
-                                } else {
-                                    "—".into()
-                                }
-                            )
-                        })
-                        .collect::<Vec<_>>()
-                        .join(", "),
-                )
-            }
-            None => ("—".into(), "—".into(), "—".into(), "—".into()),
-        };
+        let (o, tyre, travel, cons) = oos_cells(problem, &p.constraints, p.check.as_ref())?;
         let _ = writeln!(
             s,
             "| {} | {} | {how} | {vals} | {ins} | {o} | {tyre} | {travel} | {cons} |",
             f4(p.limit),
             p.status()
         );
+        if let Some(c) = &p.passive {
+            let (o, tyre, travel, cons) = oos_cells(problem, &p.constraints, Some(c))?;
+            let _ = writeln!(
+                s,
+                "| {} | passive: {} | passive | passive suspension | not searched | {o} | {tyre} \
+                 | {travel} | {cons} |",
+                f4(p.limit),
+                p.passive_status().unwrap_or_default()
+            );
+        }
     }
     let _ = writeln!(s);
     // What each step buys: the objective against the previous step's.
     let _ = writeln!(
         s,
         "### What each step of allowance buys (`{}`)\n\n\
-         Out of sample, on the fronts' {} fresh roads; a negative change is a better {obj}.\n\n\
+         Out of sample, on the fronts' {} fresh roads; a negative change is a better {obj}. \
+         The last three columns compare each step with the passive car on the same roads \
+         ({}), and say whether the two {} % intervals overlap (overlapping: the difference is \
+         not shown).\n\n\
          | step | limit ({lu}) | {obj} ({u}) | binding constraints | change of the limit ({lu}) \
-         | change of {obj} ({u}) | change (%) |\n|---|---|---|---|---|---|---|",
-        f.spec.name, r.front_oos_roads
+         | change of {obj} ({u}) | change (%) | against passive ({u}) | against passive (%) \
+         | intervals vs passive |\n|---|---|---|---|---|---|---|---|---|---|",
+        f.spec.name,
+        r.front_oos_roads,
+        f.passive.as_ref().map_or("not checked".into(), |c| format!(
+            "{obj} = {} {u}",
+            est(c.objective)
+        )),
+        100.0 * problem.sw.exceedance.level
     );
     let mut prev: Option<(f64, f64)> = None;
     for (k, p) in f.points.iter().enumerate() {
@@ -649,9 +674,21 @@ fn front_section(s: &mut String, problem: &Problem, f: &Front, r: &Results) -> R
             ),
             None => ("— (first step)".into(), "—".into(), "—".into()),
         };
+        let (pv, pp, ov) = match against_passive(p) {
+            Some(a) => (
+                format!("{:+.4}", a.change),
+                format!("{:+.1}", a.percent),
+                if a.overlap {
+                    "overlap".to_string()
+                } else {
+                    "do not overlap".to_string()
+                },
+            ),
+            None => ("—".into(), "—".into(), "—".into()),
+        };
         let _ = writeln!(
             s,
-            "| {} | {} | {}{} | {} | {dl} | {dv} | {dp} |",
+            "| {} | {} | {}{} | {} | {dl} | {dv} | {dp} | {pv} | {pp} | {ov} |",
             k + 1,
             f4(p.limit),
             f4(value),
@@ -662,6 +699,174 @@ fn front_section(s: &mut String, problem: &Problem, f: &Front, r: &Results) -> R
     }
     let _ = writeln!(s);
     Ok(())
+}
+
+/// A check's cells of the front table: objective with interval, tyre load and travel P95,
+/// and each constraint's verdict against `constraints`.
+fn oos_cells(
+    problem: &Problem,
+    constraints: &[crate::config::optimize::ConstraintSpec],
+    check: Option<&Checked>,
+) -> Result<(String, String, String, String)> {
+    let Some(c) = check else {
+        return Ok(("—".into(), "—".into(), "—".into(), "—".into()));
+    };
+    let t = table_value(problem, &c.rows, "max_tyre_force.rms")?;
+    let tr = table_value(problem, &c.rows, "max_travel.peak")?;
+    Ok((
+        est(c.objective),
+        f4(t.map_or(f64::NAN, |t| t.value)),
+        f4(tr.map_or(f64::NAN, |t| t.value)),
+        c.judgement
+            .constraints
+            .iter()
+            .zip(constraints)
+            .map(|(v, k)| {
+                format!(
+                    "{} {} ({} of limit)",
+                    k.name,
+                    if v.holds { "holds" } else { "violated" },
+                    if used(k, v).is_finite() {
+                        format!("{:.0} %", 100.0 * used(k, v))
+                    } else {
+                        "—".into()
+                    }
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
+    ))
+}
+
+/// A front point's objective against the passive car's on the same fresh roads.
+pub struct AgainstPassive {
+    /// The point's out-of-sample objective with its interval.
+    pub point: super::risk::Estimate,
+    /// The passive car's.
+    pub passive: super::risk::Estimate,
+    /// point − passive (objective unit; negative: better than passive).
+    pub change: f64,
+    /// The same in % of the passive car's.
+    pub percent: f64,
+    /// The two intervals overlap (the difference is not shown).
+    pub overlap: bool,
+}
+
+/// The comparison of a point's check with the passive car's (None if either is missing or
+/// diverged).
+pub fn against_passive(p: &FrontPoint) -> Option<AgainstPassive> {
+    let a = p.check.as_ref()?.objective?;
+    let b = p.passive.as_ref()?.objective?;
+    Some(AgainstPassive {
+        point: a,
+        passive: b,
+        change: a.value - b.value,
+        percent: 100.0 * (a.value / b.value - 1.0),
+        overlap: a.lower <= b.upper && b.lower <= a.upper,
+    })
+}
+
+/// The plain sentence of one front for the Result section: its first feasible step (or
+/// none), its best feasible step against the passive car on the same roads with the
+/// intervals, and what binds at the steps beyond.
+fn front_result(problem: &Problem, f: &Front, r: &Results) -> String {
+    let opt = problem.opt;
+    let obj = opt.objective.label();
+    let u = unit_of(&opt.objective.metric);
+    let lu = f.spec.limit_unit(&opt.constraints);
+    let lim = |p: &FrontPoint| format!("{} {lu}", f4(p.limit));
+    let mut t = format!(
+        "- **Front over `{}`** ({}; {} steps {}–{} {lu}, out of sample on the fronts' {} fresh \
+         roads",
+        f.spec.name,
+        f.spec.what(&opt.constraints),
+        f.points.len(),
+        f4(f.spec.lo),
+        f4(f.spec.hi),
+        r.front_oos_roads
+    );
+    if let Some(c) = &f.passive {
+        let tyre = table_value(problem, &c.rows, "max_tyre_force.rms")
+            .ok()
+            .flatten()
+            .map_or(f64::NAN, |t| t.value);
+        t.push_str(&format!(
+            "; the passive car there: {obj} = {} {u}, P95 tyre load {} N",
+            est(c.objective),
+            f4(tyre)
+        ));
+    }
+    t.push_str("): ");
+    let feasible: Vec<&FrontPoint> = f.points.iter().filter(|p| p.feasible()).collect();
+    let Some(first) = feasible.first() else {
+        let binds: Vec<String> = f
+            .points
+            .iter()
+            .map(|p| format!("at {} {}", lim(p), binding_text(p)))
+            .collect();
+        t.push_str(&format!(
+            "**no step is feasible out of sample**; what binds: {}.",
+            binds.join("; ")
+        ));
+        return t;
+    };
+    let best = feasible
+        .iter()
+        .filter(|p| p.check.as_ref().and_then(|c| c.objective).is_some())
+        .min_by(|a, b| {
+            let v = |p: &FrontPoint| {
+                p.check
+                    .as_ref()
+                    .and_then(|c| c.objective)
+                    .map_or(f64::INFINITY, |o| o.value)
+            };
+            v(a).total_cmp(&v(b))
+        })
+        .copied()
+        .unwrap_or(first);
+    t.push_str(&format!("first feasible step {}; ", lim(first)));
+    match against_passive(best) {
+        Some(a) => t.push_str(&format!(
+            "best feasible step {}: {obj} = {} {u} against the passive car's {} {u} on the same \
+             roads ({:+.4} {u}, {:+.1} %); the 95 % intervals {}.",
+            lim(best),
+            est(Some(a.point)),
+            est(Some(a.passive)),
+            a.change,
+            a.percent,
+            if a.overlap {
+                "overlap: the improvement over the passive car is not shown"
+            } else if a.change < 0.0 {
+                "do not overlap: better than the passive car"
+            } else {
+                "do not overlap: worse than the passive car"
+            }
+        )),
+        None => t.push_str(&format!("best feasible step {}.", lim(best))),
+    }
+    // Steps come in the order LO..HI: "beyond" the best step is after it.
+    let at = f
+        .points
+        .iter()
+        .position(|p| std::ptr::eq(p, best))
+        .unwrap_or(0);
+    let infeasible = |range: &[FrontPoint]| -> Vec<String> {
+        range
+            .iter()
+            .filter(|p| !p.feasible())
+            .map(|p| format!("at {} {}", lim(p), binding_text(p)))
+            .collect()
+    };
+    let (before, beyond) = (infeasible(&f.points[..at]), infeasible(&f.points[at + 1..]));
+    if !before.is_empty() {
+        t.push_str(&format!(" Before it, infeasible: {}.", before.join("; ")));
+    }
+    if beyond.is_empty() {
+        t.push_str(" No step beyond it is infeasible.");
+    } else {
+        t.push_str(&format!(" Beyond it: {}.", beyond.join("; ")));
+    }
+    t
 }
 
 /// The names of the designs a check holds (for tests).

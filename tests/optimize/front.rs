@@ -46,8 +46,19 @@ fn a_front_of_infeasible_points_still_has_numbers_and_names_what_binds() {
             .position(|h| h == n)
             .unwrap_or_else(|| panic!("no column {n}: {head:?}"))
     };
-    assert_eq!(rows.len(), 3);
-    for (k, r) in rows.iter().enumerate() {
+    // Each point, then the passive car on the same roads (`chosen = passive`).
+    assert_eq!(rows.len(), 6);
+    let (points, passive): (Vec<&Vec<String>>, Vec<&Vec<String>>) =
+        rows.iter().partition(|r| r[col("chosen")] != "passive");
+    assert_eq!(passive.len(), 3);
+    for r in &passive {
+        // The fake's passive a_w is 1.5 ± 0.025 m/s², its travel 0.03 m; no variables.
+        assert!(r[col("gamma")].is_empty(), "{r:?}");
+        let oos: f64 = r[col("oos_objective")].parse().unwrap();
+        assert!((1.45..1.55).contains(&oos), "{r:?}");
+        assert!(r[col("status")].contains("comfort"), "{r:?}");
+    }
+    for (k, r) in points.into_iter().enumerate() {
         assert!(
             r[col("status")].starts_with("infeasible (binds: ")
                 && r[col("status")].contains("comfort"),
@@ -159,5 +170,62 @@ fn front_points_run_their_generations_and_default_to_320_fresh_roads() {
     assert_eq!(
         seen,
         searched(&hist) + searched(&rows) + main_checked * 40 + 3 * 320
+    );
+}
+
+#[test]
+fn the_passive_car_is_judged_against_each_point_s_own_limits() {
+    // The fake's passive travel peak is 0.03 m on every road: beyond the 0.02 m of the
+    // first point (P = 1), within the 0.04 m of the second (P = 0; p = 0.2 so that 30 roads
+    // can show it: the Wilson upper bound of 0 in 30 is 11 %).
+    let dir = tempfile::tempdir().unwrap();
+    let cons = "[[optimize.constraint]]\nname = \"travel\"\nmetric = \"max_travel.peak\"\nabove = 0.04\np = 0.2\n\n\
+                [optimize.front]\ngenerations = 1\nout_of_sample_roads = 30\n";
+    let cfg = write_config(dir.path(), "a.toml", "", cons);
+    let text = std::fs::read_to_string(&cfg)
+        .unwrap()
+        .replace("generations = 12", "generations = 1");
+    std::fs::write(&cfg, text).unwrap();
+    let out = dir.path().join("out");
+    let front: ridesweep::optimize::FrontSpec = "travel=0.02..0.04:2".parse().unwrap();
+    run_with_backend(&args(&cfg, &out, false, vec![front]), &FakeOpt::default()).unwrap();
+    let (head, rows) = records(&out.join("front.csv"));
+    let col = |n: &str| head.iter().position(|h| h == n).unwrap();
+    let passive: Vec<&Vec<String>> = rows
+        .iter()
+        .filter(|r| r[col("chosen")] == "passive")
+        .collect();
+    assert_eq!(passive.len(), 2, "{rows:?}");
+    assert_eq!(passive[0][col("limit")], "2e-2");
+    assert_eq!(passive[0][col("travel.value")], "1e0", "{:?}", passive[0]);
+    assert_eq!(passive[0][col("travel.holds")], "0");
+    assert_eq!(passive[0][col("status")], "infeasible (binds: travel)");
+    assert_eq!(passive[1][col("limit")], "4e-2");
+    assert_eq!(passive[1][col("travel.value")], "0e0", "{:?}", passive[1]);
+    assert_eq!(passive[1][col("travel.holds")], "1");
+    assert_eq!(passive[1][col("status")], "feasible");
+    // The report: a passive row per point, the change against the passive car per step,
+    // and the fronts in the Result section.
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("| 0.0200 | passive: infeasible (binds: travel) | passive |"),
+        "{report}"
+    );
+    assert!(
+        report.contains("| 0.0400 | passive: feasible | passive |"),
+        "{report}"
+    );
+    assert!(report.contains("| intervals vs passive |"), "{report}");
+    let result = report
+        .split("## Result")
+        .nth(1)
+        .unwrap()
+        .split("## Convergence")
+        .next()
+        .unwrap();
+    assert!(result.contains("**Front over `travel`**"), "{result}");
+    assert!(
+        result.contains("the passive car there: mean seat.a_w = 1.5"),
+        "{result}"
     );
 }

@@ -1,7 +1,7 @@
 //! Test crate `optimize`: `ridesweep optimize` (`src/optimize/`, `src/config/optimize.rs`)
 //! through its library entry with a fake backend whose objective has a known optimum
 //! (`fake.rs`): the search, its constraints and fronts, determinism, refusals, and the
-//! `[optimize]` table's errors. Kill + `--resume` is `tests/optimize_resume.rs`, a binary of
+//! `[optimize]` table's errors, a finished folder resumed (`resume.rs`). Kill + `--resume` is `tests/optimize_resume.rs`, a binary of
 //! its own because it sets a process-wide variable (the stop-after hook).
 //!
 //! One binary for all of them, so that the library and wgpu are linked once. To add a test
@@ -15,4 +15,5 @@ mod config;
 mod fake;
 mod front;
 mod passive;
+mod resume;
 mod search;

@@ -208,7 +208,10 @@ fn a_front_steps_the_limit_and_checks_each_point_out_of_sample() {
     let front: ridesweep::optimize::FrontSpec = "travel=0.03..0.06:3".parse().unwrap();
     run_with_backend(&args(&cfg, &out, false, vec![front]), &FakeOpt::default()).unwrap();
     let csv = std::fs::read_to_string(out.join("front.csv")).unwrap();
-    let lines: Vec<&str> = csv.lines().collect();
+    // The header, then each point and the passive car on its roads (`chosen = passive`).
+    let all: Vec<&str> = csv.lines().collect();
+    assert_eq!(all.len(), 1 + 2 * 3, "{csv}");
+    let lines: Vec<&str> = all.into_iter().filter(|l| !l.contains(",passive,")).collect();
     assert_eq!(lines.len(), 4, "{csv}");
     assert!(out.join("front_travel.svg").exists());
     // A looser travel limit never buys a worse comfort by much (each point is its own search).
