@@ -211,7 +211,10 @@ fn a_front_steps_the_limit_and_checks_each_point_out_of_sample() {
     // The header, then each point and the passive car on its roads (`chosen = passive`).
     let all: Vec<&str> = csv.lines().collect();
     assert_eq!(all.len(), 1 + 2 * 3, "{csv}");
-    let lines: Vec<&str> = all.into_iter().filter(|l| !l.contains(",passive,")).collect();
+    let lines: Vec<&str> = all
+        .into_iter()
+        .filter(|l| !l.contains(",passive,"))
+        .collect();
     assert_eq!(lines.len(), 4, "{csv}");
     assert!(out.join("front_travel.svg").exists());
     // A looser travel limit never buys a worse comfort by much (each point is its own search).
