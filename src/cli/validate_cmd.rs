@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use crate::config::load_config;
 use crate::gpu::backend::GpuOptions;
-use crate::gpu::validation::{compare, run_both, sample_instances};
+use crate::gpu::validation::{compare, run_both_overlapped, sample_instances};
 use crate::gpu::validation_report::{junit_xml, summary_markdown, ValidationRun};
 use crate::sim::Scenario;
 use crate::sweep::fsio::write_named_file;
@@ -154,7 +154,8 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
              sampled speed); give a longer duration"
         );
     }
-    let both = run_both(&scn, &batch, GpuOptions::default())?;
+    // Both paths at once: the CPU path runs while the GPU's pipelines compile.
+    let both = run_both_overlapped(&scn, &batch, GpuOptions::default())?;
     let cmp = compare(&both.gpu, &both.cpu)?;
     let (worst, worst_name) = cmp.worst();
     let adapter = both.backend.context().describe();
@@ -212,7 +213,7 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
     } else {
         println!("adapter: {adapter}");
         println!(
-            "{} instances × {} steps: GPU {:.2} s, CPU {:.2} s",
+            "{} instances × {} steps: GPU {:.2} s, CPU {:.2} s (side by side, pipeline builds included)",
             batch.len(),
             scn.steps,
             both.gpu_s,

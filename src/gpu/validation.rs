@@ -103,6 +103,48 @@ pub fn run_both(
     })
 }
 
+/// [`run_both`] for `validate`, where the outcomes matter and the times only inform: the CPU
+/// batch runs on a thread of its own while the GPU context is created, its pipelines
+/// compile (llvmpipe's LLVM builds a pipeline on one thread: about a third of a short
+/// validation's wall time, measured) and the GPU batch runs; no warm-up run. The outcomes
+/// equal `run_both`'s (neither path reads the other's results; the IRI cache holds the
+/// values either path would compute, `sim::road_columns`); the two times overlap, and
+/// `gpu_s` includes the pipeline builds.
+pub fn run_both_overlapped(
+    scn: &Scenario,
+    batch: &[InstanceParams],
+    options: GpuOptions,
+) -> Result<BothPaths> {
+    for p in batch {
+        scn.check_step(&p.control)?;
+    }
+    std::thread::scope(|s| {
+        let cpu = s.spawn(|| {
+            let t = Instant::now();
+            let out = CpuBackend::default().run_batch(scn, batch, &|_| {});
+            (out, t.elapsed().as_secs_f64())
+        });
+        let t = Instant::now();
+        let gpu = GpuContext::new().and_then(|ctx| {
+            let backend = GpuBackend::new(ctx, options);
+            let out = backend.run_batch(scn, batch, &|_| {})?;
+            Ok((backend, out))
+        });
+        let gpu_s = t.elapsed().as_secs_f64();
+        let (cpu, cpu_s) = cpu
+            .join()
+            .map_err(|_| Error::Other("the CPU path's thread panicked".into()))?;
+        let (backend, gpu) = gpu?;
+        Ok(BothPaths {
+            gpu,
+            cpu: cpu?,
+            gpu_s,
+            cpu_s,
+            backend,
+        })
+    })
+}
+
 /// The comparison of two sets of outcomes.
 #[derive(Clone, Debug)]
 pub struct Comparison {

@@ -6,6 +6,7 @@ pub mod description;
 pub mod eigen;
 pub mod linearise;
 pub mod rhs;
+pub mod small_angle;
 
 pub use controller::ControlParams;
 pub use description::{ModelDescription, Point, DOF_NAMES, N_CTRL, N_DOF, N_STATE};

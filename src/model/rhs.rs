@@ -4,6 +4,7 @@ use super::controller::{control_forces, ControlParams};
 use super::description::{
     ModelDescription, Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL, N_DOF, N_STATE,
 };
+use super::small_angle::body_sin_cos;
 
 /// Kinematic context of one evaluation: the body's sines and cosines, computed once.
 #[derive(Clone, Copy, Debug)]
@@ -16,11 +17,11 @@ pub struct BodyAngles {
 }
 
 impl BodyAngles {
-    /// From the positions q.
+    /// From the positions q (the small-angle polynomials the lane path shares).
     #[inline]
     pub fn new(q: &[f64]) -> Self {
-        let (sin_t, cos_t) = q[DOF_PITCH].sin_cos();
-        let (sin_a, cos_a) = q[DOF_ROLL].sin_cos();
+        let (sin_t, cos_t) = body_sin_cos(q[DOF_PITCH]);
+        let (sin_a, cos_a) = body_sin_cos(q[DOF_ROLL]);
         BodyAngles {
             sin_t,
             cos_t,
@@ -109,8 +110,10 @@ pub fn rhs(
     }
     extras.actuator = corner;
     dx[..N_DOF].copy_from_slice(v);
+    // Times the reciprocal, not a division: the lane path forms the reciprocals once per
+    // group (a vector division costs about 16 multiplies' throughput) and must equal this.
     for i in 0..N_DOF {
-        dx[N_DOF + i] = gen[i] / desc.inertia[i];
+        dx[N_DOF + i] = gen[i] * (1.0 / desc.inertia[i]);
     }
     dx[2 * N_DOF..].copy_from_slice(&du_hat);
     extras

@@ -15,7 +15,13 @@ use ridesweep::sim::lanes::simd::{lanes, mask_from_fn, V};
 
 struct RhsCase {
     seed: u64,
+    /// Pitch and roll angles beside the small random ones: the polynomials' edges (tiny,
+    /// −0, just below `SMALL_ANGLE`) and angles beyond it (the library sine lane by lane).
+    edge_angles: bool,
 }
+
+/// Angles (rad) at and around the ends of `model::small_angle`'s polynomial range.
+const EDGE_ANGLES: [f64; 8] = [0.5, -1e-10, -0.0, 0.299_999, -0.3, 1.2, 7.45e-9, -0.02];
 
 impl WithSimd for RhsCase {
     type Output = usize;
@@ -44,7 +50,16 @@ impl WithSimd for RhsCase {
                 })
                 .collect();
             let xs: Vec<[f64; N_STATE]> = (0..w)
-                .map(|_| std::array::from_fn(|_| rng.random_range(-0.05..0.05)))
+                .map(|l| {
+                    let mut x: [f64; N_STATE] =
+                        std::array::from_fn(|_| rng.random_range(-0.05..0.05));
+                    if self.edge_angles {
+                        let k = rng.random_range(0..EDGE_ANGLES.len());
+                        x[1] = EDGE_ANGLES[(k + l) % EDGE_ANGLES.len()];
+                        x[2] = EDGE_ANGLES[(k + 3 * l + 1) % EDGE_ANGLES.len()];
+                    }
+                    x
+                })
                 .collect();
             let zs: Vec<[f64; 4]> = (0..w)
                 .map(|_| std::array::from_fn(|_| rng.random_range(-0.02..0.02)))
@@ -81,10 +96,47 @@ impl WithSimd for RhsCase {
 
 #[test]
 fn lane_rhs_equals_model_rhs_bit_for_bit() {
-    let n = pulp::Arch::new().dispatch(RhsCase { seed: 5 });
+    let case = |seed, edge_angles| RhsCase { seed, edge_angles };
+    let n = pulp::Arch::new().dispatch(case(5, false));
     // The scalar fallback runs the same generic code with one lane.
-    let m = RhsCase { seed: 6 }.with_simd(pulp::Scalar::new());
+    let m = case(6, false).with_simd(pulp::Scalar::new());
     assert!(n >= 50 && m == 50, "{n} {m}");
+    // Angles at the polynomials' edges and beyond them, mixed within one vector.
+    let e = pulp::Arch::new().dispatch(case(7, true));
+    assert!(e >= 50, "{e}");
+}
+
+#[test]
+fn body_sin_cos_is_within_two_ulp_of_the_library() {
+    use ridesweep::model::small_angle::{body_sin_cos, SMALL_ANGLE};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+    let mut worst = 0.0f64;
+    for i in 0..200_000 {
+        // Uniform over the range and log-uniform towards 0, both signs.
+        let x = if i % 2 == 0 {
+            rng.random_range(-SMALL_ANGLE..SMALL_ANGLE)
+        } else {
+            let m = 10f64.powf(rng.random_range(-12.0..-0.53));
+            if i % 4 == 1 {
+                m
+            } else {
+                -m
+            }
+        };
+        let (s, c) = body_sin_cos(x);
+        let (sr, cr) = x.sin_cos();
+        worst = worst.max(((s - sr) / sr).abs()).max(((c - cr) / cr).abs());
+    }
+    // Two ulp of f64 (2⁻⁵² relative).
+    assert!(
+        worst <= 2.0 * f64::EPSILON,
+        "worst relative difference {worst:e}"
+    );
+    // Outside the range, the library's values exactly; −0 keeps its sign.
+    for x in [0.3, -0.3, 1.0, 3.0, -100.0] {
+        assert_eq!(body_sin_cos(x), x.sin_cos());
+    }
+    assert!(body_sin_cos(-0.0).0.is_sign_negative());
 }
 
 struct IsoCase;

@@ -11,10 +11,11 @@ use std::time::Instant;
 
 use super::evaluate::LaneEvaluator;
 use super::rhs::{lane_rhs, LaneControl};
-use super::simd::{as_slice_mut, lanes, mask_from_fn, V};
+use super::road_inputs::LaneRoads;
+use super::simd::{lanes, mask_from_fn, V};
 use super::stages::StageTimes;
 use crate::model::{ControlParams, N_STATE};
-use crate::road::grid::{RoadScale, CORNER_TRACK};
+use crate::road::grid::RoadScale;
 use crate::road::RoadGrid;
 use crate::sim::backend::{Divergence, InstanceOutcome};
 use crate::sim::evaluate::evaluator_design;
@@ -81,102 +82,6 @@ pub fn run_group(
         .collect()
 }
 
-/// The road heights and vertical velocities under the four corners of every lane at time t:
-/// `road::grid::scaled_corner_inputs` per lane, with the window, the cell index and the four
-/// samples per lane (scalar: they branch and gather) and the Catmull–Rom value and slope,
-/// √C, ramp and ·V in the vectors, each operation as the scalar one.
-#[inline(always)]
-fn corner_roads<S: Simd>(
-    simd: S,
-    scn: &Scenario,
-    lanes: &[Member],
-    scales: &[RoadScale],
-    t: f64,
-) -> ([V<S>; 4], [V<S>; 4]) {
-    let zero = V::splat(simd, 0.0);
-    let (mut z, mut zd) = ([zero; 4], [zero; 4]);
-    let mut speed = zero;
-    for (l, m) in lanes.iter().enumerate() {
-        as_slice_mut::<S>(&mut speed.v)[l] = m.params.speed;
-    }
-    for corner in 0..4 {
-        let track = CORNER_TRACK[corner];
-        let [mut p0, mut p1, mut p2, mut p3] = [zero; 4];
-        let (mut frac, mut w, mut dw, mut dxs) = (zero, zero, zero, zero);
-        let mut on = [false; MAX_LANES];
-        let mut unscaled = [false; MAX_LANES];
-        for (l, m) in lanes.iter().enumerate() {
-            let dist = m.params.speed * t
-                - if corner >= 2 {
-                    scn.model.wheelbase
-                } else {
-                    0.0
-                };
-            let sc = &scales[l];
-            unscaled[l] = *sc == RoadScale::NONE;
-            let (wl, dwl) = if unscaled[l] {
-                (1.0, 0.0)
-            } else {
-                sc.window(dist)
-            };
-            on[l] = dist > 0.0 && !(wl == 0.0 && dwl == 0.0);
-            if !on[l] {
-                continue;
-            }
-            let g = m.grid;
-            let cell = dist / g.dx;
-            let j = cell.floor();
-            let ji = j as i64;
-            let v = &g.tracks[track];
-            let sample = |k: i64| {
-                if k < 0 {
-                    0.0
-                } else {
-                    v[(k as usize).min(v.len() - 1)]
-                }
-            };
-            as_slice_mut::<S>(&mut p0.v)[l] = sample(ji - 1);
-            as_slice_mut::<S>(&mut p1.v)[l] = sample(ji);
-            as_slice_mut::<S>(&mut p2.v)[l] = sample(ji + 1);
-            as_slice_mut::<S>(&mut p3.v)[l] = sample(ji + 2);
-            as_slice_mut::<S>(&mut frac.v)[l] = cell - j;
-            as_slice_mut::<S>(&mut w.v)[l] = wl;
-            as_slice_mut::<S>(&mut dw.v)[l] = dwl;
-            as_slice_mut::<S>(&mut dxs.v)[l] = g.dx;
-        }
-        // `catmull_rom` and `catmull_rom_slope`.
-        let (c2, c3, c4, c5) = (
-            V::splat(simd, 2.0),
-            V::splat(simd, 3.0),
-            V::splat(simd, 4.0),
-            V::splat(simd, 5.0),
-        );
-        let half = V::splat(simd, 0.5);
-        let a = -p0 + c3 * p1 - c3 * p2 + p3;
-        let b = c2 * p0 - c5 * p1 + c4 * p2 - p3;
-        let c = -p0 + p2;
-        let h = half * (((a * frac + b) * frac + c) * frac + c2 * p1);
-        let slope = half * ((c3 * a * frac + c2 * b) * frac + c) / dxs;
-        let (zh, zs) = (w * h, w * slope + dw * h);
-        let mut hz = zero;
-        let mut sz = zero;
-        for l in 0..lanes.len() {
-            if on[l] {
-                let (hv, sv) = if unscaled[l] {
-                    (h.lane(l), slope.lane(l))
-                } else {
-                    (zh.lane(l), zs.lane(l))
-                };
-                as_slice_mut::<S>(&mut hz.v)[l] = hv;
-                as_slice_mut::<S>(&mut sz.v)[l] = sv;
-            }
-        }
-        z[corner] = hz;
-        zd[corner] = sz * speed;
-    }
-    (z, zd)
-}
-
 #[inline(always)]
 fn run_group_with<S: Simd>(
     simd: S,
@@ -223,6 +128,7 @@ fn run_group_with<S: Simd>(
     let ctrls: Vec<ControlParams> = lane_members.iter().map(|m| m.params.control).collect();
     let desc = &scn.model;
     let ctl = LaneControl::new(simd, desc, &ctrls);
+    let roads = LaneRoads::new(simd, &lane_members, &scales, desc.wheelbase);
     let mut eval = LaneEvaluator::new(simd, scn, first);
     let mut samples = vec![0u64; width];
     let mut in_window = vec![0u64; width];
@@ -239,11 +145,13 @@ fn run_group_with<S: Simd>(
     let (vh, two) = (V::splat(simd, h), V::splat(simd, 2.0));
     let clock = || times.map(|_| Instant::now());
     let since = |t0: Option<Instant>| t0.map_or(0, |t| t.elapsed().as_nanos() as u64);
-    let (mut integrate_ns, mut iso_ns) = (0u64, 0u64);
+    // Two clock reads per step (around the ISO stage); the integration is the loop's
+    // time less the ISO stage's (each read costs about as much as 1 % of a step).
+    let mut iso_ns = 0u64;
+    let loop_start = clock();
     for n in 0..=scn.steps {
-        let t0 = clock();
         let t = n as f64 * h;
-        let (z, zd) = corner_roads(simd, scn, &lane_members, &scales, t);
+        let (z, zd) = roads.corner_inputs(t);
         let extras = lane_rhs(desc, &ctl, &x, &z, &zd, &mut k1);
         // x·0 is NaN exactly where x is not finite: one sum flags a lane's bad entries.
         let mut bad = zero;
@@ -270,7 +178,6 @@ fn run_group_with<S: Simd>(
             break;
         }
         let t1 = clock();
-        integrate_ns += since(t0);
         let on = mask_from_fn(simd, |l| alive[l] && n >= start[l]);
         eval.push(n, on, &k1, &extras);
         for l in 0..width {
@@ -285,12 +192,11 @@ fn run_group_with<S: Simd>(
         if n == scn.steps {
             break;
         }
-        let t2 = clock();
         // `Rk4::step`, operation for operation.
         for i in 0..N_STATE {
             tmp[i] = x[i] + hh * k1[i];
         }
-        let (zm, zdm) = corner_roads(simd, scn, &lane_members, &scales, t + 0.5 * h);
+        let (zm, zdm) = roads.corner_inputs(t + 0.5 * h);
         lane_rhs(desc, &ctl, &tmp, &zm, &zdm, &mut k2);
         for i in 0..N_STATE {
             tmp[i] = x[i] + hh * k2[i];
@@ -299,15 +205,14 @@ fn run_group_with<S: Simd>(
         for i in 0..N_STATE {
             tmp[i] = x[i] + vh * k3[i];
         }
-        let (ze, zde) = corner_roads(simd, scn, &lane_members, &scales, t + h);
+        let (ze, zde) = roads.corner_inputs(t + h);
         lane_rhs(desc, &ctl, &tmp, &ze, &zde, &mut k4);
         for i in 0..N_STATE {
             x[i] = x[i] + h6 * (k1[i] + two * k2[i] + two * k3[i] + k4[i]);
         }
-        integrate_ns += since(t2);
     }
     if let Some(times) = times {
-        times.add_integrate(integrate_ns);
+        times.add_integrate(since(loop_start).saturating_sub(iso_ns));
         times.add_iso(iso_ns);
     }
     for (l, m) in members.iter().enumerate() {

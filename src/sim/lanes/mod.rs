@@ -10,6 +10,7 @@ pub mod iso;
 pub mod peak;
 pub mod rhs;
 pub mod road;
+pub mod road_inputs;
 pub mod simd;
 pub mod stages;
 

@@ -6,10 +6,12 @@
 
 use pulp::Simd;
 
-use super::simd::{mask_from_fn, V};
+use super::integrate::MAX_LANES;
+use super::simd::{as_slice, mask_from_fn, V};
 use crate::model::description::{
     ModelDescription, Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL, N_DOF, N_STATE,
 };
+use crate::model::small_angle::{body_sin_cos, COS_COEF, SIN_COEF, SMALL_ANGLE, TINY_ANGLE};
 use crate::model::ControlParams;
 
 /// The controller settings of a group's lanes, one vector per parameter, with the products
@@ -32,6 +34,8 @@ pub struct LaneControl<S: Simd> {
     pub tau: V<S>,
     /// Per-corner force limit, N.
     pub force_limit: V<S>,
+    /// 1 / inertia of every degree of freedom (the model's, in every lane), 1/kg or 1/(kg m²).
+    pub inv_inertia: [V<S>; N_DOF],
 }
 
 impl<S: Simd> LaneControl<S> {
@@ -48,6 +52,7 @@ impl<S: Simd> LaneControl<S> {
             v_ref: std::array::from_fn(|i| f(&|c| c.v_ref[i])),
             tau: f(&|c| c.tau),
             force_limit: f(&|c| c.force_limit),
+            inv_inertia: std::array::from_fn(|i| V::splat(simd, 1.0 / desc.inertia[i])),
         }
     }
 }
@@ -63,9 +68,9 @@ pub struct LaneExtras<S: Simd> {
     pub tyre_force: [V<S>; 4],
 }
 
-/// The body's sines and cosines, per lane: the scalar `f64::sin_cos` of each lane, so the
-/// lanes equal `BodyAngles::new` exactly (a vectorised sine would cost the bit-equality for
-/// two calls per evaluation; measured, they are a small part of the step).
+/// The body's sines and cosines, per lane: `model::small_angle::body_sin_cos` of each lane,
+/// its polynomials in the vectors (the same operations, so bit for bit), and the scalar
+/// function lane by lane when a lane's angle is outside the polynomials' range.
 #[derive(Clone, Copy)]
 struct LaneAngles<S: Simd> {
     sin_t: V<S>,
@@ -77,20 +82,40 @@ struct LaneAngles<S: Simd> {
 #[inline(always)]
 fn sin_cos<S: Simd>(x: V<S>) -> (V<S>, V<S>) {
     let simd = x.simd;
-    let mut s = V::splat(simd, 0.0);
-    let mut c = V::splat(simd, 0.0);
-    {
-        let xs = super::simd::as_slice::<S>(&x.v);
-        let ss = super::simd::as_slice_mut::<S>(&mut s.v);
-        for (l, o) in ss.iter_mut().enumerate() {
-            *o = xs[l].sin();
+    let ax = x.abs();
+    let xs = as_slice::<S>(&ax.v);
+    if !xs.iter().all(|&a| a < SMALL_ANGLE) {
+        let xs = as_slice::<S>(&x.v);
+        let mut s = [0.0; MAX_LANES];
+        let mut c = [0.0; MAX_LANES];
+        for l in 0..xs.len() {
+            (s[l], c[l]) = body_sin_cos(xs[l]);
         }
-        let cs = super::simd::as_slice_mut::<S>(&mut c.v);
-        for (l, o) in cs.iter_mut().enumerate() {
-            *o = xs[l].cos();
-        }
+        let w = xs.len();
+        return (V::load(simd, &s[..w]), V::load(simd, &c[..w]));
     }
-    (s, c)
+    // Splats written out: a closure would not be inlined into the dispatch's features.
+    let [s1, s2, s3, s4, s5, s6] = splat6(simd, SIN_COEF);
+    let [c1, c2, c3, c4, c5, c6] = splat6(simd, COS_COEF);
+    let (one, half) = (V::splat(simd, 1.0), V::splat(simd, 0.5));
+    let z = x * x;
+    let v = z * x;
+    let r = s2 + z * (s3 + z * (s4 + z * (s5 + z * s6)));
+    let sin = x + v * (s1 + z * r);
+    let rc = z * (c1 + z * (c2 + z * (c3 + z * (c4 + z * (c5 + z * c6)))));
+    let cos = one - (half * z - z * rc);
+    // Below TINY_ANGLE: x and 1, as the scalar early return.
+    let tiny = simd.less_than_f64s(ax.v, V::splat(simd, TINY_ANGLE).v);
+    (sin.select_where(tiny, x), cos.select_where(tiny, one))
+}
+
+#[inline(always)]
+fn splat6<S: Simd>(simd: S, c: [f64; 6]) -> [V<S>; 6] {
+    let mut out = [V::splat(simd, 0.0); 6];
+    for i in 0..6 {
+        out[i] = V::splat(simd, c[i]);
+    }
+    out
 }
 
 #[inline(always)]
@@ -240,7 +265,7 @@ pub fn lane_rhs<S: Simd>(
     extras.actuator = corner;
     dx[..N_DOF].copy_from_slice(v);
     for i in 0..N_DOF {
-        dx[N_DOF + i] = gen[i] / V::splat(simd, desc.inertia[i]);
+        dx[N_DOF + i] = gen[i] * ctl.inv_inertia[i];
     }
     dx[2 * N_DOF..].copy_from_slice(&du_hat);
     extras

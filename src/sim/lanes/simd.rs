@@ -46,6 +46,16 @@ impl<S: Simd> V<S> {
         V { simd, v }
     }
 
+    /// The lanes `x` (`x.len()` = [`lanes`]).
+    #[inline(always)]
+    pub fn load(simd: S, x: &[f64]) -> Self {
+        // An unaligned read, not pulp's `partial_load` (an out-of-line masked load).
+        V {
+            simd,
+            v: bytemuck::pod_read_unaligned(bytemuck::cast_slice(x)),
+        }
+    }
+
     /// Lane l.
     #[inline(always)]
     pub fn lane(self, l: usize) -> f64 {

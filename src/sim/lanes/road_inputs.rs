@@ -1,0 +1,189 @@
+//! The road heights and vertical velocities under the four corners of every lane at time t:
+//! `road::grid::scaled_corner_inputs` per lane, each operation as the scalar one, so every
+//! lane equals it bit for bit. In the vectors: the distances, the cell (`l / dx`) and its
+//! floor, the ramp-in window outside the ramp, the Catmull–Rom value and slope, √C and ·V.
+//! Per lane (scalar): only the four samples each corner reads from the lane's own grid,
+//! gathered into plain arrays that are loaded whole (writing single lanes of a vector in
+//! memory and then loading it stalls store forwarding: measured, that and the per-lane
+//! divisions were a third of the integration). Lanes inside their ramp-in take the scalar
+//! window (a sine) for that call.
+
+use pulp::Simd;
+
+use super::integrate::{Member, MAX_LANES};
+use super::simd::{as_slice, V};
+use crate::road::grid::{RoadScale, CORNER_TRACK};
+
+/// 2⁵², above which every f64 is an integer: `(x + 2⁵²) − 2⁵²` rounds x ∈ [0, 2⁵²) to an
+/// integer without a floor instruction (the portable SIMD trait has none).
+const TWO_52: f64 = 4_503_599_627_370_496.0;
+
+/// What a group's road lookups need that does not change from step to step.
+pub struct LaneRoads<'a, S: Simd> {
+    /// Forward speed per lane, m/s.
+    speed: V<S>,
+    /// Grid spacing per lane, m.
+    dx: V<S>,
+    /// √C per lane (1 where unscaled), m^1.5.
+    sqrt_c: V<S>,
+    /// Lanes that read their grid as it is (`RoadScale::NONE`).
+    unscaled: S::m64s,
+    /// Whether any lane is scaled (and so may be inside its ramp-in).
+    any_scaled: bool,
+    /// Each lane's scale (the scalar window inside the ramp-in).
+    scales: [RoadScale; MAX_LANES],
+    /// Each lane's ramp-in length, m (0 where unscaled).
+    ramp: [f64; MAX_LANES],
+    /// Each lane's two tracks.
+    tracks: [[&'a [f64]; 2]; MAX_LANES],
+    /// Wheelbase, m (the rear corners' distance behind the front ones).
+    wheelbase: f64,
+    /// Lanes in use (the vector width).
+    width: usize,
+}
+
+impl<'a, S: Simd> LaneRoads<'a, S> {
+    /// For the group's lanes (`lanes[l]`, read through `scales[l]`).
+    #[inline(always)]
+    pub fn new(simd: S, lanes: &[Member<'a>], scales: &[RoadScale], wheelbase: f64) -> Self {
+        let width = lanes.len();
+        let unscaled = |l: usize| scales[l] == RoadScale::NONE;
+        let empty: &[f64] = &[];
+        let mut tracks = [[empty; 2]; MAX_LANES];
+        let mut sc = [RoadScale::NONE; MAX_LANES];
+        let mut ramp = [0.0; MAX_LANES];
+        for l in 0..width {
+            tracks[l] = [&lanes[l].grid.tracks[0][..], &lanes[l].grid.tracks[1][..]];
+            sc[l] = scales[l];
+            ramp[l] = if unscaled(l) {
+                0.0
+            } else {
+                scales[l].ramp_length
+            };
+        }
+        LaneRoads {
+            speed: V::from_fn(simd, |l| lanes[l].params.speed),
+            dx: V::from_fn(simd, |l| lanes[l].grid.dx),
+            sqrt_c: V::from_fn(simd, |l| if unscaled(l) { 1.0 } else { scales[l].sqrt_c }),
+            unscaled: super::simd::mask_from_fn(simd, unscaled),
+            any_scaled: (0..width).any(|l| !unscaled(l)),
+            scales: sc,
+            ramp,
+            tracks,
+            wheelbase,
+            width,
+        }
+    }
+
+    /// Heights (m) and vertical velocities (m/s) under the four corners at time t, s.
+    #[inline(always)]
+    pub fn corner_inputs(&self, t: f64) -> ([V<S>; 4], [V<S>; 4]) {
+        let simd = self.speed.simd;
+        let zero = V::splat(simd, 0.0);
+        let one = V::splat(simd, 1.0);
+        let big = V::splat(simd, TWO_52);
+        let width = self.width;
+        let st = self.speed * V::splat(simd, t);
+        let (mut z, mut zd) = ([zero; 4], [zero; 4]);
+        let mut dist = [zero; 4];
+        let mut cell = [zero; 4];
+        let mut j = [zero; 4];
+        // The four samples of every corner and lane: [corner][sample][lane].
+        let mut pts = [[[0.0f64; MAX_LANES]; 4]; 4];
+        for corner in 0..4 {
+            let back = if corner >= 2 { self.wheelbase } else { 0.0 };
+            dist[corner] = st - V::splat(simd, back);
+            cell[corner] = dist[corner] / self.dx;
+            // floor(cell) for cell ∈ [0, 2⁵²): round to an integer, step down where it rounded
+            // up. Lanes with cell ≤ 0 are off (their samples are not read).
+            let c = cell[corner].max(zero);
+            let r = (c + big) - big;
+            let up = simd.less_than_f64s(c.v, r.v);
+            j[corner] = r.select_where(up, r - one);
+            let track = CORNER_TRACK[corner];
+            let js = as_slice::<S>(&j[corner].v);
+            let ds = as_slice::<S>(&dist[corner].v);
+            for l in 0..width {
+                if ds[l] <= 0.0 {
+                    continue;
+                }
+                let v = self.tracks[l][track];
+                let last = v.len() - 1;
+                let ji = js[l] as i64;
+                let out = &mut pts[corner];
+                if ji >= 1 && (ji as usize) + 2 <= last {
+                    let k = ji as usize;
+                    out[0][l] = v[k - 1];
+                    out[1][l] = v[k];
+                    out[2][l] = v[k + 1];
+                    out[3][l] = v[k + 2];
+                } else {
+                    let sample = |k: i64| {
+                        if k < 0 {
+                            0.0
+                        } else {
+                            v[(k as usize).min(last)]
+                        }
+                    };
+                    out[0][l] = sample(ji - 1);
+                    out[1][l] = sample(ji);
+                    out[2][l] = sample(ji + 1);
+                    out[3][l] = sample(ji + 2);
+                }
+            }
+        }
+        let (c2, c3, c4, c5) = (
+            V::splat(simd, 2.0),
+            V::splat(simd, 3.0),
+            V::splat(simd, 4.0),
+            V::splat(simd, 5.0),
+        );
+        let half = V::splat(simd, 0.5);
+        for corner in 0..4 {
+            let d = dist[corner];
+            // `RoadScale::window`: outside every lane's ramp-in, √C beyond it and 0 before
+            // the start (dw = 0); inside, the scalar window lane by lane.
+            let ds = as_slice::<S>(&d.v);
+            let in_ramp =
+                self.any_scaled && (0..width).any(|l| ds[l] > 0.0 && ds[l] < self.ramp[l]);
+            let after = simd.less_than_f64s(zero.v, d.v);
+            let (w, dw) = if in_ramp {
+                let (mut w, mut dw) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
+                for l in 0..width {
+                    (w[l], dw[l]) = if self.scales[l] == RoadScale::NONE {
+                        (1.0, 0.0)
+                    } else {
+                        self.scales[l].window(ds[l])
+                    };
+                }
+                (V::load(simd, &w[..width]), V::load(simd, &dw[..width]))
+            } else {
+                // Unscaled lanes: 1; scaled: √C after the start, 0 before.
+                let w = zero.select_where(after, self.sqrt_c);
+                (w.select_where(self.unscaled, one), zero)
+            };
+            // On: l > 0 and not (w = 0 and dw = 0).
+            let on_w = simd.less_than_f64s(zero.v, w.abs().v);
+            let on_dw = simd.less_than_f64s(zero.v, dw.abs().v);
+            let on = simd.and_m64s(after, simd.or_m64s(on_w, on_dw));
+            let p = &pts[corner];
+            let p0 = V::load(simd, &p[0][..width]);
+            let p1 = V::load(simd, &p[1][..width]);
+            let p2 = V::load(simd, &p[2][..width]);
+            let p3 = V::load(simd, &p[3][..width]);
+            let frac = cell[corner] - j[corner];
+            // `catmull_rom` and `catmull_rom_slope`.
+            let a = -p0 + c3 * p1 - c3 * p2 + p3;
+            let b = c2 * p0 - c5 * p1 + c4 * p2 - p3;
+            let c = -p0 + p2;
+            let h = half * (((a * frac + b) * frac + c) * frac + c2 * p1);
+            let slope = half * ((c3 * a * frac + c2 * b) * frac + c) / self.dx;
+            let (zh, zs) = (w * h, w * slope + dw * h);
+            let hv = zh.select_where(self.unscaled, h);
+            let sv = zs.select_where(self.unscaled, slope);
+            z[corner] = zero.select_where(on, hv);
+            zd[corner] = zero.select_where(on, sv) * self.speed;
+        }
+        (z, zd)
+    }
+}
