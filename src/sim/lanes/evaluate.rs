@@ -46,13 +46,14 @@ impl<S: Simd> LaneEvaluator<S> {
     #[inline(always)]
     pub fn push(&mut self, n: u64, on: S::m64s, dx: &[V<S>], extras: &LaneExtras<S>) {
         let simd = dx[0].simd;
+        let ticks = super::iso::Ticks::new(&self.coeffs, n);
         for (ch, terms) in self.channels.iter_mut().zip(&self.terms) {
             // `Iterator::sum` of f64 folds from −0.0: the same here.
             let mut x = V::splat(simd, -0.0);
             for &(d, w) in terms {
                 x = x + V::splat(simd, w) * dx[N_DOF + d];
             }
-            ch.push(&self.coeffs, n, on, x);
+            ch.push_ticks(&self.coeffs, ticks, on, x);
         }
         for (q, vals) in [&extras.travel, &extras.tyre_force, &extras.actuator]
             .into_iter()

@@ -50,10 +50,23 @@ pub fn rhs_flops(desc: &ModelDescription, active: bool) -> f64 {
 /// (index 3, Catmull–Rom value 17 and slope 14, /dx, window products 3) and ·V.
 pub const ROAD_FLOPS: f64 = 4.0 * (3.0 + 17.0 + 14.0 + 1.0 + 3.0 + 1.0 + 1.0);
 
-/// One RK4 step: four evaluations with their road lookups (the midpoint's once), the
+/// Road lookups per RK4 step: the midpoint's serves k2 and k3, and the end of step n
+/// serves the sample of step n + 1 where `n·h + h` and `(n + 1)·h` are the same f64
+/// (`integrate.rs` reuses it then), counted over the run's `steps` steps of `h` s.
+pub fn road_lookups_per_step(h: f64, steps: u64) -> f64 {
+    if steps == 0 {
+        return 3.0;
+    }
+    let reused = (1..steps)
+        .filter(|&n| ((n - 1) as f64 * h + h).to_bits() == (n as f64 * h).to_bits())
+        .count();
+    3.0 - reused as f64 / steps as f64
+}
+
+/// One RK4 step: four evaluations, `lookups` road lookups ([`road_lookups_per_step`]), the
 /// stage combinations (3 × 2 per entry) and the update (7 per entry).
-pub fn integrate_flops(desc: &ModelDescription, active: bool) -> f64 {
-    4.0 * rhs_flops(desc, active) + 3.0 * ROAD_FLOPS + (6.0 + 7.0) * N_STATE as f64
+pub fn integrate_flops(desc: &ModelDescription, active: bool, lookups: f64) -> f64 {
+    4.0 * rhs_flops(desc, active) + lookups * ROAD_FLOPS + (6.0 + 7.0) * N_STATE as f64
 }
 
 /// The ISO stage per input sample: every channel's evaluator (its input combination, the

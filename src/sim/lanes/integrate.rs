@@ -148,10 +148,16 @@ fn run_group_with<S: Simd>(
     // Two clock reads per step (around the ISO stage); the integration is the loop's
     // time less the ISO stage's (each read costs about as much as 1 % of a step).
     let mut iso_ns = 0u64;
+    let mut end_roads: Option<(f64, [V<S>; 4], [V<S>; 4])> = None;
     let loop_start = clock();
     for n in 0..=scn.steps {
         let t = n as f64 * h;
-        let (z, zd) = roads.corner_inputs(t);
+        // The last step's end-of-step inputs where its t + h is this t to the bit (the road
+        // inputs depend on t alone): one lookup in three saved on most steps.
+        let (z, zd) = match end_roads {
+            Some((te, z, zd)) if te.to_bits() == t.to_bits() => (z, zd),
+            _ => roads.corner_inputs(t),
+        };
         let extras = lane_rhs(desc, &ctl, &x, &z, &zd, &mut k1);
         // x·0 is NaN exactly where x is not finite: one sum flags a lane's bad entries.
         let mut bad = zero;
@@ -206,6 +212,7 @@ fn run_group_with<S: Simd>(
             tmp[i] = x[i] + vh * k3[i];
         }
         let (ze, zde) = roads.corner_inputs(t + h);
+        end_roads = Some((t + h, ze, zde));
         lane_rhs(desc, &ctl, &tmp, &ze, &zde, &mut k4);
         for i in 0..N_STATE {
             x[i] = x[i] + h6 * (k1[i] + two * k2[i] + two * k3[i] + k4[i]);

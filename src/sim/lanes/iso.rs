@@ -64,6 +64,37 @@ fn add_on<S: Simd>(on: S::m64s, acc: V<S>, v: V<S>) -> V<S> {
     acc.select_where(on, acc + v)
 }
 
+/// Which filter rates sample n reaches: the weighting's (every `decim_w`-th sample) and
+/// how many pyramid levels (level k every `decim_b`·2^k-th), the same in every lane and
+/// channel.
+#[derive(Clone, Copy, Debug)]
+pub struct Ticks {
+    /// The weighting and its running averages take this sample.
+    pub weighting: bool,
+    /// Levels 0..levels of the octave pyramid take it.
+    pub levels: usize,
+}
+
+impl Ticks {
+    /// For sample n under the rates of `c`.
+    #[inline(always)]
+    pub fn new<S: Simd>(c: &LaneCoefficients<S>, n: u64) -> Self {
+        let (dw, db) = (c.decim_w, c.decim_b);
+        let mut levels = 0;
+        while levels < NUM_LEVELS {
+            let p = db << levels;
+            if n % p != p - 1 {
+                break;
+            }
+            levels += 1;
+        }
+        Ticks {
+            weighting: n % dw == dw - 1,
+            levels,
+        }
+    }
+}
+
 /// One channel's state, per lane.
 #[derive(Clone, Debug)]
 pub struct LaneChannel<S: Simd> {
@@ -83,15 +114,21 @@ impl<S: Simd> LaneChannel<S> {
     /// accumulators take it.
     #[inline(always)]
     pub fn push(&mut self, c: &LaneCoefficients<S>, n: u64, on: S::m64s, x: V<S>) {
+        self.push_ticks(c, Ticks::new(c, n), on, x);
+    }
+
+    /// [`Self::push`] with sample n's [`Ticks`] (formed once for all channels of a group:
+    /// the integer divisions behind them cost more than a channel's filters).
+    #[inline(always)]
+    pub fn push_ticks(&mut self, c: &LaneCoefficients<S>, ticks: Ticks, on: S::m64s, x: V<S>) {
         let st = &mut self.state;
         let cs = &c.sections;
-        let (dw, db) = (c.decim_w, c.decim_b);
         st[ST_SUM_X2] = add_on(on, st[ST_SUM_X2], x * x);
         let mut u = x;
         for s in 0..AA_SECTIONS {
             u = tick(&cs[s], &mut st[SVF_STATES * s..SVF_STATES * s + 2], u);
         }
-        if n % dw == dw - 1 {
+        if ticks.weighting {
             let mut w = u;
             for s in SEC_WEIGHTING..SEC_WEIGHTING + WEIGHTING_SECTIONS {
                 w = tick(&cs[s], &mut st[SVF_STATES * s..SVF_STATES * s + 2], w);
@@ -105,11 +142,7 @@ impl<S: Simd> LaneChannel<S> {
             st[ST_PEAK] = st[ST_PEAK].select_where(on, st[ST_PEAK].max(w.abs()));
         }
         let mut y = u;
-        for k in 0..NUM_LEVELS {
-            let p = db << k;
-            if n % p != p - 1 {
-                break;
-            }
+        for k in 0..ticks.levels {
             for i in level_bands(k) {
                 let mut b = y;
                 for j in 0..BAND_SECTIONS {
