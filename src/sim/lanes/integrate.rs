@@ -22,8 +22,7 @@ use crate::sim::evaluate::evaluator_design;
 use crate::sim::vehicle_ode::road_scale;
 use crate::sim::{InstanceParams, Scenario};
 
-/// Most lanes any instruction set gives (AVX-512: 8 f64).
-pub const MAX_LANES: usize = 8;
+pub use super::simd::MAX_LANES;
 
 /// One instance of a group: its parameters, the unit road grid it reads (its seed's shared
 /// grid, or its own stretch of a measured profile) and its index in the batch.
@@ -128,7 +127,9 @@ fn run_group_with<S: Simd>(
     let ctrls: Vec<ControlParams> = lane_members.iter().map(|m| m.params.control).collect();
     let desc = &scn.model;
     let ctl = LaneControl::new(simd, desc, &ctrls);
-    let roads = LaneRoads::new(simd, &lane_members, &scales, desc.wheelbase);
+    let grids: Vec<&RoadGrid> = lane_members.iter().map(|m| m.grid).collect();
+    let speeds: Vec<f64> = lane_members.iter().map(|m| m.params.speed).collect();
+    let roads = LaneRoads::new(simd, &grids, &speeds, &scales, desc.wheelbase);
     let mut eval = LaneEvaluator::new(simd, scn, first);
     let mut samples = vec![0u64; width];
     let mut in_window = vec![0u64; width];

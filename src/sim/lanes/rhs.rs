@@ -6,8 +6,7 @@
 
 use pulp::Simd;
 
-use super::integrate::MAX_LANES;
-use super::simd::{as_slice, mask_from_fn, V};
+use super::simd::{as_slice, mask_from_fn, MAX_LANES, V};
 use crate::model::description::{
     ModelDescription, Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL, N_DOF, N_STATE,
 };

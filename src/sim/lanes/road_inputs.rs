@@ -10,9 +10,9 @@
 
 use pulp::Simd;
 
-use super::integrate::{Member, MAX_LANES};
-use super::simd::{as_slice, V};
+use super::simd::{as_slice, MAX_LANES, V};
 use crate::road::grid::{RoadScale, CORNER_TRACK};
+use crate::road::RoadGrid;
 
 /// 2⁵², above which every f64 is an integer: `(x + 2⁵²) − 2⁵²` rounds x ∈ [0, 2⁵²) to an
 /// integer without a floor instruction (the portable SIMD trait has none).
@@ -43,17 +43,24 @@ pub struct LaneRoads<'a, S: Simd> {
 }
 
 impl<'a, S: Simd> LaneRoads<'a, S> {
-    /// For the group's lanes (`lanes[l]`, read through `scales[l]`).
+    /// For the group's lanes: lane l drives `grids[l]` at `speeds[l]` m/s, read through
+    /// `scales[l]`.
     #[inline(always)]
-    pub fn new(simd: S, lanes: &[Member<'a>], scales: &[RoadScale], wheelbase: f64) -> Self {
-        let width = lanes.len();
+    pub fn new(
+        simd: S,
+        grids: &[&'a RoadGrid],
+        speeds: &[f64],
+        scales: &[RoadScale],
+        wheelbase: f64,
+    ) -> Self {
+        let width = grids.len();
         let unscaled = |l: usize| scales[l] == RoadScale::NONE;
         let empty: &[f64] = &[];
         let mut tracks = [[empty; 2]; MAX_LANES];
         let mut sc = [RoadScale::NONE; MAX_LANES];
         let mut ramp = [0.0; MAX_LANES];
         for l in 0..width {
-            tracks[l] = [&lanes[l].grid.tracks[0][..], &lanes[l].grid.tracks[1][..]];
+            tracks[l] = [&grids[l].tracks[0][..], &grids[l].tracks[1][..]];
             sc[l] = scales[l];
             ramp[l] = if unscaled(l) {
                 0.0
@@ -62,8 +69,8 @@ impl<'a, S: Simd> LaneRoads<'a, S> {
             };
         }
         LaneRoads {
-            speed: V::from_fn(simd, |l| lanes[l].params.speed),
-            dx: V::from_fn(simd, |l| lanes[l].grid.dx),
+            speed: V::from_fn(simd, |l| speeds[l]),
+            dx: V::from_fn(simd, |l| grids[l].dx),
             sqrt_c: V::from_fn(simd, |l| if unscaled(l) { 1.0 } else { scales[l].sqrt_c }),
             unscaled: super::simd::mask_from_fn(simd, unscaled),
             any_scaled: (0..width).any(|l| !unscaled(l)),

@@ -11,6 +11,9 @@
 use pulp::Simd;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
+/// Most lanes any instruction set gives (AVX-512: 8 f64).
+pub const MAX_LANES: usize = 8;
+
 /// One vector of lanes, carrying the (zero-sized) instruction-set token.
 #[derive(Clone, Copy, Debug)]
 pub struct V<S: Simd> {
