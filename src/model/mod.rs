@@ -7,6 +7,7 @@ pub mod eigen;
 pub mod linearise;
 pub mod passive_scales;
 pub mod rhs;
+pub mod small_angle;
 
 pub use controller::ControlParams;
 pub use description::{ModelDescription, Point, DOF_NAMES, N_CTRL, N_DOF, N_STATE};

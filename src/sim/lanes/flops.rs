@@ -1,7 +1,8 @@
 //! Floating-point operations per instance-step of the lane path, counted from the same data
 //! the code walks (`ModelDescription`, the evaluator design), operation by operation of
 //! `rhs.rs`, `integrate.rs` and `iso.rs` (add, sub, mul, div each 1; negation, compare,
-//! select, max and the sines not counted). The bench divides them by the stage times for
+//! select, max not counted; the body angles' sines and cosines as the polynomials of
+//! `model::small_angle` the lanes evaluate). The bench divides them by the stage times for
 //! the achieved flop/s it sets against the measured FMA peak.
 
 use crate::iso2631::evaluator::EvaluatorDesign;
@@ -27,6 +28,10 @@ fn apply(pt: Point) -> f64 {
     }
 }
 
+/// sin and cos of one body angle by `model::small_angle`'s polynomials: x², x³, the sine's
+/// 12 and the cosine's 15 multiplies and adds.
+pub const SIN_COS_FLOPS: f64 = 2.0 + 12.0 + 15.0;
+
 /// One right-hand side evaluation, passive or with the controller.
 pub fn rhs_flops(desc: &ModelDescription, active: bool) -> f64 {
     let links: f64 = desc
@@ -37,17 +42,31 @@ pub fn rhs_flops(desc: &ModelDescription, active: bool) -> f64 {
     // sliding surfaces 12, body forces 6, distribution 20, totals 20, dû/dt 6.
     let control = if active { 64.0 } else { 0.0 };
     let actuators: f64 = desc.actuators.iter().map(|a| apply(a.body) + 1.0).sum();
-    links + control + actuators + N_DOF as f64
+    // Pitch and roll; the accelerations are one multiply each (by 1/inertia).
+    links + control + actuators + N_DOF as f64 + 2.0 * SIN_COS_FLOPS
 }
 
 /// The road lookups of one evaluation: four corners of `RoadGrid::scaled_height_and_slope`
 /// (index 3, Catmull–Rom value 17 and slope 14, /dx, window products 3) and ·V.
 pub const ROAD_FLOPS: f64 = 4.0 * (3.0 + 17.0 + 14.0 + 1.0 + 3.0 + 1.0 + 1.0);
 
-/// One RK4 step: four evaluations with their road lookups (the midpoint's once), the
+/// Road lookups per RK4 step: the midpoint's serves k2 and k3, and the end of step n
+/// serves the sample of step n + 1 where `n·h + h` and `(n + 1)·h` are the same f64
+/// (`integrate.rs` reuses it then), counted over the run's `steps` steps of `h` s.
+pub fn road_lookups_per_step(h: f64, steps: u64) -> f64 {
+    if steps == 0 {
+        return 3.0;
+    }
+    let reused = (1..steps)
+        .filter(|&n| ((n - 1) as f64 * h + h).to_bits() == (n as f64 * h).to_bits())
+        .count();
+    3.0 - reused as f64 / steps as f64
+}
+
+/// One RK4 step: four evaluations, `lookups` road lookups ([`road_lookups_per_step`]), the
 /// stage combinations (3 × 2 per entry) and the update (7 per entry).
-pub fn integrate_flops(desc: &ModelDescription, active: bool) -> f64 {
-    4.0 * rhs_flops(desc, active) + 3.0 * ROAD_FLOPS + (6.0 + 7.0) * N_STATE as f64
+pub fn integrate_flops(desc: &ModelDescription, active: bool, lookups: f64) -> f64 {
+    4.0 * rhs_flops(desc, active) + lookups * ROAD_FLOPS + (6.0 + 7.0) * N_STATE as f64
 }
 
 /// The ISO stage per input sample: every channel's evaluator (its input combination, the

@@ -11,6 +11,9 @@
 use pulp::Simd;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
+/// Most lanes any instruction set gives (AVX-512: 8 f64).
+pub const MAX_LANES: usize = 8;
+
 /// One vector of lanes, carrying the (zero-sized) instruction-set token.
 #[derive(Clone, Copy, Debug)]
 pub struct V<S: Simd> {
@@ -44,6 +47,16 @@ impl<S: Simd> V<S> {
             *x = f(l);
         }
         V { simd, v }
+    }
+
+    /// The lanes `x` (`x.len()` = [`lanes`]).
+    #[inline(always)]
+    pub fn load(simd: S, x: &[f64]) -> Self {
+        // An unaligned read, not pulp's `partial_load` (an out-of-line masked load).
+        V {
+            simd,
+            v: bytemuck::pod_read_unaligned(bytemuck::cast_slice(x)),
+        }
     }
 
     /// Lane l.
