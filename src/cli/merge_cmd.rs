@@ -11,12 +11,18 @@ pub struct MergeArgs {
     /// Output folder (new or empty).
     #[arg(long)]
     pub out: PathBuf,
+    /// Memory the statistics may hold, bytes (K, M, G, T suffixes). Counts, means and
+    /// exceedances come from the shards' aggregates without reading a row; within the
+    /// budget the rows are read again for exact quantiles and the report, beyond it the
+    /// sketches answer. Default: a quarter of the machine's memory.
+    #[arg(long, value_parser = crate::sweep::budget::parse_bytes)]
+    pub memory: Option<u64>,
 }
 
 /// Merges the shards; the result equals the unsharded run (same instances.csv bytes).
 pub fn run(args: &MergeArgs) -> anyhow::Result<()> {
-    let n = crate::sweep::merge_runs(&args.dirs, &args.out)?;
-    crate::report::write_report(&args.out)?;
+    let n = crate::sweep::merge::merge_runs_with(&args.dirs, &args.out, args.memory)?;
+    crate::report::write_report_with(&args.out, args.memory)?;
     eprintln!(
         "{}: {n} instances merged from {} shards → report.md",
         args.out.display(),

@@ -35,6 +35,16 @@ pub struct RunArgs {
     /// No progress bar (it is hidden anyway when stderr is not a terminal).
     #[arg(long)]
     pub quiet: bool,
+    /// Memory the statistics may hold, bytes (suffix K, M, G or T: powers of 1024). Within
+    /// it quantiles are exact (one group of columns read at a time) and the report reads its
+    /// rows; beyond it quantiles come from mergeable sketches (0.5 % relative error, said in
+    /// summary.csv and report.md). Default: a quarter of the machine's memory.
+    ///
+    /// The table's format is the config's `[sweep.output] format`: csv (default) or
+    /// parquet, which pays from about 10⁵ instances (≈ 9 kB of CSV each, ≤ 25 % of that as
+    /// Parquet) and for pandas, polars and DuckDB (`instances/` is one dataset).
+    #[arg(long, value_parser = crate::sweep::budget::parse_bytes)]
+    pub memory: Option<u64>,
 }
 
 impl RunArgs {
@@ -55,12 +65,13 @@ pub fn run_with_backend(args: &RunArgs, backend: &dyn Backend) -> anyhow::Result
         shard: args.shard,
         resume: args.resume,
         progress: !args.quiet,
+        memory: args.memory,
     };
     // A sampled point outside its parameter's domain is said against the config's line.
     let r = sweep::run_sweep(&cfg, &sw, backend, &opts)
         .map_err(|e| crate::config::load::in_config(&args.config, e))?;
     // The sweep has written its results; the report is derived from them.
-    crate::report::write_report(&opts.out)?;
+    crate::report::write_report_with(&opts.out, args.memory)?;
     eprintln!(
         "{}: {} instances ({} diverged; {} batches computed, {} resumed) → report.md",
         opts.out.display(),

@@ -109,6 +109,11 @@ pub struct SweepConfig {
     /// What the report shows.
     #[serde(default)]
     pub report: ReportConfig,
+    /// How the instance table is stored (`[sweep.output]`). Left out of the serialised
+    /// form while it is the default, so that the identity of every run made before the
+    /// table existed stays the same.
+    #[serde(default, skip_serializing_if = "OutputConfig::is_default")]
+    pub output: OutputConfig,
 }
 
 fn default_seed() -> u32 {
@@ -585,5 +590,95 @@ impl Default for ReportConfig {
             compare_with: None,
             compare_with_dir: None,
         }
+    }
+}
+
+/// The table format of `[sweep.output] format`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TableFormat {
+    /// `instances.csv`: text, one line per instance (every tool reads it).
+    #[default]
+    Csv,
+    /// `instances/part-NNNNNN.parquet`: typed columns, compressed; one file per batch,
+    /// read by pandas, polars, DuckDB and Arrow as one dataset.
+    Parquet,
+}
+
+impl TableFormat {
+    /// The name used in the file.
+    pub fn name(self) -> &'static str {
+        match self {
+            TableFormat::Csv => "csv",
+            TableFormat::Parquet => "parquet",
+        }
+    }
+}
+
+/// Which metric columns the table keeps (`[sweep.output] columns`).
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub enum ColumnSelection {
+    /// Every metric column (`"all"`).
+    #[default]
+    All,
+    /// Column names or `*` globs (`["seat.*", "max_travel.peak"]`), each of which must
+    /// match at least one metric column.
+    Some(Vec<String>),
+}
+
+impl Serialize for ColumnSelection {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            ColumnSelection::All => s.serialize_str("all"),
+            ColumnSelection::Some(v) => v.serialize(s),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for ColumnSelection {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Raw {
+            Word(String),
+            List(Vec<String>),
+        }
+        match Raw::deserialize(d).map_err(|_| {
+            serde::de::Error::custom(
+                "`columns` is \"all\" or a list of metric names and globs, e.g. [\"seat.*\"]",
+            )
+        })? {
+            Raw::Word(w) if w == "all" => Ok(ColumnSelection::All),
+            Raw::Word(w) => Err(serde::de::Error::custom(format!(
+                "`columns = \"{w}\"`: the only word allowed is \"all\"; a selection is a \
+                 list, e.g. [\"{w}\"]"
+            ))),
+            Raw::List(v) => Ok(ColumnSelection::Some(v)),
+        }
+    }
+}
+
+/// `[sweep.output]`: how the instance table is stored.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputConfig {
+    /// `csv` or `parquet` (no unit). Default `csv`: small runs are read by anything, and
+    /// the committed studies' tables stay as they were. Parquet pays from about 10⁵
+    /// instances (≈ 9 kB of CSV each) and for pandas/polars/DuckDB, which read a column
+    /// without parsing the rest.
+    pub format: TableFormat,
+    /// The metric columns kept: `"all"` (default: nothing is lost unless asked) or a list
+    /// of names and `*` globs. The identity and parameter columns (index … diverged_message)
+    /// are always kept; a name or glob that matches nothing is an error, and so is a
+    /// selection that drops a column the exceedances, sensitivities or report read. Why:
+    /// 443 metric columns × 10⁸ instances is ≈ 190 GB even as f32 Parquet; a study of that
+    /// size keeps the metrics it analyses. summary.csv covers the kept columns.
+    pub columns: ColumnSelection,
+}
+
+impl OutputConfig {
+    /// Whether nothing is set (the serialised config then leaves the table out).
+    pub fn is_default(&self) -> bool {
+        *self == OutputConfig::default()
     }
 }

@@ -49,7 +49,7 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
     };
     let mut xl = vec![String::new(); nx];
     let mut yl = vec![String::new(); ny];
-    for r in d.records {
+    for r in &d.records {
         let c = cell_of(r);
         let (iy, ix) = (c / nx, c % nx);
         if levels.len() == 2 {

@@ -20,7 +20,7 @@ macro_rules! w {
 pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) -> Result<String> {
     let mut s = String::new();
     let sw = d.sw;
-    let n_div = d.records.iter().filter(|r| r.metrics.is_none()).count();
+    let n_div = d.diverged;
     w!(s, "# Sweep report\n");
     if info
         .backends
@@ -49,7 +49,7 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
     w!(
         s,
         "| in this folder | {} instances, shards {} |",
-        d.records.len(),
+        d.rows,
         info.shards
             .iter()
             .map(|x| x.to_string())
@@ -130,6 +130,9 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
     );
 
     w!(s, "\n## Summary across instances\n");
+    for m in &d.methods {
+        w!(s, "**Method.** {m}\n");
+    }
     w!(s, "Over the finite values of the non-diverged instances; `excl.` counts the instances left out (diverged, or a non-finite value). An FDP allowance at the end of the boundary table is shown as `> {} h` (allowed at least that long; a mean over such values is a lower bound, `≥`). Categories are counted below, not averaged. Full table of every metric, with units: `summary.csv`.\n", crate::sweep::units::FDP_TABLE_TOP_H);
     w!(s, "| metric | unit | scenario | n | excl. | mean | std | 5 % | 50 % | 95 % |\n|---|---|---|---|---|---|---|---|---|---|");
     for m in &sw.report.metrics {
@@ -155,7 +158,7 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
             let labels = crate::sweep::units::categories(m).expect("categorical");
             let k = names_all.iter().position(|n| n == m).expect("validated");
             for sc in &d.plan.scenarios {
-                let v: Vec<f64> = of_scenario(d.records, &sc.name)
+                let v: Vec<f64> = of_scenario(&d.records, &sc.name)
                     .iter()
                     .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
                     .filter(|x| x.is_finite())
@@ -245,7 +248,7 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
             .scenarios
             .iter()
             .map(|sc| {
-                let v = of_scenario(d.records, &sc.name)
+                let v = of_scenario(&d.records, &sc.name)
                     .iter()
                     .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
                     .filter(|x| x.is_finite())
@@ -294,7 +297,7 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
     Ok(s)
 }
 
-fn row_summary(
+pub(crate) fn row_summary(
     s: &mut String,
     name: &str,
     scenario: &str,

@@ -3,8 +3,10 @@
 //!
 //! - [`markdown`]: `report.md`, its tables and the number format for people.
 //! - [`stability`], [`grid_report`], [`iri_report`], [`paper`]: report sections; [`plots`]: the SVG charts.
+//! - [`aggregate_report`]: the report of a run whose rows do not fit the memory budget.
 //! - [`write`]: the report of a finished run folder ([`write_report`]).
 
+pub mod aggregate_report;
 pub mod grid_report;
 pub mod iri_report;
 pub mod markdown;
@@ -15,4 +17,4 @@ pub mod plots;
 pub mod stability;
 pub mod write;
 
-pub use write::write_report;
+pub use write::{write_report, write_report_with};

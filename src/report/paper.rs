@@ -75,7 +75,7 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
         .map(|l| l.parse().expect("numeric label"))
         .collect();
     let per = |scenario: &str, k: usize| -> Vec<f64> {
-        of_scenario(d.records, scenario)
+        of_scenario(&d.records, scenario)
             .iter()
             .filter_map(|r| r.metrics.as_ref().map(|m| m[k]))
             .filter(|x| !x.is_nan())

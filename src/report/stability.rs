@@ -31,7 +31,7 @@ fn key(c: &ControlParams) -> Vec<u64> {
 pub fn stability_section(s: &mut String, d: &Derived) -> Result<()> {
     // Distinct active settings, with the indices of their instances.
     let mut settings: BTreeMap<Vec<u64>, (ControlParams, Vec<u64>)> = BTreeMap::new();
-    for r in d.records {
+    for r in &d.records {
         let c = d.plan.params(d.sw, r.index)?.control;
         if c.active {
             settings

@@ -18,16 +18,29 @@ use crate::sweep::output::derive;
 /// `report` while a `run --resume` or another `report` works on the same folder is refused
 /// with the holder's name, instead of both writing the same plots.
 pub fn write_report(dir: &Path) -> Result<PathBuf> {
+    write_report_with(dir, None)
+}
+
+/// [`write_report`] holding at most about `memory` bytes of rows (`--memory`; None: the
+/// default budget, `sweep::budget`). Beyond the budget the report is written from the
+/// folder's aggregates alone and says what it leaves out.
+pub fn write_report_with(dir: &Path, memory: Option<u64>) -> Result<PathBuf> {
     let _lock = if dir.is_dir() {
         Some(FolderLock::acquire(dir)?)
     } else {
         None
     };
     let run = FinishedRun::load(dir)?;
-    let d = derive(&run.cfg, &run.sw, &run.plan, &run.records)?;
+    let budget = crate::sweep::budget::resolve(memory);
+    let d = derive(&run.cfg, &run.sw, &run.plan, &run.table, &run.aggs, budget)?;
     let plots = dir.join("plots");
     create_dir(&plots)?;
-    let text = report(&d, &run.info(), &run.manifest.git_commit, &plots)?;
+    let text = if d.rows_loaded {
+        crate::sweep::finished::check_rows_match(&run.table.path(), &run.plan, &d.records)?;
+        report(&d, &run.info(), &run.manifest.git_commit, &plots)?
+    } else {
+        super::aggregate_report::report(&d, &run.info(), &run.manifest.git_commit)
+    };
     let path = dir.join("report.md");
     write_atomic(&path, text.as_bytes())?;
     Ok(path)

@@ -3,7 +3,7 @@
 //! Both paths end in [`finish_metrics`], so the columns are computed by one piece of code.
 
 pub use super::metrics::SEAT_CHANNEL;
-use super::metrics::{metric_names, CornerAccumulators, CHANNELS, FLOOR_CHANNEL};
+use super::metrics::{CornerAccumulators, CHANNELS, FLOOR_CHANNEL};
 use super::road_columns::road_iri;
 use super::scenario::{InstanceParams, Scenario};
 use super::vehicle_ode::Sample;
@@ -102,7 +102,7 @@ pub fn finish_metrics_with_iri(
     iri: [f64; 2],
 ) -> Vec<f64> {
     let limits = &scn.config.assessment.limits;
-    let mut out = Vec::with_capacity(metric_names().len());
+    let mut out = Vec::with_capacity(super::metrics::metric_count());
     for m in channels {
         let fdp = fdp_allowed_exposure(
             &m.band_rms,
@@ -159,6 +159,6 @@ pub fn finish_metrics_with_iri(
         }
     }
     out.extend(iri);
-    debug_assert_eq!(out.len(), metric_names().len());
+    debug_assert_eq!(out.len(), super::metrics::metric_count());
     out
 }

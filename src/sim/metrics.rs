@@ -188,6 +188,22 @@ pub const ROAD_COLUMNS: [&str; 2] = [
 /// per channel `{channel}.{scalar}` then `{channel}.band_{label}`; the seat assessments;
 /// per corner `{quantity}_{corner}.rms` and `.peak`; the road columns.
 pub fn metric_names() -> Vec<String> {
+    metric_names_cached().to_vec()
+}
+
+/// The number of metric columns (without building their names: the hot paths call it per
+/// instance).
+pub fn metric_count() -> usize {
+    metric_names_cached().len()
+}
+
+/// [`metric_names`], built once.
+pub fn metric_names_cached() -> &'static [String] {
+    static NAMES: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    NAMES.get_or_init(build_metric_names)
+}
+
+fn build_metric_names() -> Vec<String> {
     let mut names = Vec::new();
     for ch in CHANNELS.iter().map(|c| c.name) {
         for s in CHANNEL_SCALARS {

@@ -13,7 +13,10 @@ pub mod vehicle_ode;
 pub use backend::{Backend, BackendInfo, Divergence, InstanceOutcome};
 pub use cpu_backend::{run_instance_cpu, CpuBackend};
 pub use evaluate::InstanceEvaluator;
-pub use metrics::{metric_names, Channel, ChannelAt, CornerAccumulators, CHANNELS};
+pub use metrics::{
+    metric_count, metric_names, metric_names_cached, Channel, ChannelAt, CornerAccumulators,
+    CHANNELS,
+};
 pub use scenario::{InstanceParams, Scenario};
 pub use synthetic_backend::SyntheticBackend;
 pub use vehicle_ode::{integrate_instance, road_grid, Sample, VehicleOde};

@@ -152,3 +152,131 @@ impl EventCount {
         proportion(self.events, self.trials, method, level).map(Some)
     }
 }
+
+/// Bins of [`ExactSum`]: 2⁶⁴ − … f64 exponents (−1074 … 971 for the lowest mantissa bit)
+/// span 2046 bits, in 32-bit bins.
+const SUM_BINS: usize = 64;
+/// Bits per bin of [`ExactSum`].
+const BIN_BITS: i32 = 32;
+
+/// The exact sum of f64 values (a superaccumulator: every value's 53-bit mantissa added
+/// into the 32-bit-aligned bin of its exponent, in i128), so that a sum merged from parts
+/// in any order is the same number bit for bit, and so is the mean derived from it: the
+/// mean of a run equals the mean of its shards merged. Holds 2⁴² values per bin before an
+/// i128 could overflow (4·10¹²; far beyond any sweep). Non-finite values are not added
+/// (the caller counts them).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ExactSum {
+    /// Non-zero bins: (bin, value as a decimal string: JSON has no 128-bit integers).
+    #[serde(with = "sum_bins")]
+    bins: Vec<i128>,
+}
+
+mod sum_bins {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+    pub fn serialize<S: Serializer>(b: &[i128], s: S) -> Result<S::Ok, S::Error> {
+        let pairs: Vec<(usize, String)> = b
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| **v != 0)
+            .map(|(k, v)| (k, v.to_string()))
+            .collect();
+        pairs.serialize(s)
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<i128>, D::Error> {
+        let pairs = Vec::<(usize, String)>::deserialize(d)?;
+        let mut b = vec![0i128; super::SUM_BINS];
+        for (k, v) in pairs {
+            let slot = b
+                .get_mut(k)
+                .ok_or_else(|| serde::de::Error::custom(format!("sum bin {k} out of range")))?;
+            *slot = v
+                .parse()
+                .map_err(|_| serde::de::Error::custom(format!("`{v}` is not an integer")))?;
+        }
+        Ok(b)
+    }
+}
+
+impl Default for ExactSum {
+    fn default() -> Self {
+        ExactSum {
+            bins: vec![0; SUM_BINS],
+        }
+    }
+}
+
+impl ExactSum {
+    /// Adds a finite value (a non-finite one is ignored: count it apart).
+    pub fn add(&mut self, x: f64) {
+        if !x.is_finite() || x == 0.0 {
+            return;
+        }
+        let bits = x.to_bits();
+        let exp = ((bits >> 52) & 0x7ff) as i32;
+        let frac = (bits & ((1u64 << 52) - 1)) as i128;
+        // x = m · 2^(e − 1074) with m the integer mantissa, e ≥ 0.
+        let (m, e) = if exp == 0 {
+            (frac, 0)
+        } else {
+            (frac | (1i128 << 52), exp - 1)
+        };
+        let m = if x < 0.0 { -m } else { m };
+        let (bin, shift) = ((e / BIN_BITS) as usize, e % BIN_BITS);
+        self.bins[bin] += m << shift;
+    }
+
+    /// Adds `o`'s values (exact).
+    pub fn merge(&mut self, o: &ExactSum) {
+        for (a, b) in self.bins.iter_mut().zip(&o.bins) {
+            *a += b;
+        }
+    }
+
+    /// The sum as an f64: the bins are first carried into their unique form (every bin but
+    /// the top in [0, 2³²)), which depends only on the exact sum, then added from the top
+    /// down; so equal exact sums give equal f64s (within an ulp or two of the exact value).
+    pub fn value(&self) -> f64 {
+        let mut b = self.bins.clone();
+        for k in 0..SUM_BINS - 1 {
+            let carry = b[k] >> BIN_BITS;
+            b[k] -= carry << BIN_BITS;
+            b[k + 1] += carry;
+        }
+        let mut s = 0.0f64;
+        for k in (0..SUM_BINS).rev() {
+            if b[k] != 0 {
+                let scale = (k as i32) * BIN_BITS - 1074;
+                s += (b[k] as f64) * 2f64.powi(scale);
+            }
+        }
+        s
+    }
+}
+
+#[cfg(test)]
+mod exact_sum_tests {
+    use super::ExactSum;
+
+    #[test]
+    fn order_does_not_change_the_sum() {
+        let xs: Vec<f64> = (0..1000)
+            .map(|i| ((i as f64) * 0.37).sin() * 10f64.powi(i % 7 - 3))
+            .collect();
+        let mut a = ExactSum::default();
+        xs.iter().for_each(|&x| a.add(x));
+        let (mut b, mut c) = (ExactSum::default(), ExactSum::default());
+        xs.iter().rev().step_by(2).for_each(|&x| b.add(x));
+        xs.iter().rev().skip(1).step_by(2).for_each(|&x| c.add(x));
+        c.merge(&b);
+        assert_eq!(a.value().to_bits(), c.value().to_bits());
+        let naive: f64 = xs.iter().sum();
+        assert!((a.value() - naive).abs() < 1e-9, "{} vs {naive}", a.value());
+        assert_eq!(ExactSum::default().value(), 0.0);
+        let mut one = ExactSum::default();
+        one.add(-2.5e-310);
+        one.add(1e300);
+        one.add(-1e300);
+        assert_eq!(one.value(), -2.5e-310);
+    }
+}

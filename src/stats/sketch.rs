@@ -171,7 +171,8 @@ impl QuantileSketch {
 
 const BITS_TAG: &str = "f64:";
 
-fn floats_to_bits(v: serde_json::Value) -> serde_json::Value {
+/// Every float of `v` as its exact bit pattern (`"f64:<hex>"`), for JSON that must read back bit for bit.
+pub fn floats_to_bits(v: serde_json::Value) -> serde_json::Value {
     use serde_json::Value;
     match v {
         Value::Number(n) if n.is_f64() => {
@@ -186,7 +187,8 @@ fn floats_to_bits(v: serde_json::Value) -> serde_json::Value {
     }
 }
 
-fn bits_to_floats(v: serde_json::Value) -> Result<serde_json::Value, String> {
+/// [`floats_to_bits`] undone.
+pub fn bits_to_floats(v: serde_json::Value) -> Result<serde_json::Value, String> {
     use serde_json::Value;
     Ok(match v {
         Value::String(s) if s.starts_with(BITS_TAG) => {

@@ -1,15 +1,19 @@
-//! A finished run folder read back: its config (from `run.json`), instance table
-//! (`instances.csv`) and manifest (`manifest.json`), for whatever is derived from a run
-//! after it was computed (the report, `ridesweep report DIR`). Reading integrates nothing.
+//! A finished run folder read back: its config (from `run.json`), where its instance
+//! table is (`instances.csv`, `instances/` or `instances.parquet`), its aggregates
+//! (`aggregates.json`) and manifest (`manifest.json`), for whatever is derived from a run
+//! after it was computed (the report, `ridesweep report DIR`). Reading integrates nothing
+//! and holds no row: the rows are read by `output::derive`, within the memory budget.
 
 use std::path::{Path, PathBuf};
 
+use super::aggregate::{Aggregates, Aggregator, AGG_FILE};
 use super::config::SweepConfig;
 use super::identity::{read_identity, Counts, Timings};
 use super::output::FinishInfo;
 use super::plan::Plan;
 use super::shard::Shard;
 use super::table::Record;
+use super::table_source::TableSource;
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::sim::BackendInfo;
@@ -41,7 +45,9 @@ pub struct FinishedRun {
     /// The instance list (a pure function of the config).
     pub plan: Plan,
     /// The instance table.
-    pub records: Vec<Record>,
+    pub table: TableSource,
+    /// Its aggregates.
+    pub aggs: Aggregates,
     /// The manifest written when the computation completed.
     pub manifest: ManifestFacts,
 }
@@ -57,7 +63,7 @@ fn input_err(file: &Path, msg: impl Into<String>) -> Error {
 /// Refuses a table whose rows are not the instances of the run.json's plan: an index past
 /// the plan's end, or a row whose scenario is not the one the plan puts at its index (a
 /// run.json edited to another scenario would otherwise report n = 0 and drop the rows).
-fn check_rows_match(table: &Path, plan: &Plan, records: &[Record]) -> Result<()> {
+pub fn check_rows_match(table: &Path, plan: &Plan, records: &[Record]) -> Result<()> {
     for r in records {
         if r.index >= plan.len() {
             return Err(input_err(
@@ -105,39 +111,69 @@ impl FinishedRun {
             line: Some(e.line()),
             message: format!("not a ridesweep manifest: {e}"),
         })?;
-        let table = dir.join("instances.csv");
-        if !table.exists() && !dir.join(super::parquet_table::PARQUET_FILE).exists() {
+        let Some(table) = TableSource::of_run(dir)? else {
             return Err(input_err(
-                &table,
+                &dir.join("instances.csv"),
                 "missing: the report is derived from the instance table (committed studies \
                  leave it out; regenerate the study with its command in README.md)",
             ));
-        }
-        // instances.csv, or instances.parquet where only that is left (`ridesweep export`).
-        let (table, records) = super::parquet_table::read_run_table(dir)?;
+        };
         let cfg = id.config()?;
         let sw = cfg
             .sweep
             .clone()
             .ok_or_else(|| input_err(&dir.join("run.json"), "its config has no [sweep] section"))?;
         let plan = Plan::new(&cfg, &sw)?;
-        check_rows_match(&table, &plan, &records)?;
-        if records.len() as u64 != manifest.counts.here {
-            return Err(input_err(
-                &table,
-                format!(
-                    "holds {} instances, its manifest {}",
-                    records.len(),
-                    manifest.counts.here
-                ),
-            ));
+        let layout = table.layout()?;
+        let agg = Aggregator::new(&cfg, &sw, &plan, layout);
+        let aggs = match Aggregates::read(&dir.join(AGG_FILE), &agg.empty()) {
+            Ok(a) => a,
+            // A folder of an earlier version (or whose aggregates are not this run's):
+            // counted again from the table, checking that its rows are the plan's.
+            Err(_) => {
+                let mut a = agg.empty();
+                let all = table.layout()?;
+                let mut first_err = None;
+                table.for_each(&all, &mut |r| {
+                    if first_err.is_none() {
+                        if let Err(e) =
+                            check_rows_match(&table.path(), &plan, std::slice::from_ref(&r))
+                        {
+                            first_err = Some(e);
+                        }
+                    }
+                    if r.index < plan.len() {
+                        let s = plan.split(r.index).1;
+                        agg.add(
+                            &mut a,
+                            s,
+                            r.metrics.as_ref().map(|m| m as &super::summary::MetricRow),
+                        );
+                    }
+                    Ok(())
+                })?;
+                if let Some(e) = first_err {
+                    return Err(e);
+                }
+                a
+            }
+        };
+        let rows = table.rows_known()?.unwrap_or(aggs.rows());
+        for n in [rows, aggs.rows()] {
+            if n != manifest.counts.here {
+                return Err(input_err(
+                    &table.path(),
+                    format!("holds {n} instances, its manifest {}", manifest.counts.here),
+                ));
+            }
         }
         Ok(FinishedRun {
             dir: dir.to_path_buf(),
             cfg,
             sw,
             plan,
-            records,
+            table,
+            aggs,
             manifest,
         })
     }

@@ -1,16 +1,27 @@
 //! `ridesweep merge`: the folders of shards 1/N … N/N of one run joined into the folder
-//! the unsharded run would have written — the same `instances.csv` byte for byte (rows are
-//! kept verbatim and put back in index order) and every statistic recomputed from it.
+//! the unsharded run would have written, with the same statistics.
+//!
+//! The statistics come from the shards' aggregates (`aggregates.json`, merged without
+//! reading a row); rows are read again only for what needs them — exact quantiles, paired
+//! differences, sensitivities and the report — and only while they fit the memory budget
+//! (`--memory`; beyond it the sketches answer). The table: shards with CSV tables are
+//! joined into the same `instances.csv` as the unsharded run's, byte for byte (rows kept
+//! verbatim, in index order; CSV is the format of small runs); shards with Parquet tables
+//! are not copied: their part files are hard-linked into `instances/` as
+//! `shard-KKKKK-part-NNNNNN.parquet` (no bytes are written; a copy only where the shards
+//! lie on another filesystem), one dataset for pandas, polars and DuckDB.
 
 use std::path::{Path, PathBuf};
 
+use super::aggregate::{Aggregates, Aggregator, AGG_FILE};
 use super::fsio::{create_dir, write_atomic};
 use super::identity::{read_identity, write_identity, RunIdentity, Timings};
 use super::lock::FolderLock;
 use super::output::{finish, FinishInfo};
 use super::plan::Plan;
 use super::shard::Shard;
-use super::table::{header, read_table};
+use super::table::header_of;
+use super::table_source::{TableSource, PARQUET_DIR};
 use crate::error::{Error, Result};
 
 /// What a merge needs of a shard's manifest (its config is read from run.json, which
@@ -32,9 +43,14 @@ fn input_err(dir: &Path, msg: impl Into<String>) -> Error {
 /// A shard folder as merge reads it.
 type ShardFolder = (PathBuf, RunIdentity, ShardManifest);
 
-/// Merges the complete shard folders `dirs` into `out` (which must be new or empty).
-/// Returns the number of instances.
+/// Merges the complete shard folders `dirs` into `out` (which must be new or empty), with
+/// the default memory budget. Returns the number of instances.
 pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
+    merge_runs_with(dirs, out, None)
+}
+
+/// [`merge_runs`] with a memory budget of `memory` bytes (None: the default).
+pub fn merge_runs_with(dirs: &[PathBuf], out: &Path, memory: Option<u64>) -> Result<u64> {
     if dirs.is_empty() {
         return Err(Error::Other("merge: no shard folders given".into()));
     }
@@ -54,7 +70,6 @@ pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
             out.display()
         )));
     }
-    let rows = gather_rows(&shards)?;
     let first = shards[0].1.clone();
     let cfg = first.config()?;
     let sw = cfg
@@ -62,6 +77,41 @@ pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
         .clone()
         .ok_or_else(|| Error::Other("merge: the run's config has no [sweep] section".into()))?;
     let plan = Plan::new(&cfg, &sw)?;
+    let tables = shards
+        .iter()
+        .map(|(d, _, _)| {
+            TableSource::of_run(d)?.ok_or_else(|| input_err(d, "has no instance table"))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let layout = tables[0].layout()?;
+    for (t, (d, _, _)) in tables.iter().zip(&shards) {
+        if t.layout()? != layout {
+            return Err(input_err(
+                d,
+                "keeps other metric columns than the first shard",
+            ));
+        }
+    }
+    let agg = Aggregator::new(&cfg, &sw, &plan, layout.clone());
+    let mut aggs = agg.empty();
+    for (t, (d, id, _)) in tables.iter().zip(&shards) {
+        let a = match Aggregates::read(&d.join(AGG_FILE), &agg.empty()) {
+            Ok(a) => a,
+            Err(_) => super::runner::aggregate_table(&agg, &plan, t)?,
+        };
+        if a.rows() != id.shard.count(plan.len()) {
+            return Err(input_err(
+                d,
+                format!(
+                    "holds {} instances, shard {} of the run has {}",
+                    a.rows(),
+                    id.shard,
+                    id.shard.count(plan.len())
+                ),
+            ));
+        }
+        aggs.merge(&a)?;
+    }
     create_dir(out)?;
     // Held while the merged folder is written: another command there is refused.
     let _lock = FolderLock::acquire(out)?;
@@ -70,18 +120,50 @@ pub fn merge_runs(dirs: &[PathBuf], out: &Path) -> Result<u64> {
         ..first.clone()
     };
     write_identity(out, &id)?;
-    let mut text = header();
-    text.push('\n');
-    for (_, line) in &rows {
-        text.push_str(line);
+    let table = if tables.iter().all(|t| matches!(t, TableSource::Parquet(_))) {
+        link_tables(&shards, &tables, out)?
+    } else {
+        let rows = gather_rows(&shards, &tables)?;
+        let mut text = header_of(&layout);
         text.push('\n');
-    }
-    let table = out.join("instances.csv");
-    write_atomic(&table, text.as_bytes())?;
-    let records = read_table(&table)?;
+        for (_, line) in &rows {
+            text.push_str(line);
+            text.push('\n');
+        }
+        let path = out.join("instances.csv");
+        write_atomic(&path, text.as_bytes())?;
+        TableSource::Csv(path)
+    };
+    write_atomic(&out.join(AGG_FILE), aggs.to_json().as_bytes())?;
     let info = merged_info(&shards, plan.len());
-    finish(out, &cfg, &sw, &plan, &records, &info)?;
-    Ok(records.len() as u64)
+    let budget = super::budget::resolve(memory);
+    finish(out, &cfg, &sw, &plan, &table, &aggs, &info, budget)?;
+    Ok(aggs.rows())
+}
+
+/// The shards' Parquet files hard-linked (copied across filesystems) into
+/// `out/instances/`, named by shard and file so that they sort shard by shard.
+fn link_tables(shards: &[ShardFolder], tables: &[TableSource], out: &Path) -> Result<TableSource> {
+    let folder = out.join(PARQUET_DIR);
+    create_dir(&folder)?;
+    let mut files = Vec::new();
+    let mut order: Vec<usize> = (0..shards.len()).collect();
+    order.sort_by_key(|&i| shards[i].1.shard.k);
+    for i in order {
+        let k = shards[i].1.shard.k;
+        for f in tables[i].files() {
+            let name = f
+                .file_name()
+                .and_then(|n| n.to_str())
+                .unwrap_or("table.parquet");
+            let to = folder.join(format!("shard-{k:05}-{name}"));
+            if std::fs::hard_link(&f, &to).is_err() {
+                std::fs::copy(&f, &to).map_err(|e| Error::io(&to, e))?;
+            }
+            files.push(to);
+        }
+    }
+    Ok(TableSource::Parquet(files))
 }
 
 /// A complete shard folder: its identity and manifest.
@@ -145,23 +227,39 @@ fn check_shards(shards: &[ShardFolder]) -> Result<()> {
     Ok(())
 }
 
-/// Every shard's rows, in instance order; each instance exactly once, each in its shard.
-fn gather_rows(shards: &[ShardFolder]) -> Result<Vec<(u64, String)>> {
+/// Every shard's rows as CSV lines, in instance order; each instance exactly once, each
+/// in its shard.
+fn gather_rows(shards: &[ShardFolder], tables: &[TableSource]) -> Result<Vec<(u64, String)>> {
     let mut rows: Vec<(u64, String)> = Vec::new();
-    for (dir, id, _) in shards {
-        // A shard's table may be its CSV or its Parquet export.
-        let (table, records) = super::parquet_table::read_run_table(dir)?;
-        for r in records {
-            if !id.shard.holds(r.index) {
+    for ((_, id, _), table) in shards.iter().zip(tables) {
+        let path = table.path();
+        let mut take = |line: &str| -> Result<()> {
+            let i: u64 = line
+                .split(',')
+                .next()
+                .and_then(|f| f.parse().ok())
+                .ok_or_else(|| input_err(&path, format!("a row without an index: `{line}`")))?;
+            if !id.shard.holds(i) {
                 return Err(input_err(
-                    &table,
-                    format!(
-                        "row of instance {} does not belong to shard {}",
-                        r.index, id.shard
-                    ),
+                    &path,
+                    format!("row of instance {i} does not belong to shard {}", id.shard),
                 ));
             }
-            rows.push((r.index, r.line));
+            rows.push((i, line.to_string()));
+            Ok(())
+        };
+        match table {
+            TableSource::Csv(p) => {
+                let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
+                for line in text.lines().skip(1) {
+                    take(line)?;
+                }
+            }
+            TableSource::Parquet(files) => {
+                for f in files {
+                    super::parquet_table::for_each_line(f, &mut take)?;
+                }
+            }
         }
     }
     rows.sort_by_key(|r| r.0);

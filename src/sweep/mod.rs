@@ -10,8 +10,15 @@
 //! - [`runner`]: batches, part files, `--resume`, `--shard`; [`merge`]: shards → one run.
 //! - [`table`]: `instances.csv`; [`summary`], [`sensitivity`]: statistics;
 //!   [`output`]: what is written; [`finished`]: a finished folder read back;
-//!   [`number`]: numbers for people; [`parquet_table`]: the table as Apache Parquet. The report itself is `crate::report`.
+//!   [`number`]: numbers for people; [`parquet_table`]: the table as Apache Parquet;
+//!   [`columns`]: which metric columns a table keeps; [`table_source`]: a table read
+//!   column group by column group, whatever its format; [`aggregate`]: the mergeable
+//!   statistics each part carries; [`budget`]: the memory the statistics may hold. The
+//!   report itself is `crate::report`.
 
+pub mod aggregate;
+pub mod budget;
+pub mod columns;
 pub mod config_file;
 pub mod finished;
 pub mod fsio;
@@ -28,6 +35,7 @@ pub mod sensitivity;
 pub mod shard;
 pub mod summary;
 pub mod table;
+pub mod table_source;
 pub mod units;
 pub mod validate;
 

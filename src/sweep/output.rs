@@ -8,14 +8,20 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use super::aggregate::Aggregates;
+use super::columns;
 use super::config::SweepConfig;
 use super::fsio::write_atomic;
 use super::identity::{config_hash, git_commit, Counts, Manifest, Timings};
 use super::plan::Plan;
 use super::sensitivity::{sensitivity, Sensitivity};
 use super::shard::Shard;
-use super::summary::{exceedances, metric_summaries, Exceedance, MetricSummary};
+use super::summary::{
+    exceedances_of, metric_summaries_of, paired_summaries, sketched_summary, Exceedance,
+    MetricSummary,
+};
 use super::table::{num, Record, LEAD_COLUMNS};
+use super::table_source::TableSource;
 use super::units;
 use crate::config::Config;
 use crate::error::{Error, Result};
@@ -50,8 +56,18 @@ pub struct Derived<'a> {
     pub sw: &'a SweepConfig,
     /// The plan.
     pub plan: &'a Plan,
-    /// The instance table.
-    pub records: &'a [Record],
+    /// The rows the report reads (the columns `columns::needed` names), in instance
+    /// order; empty when they do not fit the memory budget (`rows_loaded` false).
+    pub records: Vec<Record>,
+    /// Whether `records` holds the table's rows.
+    pub rows_loaded: bool,
+    /// Instances in the folder.
+    pub rows: u64,
+    /// Of those, diverged.
+    pub diverged: u64,
+    /// How the statistics were computed where it is not the usual (quantiles from the
+    /// sketch, a table not read for want of memory), for the report.
+    pub methods: Vec<String>,
     /// Metric summaries and paired differences.
     pub summaries: Vec<MetricSummary>,
     /// Exceedance probabilities.
@@ -68,7 +84,7 @@ fn opt(x: Option<f64>) -> String {
 
 /// summary.csv: a row per metric summary (a category metric: a row per category), then a
 /// row per exceedance.
-fn summary_csv(d: &Derived) -> String {
+fn summary_csv(d: &Derived, aggs: &Aggregates) -> String {
     let mut s = String::from(
         "scenario,kind,name,unit,n,excluded,mean,std,p05,p50,p95,threshold,count,probability,lower,upper,method\n",
     );
@@ -81,7 +97,7 @@ fn summary_csv(d: &Derived) -> String {
         let unit = units::metric_unit(&m.name);
         let labels = units::categories(m.name.split(": ").next().unwrap_or(&m.name));
         if let (Some(labels), false) = (labels, m.paired) {
-            category_rows(&mut s, d, m, labels);
+            category_rows(&mut s, aggs, m, labels);
             continue;
         }
         let (n, cols) = match &m.summary {
@@ -98,9 +114,15 @@ fn summary_csv(d: &Derived) -> String {
             ),
             None => (0, ",,,,".into()),
         };
+        // Sketched quantiles say so in the method column (empty for exact ones).
+        let method = if m.sketched {
+            sketch_method()
+        } else {
+            String::new()
+        };
         writeln!(
             s,
-            "{},{kind},{},{unit},{n},{},{cols},,,,,,",
+            "{},{kind},{},{unit},{n},{},{cols},,,,,,{method}",
             m.scenario, m.name, m.excluded
         )
         .expect("string");
@@ -109,22 +131,28 @@ fn summary_csv(d: &Derived) -> String {
     s
 }
 
+/// The method column of a metric row whose quantiles are the sketch's (no comma: a CSV
+/// field).
+pub fn sketch_method() -> String {
+    format!(
+        "ddsketch: quantiles within {} % relative error of the order statistic of rank floor(q(n-1))",
+        crate::stats::sketch::RELATIVE_ERROR * 100.0
+    )
+}
+
 /// A category metric's rows of summary.csv. A category has counts, not a mean and
 /// interpolated quantiles: one row per category with its count and share of the instances
-/// with a value.
-fn category_rows(s: &mut String, d: &Derived, m: &MetricSummary, labels: &[&str]) {
-    let names = crate::sim::metric_names();
+/// with a value (counted in the aggregates, exact).
+fn category_rows(s: &mut String, aggs: &Aggregates, m: &MetricSummary, labels: &[&str]) {
     let unit = units::metric_unit(&m.name);
-    let k = names
-        .iter()
-        .position(|n| *n == m.name)
-        .expect("metric column");
-    let values: Vec<f64> = super::summary::of_scenario(d.records, &m.scenario)
-        .iter()
-        .filter_map(|r| r.metrics.as_ref().map(|x| x[k]))
-        .filter(|v| v.is_finite())
-        .collect();
-    let n = values.len();
+    let Some(sa) = aggs.scenarios.iter().find(|x| x.name == m.scenario) else {
+        return;
+    };
+    let Some(j) = aggs.columns.iter().position(|c| *c == m.name) else {
+        return;
+    };
+    let a = &sa.metrics[j];
+    let n = a.moments.n;
     writeln!(
         s,
         "{},category,{},{unit},{n},{},,,,,,,,,,,",
@@ -132,7 +160,7 @@ fn category_rows(s: &mut String, d: &Derived, m: &MetricSummary, labels: &[&str]
     )
     .expect("string");
     for (c, label) in labels.iter().enumerate() {
-        let count = values.iter().filter(|v| v.round() as usize == c).count();
+        let count = a.categories.get(c).copied().unwrap_or(0);
         let share = if n > 0 {
             num(count as f64 / n as f64)
         } else {
@@ -202,54 +230,150 @@ fn sensitivity_csv(d: &Derived) -> String {
     s
 }
 
-fn diverged_csv(records: &[Record]) -> String {
+/// diverged.csv: the lead fields of every diverged row (the table is read only when the
+/// aggregates count some, and then without its metric columns).
+fn diverged_csv(table: &TableSource, aggs: &Aggregates) -> Result<String> {
     let mut s = LEAD_COLUMNS.join(",");
     s.push('\n');
-    for r in records.iter().filter(|r| r.metrics.is_none()) {
-        // The table's own leading fields, verbatim.
-        let lead: Vec<&str> = r.line.split(',').take(LEAD_COLUMNS.len()).collect();
-        s.push_str(&lead.join(","));
+    if aggs.diverged() == 0 {
+        return Ok(s);
+    }
+    let none = std::sync::Arc::new(columns::Layout::of_indices(Vec::new()));
+    let mut rows: Vec<(u64, String)> = Vec::new();
+    table.for_each(&none, &mut |r| {
+        if r.metrics.is_none() {
+            // The table's own leading fields, verbatim.
+            rows.push((r.index, r.line));
+        }
+        Ok(())
+    })?;
+    rows.sort_by_key(|r| r.0);
+    for (_, line) in rows {
+        s.push_str(&line);
         s.push('\n');
     }
-    s
+    Ok(s)
 }
 
-/// The aggregation of `records` (the instance table of a run of `plan`): summaries,
-/// exceedances, sensitivities. Pure: nothing is integrated or written.
+/// The aggregation of a run of `plan` from its table and aggregates, holding at most
+/// about `budget` bytes of rows: summaries (exact quantiles from the values of one group
+/// of columns at a time while a column fits, else the sketches'), exceedances (from the
+/// aggregates' counts), paired differences and sensitivities (from the columns they read,
+/// where those fit). Pure: nothing is integrated or written.
 pub fn derive<'a>(
     cfg: &'a Config,
     sw: &'a SweepConfig,
     plan: &'a Plan,
-    records: &'a [Record],
+    table: &TableSource,
+    aggs: &Aggregates,
+    budget: u64,
 ) -> Result<Derived<'a>> {
-    let complete = records.len() as u64 == plan.len();
+    use super::budget::ROW_OVERHEAD_BYTES as OVH;
+    let rows = aggs.rows();
+    let complete = rows == plan.len();
+    let layout = table.layout()?;
+    let mut methods = Vec::new();
+    let names = crate::sim::metric_names_cached();
+    // Exact summaries, a group of columns at a time.
+    let per_row = |cols: usize| rows.max(1) * (OVH + 8 * cols as u64);
+    let fit = (budget / rows.max(1)).saturating_sub(OVH) / 8;
+    let mut by_col: std::collections::HashMap<(String, usize), MetricSummary> =
+        std::collections::HashMap::new();
+    let kept = layout.kept().to_vec();
+    if fit >= 1 {
+        for group in kept.chunks(fit as usize) {
+            let l = std::sync::Arc::new(columns::Layout::of_indices(group.to_vec()));
+            let recs = table.read(&l)?;
+            for m in metric_summaries_of(plan, &recs, group) {
+                let k = names.iter().position(|n| *n == m.name).expect("a metric");
+                by_col.insert((m.scenario.clone(), k), m);
+            }
+        }
+    } else {
+        methods.push(format!(
+            "Quantiles from the mergeable sketches ({}): one column's values ({} bytes) do not \
+             fit the memory budget of {budget} bytes (`--memory`). Counts, means, extremes and \
+             exceedances are exact; standard deviations merged (to rounding).",
+            crate::stats::sketch::error_statement(),
+            per_row(1)
+        ));
+    }
+    let mut summaries = Vec::new();
+    for (s, sa) in aggs.scenarios.iter().enumerate() {
+        let _ = s;
+        for (j, &k) in kept.iter().enumerate() {
+            summaries.push(match by_col.remove(&(sa.name.clone(), k)) {
+                Some(m) => m,
+                None => sketched_summary(&sa.name, &names[k], sa.diverged, &sa.metrics[j]),
+            });
+        }
+    }
+    // The rows the report, the paired differences and the sensitivities read.
+    let needed = std::sync::Arc::new(columns::needed(cfg, sw, &layout));
+    let rows_loaded = per_row(needed.kept().len()) <= budget;
+    let records = if rows_loaded {
+        table.read(&needed)?
+    } else {
+        methods.push(format!(
+            "The rows the report tabulates ({} instances × {} columns ≈ {} bytes) do not fit the \
+             memory budget of {budget} bytes (`--memory`): paired differences, sensitivities, \
+             histograms and the per-instance tables are left out; the table itself is complete \
+             (read it with polars or DuckDB, or run `ridesweep report DIR --memory BYTES` with more).",
+            rows,
+            needed.kept().len(),
+            per_row(needed.kept().len())
+        ));
+        Vec::new()
+    };
+    if rows_loaded {
+        summaries.extend(paired_summaries(plan, sw, &records));
+    }
+    let sens = if rows_loaded {
+        sensitivity(plan, sw, &records, complete)
+    } else {
+        Sensitivity {
+            rows: Vec::new(),
+            notes: vec!["not computed: the rows it reads do not fit the memory budget".into()],
+        }
+    };
     Ok(Derived {
         cfg,
         sw,
         plan,
         records,
-        summaries: metric_summaries(plan, sw, records),
-        exceedances: exceedances(cfg, plan, sw, records)?,
-        sensitivity: sensitivity(plan, sw, records, complete),
+        rows_loaded,
+        rows,
+        diverged: aggs.diverged(),
+        methods,
+        summaries,
+        exceedances: exceedances_of(cfg, sw, aggs)?,
+        sensitivity: sens,
         complete,
     })
 }
 
-/// Derives and writes the statistics of a complete folder from its instance table, then
-/// its manifest (the report is written after, by `crate::report`).
+/// Derives and writes the statistics of a complete folder from its instance table and
+/// aggregates, then its manifest (the report is written after, by `crate::report`).
+#[allow(clippy::too_many_arguments)]
 pub fn finish(
     dir: &Path,
     cfg: &Config,
     sw: &SweepConfig,
     plan: &Plan,
-    records: &[Record],
+    table: &TableSource,
+    aggs: &Aggregates,
     info: &FinishInfo,
+    budget: u64,
 ) -> Result<()> {
-    let d = derive(cfg, sw, plan, records)?;
-    write_atomic(&dir.join("diverged.csv"), diverged_csv(records).as_bytes())?;
-    write_atomic(&dir.join("summary.csv"), summary_csv(&d).as_bytes())?;
+    let d = derive(cfg, sw, plan, table, aggs, budget)?;
+    write_atomic(
+        &dir.join("diverged.csv"),
+        diverged_csv(table, aggs)?.as_bytes(),
+    )?;
+    write_atomic(&dir.join("summary.csv"), summary_csv(&d, aggs).as_bytes())?;
     write_atomic(&dir.join("sensitivity.csv"), sensitivity_csv(&d).as_bytes())?;
-    let diverged = records.iter().filter(|r| r.metrics.is_none()).count() as u64;
+    let diverged = aggs.diverged();
+    let here = aggs.rows();
     let manifest = Manifest {
         program: "ridesweep".into(),
         version: env!("CARGO_PKG_VERSION").into(),
@@ -262,8 +386,8 @@ pub fn finish(
         backends: info.backends.clone(),
         counts: Counts {
             total: info.total_instances,
-            here: records.len() as u64,
-            ok: records.len() as u64 - diverged,
+            here,
+            ok: here - diverged,
             diverged,
             points: plan.n_points() as u64,
             scenarios: plan.scenarios.len() as u64,

@@ -9,10 +9,18 @@
 //!   `road_seed`: UInt32;
 //! - categories (`scenario`, `controller`, `class`, `status`, `diverged_message`):
 //!   dictionary-encoded strings (Int32 keys), a few distinct values stored once;
-//! - every other column (the parameters and the 443 metrics): Float64. The table is
+//! - every other column (the parameters and the kept metrics): Float64. The table is
 //!   written in f64 on purpose: the host finishes every metric in f64 (the assessments, the
-//!   SEAT values, the IRI), so f32 would change digits the CSV holds, and Parquet's
-//!   dictionary and Snappy encoding already take most of the CSV's text overhead away.
+//!   SEAT values, the IRI), so f32 would change digits the CSV holds.
+//!
+//! # Encoding ([`writer_properties`])
+//!
+//! Float columns BYTE_STREAM_SPLIT (the 8 bytes of every value in 8 streams: the
+//! exponent bytes of a column of similar magnitudes compress well), integers
+//! DELTA_BINARY_PACKED (index and point grow by small steps), categories dictionary; every
+//! page zstd level 3; no per-column statistics (min/max of 443 float columns per page cost
+//! bytes that no reader of this table filters on). Measured on a synthetic run: see
+//! results/bench/growth.md.
 //!
 //! An empty CSV field (a diverged instance's metrics, an ok instance's divergence columns)
 //! is a null, and a null is written back as an empty field, so that
@@ -38,10 +46,19 @@ use parquet::basic::Compression;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 
+use parquet::arrow::ProjectionMask;
+use parquet::basic::{Encoding, ZstdLevel};
+use parquet::file::properties::EnabledStatistics;
+use parquet::schema::types::ColumnPath;
+
+use super::columns::Layout;
+use super::config::SweepConfig;
 use super::fsio::write_atomic_with;
 use super::identity::RunIdentity;
-use super::table::{header, num, parse_row, Record};
+use super::plan::Plan;
+use super::table::{header_of, num, parse_row, Metrics, Record, LEAD_COLUMNS};
 use crate::error::{Error, Result};
+use crate::sim::InstanceOutcome;
 
 /// The table's file name in a run folder.
 pub const PARQUET_FILE: &str = "instances.parquet";
@@ -87,11 +104,73 @@ fn data_type(kind: ColumnKind) -> DataType {
 
 /// The Arrow schema of this version's table (every column nullable: an empty CSV field).
 pub fn schema() -> SchemaRef {
-    let fields: Vec<Field> = header()
+    schema_of(&Layout::all())
+}
+
+/// The Arrow schema of a table keeping the metric columns of `layout`.
+pub fn schema_of(layout: &Layout) -> SchemaRef {
+    let fields: Vec<Field> = header_of(layout)
         .split(',')
         .map(|n| Field::new(n, data_type(column_kind(n)), true))
         .collect();
     Arc::new(Schema::new(fields))
+}
+
+/// How every table is written (see the module text): encodings per column kind, zstd,
+/// no statistics, row groups of [`ROWS_PER_GROUP`], `metadata` in the footer.
+pub fn writer_properties(schema: &Schema, metadata: &[(String, String)]) -> WriterProperties {
+    let mut b = WriterProperties::builder()
+        .set_compression(Compression::ZSTD(
+            ZstdLevel::try_new(3).expect("level 3 is valid"),
+        ))
+        .set_statistics_enabled(EnabledStatistics::None)
+        .set_dictionary_enabled(false)
+        .set_max_row_group_row_count(Some(ROWS_PER_GROUP))
+        .set_key_value_metadata(Some(
+            metadata
+                .iter()
+                .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+                .collect(),
+        ));
+    for f in schema.fields() {
+        let col = ColumnPath::from(f.name().as_str());
+        b = match column_kind(f.name()) {
+            ColumnKind::Category => b.set_column_dictionary_enabled(col, true),
+            ColumnKind::F64 => b.set_column_encoding(col, Encoding::BYTE_STREAM_SPLIT),
+            ColumnKind::U64 | ColumnKind::U32 => {
+                b.set_column_encoding(col, Encoding::DELTA_BINARY_PACKED)
+            }
+        };
+    }
+    b.build()
+}
+
+/// The layout of a Parquet table's metric columns, checking that its lead columns and
+/// types are this version's.
+fn layout_of_schema(file: &Path, found: &Schema) -> Result<Layout> {
+    let names: Vec<&str> = found.fields().iter().map(|f| f.name().as_str()).collect();
+    let refuse = |why: String| {
+        pq_err(
+            file,
+            format!("its columns differ from this version's instance table: {why}"),
+        )
+    };
+    if names.len() < LEAD_COLUMNS.len() || names[..LEAD_COLUMNS.len()] != LEAD_COLUMNS {
+        return Err(refuse("the identity and parameter columns".into()));
+    }
+    let layout = Layout::of_names(&names[LEAD_COLUMNS.len()..]).map_err(refuse)?;
+    let expected = schema_of(&layout);
+    for (a, b) in found.fields().iter().zip(expected.fields()) {
+        if a.data_type() != b.data_type() {
+            return Err(refuse(format!(
+                "column `{}` is {}, not {}",
+                a.name(),
+                a.data_type(),
+                b.data_type()
+            )));
+        }
+    }
+    Ok(layout)
 }
 
 /// The run's identity as metadata pairs: the whole `run.json` under `ridesweep.run`, and
@@ -196,24 +275,10 @@ pub fn csv_to_parquet(csv: &Path, parquet: &Path, metadata: &[(String, String)])
         .transpose()
         .map_err(|e| Error::io(csv, e))?
         .unwrap_or_default();
-    if head != header() {
-        return Err(bad(
-            1,
-            "header differs from this version's columns (a table from another version?)".into(),
-        ));
-    }
-    let schema = schema();
+    let layout = super::table::layout_of_header(&head).map_err(|m| bad(1, m))?;
+    let schema = schema_of(&layout);
     let names: Vec<String> = schema.fields().iter().map(|f| f.name().clone()).collect();
-    let props = WriterProperties::builder()
-        .set_compression(Compression::SNAPPY)
-        .set_max_row_group_row_count(Some(ROWS_PER_GROUP))
-        .set_key_value_metadata(Some(
-            metadata
-                .iter()
-                .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
-                .collect(),
-        ))
-        .build();
+    let props = writer_properties(&schema, metadata);
     let mut rows = 0u64;
     write_atomic_with(parquet, |tmp| {
         let out = File::create(tmp).map_err(|e| Error::io(tmp, e))?;
@@ -317,20 +382,7 @@ impl Column<'_> {
 pub fn for_each_line(parquet: &Path, mut each: impl FnMut(&str) -> Result<()>) -> Result<u64> {
     let f = File::open(parquet).map_err(|e| Error::io(parquet, e))?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
-    let expected = schema();
-    let found = builder.schema().clone();
-    let same = found.fields().len() == expected.fields().len()
-        && found
-            .fields()
-            .iter()
-            .zip(expected.fields())
-            .all(|(a, b)| a.name() == b.name() && a.data_type() == b.data_type());
-    if !same {
-        return Err(pq_err(
-            parquet,
-            "its columns (names or types) differ from this version's instance table",
-        ));
-    }
+    layout_of_schema(parquet, &builder.schema().clone())?;
     let reader = builder
         .with_batch_size(ROWS_PER_GROUP)
         .build()
@@ -377,7 +429,7 @@ pub fn parquet_to_csv(parquet: &Path, csv: &Path) -> Result<u64> {
         let out = File::create(tmp).map_err(|e| Error::io(tmp, e))?;
         let mut w = BufWriter::new(out);
         let io = |e| Error::io(tmp, e);
-        writeln!(w, "{}", header()).map_err(io)?;
+        writeln!(w, "{}", header_of(&parquet_layout(parquet)?)).map_err(io)?;
         rows = for_each_line(parquet, |line| {
             w.write_all(line.as_bytes())
                 .and_then(|()| w.write_all(b"\n"))
@@ -391,8 +443,22 @@ pub fn parquet_to_csv(parquet: &Path, csv: &Path) -> Result<u64> {
     Ok(rows)
 }
 
+/// The layout of the Parquet table `parquet`'s metric columns.
+pub fn parquet_layout(parquet: &Path) -> Result<Layout> {
+    let f = File::open(parquet).map_err(|e| Error::io(parquet, e))?;
+    let b = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
+    layout_of_schema(parquet, &b.schema().clone())
+}
+
+/// Rows of the Parquet table `parquet` (from its footer, reading no data page).
+pub fn parquet_rows(parquet: &Path) -> Result<u64> {
+    let f = File::open(parquet).map_err(|e| Error::io(parquet, e))?;
+    let b = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
+    Ok(b.metadata().file_metadata().num_rows().max(0) as u64)
+}
+
 /// The records of the Parquet table `parquet`, as [`super::table::read_table`] reads them
-/// from the CSV (each with its CSV line, so that a merge writes the same bytes).
+/// from the CSV.
 pub fn read_records(parquet: &Path) -> Result<Vec<Record>> {
     let mut out = Vec::new();
     let mut ln = 1;
@@ -404,14 +470,278 @@ pub fn read_records(parquet: &Path) -> Result<Vec<Record>> {
     Ok(out)
 }
 
-/// The instance table of run folder `dir`: `instances.csv` where it exists, else
-/// `instances.parquet` (a run exported to Parquet and its CSV removed); the path read is
-/// returned for messages. Neither: an error naming the CSV.
-pub fn read_run_table(dir: &Path) -> Result<(std::path::PathBuf, Vec<Record>)> {
-    let csv = dir.join("instances.csv");
-    let pq = dir.join(PARQUET_FILE);
-    if !csv.exists() && pq.exists() {
-        return Ok((pq.clone(), read_records(&pq)?));
+fn f64_col(b: &RecordBatch, j: usize) -> &Float64Array {
+    b.column(j).as_any().downcast_ref().expect("checked schema")
+}
+fn u64_col(b: &RecordBatch, j: usize) -> &UInt64Array {
+    b.column(j).as_any().downcast_ref().expect("checked schema")
+}
+
+/// Calls `each` with every row of the Parquet table `parquet` as a record holding the
+/// metric columns of `keep` (a subset of the table's): only those columns and the lead
+/// ones are read and decoded (Parquet's column projection). In file order.
+pub fn for_each_record(
+    parquet: &Path,
+    keep: &Arc<Layout>,
+    each: &mut dyn FnMut(Record) -> Result<()>,
+) -> Result<u64> {
+    let f = File::open(parquet).map_err(|e| Error::io(parquet, e))?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
+    let table = layout_of_schema(parquet, &builder.schema().clone())?;
+    let mut cols: Vec<usize> = (0..LEAD_COLUMNS.len()).collect();
+    for &k in keep.kept() {
+        let j = table.position(k).ok_or_else(|| {
+            pq_err(
+                parquet,
+                format!(
+                    "lacks the column `{}`",
+                    crate::sim::metric_names_cached()[k]
+                ),
+            )
+        })?;
+        cols.push(LEAD_COLUMNS.len() + j);
     }
-    Ok((csv.clone(), super::table::read_table(&csv)?))
+    let mask = ProjectionMask::roots(builder.parquet_schema(), cols);
+    let reader = builder
+        .with_projection(mask)
+        .with_batch_size(ROWS_PER_GROUP)
+        .build()
+        .map_err(|e| pq_err(parquet, e))?;
+    let mut rows = 0u64;
+    let mut lead = String::new();
+    for batch in reader {
+        let batch = batch.map_err(|e| pq_err(parquet, e))?;
+        let text_cols: Vec<Column> = (0..LEAD_COLUMNS.len())
+            .map(|j| {
+                let c = batch.column(j);
+                match c.data_type() {
+                    DataType::UInt64 => Column::U64(c.as_any().downcast_ref().expect("checked")),
+                    DataType::UInt32 => Column::U32(c.as_any().downcast_ref().expect("checked")),
+                    DataType::Float64 => Column::F64(c.as_any().downcast_ref().expect("checked")),
+                    _ => {
+                        let d: &DictionaryArray<Int32Type> =
+                            c.as_any().downcast_ref().expect("checked");
+                        let v = d.values().as_any().downcast_ref().expect("checked");
+                        Column::Category(d, v)
+                    }
+                }
+            })
+            .collect();
+        let field = |j: usize, i: usize| {
+            let mut t = String::new();
+            text_cols[j].write(i, &mut t);
+            t
+        };
+        let (index, point, road_index) =
+            (u64_col(&batch, 0), u64_col(&batch, 1), u64_col(&batch, 4));
+        let pstart = super::table::PARAM_START;
+        let (c, speed) = (f64_col(&batch, pstart), f64_col(&batch, pstart + 2));
+        let control: Vec<&Float64Array> = (0..8).map(|j| f64_col(&batch, pstart + 3 + j)).collect();
+        let metric_cols: Vec<&Float64Array> = (0..keep.kept().len())
+            .map(|j| f64_col(&batch, LEAD_COLUMNS.len() + j))
+            .collect();
+        let bad =
+            |i: usize, what: &str| pq_err(parquet, format!("row {}: {what}", rows + i as u64 + 1));
+        for i in 0..batch.num_rows() {
+            let status = field(17, i);
+            let (metrics, divergence) = match status.as_str() {
+                "ok" => {
+                    let vals = metric_cols
+                        .iter()
+                        .map(|a| {
+                            if a.is_null(i) {
+                                Err(bad(i, "a metric of an ok row is empty"))
+                            } else {
+                                Ok(a.value(i))
+                            }
+                        })
+                        .collect::<Result<Vec<f64>>>()?;
+                    (Some(Metrics::new(vals, keep.clone())), None)
+                }
+                "diverged" => {
+                    let step = u64_col(&batch, 19);
+                    let t = f64_col(&batch, 20);
+                    (None, Some((step.value(i), t.value(i), field(21, i))))
+                }
+                other => {
+                    return Err(bad(
+                        i,
+                        &format!("status `{other}` is neither ok nor diverged"),
+                    ))
+                }
+            };
+            let nums = [
+                index.is_null(i),
+                point.is_null(i),
+                road_index.is_null(i),
+                c.is_null(i),
+                speed.is_null(i),
+            ];
+            if nums.iter().any(|&n| n) || control.iter().any(|a| a.is_null(i)) {
+                return Err(bad(i, "an identity or parameter field is empty"));
+            }
+            lead.clear();
+            if metrics.is_none() {
+                for j in 0..LEAD_COLUMNS.len() {
+                    if j > 0 {
+                        lead.push(',');
+                    }
+                    text_cols[j].write(i, &mut lead);
+                }
+            }
+            each(Record {
+                index: index.value(i),
+                point: point.value(i) as usize,
+                scenario: field(2, i),
+                road_index: road_index.value(i),
+                c: c.value(i),
+                class: field(pstart + 1, i),
+                speed: speed.value(i),
+                control: std::array::from_fn(|j| control[j].value(i)),
+                metrics,
+                divergence,
+                line: lead.clone(),
+            })?;
+        }
+        rows += batch.num_rows() as u64;
+    }
+    Ok(rows)
+}
+
+/// A Parquet part file being written (`runner`): rows go in as the backend returns them,
+/// straight from the outcomes into Arrow columns (no text), one row group at a time.
+pub struct PartWriter {
+    w: ArrowWriter<BufWriter<File>>,
+    schema: SchemaRef,
+    layout: Arc<Layout>,
+    path: std::path::PathBuf,
+}
+
+impl PartWriter {
+    /// Starts the part `path` (a temporary file: the caller renames it into place).
+    pub fn create(
+        path: &Path,
+        layout: &Arc<Layout>,
+        metadata: &[(String, String)],
+    ) -> Result<Self> {
+        let schema = schema_of(layout);
+        let props = writer_properties(&schema, metadata);
+        let out = File::create(path).map_err(|e| Error::io(path, e))?;
+        let w = ArrowWriter::try_new(BufWriter::new(out), schema.clone(), Some(props))
+            .map_err(|e| pq_err(path, e))?;
+        Ok(PartWriter {
+            w,
+            schema,
+            layout: layout.clone(),
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Appends the rows of instances `idx` with outcomes `out` (as `table::row_of` writes
+    /// them to CSV: the same fields, typed).
+    pub fn write(
+        &mut self,
+        plan: &Plan,
+        sw: &SweepConfig,
+        idx: &[u64],
+        out: &[InstanceOutcome],
+    ) -> Result<()> {
+        let n = idx.len();
+        let kinds: Vec<ColumnKind> = self
+            .schema
+            .fields()
+            .iter()
+            .map(|f| column_kind(f.name()))
+            .collect();
+        let mut b: Vec<Builder> = kinds.iter().map(|&k| Builder::new(k)).collect();
+        for (&i, o) in idx.iter().zip(out) {
+            let (p, s) = plan.split(i);
+            let pt = plan.point(p)?;
+            let sc = &plan.scenarios[s];
+            let ctl = plan.control_of(sw, &pt.values, s);
+            let u = |b: &mut Builder, v: Option<u64>| match (b, v) {
+                (Builder::U64(b), Some(v)) => b.append_value(v),
+                (Builder::U64(b), None) => b.append_null(),
+                _ => unreachable!("column kinds are fixed"),
+            };
+            let f = |b: &mut Builder, v: Option<f64>| match (b, v) {
+                (Builder::F64(b), Some(v)) => b.append_value(v),
+                (Builder::F64(b), None) => b.append_null(),
+                _ => unreachable!("column kinds are fixed"),
+            };
+            let cat = |b: &mut Builder, v: Option<&str>| match (b, v) {
+                (Builder::Category(b), Some(v)) => b
+                    .append(v)
+                    .map(|_| ())
+                    .map_err(|e| Error::Other(format!("Parquet category: {e}"))),
+                (Builder::Category(b), None) => {
+                    b.append_null();
+                    Ok(())
+                }
+                _ => unreachable!("column kinds are fixed"),
+            };
+            u(&mut b[0], Some(i));
+            u(&mut b[1], Some(p as u64));
+            cat(&mut b[2], Some(&sc.name))?;
+            cat(
+                &mut b[3],
+                Some(if ctl.active {
+                    "sliding_mode"
+                } else {
+                    "passive"
+                }),
+            )?;
+            u(&mut b[4], Some(pt.road_index));
+            match &mut b[5] {
+                Builder::U32(x) => x.append_value(pt.road_seed),
+                _ => unreachable!("column kinds are fixed"),
+            }
+            f(&mut b[6], Some(pt.values.c));
+            cat(&mut b[7], Some(&pt.values.class.to_string()))?;
+            f(&mut b[8], Some(pt.values.speed));
+            for (j, x) in ctl.gamma.iter().chain(&ctl.alpha).enumerate() {
+                f(&mut b[9 + j], Some(*x));
+            }
+            f(&mut b[15], Some(ctl.tau));
+            f(&mut b[16], Some(ctl.force_limit));
+            u(&mut b[18], Some(o.steps_taken));
+            let lead = LEAD_COLUMNS.len();
+            match &o.metrics {
+                Ok(m) => {
+                    cat(&mut b[17], Some("ok"))?;
+                    u(&mut b[19], None);
+                    f(&mut b[20], None);
+                    cat(&mut b[21], None)?;
+                    for (j, &k) in self.layout.kept().iter().enumerate() {
+                        f(&mut b[lead + j], Some(m[k]));
+                    }
+                }
+                Err(d) => {
+                    cat(&mut b[17], Some("diverged"))?;
+                    u(&mut b[19], Some(d.step));
+                    f(&mut b[20], Some(d.time_s));
+                    cat(&mut b[21], Some(&super::table::text(&d.message)))?;
+                    for j in 0..self.layout.kept().len() {
+                        f(&mut b[lead + j], None);
+                    }
+                }
+            }
+        }
+        let _ = n;
+        let cols: Vec<ArrayRef> = b.iter_mut().map(Builder::finish).collect();
+        let batch =
+            RecordBatch::try_new(self.schema.clone(), cols).map_err(|e| pq_err(&self.path, e))?;
+        self.w.write(&batch).map_err(|e| pq_err(&self.path, e))
+    }
+
+    /// Writes the footer and syncs the file.
+    pub fn finish(self) -> Result<()> {
+        let path = self.path.clone();
+        let inner = self.w.into_inner().map_err(|e| pq_err(&path, e))?;
+        inner
+            .into_inner()
+            .map_err(|e| Error::io(&path, e.into_error()))?
+            .sync_all()
+            .map_err(|e| Error::io(&path, e))
+    }
 }

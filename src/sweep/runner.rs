@@ -1,12 +1,17 @@
 //! Running a sweep (or one shard of it) through a backend, batch by batch, so that an
 //! interrupted run can be continued without recomputing what was finished.
 //!
-//! Folder layout while running: `run.json` (identity), `parts/part-NNNNNN.csv` (the rows
-//! of batch N of this shard, each written atomically: a part file exists only complete),
-//! `journal.jsonl` (one line per finished batch: timing and counts, for the manifest).
-//! When all batches are done the parts are joined into `instances.csv`, the statistics
-//! are derived from it, `manifest.json` is written last, and the parts go (the report
-//! follows, from `crate::report`, called by the run command).
+//! Folder layout while running: `run.json` (identity), `parts/part-NNNNNN.csv` or
+//! `.parquet` (`[sweep.output] format`; the rows of batch N of this shard, each written
+//! atomically: a part file exists only complete) and `parts/part-NNNNNN.agg.json` (its
+//! mergeable statistics, `sweep::aggregate`), `journal.jsonl` (one line per finished
+//! batch: timing and counts, for the manifest). When all batches are done a CSV run's
+//! parts are joined into `instances.csv`; a Parquet run's part files are moved (renamed,
+//! not copied) into `instances/`, which pandas, polars and DuckDB read as one dataset —
+//! joining them would copy the table for no reader's benefit. The parts' statistics are
+//! merged into `aggregates.json`, the statistics derived (`output::finish`),
+//! `manifest.json` written last, and `parts/` goes (the report follows, from
+//! `crate::report`, called by the run command).
 
 use std::collections::{HashMap, HashSet};
 use std::io::{IsTerminal, Write};
@@ -16,16 +21,20 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
-use super::config::SweepConfig;
+use super::aggregate::{Aggregates, Aggregator, AGG_FILE};
+use super::columns::Layout;
+use super::config::{SweepConfig, TableFormat};
 use super::fsio::{create_dir, write_atomic, write_atomic_with};
 use super::identity::{
     differing_keys, identity_key, read_identity, write_identity, RunIdentity, RUN_FILE,
 };
 use super::lock::{FolderLock, LOCK_FILE};
 use super::output::{finish, FinishInfo};
+use super::parquet_table::{identity_metadata, PartWriter};
 use super::plan::Plan;
 use super::shard::{Shard, ShardBatches};
-use super::table::{header, row};
+use super::table::{header_of, row_of};
+use super::table_source::{TableSource, CSV_FILE, PARQUET_DIR};
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::model::ControlParams;
@@ -42,6 +51,8 @@ pub struct RunOptions {
     pub resume: bool,
     /// Show a progress bar (only drawn when stderr is a terminal).
     pub progress: bool,
+    /// Memory budget of the statistics, bytes (`--memory`; None: `budget::default_bytes`).
+    pub memory: Option<u64>,
 }
 
 /// What a finished run reports back.
@@ -313,9 +324,22 @@ fn check_window(
 /// neither waits for nor holds a pass over all of them first.
 pub const PREFLIGHT_INSTANCES: usize = 1 << 20;
 
-fn part_path(dir: &Path, k: usize) -> PathBuf {
-    dir.join("parts").join(format!("part-{k:06}.csv"))
+fn part_name(k: usize, format: TableFormat) -> String {
+    format!("part-{k:06}.{}", format.name())
 }
+
+fn part_path(dir: &Path, k: usize, format: TableFormat) -> PathBuf {
+    dir.join("parts").join(part_name(k, format))
+}
+
+fn agg_path(dir: &Path, k: usize) -> PathBuf {
+    dir.join("parts").join(format!("part-{k:06}.agg.json"))
+}
+
+/// Instances the synthetic backend (or any) is handed at a time at most: the outcomes of
+/// a sub-batch (443 metrics, 3.5 kB each) are in memory together, so 8192 of them ≈ 30 MB
+/// whatever a backend's own `max_batch` (a GPU backend's is its own: it sizes its buffers).
+const MAX_SUB_BATCH_ROWS: usize = 1 << 13;
 
 /// Checks a backend's answer for one batch: one outcome per instance, in order, with the
 /// right parameters, all steps taken (a cut-short GPU kernel must not pass as a result)
@@ -395,22 +419,43 @@ pub fn run_sweep(
     let id = RunIdentity::new(cfg, sw, opts.shard, plan.len())?;
     let dir = &opts.out;
     let (_lock, id) = claim(dir, &id, opts.resume, &backend.info())?;
-    let table = dir.join("instances.csv");
+    let layout = super::columns::layout(cfg, sw)?;
+    let format = sw.output.format;
+    let agg = Aggregator::new(cfg, sw, &plan, layout.clone());
     // One batch's indices at a time, made when needed (a shard of 10⁷ instances is never
     // listed whole).
     let batches = opts.shard.batches(plan.len(), id.batch.max(1));
-    let work = if table.exists() {
-        Work {
-            resumed: batches.len(),
-            ..Work::default()
+    let finished = TableSource::of_run(dir)?;
+    let (work, table, aggs) = match finished {
+        Some(table) => {
+            // A finished run re-derived: its aggregates, or (a run of an earlier version)
+            // computed again from its table.
+            let aggs = match Aggregates::read(&dir.join(AGG_FILE), &agg.empty()) {
+                Ok(a) => a,
+                Err(_) => aggregate_table(&agg, &plan, &table)?,
+            };
+            let work = Work {
+                resumed: batches.len(),
+                ..Work::default()
+            };
+            (work, table, aggs)
         }
-    } else {
-        let n = opts.shard.count(plan.len());
-        let work = ctx.compute(backend, dir, &batches, progress_bar(n, opts.progress))?;
-        join_parts(dir, &table, &batches)?;
-        work
+        None => {
+            let n = opts.shard.count(plan.len());
+            let parts = Parts {
+                dir,
+                format,
+                layout: &layout,
+                agg: &agg,
+                metadata: identity_metadata(&id),
+            };
+            let work = ctx.compute(backend, &parts, &batches, progress_bar(n, opts.progress))?;
+            let aggs = parts.merged(&batches)?;
+            let table = parts.publish(&batches)?;
+            write_atomic(&dir.join(AGG_FILE), aggs.to_json().as_bytes())?;
+            (work, table, aggs)
+        }
     };
-    let records = super::table::read_table(&table)?;
     let info = FinishInfo {
         shards: vec![opts.shard],
         backends: vec![backend.info()],
@@ -421,16 +466,81 @@ pub fn run_sweep(
         batches_resumed: work.resumed,
         total_instances: plan.len(),
     };
-    let diverged = records.iter().filter(|r| r.metrics.is_none()).count() as u64;
-    finish(dir, cfg, sw, &plan, &records, &info)?;
+    let budget = super::budget::resolve(opts.memory);
+    finish(dir, cfg, sw, &plan, &table, &aggs, &info, budget)?;
     // The table holds everything the parts did; they would only double the folder.
     let _ = std::fs::remove_dir_all(dir.join("parts"));
     Ok(RunReport {
-        instances: records.len() as u64,
-        diverged,
+        instances: aggs.rows(),
+        diverged: aggs.diverged(),
         computed_batches: work.computed,
         resumed_batches: work.resumed,
     })
+}
+
+/// The aggregates of a finished table, read row by row (a folder written before the
+/// aggregates were kept).
+pub fn aggregate_table(agg: &Aggregator, plan: &Plan, table: &TableSource) -> Result<Aggregates> {
+    let mut a = agg.empty();
+    let all = table.layout()?;
+    table.for_each(&all, &mut |r| {
+        let s = plan.split(r.index).1;
+        agg.add(
+            &mut a,
+            s,
+            r.metrics.as_ref().map(|m| m as &super::summary::MetricRow),
+        );
+        Ok(())
+    })?;
+    Ok(a)
+}
+
+/// Where and how a shard's parts are written.
+struct Parts<'a> {
+    dir: &'a Path,
+    format: TableFormat,
+    layout: &'a std::sync::Arc<Layout>,
+    agg: &'a Aggregator,
+    /// The run's identity, in every Parquet part's footer.
+    metadata: Vec<(String, String)>,
+}
+
+impl Parts<'_> {
+    /// The merge of every part's aggregates.
+    fn merged(&self, batches: &ShardBatches) -> Result<Aggregates> {
+        let mut all = self.agg.empty();
+        for k in 0..batches.len() {
+            all.merge(&Aggregates::read(
+                &agg_path(self.dir, k),
+                &self.agg.empty(),
+            )?)?;
+        }
+        Ok(all)
+    }
+
+    /// The finished table from the parts: CSV joined into `instances.csv`, Parquet parts
+    /// moved into `instances/`.
+    fn publish(&self, batches: &ShardBatches) -> Result<TableSource> {
+        match self.format {
+            TableFormat::Csv => {
+                let table = self.dir.join(CSV_FILE);
+                join_parts(self.dir, &table, batches, self.layout)?;
+                Ok(TableSource::Csv(table))
+            }
+            TableFormat::Parquet => {
+                let folder = self.dir.join(PARQUET_DIR);
+                create_dir(&folder)?;
+                let mut files = Vec::with_capacity(batches.len());
+                for k in 0..batches.len() {
+                    let from = part_path(self.dir, k, self.format);
+                    let to = folder.join(part_name(k, self.format));
+                    std::fs::rename(&from, &to).map_err(|e| Error::io(&from, e))?;
+                    files.push(to);
+                }
+                Ok(TableSource::Parquet(files))
+            }
+        }
+    }
 }
 
 /// What this command computed: batches computed and taken over, the instances it
@@ -477,15 +587,16 @@ impl Batches<'_> {
     fn compute(
         &mut self,
         backend: &dyn Backend,
-        dir: &Path,
+        parts: &Parts,
         batches: &ShardBatches,
         pb: ProgressBar,
     ) -> Result<Work> {
+        let dir = parts.dir;
         create_dir(&dir.join("parts"))?;
         // The folder is listed once: a shard of 10⁷ one-instance batches is not 10⁷ stats.
-        let done = verify_parts(dir, batches)?;
+        let done = verify_parts(parts, batches)?;
         let journal_path = dir.join("journal.jsonl");
-        let max = backend.max_batch(self.scn).max(1);
+        let max = backend.max_batch(self.scn).clamp(1, MAX_SUB_BATCH_ROWS);
         let mut work = Work::default();
         for k in 0..batches.len() {
             let idx = batches.get(k);
@@ -499,8 +610,8 @@ impl Batches<'_> {
                 check_window(self.scn, self.plan, self.sw, &idx, &mut self.warned)?;
             }
             let t0 = Instant::now();
-            let (text, diverged) = self.run_batch(backend, &idx, max, &pb)?;
-            write_atomic(&part_path(dir, k), text.as_bytes())?;
+            let (aggs, diverged) = self.run_batch(backend, parts, k, &idx, max, &pb)?;
+            write_atomic(&agg_path(dir, k), aggs.to_json().as_bytes())?;
             let seconds = t0.elapsed().as_secs_f64();
             let line = serde_json::json!({
                 "batch": k,
@@ -525,37 +636,77 @@ impl Batches<'_> {
         Ok(work)
     }
 
-    /// One batch through the backend in sub-batches of at most `max`: its rows and how
-    /// many of them diverged.
+    /// One batch through the backend in sub-batches of at most `max`, its rows written
+    /// into part `k` as they come (atomically: the part exists only complete): its
+    /// aggregates and how many of its instances diverged.
     fn run_batch(
         &self,
         backend: &dyn Backend,
+        parts: &Parts,
+        k: usize,
         idx: &[u64],
         max: usize,
         pb: &ProgressBar,
-    ) -> Result<(String, u64)> {
+    ) -> Result<(Aggregates, u64)> {
         let (scn, plan, sw) = (self.scn, self.plan, self.sw);
-        let mut text = String::new();
+        let mut aggs = parts.agg.empty();
         let mut diverged = 0;
-        for sub in idx.chunks(max) {
-            let params = sub
-                .iter()
-                .map(|&i| plan.params(sw, i))
-                .collect::<Result<Vec<InstanceParams>>>()?;
-            let base = pb.position();
-            let steps = scn.steps.max(1);
-            let len = sub.len() as u64;
-            let report = |done: u64| pb.set_position(base + (done / steps).min(len));
-            let out = backend.run_batch(scn, &params, &report)?;
-            check_outcomes(scn, &params, sub, &out)?;
-            for (&i, o) in sub.iter().zip(&out) {
-                diverged += o.metrics.is_err() as u64;
-                text.push_str(&row(plan, sw, i, o)?);
-                text.push('\n');
+        let path = part_path(parts.dir, k, parts.format);
+        write_atomic_with(&path, |tmp| {
+            let mut csv = None;
+            let mut pq = None;
+            match parts.format {
+                TableFormat::Csv => {
+                    let f = std::fs::File::create(tmp).map_err(|e| Error::io(tmp, e))?;
+                    csv = Some(std::io::BufWriter::new(f));
+                }
+                TableFormat::Parquet => {
+                    pq = Some(PartWriter::create(tmp, parts.layout, &parts.metadata)?);
+                }
             }
-            pb.set_position(base + len);
-        }
-        Ok((text, diverged))
+            for sub in idx.chunks(max) {
+                let params = sub
+                    .iter()
+                    .map(|&i| plan.params(sw, i))
+                    .collect::<Result<Vec<InstanceParams>>>()?;
+                let base = pb.position();
+                let steps = scn.steps.max(1);
+                let len = sub.len() as u64;
+                let report = |done: u64| pb.set_position(base + (done / steps).min(len));
+                let out = backend.run_batch(scn, &params, &report)?;
+                check_outcomes(scn, &params, sub, &out)?;
+                for (&i, o) in sub.iter().zip(&out) {
+                    diverged += o.metrics.is_err() as u64;
+                    let m = o.metrics.as_ref().ok();
+                    parts.agg.add(
+                        &mut aggs,
+                        plan.split(i).1,
+                        m.map(|v| v as &super::summary::MetricRow),
+                    );
+                    if let Some(w) = csv.as_mut() {
+                        let line = row_of(plan, sw, i, o, parts.layout)?;
+                        w.write_all(line.as_bytes())
+                            .and_then(|()| w.write_all(b"\n"))
+                            .map_err(|e| Error::io(tmp, e))?;
+                    }
+                }
+                if let Some(w) = pq.as_mut() {
+                    w.write(plan, sw, sub, &out)?;
+                }
+                pb.set_position(base + len);
+            }
+            if let Some(w) = csv {
+                w.into_inner()
+                    .map_err(|e| Error::io(tmp, e.into_error()))?
+                    .sync_all()
+                    .map_err(|e| Error::io(tmp, e))?;
+            }
+            if let Some(w) = pq {
+                w.finish()?;
+            }
+            Ok(())
+        })?;
+        Ok((aggs, diverged))
     }
 }
 
@@ -574,13 +725,13 @@ fn fastest_speed(scn: &Scenario, sw: &SweepConfig) -> Option<f64> {
 }
 
 /// The parts joined into the table one at a time (never the whole table in memory).
-fn join_parts(dir: &Path, table: &Path, batches: &ShardBatches) -> Result<()> {
+fn join_parts(dir: &Path, table: &Path, batches: &ShardBatches, layout: &Layout) -> Result<()> {
     write_atomic_with(table, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| Error::io(tmp, e))?;
         let mut out = std::io::BufWriter::new(file);
-        writeln!(out, "{}", header()).map_err(|e| Error::io(tmp, e))?;
+        writeln!(out, "{}", header_of(layout)).map_err(|e| Error::io(tmp, e))?;
         for k in 0..batches.len() {
-            let path = part_path(dir, k);
+            let path = part_path(dir, k, TableFormat::Csv);
             let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
             let expected = batches.get(k).len();
             if text.lines().count() != expected {
@@ -599,7 +750,12 @@ fn join_parts(dir: &Path, table: &Path, batches: &ShardBatches) -> Result<()> {
 
 /// Why a finished part file cannot be used, if it cannot: its rows must be those of its
 /// batch — one complete, parseable row per instance, in order.
-fn part_problem(path: &Path, text: &str, idx: &[u64]) -> Option<String> {
+fn part_problem(
+    path: &Path,
+    text: &str,
+    idx: &[u64],
+    layout: &std::sync::Arc<Layout>,
+) -> Option<String> {
     let lines: Vec<&str> = text.lines().collect();
     if lines.len() != idx.len() {
         return Some(format!(
@@ -612,7 +768,7 @@ fn part_problem(path: &Path, text: &str, idx: &[u64]) -> Option<String> {
         return Some("its last row is cut short".into());
     }
     for (k, (line, &i)) in lines.iter().zip(idx).enumerate() {
-        match super::table::parse_row(path, k + 1, line) {
+        match super::table::parse_row_of(path, k + 1, line, layout, layout) {
             Err(e) => return Some(e.to_string()),
             Ok(r) if r.index != i => {
                 return Some(format!(
@@ -627,35 +783,86 @@ fn part_problem(path: &Path, text: &str, idx: &[u64]) -> Option<String> {
     None
 }
 
+/// Why a finished Parquet part cannot be used, if it cannot: it must open (a torn file
+/// has no footer), hold this run's columns and one row per instance of its batch, in
+/// order.
+fn parquet_part_problem(path: &Path, idx: &[u64], layout: &Layout) -> Option<String> {
+    match super::parquet_table::parquet_layout(path) {
+        Err(e) => return Some(e.to_string()),
+        Ok(l) if l != *layout => return Some("keeps other metric columns than this run".into()),
+        Ok(_) => {}
+    }
+    let mut k = 0usize;
+    let none = std::sync::Arc::new(Layout::of_indices(Vec::new()));
+    let read = super::parquet_table::for_each_record(path, &none, &mut |r| {
+        if idx.get(k) != Some(&r.index) {
+            return Err(Error::Other(format!(
+                "row {} is instance {}, expected instance {}",
+                k + 1,
+                r.index,
+                idx.get(k).map_or("none".to_string(), |i| i.to_string())
+            )));
+        }
+        k += 1;
+        Ok(())
+    });
+    match read {
+        Err(e) => Some(e.to_string()),
+        Ok(n) if n as usize != idx.len() => Some(format!("holds {n} rows, expected {}", idx.len())),
+        Ok(_) => None,
+    }
+}
+
 /// Checks every finished part file when a run starts (before any batch is computed), so
 /// that a damaged one is found at once: it is removed, said so, and its batch recomputed.
+/// A part counts as finished with its aggregates file beside it (written after it); a
+/// part without one, or with one that is not this run's, is redone too.
 /// Returns the batches whose part files are good. `parts/` is listed once (a stat per
 /// batch took minutes for 10⁷ one-instance batches before anything was written).
-fn verify_parts(dir: &Path, batches: &ShardBatches) -> Result<HashSet<usize>> {
-    let parts = dir.join("parts");
+fn verify_parts(parts: &Parts, batches: &ShardBatches) -> Result<HashSet<usize>> {
+    let dir = parts.dir;
+    let folder = dir.join("parts");
+    let ext = format!(".{}", parts.format.name());
     let mut done = HashSet::new();
-    for entry in std::fs::read_dir(&parts).map_err(|e| Error::io(&parts, e))? {
-        let entry = entry.map_err(|e| Error::io(&parts, e))?;
+    for entry in std::fs::read_dir(&folder).map_err(|e| Error::io(&folder, e))? {
+        let entry = entry.map_err(|e| Error::io(&folder, e))?;
         let name = entry.file_name();
         let Some(k) = name
             .to_str()
             .and_then(|n| {
                 n.strip_prefix("part-")?
-                    .strip_suffix(".csv")?
+                    .strip_suffix(ext.as_str())?
                     .parse::<usize>()
                     .ok()
             })
-            .filter(|&k| k < batches.len() && name.to_str() == Some(&format!("part-{k:06}.csv")))
+            .filter(|&k| k < batches.len() && name.to_str() == Some(&part_name(k, parts.format)))
         else {
             continue;
         };
-        let path = part_path(dir, k);
+        let path = part_path(dir, k, parts.format);
         let idx = batches.get(k);
-        let text = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
-        let problem = match String::from_utf8(text) {
-            Ok(t) => part_problem(&path, &t, &idx),
-            Err(_) => Some("is not UTF-8 text".into()),
+        let problem = match parts.format {
+            TableFormat::Csv => {
+                let text = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
+                match String::from_utf8(text) {
+                    Ok(t) => part_problem(&path, &t, &idx, parts.layout),
+                    Err(_) => Some("is not UTF-8 text".into()),
+                }
+            }
+            TableFormat::Parquet => parquet_part_problem(&path, &idx, parts.layout),
         };
+        let problem =
+            problem.or_else(
+                || match Aggregates::read(&agg_path(dir, k), &parts.agg.empty()) {
+                    Ok(a) if a.rows() == idx.len() as u64 => None,
+                    Ok(a) => Some(format!(
+                        "its aggregates count {} instances, not {}",
+                        a.rows(),
+                        idx.len()
+                    )),
+                    Err(e) => Some(format!("its aggregates are missing or unreadable ({e})")),
+                },
+            );
         match problem {
             None => {
                 done.insert(k);
@@ -668,6 +875,7 @@ fn verify_parts(dir: &Path, batches: &ShardBatches) -> Result<HashSet<usize>> {
                     idx[idx.len() - 1]
                 );
                 std::fs::remove_file(&path).map_err(|e| Error::io(&path, e))?;
+                let _ = std::fs::remove_file(agg_path(dir, k));
             }
         }
     }

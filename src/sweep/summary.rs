@@ -29,6 +29,9 @@ pub struct MetricSummary {
     pub excluded: usize,
     /// The summary of the finite values (None if there are none).
     pub summary: Option<Summary>,
+    /// Whether its quantiles are the sketch's (`stats::sketch`, error stated with them)
+    /// rather than exact (the values did not fit the memory budget).
+    pub sketched: bool,
 }
 
 /// One exceedance probability of one scenario.
@@ -76,22 +79,40 @@ fn summary_of(values: impl Iterator<Item = Option<f64>>) -> (usize, Option<Summa
 /// Summaries of every metric per scenario, then the paired differences of the report's
 /// metrics between each later scenario and the first.
 pub fn metric_summaries(plan: &Plan, sw: &SweepConfig, records: &[Record]) -> Vec<MetricSummary> {
-    let names = metric_names();
+    let all: Vec<usize> = (0..metric_names().len()).collect();
+    let mut out = metric_summaries_of(plan, records, &all);
+    out.extend(paired_summaries(plan, sw, records));
+    out
+}
+
+/// Summaries of the metric columns `cols` (indices in `metric_names()` order) per
+/// scenario, scenario by scenario, exact (every value in memory).
+pub fn metric_summaries_of(plan: &Plan, records: &[Record], cols: &[usize]) -> Vec<MetricSummary> {
+    let names = crate::sim::metric_names_cached();
     let mut out = Vec::new();
     for sc in &plan.scenarios {
         let rs = of_scenario(records, &sc.name);
-        for (k, name) in names.iter().enumerate() {
+        for &k in cols {
             let (excluded, summary) =
                 summary_of(rs.iter().map(|r| r.metrics.as_ref().map(|m| m[k])));
             out.push(MetricSummary {
                 scenario: sc.name.clone(),
-                name: name.clone(),
+                name: names[k].clone(),
                 paired: false,
                 excluded,
                 summary,
+                sketched: false,
             });
         }
     }
+    out
+}
+
+/// The paired differences of the report's metrics between each later scenario and the
+/// first, on common points (exact).
+pub fn paired_summaries(plan: &Plan, sw: &SweepConfig, records: &[Record]) -> Vec<MetricSummary> {
+    let names = metric_names();
+    let mut out = Vec::new();
     if plan.scenarios.len() > 1 {
         let first = &plan.scenarios[0].name;
         let base: std::collections::HashMap<usize, &Record> = of_scenario(records, first)
@@ -113,6 +134,7 @@ pub fn metric_summaries(plan: &Plan, sw: &SweepConfig, records: &[Record]) -> Ve
                     paired: true,
                     excluded,
                     summary,
+                    sketched: false,
                 });
             }
         }
@@ -120,13 +142,50 @@ pub fn metric_summaries(plan: &Plan, sw: &SweepConfig, records: &[Record]) -> Ve
     out
 }
 
+/// The summary of one column from its aggregates alone: count, exact mean, standard
+/// deviation (Welford, merged), min and max, and the sketch's quantiles.
+pub fn sketched_summary(
+    scenario: &str,
+    name: &str,
+    diverged: u64,
+    a: &super::aggregate::ColumnAggregate,
+) -> MetricSummary {
+    let m = &a.moments;
+    let q = |p: f64| a.sketch.quantile(p).ok().flatten().unwrap_or(f64::NAN);
+    MetricSummary {
+        scenario: scenario.to_string(),
+        name: name.to_string(),
+        paired: false,
+        excluded: (diverged + m.excluded) as usize,
+        summary: a.mean().map(|mean| Summary {
+            n: m.n as usize,
+            mean,
+            std: m.std_dev(),
+            min: m.min,
+            p05: q(0.05),
+            p50: q(0.5),
+            p95: q(0.95),
+            max: m.max,
+        }),
+        sketched: true,
+    }
+}
+
+/// One instance's metric values, indexed in `metric_names()` order: a backend's outcome
+/// (`[f64]`) or a row read back ([`super::table::Metrics`]).
+pub type MetricRow = dyn std::ops::Index<usize, Output = f64>;
+
 /// A counted event: name, threshold and the test on one instance's metrics
 /// (`None`: the value is NaN, so the instance is not a trial).
-type Event = (String, f64, Box<dyn Fn(&[f64]) -> Option<bool>>);
+pub type Event = (
+    String,
+    f64,
+    Box<dyn Fn(&MetricRow) -> Option<bool> + Send + Sync>,
+);
 
 /// The events `sw.exceedance` asks to count (`cfg` gives the actuator force limit when the
 /// sweep names none), in the order of the results files.
-fn events(cfg: &Config, sw: &SweepConfig) -> Vec<Event> {
+pub fn events(cfg: &Config, sw: &SweepConfig) -> Vec<Event> {
     let names = metric_names();
     let col = |m: &str| names.iter().position(|n| n == m).expect("known metric");
     let mut ev: Vec<Event> = Vec::new();
@@ -279,6 +338,28 @@ pub fn exceedances(
                 name: name.clone(),
                 threshold: *threshold,
                 proportion: interval(sw, count, trials)?,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// Exceedance probabilities per scenario from the aggregates' event counts (the same
+/// integers as [`exceedances`] counts from the rows).
+pub fn exceedances_of(
+    cfg: &Config,
+    sw: &SweepConfig,
+    aggs: &super::aggregate::Aggregates,
+) -> Result<Vec<Exceedance>> {
+    let ev = events(cfg, sw);
+    let mut out = Vec::new();
+    for sa in &aggs.scenarios {
+        for ((name, threshold, _), c) in ev.iter().zip(&sa.events) {
+            out.push(Exceedance {
+                scenario: sa.name.clone(),
+                name: name.clone(),
+                threshold: *threshold,
+                proportion: interval(sw, c.events, c.trials)?,
             });
         }
     }

@@ -8,11 +8,13 @@
 //! a row is a line and its first field is its index.
 
 use std::fmt::Write as _;
+use std::sync::Arc;
 
+use super::columns::Layout;
 use super::config::SweepConfig;
 use super::plan::Plan;
 use crate::error::{Error, Result};
-use crate::sim::{metric_names, InstanceOutcome};
+use crate::sim::{metric_names_cached, InstanceOutcome};
 
 /// Columns before the metrics.
 pub const LEAD_COLUMNS: [&str; 22] = [
@@ -41,13 +43,66 @@ pub const LEAD_COLUMNS: [&str; 22] = [
 ];
 
 /// Index of the first parameter column (`c`) in [`LEAD_COLUMNS`].
-const PARAM_START: usize = 6;
+pub const PARAM_START: usize = 6;
 
-/// The header line (no newline).
+/// The header line (no newline) of a table with every metric column.
 pub fn header() -> String {
-    let mut cols: Vec<String> = LEAD_COLUMNS.iter().map(|s| s.to_string()).collect();
-    cols.extend(metric_names());
+    header_of(&Layout::all())
+}
+
+/// The header line (no newline) of a table keeping the metric columns of `layout`.
+pub fn header_of(layout: &Layout) -> String {
+    let names = metric_names_cached();
+    let mut cols: Vec<&str> = LEAD_COLUMNS.to_vec();
+    cols.extend(layout.kept().iter().map(|&k| names[k].as_str()));
     cols.join(",")
+}
+
+/// The layout of a table whose header line is `head`; `Err` says why it is not one of
+/// this version's tables.
+pub fn layout_of_header(head: &str) -> std::result::Result<Layout, String> {
+    let f: Vec<&str> = head.split(',').collect();
+    if f.len() < LEAD_COLUMNS.len() || f[..LEAD_COLUMNS.len()] != LEAD_COLUMNS {
+        return Err(
+            "header differs from this version's columns (a table from another version?)".into(),
+        );
+    }
+    Layout::of_names(&f[LEAD_COLUMNS.len()..])
+        .map_err(|e| format!("header differs from this version's columns: {e}"))
+}
+
+/// One instance's metric values as read from a table: the columns of a layout (those the
+/// table keeps, or the reader's projection of them), indexed by their position in
+/// `metric_names()` order; a column not held reads as NaN.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Metrics {
+    vals: Vec<f64>,
+    layout: Arc<Layout>,
+}
+
+static NOT_HELD: f64 = f64::NAN;
+
+impl Metrics {
+    /// The values `vals` of the columns of `layout`, in its order.
+    pub fn new(vals: Vec<f64>, layout: Arc<Layout>) -> Self {
+        debug_assert_eq!(vals.len(), layout.kept().len());
+        Metrics { vals, layout }
+    }
+
+    /// Whether metric `k` is held.
+    pub fn holds(&self, k: usize) -> bool {
+        self.layout.position(k).is_some()
+    }
+}
+
+impl std::ops::Index<usize> for Metrics {
+    type Output = f64;
+    fn index(&self, k: usize) -> &f64 {
+        match self.layout.position(k) {
+            Some(j) => &self.vals[j],
+            None => &NOT_HELD,
+        }
+    }
 }
 
 /// A number in the table's format.
@@ -57,7 +112,7 @@ pub fn num(x: f64) -> String {
 
 /// A text field: commas, quotes and newlines would break the one-line-per-row rule, so
 /// they are replaced (the message is for people; its exact punctuation is not data).
-fn text(s: &str) -> String {
+pub fn text(s: &str) -> String {
     s.chars()
         .map(|c| match c {
             ',' => ';',
@@ -68,8 +123,19 @@ fn text(s: &str) -> String {
         .collect()
 }
 
-/// The row (no newline) of outcome `o` of instance `i`.
+/// The row (no newline) of outcome `o` of instance `i`, every metric column.
 pub fn row(plan: &Plan, sw: &SweepConfig, i: u64, o: &InstanceOutcome) -> Result<String> {
+    row_of(plan, sw, i, o, &Layout::all())
+}
+
+/// The row (no newline) of outcome `o` of instance `i`, the metric columns of `layout`.
+pub fn row_of(
+    plan: &Plan,
+    sw: &SweepConfig,
+    i: u64,
+    o: &InstanceOutcome,
+    layout: &Layout,
+) -> Result<String> {
     let (p, s) = plan.split(i);
     let pt = plan.point(p)?;
     let sc = &plan.scenarios[s];
@@ -99,9 +165,9 @@ pub fn row(plan: &Plan, sw: &SweepConfig, i: u64, o: &InstanceOutcome) -> Result
     match &o.metrics {
         Ok(m) => {
             write!(r, ",ok,{},,,", o.steps_taken).expect("write to String");
-            for x in m {
+            for &k in layout.kept() {
                 r.push(',');
-                r.push_str(&num(*x));
+                r.push_str(&num(m[k]));
             }
         }
         Err(d) => {
@@ -114,7 +180,7 @@ pub fn row(plan: &Plan, sw: &SweepConfig, i: u64, o: &InstanceOutcome) -> Result
                 text(&d.message)
             )
             .expect("write to String");
-            for _ in 0..metric_names().len() {
+            for _ in layout.kept() {
                 r.push(',');
             }
         }
@@ -142,10 +208,11 @@ pub struct Record {
     /// γ, α, τ, force limit in column order.
     pub control: [f64; 8],
     /// Metrics, or `None` for a diverged instance.
-    pub metrics: Option<Vec<f64>>,
+    pub metrics: Option<Metrics>,
     /// For a diverged instance: (step, time s, message).
     pub divergence: Option<(u64, f64, String)>,
-    /// The line as written (kept verbatim for merges).
+    /// The row's lead fields (index … diverged_message) as written, for `diverged.csv`
+    /// (the metric fields are not kept: a record holds only what its reader asked for).
     pub line: String,
 }
 
@@ -176,18 +243,31 @@ fn bad(file: &std::path::Path, line: usize, msg: impl Into<String>) -> Error {
     }
 }
 
-/// Parses one line (1-based line number `ln` of `file`, for errors).
+/// Parses one line (1-based line number `ln` of `file`, for errors) of a table with every
+/// metric column.
 pub fn parse_row(file: &std::path::Path, ln: usize, line: &str) -> Result<Record> {
+    let all = Layout::all();
+    parse_row_of(file, ln, line, &all, &all)
+}
+
+/// Parses one line of a table whose metric columns are those of `table`, keeping the
+/// metric columns of `keep` (a subset of `table`'s; the others are not parsed).
+pub fn parse_row_of(
+    file: &std::path::Path,
+    ln: usize,
+    line: &str,
+    table: &Layout,
+    keep: &Arc<Layout>,
+) -> Result<Record> {
     let f: Vec<&str> = line.split(',').collect();
-    let n_metrics = metric_names().len();
-    if f.len() != LEAD_COLUMNS.len() + n_metrics {
+    let n_fields = LEAD_COLUMNS.len() + table.kept().len();
+    if f.len() != n_fields {
         return Err(bad(
             file,
             ln,
             format!(
-                "{} fields, expected {} (truncated or from another version?)",
-                f.len(),
-                LEAD_COLUMNS.len() + n_metrics
+                "{} fields, expected {n_fields} (truncated or from another version?)",
+                f.len()
             ),
         ));
     }
@@ -219,10 +299,17 @@ pub fn parse_row(file: &std::path::Path, ln: usize, line: &str) -> Result<Record
     }
     let (metrics, divergence) = match f[17] {
         "ok" => {
-            let m = (0..n_metrics)
-                .map(|k| float(LEAD_COLUMNS.len() + k))
+            let vals = keep
+                .kept()
+                .iter()
+                .map(|&k| {
+                    let j = table
+                        .position(k)
+                        .expect("a projection of the table's columns");
+                    float(LEAD_COLUMNS.len() + j)
+                })
                 .collect::<Result<Vec<_>>>()?;
-            (Some(m), None)
+            (Some(Metrics::new(vals, keep.clone())), None)
         }
         "diverged" => (None, Some((int(19)?, float(20)?, f[21].to_string()))),
         other => {
@@ -242,35 +329,24 @@ pub fn parse_row(file: &std::path::Path, ln: usize, line: &str) -> Result<Record
         class: f[PARAM_START + 1].to_string(),
         speed: float(PARAM_START + 2)?,
         control,
+        line: if metrics.is_none() {
+            f[..LEAD_COLUMNS.len()].join(",")
+        } else {
+            String::new()
+        },
         metrics,
         divergence,
-        line: line.to_string(),
     })
 }
 
-/// Reads a whole table, checking its header.
+/// Reads a whole table (every column it has), checking its header.
 pub fn read_table(file: &std::path::Path) -> Result<Vec<Record>> {
     let text = std::fs::read_to_string(file).map_err(|e| Error::io(file, e))?;
     let mut lines = text.lines();
     let head = lines.next().unwrap_or("");
-    if head != header() {
-        return Err(bad(
-            file,
-            1,
-            "header differs from this version's columns (a table from another version?)",
-        ));
-    }
+    let table = Arc::new(layout_of_header(head).map_err(|m| bad(file, 1, m))?);
     lines
         .enumerate()
-        .map(|(k, l)| parse_row(file, k + 2, l))
-        .collect()
-}
-
-/// Reads the rows of a part file (no header).
-pub fn read_rows(file: &std::path::Path) -> Result<Vec<Record>> {
-    let text = std::fs::read_to_string(file).map_err(|e| Error::io(file, e))?;
-    text.lines()
-        .enumerate()
-        .map(|(k, l)| parse_row(file, k + 1, l))
+        .map(|(k, l)| parse_row_of(file, k + 2, l, &table, &table))
         .collect()
 }

@@ -150,7 +150,9 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
     }
     check_dimensions(sw)?;
     check_scenarios(cfg, sw)?;
-    check_outputs(sw)
+    check_outputs(sw)?;
+    // `[sweep.output] columns`: every name matches, nothing read is dropped.
+    super::columns::layout(cfg, sw).map(|_| ())
 }
 
 /// The instance count and batch size.

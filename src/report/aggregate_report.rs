@@ -1,0 +1,102 @@
+//! The report of a run whose rows do not fit the memory budget (`--memory`): written from
+//! the folder's aggregates alone (`sweep::aggregate`), it gives the run's facts, the
+//! summary of the report's metrics (quantiles from the sketches, their error stated) and
+//! the exceedance probabilities, and says what it leaves out and how to get it.
+
+use std::fmt::Write as _;
+
+use crate::sweep::number::fmt;
+use crate::sweep::output::{Derived, FinishInfo};
+
+macro_rules! w {
+    ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };
+}
+
+/// The report text of `d` (derived without its rows).
+pub fn report(d: &Derived, info: &FinishInfo, commit: &str) -> String {
+    let mut s = String::new();
+    let sw = d.sw;
+    w!(s, "# Sweep report\n");
+    if info
+        .backends
+        .iter()
+        .any(|b| b.kind == crate::sim::synthetic_backend::SYNTHETIC_KIND)
+    {
+        w!(s, "> **Synthetic: not physics.** A rehearsal backend wrote these rows from a closed-form function of each instance's parameters (`--backend synthetic`); no number below describes a vehicle.\n");
+    }
+    w!(s, "| | |\n|---|---|");
+    w!(
+        s,
+        "| program | ridesweep {} (commit `{}`) |",
+        env!("CARGO_PKG_VERSION"),
+        commit
+    );
+    w!(s, "| generator | {} |", crate::road::rng::GENERATOR_NAME);
+    w!(s, "| master seed | {} |", sw.seed);
+    w!(s, "| sampling | {} |", sw.sampling.name());
+    w!(
+        s,
+        "| sample points | {} (× {} scenarios = {} instances) |",
+        d.plan.n_points(),
+        d.plan.scenarios.len(),
+        d.plan.len()
+    );
+    w!(
+        s,
+        "| in this folder | {} instances, {} diverged |",
+        d.rows,
+        d.diverged
+    );
+    for b in &info.backends {
+        w!(s, "| backend | {} on {} |", b.kind, b.device);
+    }
+    w!(
+        s,
+        "| backend time | {} s for the {} instances computed by this run's command |",
+        fmt(info.compute_s),
+        info.instances_computed
+    );
+    if !d.complete {
+        w!(s, "\n**This folder holds one shard.** Statistics below are of this shard only; `ridesweep merge` the shards for the sweep's.");
+    }
+    w!(s, "\n## Summary across instances\n");
+    for m in &d.methods {
+        w!(s, "**Method.** {m}\n");
+    }
+    w!(
+        s,
+        "Every kept metric column, with its unit and method: `summary.csv`.\n"
+    );
+    w!(s, "| metric | unit | scenario | n | excl. | mean | std | 5 % | 50 % | 95 % |\n|---|---|---|---|---|---|---|---|---|---|");
+    for m in &sw.report.metrics {
+        if crate::sweep::units::categories(m).is_some() {
+            continue;
+        }
+        for x in d.summaries.iter().filter(|x| !x.paired && &x.name == m) {
+            super::markdown::row_summary(&mut s, m, &x.scenario, x);
+        }
+    }
+    w!(s, "\n## Exceedance probabilities\n");
+    w!(s, "Share of non-diverged instances, with {} % intervals ({}; the rule of three where the count is 0 or all); counted exactly in every part.\n", sw.exceedance.level * 100.0, crate::sweep::units::config_name(&sw.exceedance.method));
+    w!(
+        s,
+        "| event | scenario | share (-) | interval (-) | count |\n|---|---|---|---|---|"
+    );
+    for e in &d.exceedances {
+        match &e.proportion {
+            Some(p) => w!(
+                s,
+                "| {} | {} | {} | [{}, {}] | {}/{} |",
+                e.name,
+                e.scenario,
+                fmt(p.estimate),
+                fmt(p.lower),
+                fmt(p.upper),
+                p.successes,
+                p.trials
+            ),
+            None => w!(s, "| {} | {} | – | – | 0 trials |", e.name, e.scenario),
+        }
+    }
+    s
+}

@@ -1,0 +1,195 @@
+//! A finished run's instance table wherever and however it is stored, read row by row with
+//! only the columns a reader asks for: `instances.csv` (streamed line by line, the other
+//! fields not parsed), `instances/*.parquet` (a parquet run's part files, or a merge's
+//! links to its shards' parts: one dataset for pandas, polars and DuckDB) or
+//! `instances.parquet` (`ridesweep export`). Nothing holds the table whole.
+
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use super::columns::Layout;
+use super::parquet_table::{for_each_record, parquet_layout, parquet_rows, PARQUET_FILE};
+use super::table::{layout_of_header, parse_row_of, Record};
+use crate::error::{Error, Result};
+
+/// The folder of a parquet run's table (one file per part, or per shard part after a merge).
+pub const PARQUET_DIR: &str = "instances";
+/// The CSV table.
+pub const CSV_FILE: &str = "instances.csv";
+
+/// Where a run's table is.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum TableSource {
+    /// One CSV file with its header.
+    Csv(PathBuf),
+    /// Parquet files, read in this order (together: the table).
+    Parquet(Vec<PathBuf>),
+}
+
+fn input_err(file: &Path, msg: impl Into<String>) -> Error {
+    Error::Input {
+        file: file.to_path_buf(),
+        line: None,
+        message: msg.into(),
+    }
+}
+
+/// The Parquet files of folder `dir`, by name (part and shard numbers are zero-padded, so
+/// the names sort in instance order within a shard).
+pub fn parquet_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| Error::io(dir, e))?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+impl TableSource {
+    /// The table of run folder `dir`: `instances.csv`, else `instances/`, else
+    /// `instances.parquet`; None when it has none.
+    pub fn of_run(dir: &Path) -> Result<Option<TableSource>> {
+        let csv = dir.join(CSV_FILE);
+        if csv.exists() {
+            return Ok(Some(TableSource::Csv(csv)));
+        }
+        let folder = dir.join(PARQUET_DIR);
+        if folder.is_dir() {
+            return Ok(Some(TableSource::Parquet(parquet_files(&folder)?)));
+        }
+        let file = dir.join(PARQUET_FILE);
+        if file.exists() {
+            return Ok(Some(TableSource::Parquet(vec![file])));
+        }
+        Ok(None)
+    }
+
+    /// A path for messages.
+    pub fn path(&self) -> PathBuf {
+        match self {
+            TableSource::Csv(p) => p.clone(),
+            TableSource::Parquet(f) if f.len() == 1 => f[0].clone(),
+            TableSource::Parquet(f) => f
+                .first()
+                .and_then(|p| p.parent())
+                .map(Path::to_path_buf)
+                .unwrap_or_else(|| PathBuf::from(PARQUET_DIR)),
+        }
+    }
+
+    /// The files (for their size on disk).
+    pub fn files(&self) -> Vec<PathBuf> {
+        match self {
+            TableSource::Csv(p) => vec![p.clone()],
+            TableSource::Parquet(f) => f.clone(),
+        }
+    }
+
+    /// Bytes on disk.
+    pub fn bytes(&self) -> u64 {
+        self.files()
+            .iter()
+            .filter_map(|p| std::fs::metadata(p).ok())
+            .map(|m| m.len())
+            .sum()
+    }
+
+    /// Rows, where the format knows them without reading the rows (Parquet's footers).
+    pub fn rows_known(&self) -> Result<Option<u64>> {
+        match self {
+            TableSource::Csv(_) => Ok(None),
+            TableSource::Parquet(f) => f
+                .iter()
+                .map(|p| parquet_rows(p))
+                .sum::<Result<u64>>()
+                .map(Some),
+        }
+    }
+
+    /// The metric columns the table keeps; every file must keep the same.
+    pub fn layout(&self) -> Result<Arc<Layout>> {
+        match self {
+            TableSource::Csv(p) => {
+                let f = std::fs::File::open(p).map_err(|e| Error::io(p, e))?;
+                let mut head = String::new();
+                std::io::BufReader::new(f)
+                    .read_line(&mut head)
+                    .map_err(|e| Error::io(p, e))?;
+                let l = layout_of_header(head.trim_end_matches(['\n', '\r'])).map_err(|m| {
+                    Error::Input {
+                        file: p.clone(),
+                        line: Some(1),
+                        message: m,
+                    }
+                })?;
+                Ok(Arc::new(l))
+            }
+            TableSource::Parquet(files) => {
+                let Some(first) = files.first() else {
+                    return Err(input_err(&self.path(), "holds no Parquet file"));
+                };
+                let l = parquet_layout(first)?;
+                for f in &files[1..] {
+                    if parquet_layout(f)? != l {
+                        return Err(input_err(
+                            f,
+                            format!("keeps other metric columns than {}", first.display()),
+                        ));
+                    }
+                }
+                Ok(Arc::new(l))
+            }
+        }
+    }
+
+    /// Calls `each` with every row, holding the metric columns of `keep` (a subset of the
+    /// table's), in file order. Returns the rows read.
+    pub fn for_each(
+        &self,
+        keep: &Arc<Layout>,
+        each: &mut dyn FnMut(Record) -> Result<()>,
+    ) -> Result<u64> {
+        match self {
+            TableSource::Csv(p) => {
+                let table = self.layout()?;
+                let keep = Arc::new(keep.intersect(&table));
+                let f = std::fs::File::open(p).map_err(|e| Error::io(p, e))?;
+                let mut rows = 0;
+                for (k, line) in std::io::BufReader::with_capacity(1 << 20, f)
+                    .lines()
+                    .enumerate()
+                    .skip(1)
+                {
+                    let line = line.map_err(|e| Error::io(p, e))?;
+                    each(parse_row_of(p, k + 1, &line, &table, &keep)?)?;
+                    rows += 1;
+                }
+                Ok(rows)
+            }
+            TableSource::Parquet(files) => {
+                let mut rows = 0;
+                for f in files {
+                    rows += for_each_record(f, keep, each)?;
+                }
+                Ok(rows)
+            }
+        }
+    }
+
+    /// Every row holding the metric columns of `keep`, in instance order.
+    pub fn read(&self, keep: &Arc<Layout>) -> Result<Vec<Record>> {
+        let mut out = Vec::new();
+        self.for_each(keep, &mut |r| {
+            out.push(r);
+            Ok(())
+        })?;
+        // A merged Parquet table lists its shards' parts shard by shard.
+        if !out.windows(2).all(|w| w[0].index < w[1].index) {
+            out.sort_by_key(|r| r.index);
+        }
+        Ok(out)
+    }
+}
