@@ -52,4 +52,19 @@ pub trait Backend: Sync {
         batch: &[InstanceParams],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<InstanceOutcome>>;
+
+    /// [`Backend::run_batch`] for a run whose table keeps only the metric columns with
+    /// `kept[k]` true (`metric_names()` order): a backend may leave the others NaN when
+    /// leaving them out saves work (the rehearsal backend skips the FDP assessment of
+    /// channels none of whose FDP columns is kept). Default: every column, as `run_batch`.
+    fn run_batch_kept(
+        &self,
+        scn: &Scenario,
+        batch: &[InstanceParams],
+        progress: &(dyn Fn(u64) + Sync),
+        kept: &[bool],
+    ) -> Result<Vec<InstanceOutcome>> {
+        let _ = kept;
+        self.run_batch(scn, batch, progress)
+    }
 }

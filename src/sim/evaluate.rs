@@ -101,14 +101,40 @@ pub fn finish_metrics_with_iri(
     corners: &CornerAccumulators,
     iri: [f64; 2],
 ) -> Vec<f64> {
+    finish_metrics_fdp_of(scn, channels, corners, iri, &|_| true)
+}
+
+/// [`finish_metrics_with_iri`] computing the FDP assessment (allowed hours and boundary
+/// ratio, the costly part) only of the channels `c` with `fdp(c)`; the others' two FDP
+/// columns are NaN. For the rehearsal backend, whose tables may not keep them.
+pub fn finish_metrics_fdp_of(
+    scn: &Scenario,
+    channels: &[ChannelMetrics],
+    corners: &CornerAccumulators,
+    iri: [f64; 2],
+    fdp: &dyn Fn(usize) -> bool,
+) -> Vec<f64> {
     let limits = &scn.config.assessment.limits;
     let mut out = Vec::with_capacity(super::metrics::metric_count());
-    for m in channels {
-        let fdp = fdp_allowed_exposure(
-            &m.band_rms,
-            FdpCriterion::FatigueDecreasedProficiency,
-            limits,
-        );
+    for (c, m) in channels.iter().enumerate() {
+        let (hours, ratio) = if fdp(c) {
+            (
+                fdp_allowed_exposure(
+                    &m.band_rms,
+                    FdpCriterion::FatigueDecreasedProficiency,
+                    limits,
+                )
+                .allowed_hours,
+                fdp_boundary_ratio(
+                    &m.band_rms,
+                    limits.fdp_durations_h.len() - 1,
+                    FdpCriterion::FatigueDecreasedProficiency,
+                    limits,
+                ),
+            )
+        } else {
+            (f64::NAN, f64::NAN)
+        };
         out.extend([
             m.rms,
             m.a_w,
@@ -117,13 +143,8 @@ pub fn finish_metrics_with_iri(
             m.msdv,
             m.peak,
             m.crest_factor,
-            fdp.allowed_hours,
-            fdp_boundary_ratio(
-                &m.band_rms,
-                limits.fdp_durations_h.len() - 1,
-                FdpCriterion::FatigueDecreasedProficiency,
-                limits,
-            ),
+            hours,
+            ratio,
         ]);
         out.extend(m.band_rms);
     }

@@ -30,7 +30,7 @@
 //! consistent with the others. No instance diverges.
 
 use super::backend::{Backend, BackendInfo, InstanceOutcome};
-use super::evaluate::finish_metrics_with_iri;
+use super::evaluate::finish_metrics_fdp_of;
 use super::metrics::{CornerAccumulators, CHANNELS};
 use super::scenario::{InstanceParams, Scenario};
 use crate::error::Result;
@@ -94,6 +94,28 @@ fn band_shape() -> [f64; NUM_BANDS] {
 
 /// The metric columns of instance `p` ([`super::metric_names`] order).
 pub fn synthetic_metrics(scn: &Scenario, p: &InstanceParams) -> Vec<f64> {
+    synthetic_metrics_fdp_of(scn, p, &|_| true)
+}
+
+/// The FDP columns (`{channel}.fdp_hours`, `.fdp_ratio`) per channel, in metric order:
+/// whether channel c's are kept by `kept` (a mask over `metric_names()`).
+fn fdp_kept(kept: &[bool]) -> [bool; CHANNELS.len()] {
+    let names = super::metrics::metric_names_cached();
+    std::array::from_fn(|c| {
+        let ch = CHANNELS[c].name;
+        names.iter().zip(kept).any(|(n, &k)| {
+            k && (*n == format!("{ch}.fdp_hours") || *n == format!("{ch}.fdp_ratio"))
+        })
+    })
+}
+
+/// [`synthetic_metrics`] with the FDP assessment only of the channels `fdp(c)` (the others'
+/// FDP columns NaN: a table that does not keep them never sees them).
+pub fn synthetic_metrics_fdp_of(
+    scn: &Scenario,
+    p: &InstanceParams,
+    fdp: &dyn Fn(usize) -> bool,
+) -> Vec<f64> {
     let z = standard_normal(p.road_seed, 0);
     let scale = (p.c / C_REF * p.speed / V_REF).sqrt() * (SIGMA * z).exp();
     let ctl = if p.control.active {
@@ -140,7 +162,7 @@ pub fn synthetic_metrics(scn: &Scenario, p: &InstanceParams) -> Vec<f64> {
     }
     let iri = [1, 2]
         .map(|k| IRI_REF * (p.c / C_REF).sqrt() * (0.1 * standard_normal(p.road_seed, k)).exp());
-    finish_metrics_with_iri(scn, &channels, &corners, iri)
+    finish_metrics_fdp_of(scn, &channels, &corners, iri, fdp)
 }
 
 /// The rehearsal backend. See the module text for what it computes.
@@ -165,15 +187,33 @@ impl Backend for SyntheticBackend {
         batch: &[InstanceParams],
         progress: &(dyn Fn(u64) + Sync),
     ) -> Result<Vec<InstanceOutcome>> {
+        self.run_batch_kept(
+            scn,
+            batch,
+            progress,
+            &vec![true; super::metrics::metric_count()],
+        )
+    }
+
+    fn run_batch_kept(
+        &self,
+        scn: &Scenario,
+        batch: &[InstanceParams],
+        progress: &(dyn Fn(u64) + Sync),
+        kept: &[bool],
+    ) -> Result<Vec<InstanceOutcome>> {
+        use rayon::prelude::*;
         for p in batch {
             scn.check_window(p.speed)?;
         }
+        let fdp = fdp_kept(kept);
+        // In parallel: the closed form is per instance (the runner's part writing is not).
         let out = batch
-            .iter()
+            .par_iter()
             .map(|p| InstanceOutcome {
                 params: *p,
                 steps_taken: scn.steps,
-                metrics: Ok(synthetic_metrics(scn, p)),
+                metrics: Ok(synthetic_metrics_fdp_of(scn, p, &|c| fdp[c])),
             })
             .collect();
         progress(batch.len() as u64 * scn.steps);

@@ -284,6 +284,7 @@ pub fn derive<'a>(
         for group in kept.chunks(fit as usize) {
             let l = std::sync::Arc::new(columns::Layout::of_indices(group.to_vec()));
             let recs = table.read(&l)?;
+            check_count(table, recs.len(), rows)?;
             for m in metric_summaries_of(plan, &recs, group) {
                 let k = names.iter().position(|n| *n == m.name).expect("a metric");
                 by_col.insert((m.scenario.clone(), k), m);
@@ -312,7 +313,9 @@ pub fn derive<'a>(
     let needed = std::sync::Arc::new(columns::needed(cfg, sw, &layout));
     let rows_loaded = per_row(needed.kept().len()) <= budget;
     let records = if rows_loaded {
-        table.read(&needed)?
+        let r = table.read(&needed)?;
+        check_count(table, r.len(), rows)?;
+        r
     } else {
         methods.push(format!(
             "The rows the report tabulates ({} instances × {} columns ≈ {} bytes) do not fit the \
@@ -349,6 +352,19 @@ pub fn derive<'a>(
         exceedances: exceedances_of(cfg, sw, aggs)?,
         sensitivity: sens,
         complete,
+    })
+}
+
+/// Refuses a table that holds another number of rows than its aggregates (and manifest)
+/// count: rows lost or added after the run.
+fn check_count(table: &TableSource, found: usize, rows: u64) -> Result<()> {
+    if found as u64 == rows {
+        return Ok(());
+    }
+    Err(Error::Input {
+        file: table.path(),
+        line: None,
+        message: format!("holds {found} instances, its manifest {rows}"),
     })
 }
 

@@ -448,6 +448,9 @@ pub fn run_sweep(
                 layout: &layout,
                 agg: &agg,
                 metadata: identity_metadata(&id),
+                kept: (0..crate::sim::metric_count())
+                    .map(|k| layout.position(k).is_some())
+                    .collect(),
             };
             let work = ctx.compute(backend, &parts, &batches, progress_bar(n, opts.progress))?;
             let aggs = parts.merged(&batches)?;
@@ -503,6 +506,8 @@ struct Parts<'a> {
     agg: &'a Aggregator,
     /// The run's identity, in every Parquet part's footer.
     metadata: Vec<(String, String)>,
+    /// Which metric columns the table keeps (`metric_names()` order), for the backend.
+    kept: Vec<bool>,
 }
 
 impl Parts<'_> {
@@ -673,7 +678,7 @@ impl Batches<'_> {
                 let steps = scn.steps.max(1);
                 let len = sub.len() as u64;
                 let report = |done: u64| pb.set_position(base + (done / steps).min(len));
-                let out = backend.run_batch(scn, &params, &report)?;
+                let out = backend.run_batch_kept(scn, &params, &report, &parts.kept)?;
                 check_outcomes(scn, &params, sub, &out)?;
                 for (&i, o) in sub.iter().zip(&out) {
                     diverged += o.metrics.is_err() as u64;

@@ -20,6 +20,7 @@ fn opts(out: &Path, shard: Shard, resume: bool) -> RunOptions {
         shard,
         resume,
         progress: false,
+        memory: None,
     }
 }
 

@@ -174,6 +174,7 @@ pub fn run_args(config: &Path, out: &Path) -> ridesweep::cli::run_cmd::RunArgs {
         shard: ridesweep::sweep::Shard::WHOLE,
         resume: false,
         quiet: true,
+        memory: None,
     }
 }
 

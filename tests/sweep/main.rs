@@ -27,6 +27,7 @@ mod plan_memory;
 mod plan_results;
 
 // src/sweep/: the instance table as Parquet, `ridesweep export`
+mod columnar;
 mod parquet_table;
 
 // src/sweep/: configs, running, resuming, sharding, statistics

@@ -34,6 +34,7 @@ fn the_report_carries_units_counts_and_flags() {
         shard: Shard::WHOLE,
         resume: false,
         progress: false,
+        memory: None,
     };
     sweep::run_sweep(&c, &sw, &Fake::new(), &opts).unwrap();
     ridesweep::report::write_report(&out).unwrap();

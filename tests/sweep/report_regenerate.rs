@@ -29,6 +29,7 @@ fn files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
 fn report(dir: &Path) -> anyhow::Result<()> {
     report_cmd::run(&report_cmd::ReportArgs {
         dir: dir.to_path_buf(),
+        memory: None,
     })
 }
 
@@ -84,6 +85,7 @@ fn a_merged_folders_report_is_regenerated_too() {
     merge_cmd::run(&merge_cmd::MergeArgs {
         dirs,
         out: merged.clone(),
+        memory: None,
     })
     .unwrap();
     let text = read(&merged.join("report.md"));

@@ -72,6 +72,7 @@ fn run(dir: &Path, name: &str, text: &str, out: &str, fake: &Fake) -> String {
         shard: Shard::WHOLE,
         resume: false,
         progress: false,
+        memory: None,
     };
     sweep::run_sweep(&c, &sw, fake, &opts).unwrap();
     ridesweep::report::write_report(&out).unwrap();

@@ -14,6 +14,7 @@ fn opts(out: &std::path::Path, resume: bool) -> RunOptions {
         shard: Shard::WHOLE,
         resume,
         progress: false,
+        memory: None,
     }
 }
 

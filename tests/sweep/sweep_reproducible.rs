@@ -51,6 +51,7 @@ fn three_shards_merged_equal_the_single_run() {
     merge_cmd::run(&merge_cmd::MergeArgs {
         dirs: dirs.clone(),
         out: merged.clone(),
+        memory: None,
     })
     .unwrap();
     assert_eq!(
@@ -70,10 +71,16 @@ fn three_shards_merged_equal_the_single_run() {
     let e = merge_cmd::run(&merge_cmd::MergeArgs {
         dirs: dirs[..2].to_vec(),
         out: t.path().join("m2"),
+        memory: None,
     })
     .unwrap_err();
     assert!(e.to_string().contains("shard(s) 2/3 missing"), "{e}");
-    let e = merge_cmd::run(&merge_cmd::MergeArgs { dirs, out: merged }).unwrap_err();
+    let e = merge_cmd::run(&merge_cmd::MergeArgs {
+        dirs,
+        out: merged,
+        memory: None,
+    })
+    .unwrap_err();
     assert!(e.to_string().contains("not empty"), "{e}");
 }
 
@@ -103,9 +110,15 @@ fn interrupted_run_resumes_to_the_same_result_without_recomputing() {
                 .unwrap()
                 .file_name()
                 .to_string_lossy()
-                .starts_with("part-"))
+                .starts_with("part-")
+                && e.as_ref()
+                    .unwrap()
+                    .path()
+                    .extension()
+                    .is_some_and(|x| x == "csv"))
             .count(),
-        2
+        2,
+        "two part tables (each with its aggregates, part-NNNNNN.agg.json)"
     );
 
     // Without --resume the folder is refused; with it, only the 3 missing batches run.
