@@ -84,8 +84,13 @@ pub fn seat_a_w_median(p: &InstanceParams) -> f64 {
 }
 
 /// The fixed band spectrum: relative band rms, normalised so that Σ w² = 1 (a resonance
-/// near 4.5 Hz, as of a seated body).
+/// near 4.5 Hz, as of a seated body). Computed once (it is the same for every instance).
 fn band_shape() -> [f64; NUM_BANDS] {
+    static SHAPE: std::sync::OnceLock<[f64; NUM_BANDS]> = std::sync::OnceLock::new();
+    *SHAPE.get_or_init(band_shape_of)
+}
+
+fn band_shape_of() -> [f64; NUM_BANDS] {
     let raw: [f64; NUM_BANDS] =
         std::array::from_fn(|i| 1.0 / (1.0 + ((BAND_NOMINAL_HZ[i] / 4.5).ln() / 0.5).powi(2)));
     let norm = raw.iter().map(|w| w * w).sum::<f64>().sqrt();

@@ -37,6 +37,7 @@ mod sweep_hostile;
 mod sweep_reproducible;
 mod sweep_statistics;
 mod sweep_studies;
+mod sweep_ten_million;
 mod synthetic_backend;
 
 // src/report/
