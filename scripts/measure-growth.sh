@@ -1,0 +1,162 @@
+#!/usr/bin/env bash
+# Measured growth of a sweep with its size (issue 18): wall time, peak RSS (/usr/bin/time -v)
+# and bytes on disk per instance of `ridesweep run --backend synthetic` (release build) for
+# 10⁵ … 10⁸ instances, CSV against Parquet, every metric column and the kept ones only; the
+# 10⁸ run as 16 shards plus `merge`; the sketch's quantiles against the exact ones at 10⁶.
+# Each figure carries the load average (1 min) at its start and end: the machine is shared.
+#
+# Usage: scripts/measure-growth.sh OUT.md [SCRATCH_DIR] [CASES…]
+#   CASES (default all, in this order): sel5 sel6 sketch6 sel7 sel8 full5 full6
+#   Raw outputs (/usr/bin/time -v, manifests, summaries) go to OUT.md's folder, growth-raw/.
+# Needs ≥ 15 GB free beyond what it writes (checked: refuses below 30 GB free); every table
+# is deleted after it is measured.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out_md="${1:?usage: scripts/measure-growth.sh OUT.md [SCRATCH_DIR] [CASES…]}"
+scratch="${2:-$(mktemp -d)}"
+shift 2 || shift $#
+cases=("$@")
+[ ${#cases[@]} -gt 0 ] || cases=(sel5 sel6 sketch6 sel7 sel8 full5 full6)
+raw="$(dirname "$out_md")/growth-raw"
+mkdir -p "$scratch" "$raw"
+free_gb=$(df -BG --output=avail "$scratch" | tail -1 | tr -dc 0-9)
+if [ "$free_gb" -lt 30 ]; then
+  echo "only ${free_gb} GB free under $scratch: the largest case writes ≈ 9 GB and 15 GB must stay free" >&2
+  exit 1
+fi
+cargo build --release --locked
+bin=target/release/ridesweep
+# --memory of every measured command (bytes): within it exact quantiles, beyond it sketches.
+memory=512M
+
+# The sweep: one passive scenario at the paper's road and speed, the default exceedances
+# but the FDP hours (whose 14 columns the kept selection drops), no sensitivity.
+config() { # $1 instances, $2 format, $3 columns (TOML), $4 file
+  cat > "$4" <<EOF
+base = "$PWD/configs/paper.toml"
+[sweep]
+instances = $1
+seed = 18
+sampling = "random"
+batch = 1048576
+
+[[sweep.scenario]]
+name = "passive"
+controller = "passive"
+
+[sweep.exceedance]
+comfort_a_w = 0.315
+health_zone = true
+fdp_hours = []
+travel = 0.1
+
+[sweep.sensitivity]
+outputs = []
+
+[sweep.report]
+metrics = ["seat.a_w", "seat.vdv", "seat.health_zone"]
+
+[sweep.output]
+format = "$2"
+columns = $3
+EOF
+}
+SEL='["seat.a_w", "seat.vdv", "seat.a8", "seat.health_zone", "travel_*.peak"]'
+ALL='"all"'
+
+echo "| case | instances | format | columns | --memory | wall (s) | peak RSS (MB) | table bytes | bytes/instance | load avg start → end | quantiles |" > "$scratch/rows.md"
+echo "|---|---|---|---|---|---|---|---|---|---|---|" >> "$scratch/rows.md"
+
+load() { cut -d' ' -f1 /proc/loadavg; }
+# measure NAME INSTANCES FORMAT COLUMNS-LABEL MEMORY CMD…: runs CMD under /usr/bin/time -v.
+measure() {
+  local name=$1 n=$2 fmt=$3 cols=$4 mem=$5; shift 5
+  local l0; l0=$(load)
+  /usr/bin/time -v -o "$raw/$name.time" "$@" > "$raw/$name.log" 2>&1
+  local l1; l1=$(load)
+  local wall rss
+  wall=$(grep "Elapsed (wall clock)" "$raw/$name.time" | awk '{print $NF}' | awk -F: '{ if (NF==3) print $1*3600+$2*60+$3; else print $1*60+$2 }')
+  rss=$(grep "Maximum resident set size" "$raw/$name.time" | awk '{printf "%.0f", $NF/1024}')
+  echo "$name|$n|$fmt|$cols|$mem|$wall|$rss|$l0|$l1" >> "$scratch/measured.txt"
+}
+# table_bytes DIR: bytes of the instance table (instances.csv or instances/).
+table_bytes() {
+  if [ -f "$1/instances.csv" ]; then stat -c %s "$1/instances.csv"; else du -sb "$1/instances" | cut -f1; fi
+}
+row() { # name n fmt cols mem dir
+  local line; line=$(grep "^$1|" "$scratch/measured.txt" | tail -1)
+  IFS='|' read -r name n fmt cols mem wall rss l0 l1 <<<"$line"
+  local b; b=$(table_bytes "$6")
+  local q="exact"; grep -q ddsketch "$6/summary.csv" && q="sketch"
+  printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s → %s | %s |\n" "$name" "$n" "$fmt" "$cols" "$mem" "$wall" "$rss" "$b" \
+    "$(awk -v b="$b" -v n="$n" 'BEGIN{printf "%.1f", b/n}')" "$l0" "$l1" "$q" >> "$scratch/rows.md"
+  cp "$6/summary.csv" "$raw/$1.summary.csv"; cp "$6/manifest.json" "$raw/$1.manifest.json"
+}
+run_case() { # name n fmt cols-toml cols-label
+  local name=$1 n=$2 fmt=$3
+  local dir="$scratch/$name"; rm -rf "$dir"
+  config "$n" "$fmt" "$4" "$scratch/$name.toml"
+  measure "$name" "$n" "$fmt" "$5" "$memory" $bin run "$scratch/$name.toml" --out "$dir" --backend synthetic --quiet --memory "$memory"
+  row "$name" "$n" "$fmt" "$5" "$memory" "$dir"
+  rm -rf "$dir/instances.csv" "$dir/instances"
+}
+
+for c in "${cases[@]}"; do
+  case $c in
+    sel5) run_case sel5-csv 100000 csv "$SEL" kept; run_case sel5-parquet 100000 parquet "$SEL" kept ;;
+    sel6) run_case sel6-csv 1000000 csv "$SEL" kept; run_case sel6-parquet 1000000 parquet "$SEL" kept ;;
+    sketch6)
+      # The same 10⁶ instances with a budget below one column: the sketch's quantiles,
+      # compared with sel6-parquet's exact ones.
+      dir="$scratch/sketch6"; rm -rf "$dir"; config 1000000 parquet "$SEL" "$scratch/sketch6.toml"
+      measure sketch6 1000000 parquet kept 1M $bin run "$scratch/sketch6.toml" --out "$dir" --backend synthetic --quiet --memory 1M
+      row sketch6 1000000 parquet kept 1M "$dir"; rm -rf "$dir/instances" ;;
+    sel7) run_case sel7-csv 10000000 csv "$SEL" kept; run_case sel7-parquet 10000000 parquet "$SEL" kept ;;
+    sel8)
+      # 10⁸ as 16 shards of 6.25·10⁶, one after the other, then merge (Parquet, kept columns).
+      config 100000000 parquet "$SEL" "$scratch/sel8.toml"
+      l0=$(load); t0=$(date +%s.%N); maxrss=0
+      for k in $(seq 1 16); do
+        rm -rf "$scratch/sel8-s$k"
+        /usr/bin/time -v -o "$raw/sel8-s$k.time" $bin run "$scratch/sel8.toml" --out "$scratch/sel8-s$k" --shard "$k/16" \
+          --backend synthetic --quiet --memory "$memory" > "$raw/sel8-s$k.log" 2>&1
+        r=$(grep "Maximum resident set size" "$raw/sel8-s$k.time" | awk '{print $NF}'); [ "$r" -gt "$maxrss" ] && maxrss=$r
+      done
+      t1=$(date +%s.%N); l1=$(load)
+      echo "sel8-shards|100000000|parquet|kept|$memory|$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.0f", b-a}')|$((maxrss/1024))|$l0|$l1" >> "$scratch/measured.txt"
+      rm -rf "$scratch/sel8"
+      measure sel8-merge 100000000 parquet kept "$memory" $bin merge $(for k in $(seq 1 16); do echo "$scratch/sel8-s$k"; done) \
+        --out "$scratch/sel8" --memory "$memory"
+      row sel8-shards 100000000 parquet kept "$memory" "$scratch/sel8"
+      row sel8-merge 100000000 parquet kept "$memory" "$scratch/sel8"
+      rm -rf "$scratch"/sel8-s* "$scratch/sel8/instances" ;;
+    full5) run_case full5-csv 100000 csv "$ALL" all; run_case full5-parquet 100000 parquet "$ALL" all ;;
+    full6) run_case full6-csv 1000000 csv "$ALL" all; run_case full6-parquet 1000000 parquet "$ALL" all ;;
+    *) echo "unknown case $c" >&2; exit 2 ;;
+  esac
+done
+
+# Sketch against exact at 10⁶: the largest relative difference of p05, p50, p95 over the
+# metric rows (the sketch's bound is 0.5 % of the order statistic of rank ⌊q(n−1)⌋; the
+# exact type-7 quantile lies within a neighbouring gap of it).
+sketch_note=""
+if [ -f "$raw/sketch6.summary.csv" ] && [ -f "$raw/sel6-parquet.summary.csv" ]; then
+  sketch_note=$(paste -d'\n' "$raw/sel6-parquet.summary.csv" "$raw/sketch6.summary.csv" | awk -F, '
+    NR%2==1 { split($0, e, ","); next }
+    $2=="metric" && e[9]!="" { for (j=9; j<=11; j++) { if (e[j]+0 != 0) { d=($j-e[j])/e[j]; if (d<0) d=-d; if (d>m) { m=d; w=$3" col "j } } } }
+    END { printf "largest relative difference sketch vs exact over p05/p50/p95 of the kept metric columns: %.4f %% (%s)", m*100, w }')
+fi
+
+{
+  echo "# Growth of a synthetic sweep with its size"
+  echo
+  echo "Written by \`scripts/measure-growth.sh\` on $(date -u +%Y-%m-%dT%H:%MZ), commit $(git rev-parse --short HEAD), $(nproc) cores,"
+  echo "$(awk '/MemTotal/{printf "%.0f GB", $2/1048576}' /proc/meminfo) of memory, release build, \`--backend synthetic\`. Raw files: \`growth-raw/\`."
+  echo "\"kept\" = columns $SEL (the identity and parameter columns always); \"all\" = every metric column."
+  echo "Peak RSS from \`/usr/bin/time -v\`; bytes are the instance table's on disk. sel8-shards: the 16 shards run one after the other (wall = their sum, RSS = the largest)."
+  echo
+  cat "$scratch/rows.md"
+  echo
+  [ -n "$sketch_note" ] && echo "Sketch vs exact at 10⁶ (sketch6 vs sel6-parquet): $sketch_note."
+} > "$out_md"
+echo "written $out_md"
