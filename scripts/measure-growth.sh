@@ -26,12 +26,17 @@ if [ "$free_gb" -lt 30 ]; then
 fi
 cargo build --release --locked
 bin=target/release/ridesweep
-# --memory of every measured command (bytes): within it exact quantiles, beyond it sketches.
-memory=512M
+# --memory of every measured command (bytes; MEMORY overrides): within it exact quantiles,
+# beyond it sketches.
+memory="${MEMORY:-512M}"
 
-# The sweep: one passive scenario at the paper's road and speed, the default exceedances
-# but the FDP hours (whose 14 columns the kept selection drops), no sensitivity.
-config() { # $1 instances, $2 format, $3 columns (TOML), $4 file
+# The sweep: one passive scenario at the paper's road and speed (two, passive and
+# sliding-mode, with $5 = 2), the default exceedances but the FDP hours (whose 14 columns
+# the kept selection drops), no sensitivity. The generator's counters index at most
+# 2²⁶ − 1 sample points, so 10⁸ instances are 5·10⁷ points × 2 scenarios.
+config() { # $1 sample points, $2 format, $3 columns (TOML), $4 file, [$5 scenarios]
+  local smc=""
+  [ "${5:-1}" = 2 ] && smc=$'[[sweep.scenario]]\nname = "smc"\ncontroller = "sliding_mode"\n'
   cat > "$4" <<EOF
 base = "$PWD/configs/paper.toml"
 [sweep]
@@ -44,6 +49,7 @@ batch = 1048576
 name = "passive"
 controller = "passive"
 
+$smc
 [sweep.exceedance]
 comfort_a_w = 0.315
 health_zone = true
@@ -64,8 +70,11 @@ EOF
 SEL='["seat.a_w", "seat.vdv", "seat.a8", "seat.health_zone", "travel_*.peak"]'
 ALL='"all"'
 
-echo "| case | instances | format | columns | --memory | wall (s) | peak RSS (MB) | table bytes | bytes/instance | load avg start → end | quantiles |" > "$scratch/rows.md"
-echo "|---|---|---|---|---|---|---|---|---|---|---|" >> "$scratch/rows.md"
+# Rows accumulate across calls with the same SCRATCH_DIR (a case can be run again alone).
+if [ ! -f "$scratch/rows.md" ]; then
+  echo "| case | instances | format | columns | --memory | wall (s) | peak RSS (MB) | table bytes | bytes/instance | load avg start → end | quantiles |" > "$scratch/rows.md"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|" >> "$scratch/rows.md"
+fi
 
 load() { cut -d' ' -f1 /proc/loadavg; }
 # measure NAME INSTANCES FORMAT COLUMNS-LABEL MEMORY CMD…: runs CMD under /usr/bin/time -v.
@@ -114,7 +123,7 @@ for c in "${cases[@]}"; do
     sel7) run_case sel7-csv 10000000 csv "$SEL" kept; run_case sel7-parquet 10000000 parquet "$SEL" kept ;;
     sel8)
       # 10⁸ as 16 shards of 6.25·10⁶, one after the other, then merge (Parquet, kept columns).
-      config 100000000 parquet "$SEL" "$scratch/sel8.toml"
+      config 50000000 parquet "$SEL" "$scratch/sel8.toml" 2
       l0=$(load); t0=$(date +%s.%N); maxrss=0
       for k in $(seq 1 16); do
         rm -rf "$scratch/sel8-s$k"
@@ -153,6 +162,7 @@ fi
   echo "Written by \`scripts/measure-growth.sh\` on $(date -u +%Y-%m-%dT%H:%MZ), commit $(git rev-parse --short HEAD), $(nproc) cores,"
   echo "$(awk '/MemTotal/{printf "%.0f GB", $2/1048576}' /proc/meminfo) of memory, release build, \`--backend synthetic\`. Raw files: \`growth-raw/\`."
   echo "\"kept\" = columns $SEL (the identity and parameter columns always); \"all\" = every metric column."
+  echo "One scenario (passive) up to 10⁷; 10⁸ = 5·10⁷ sample points × 2 scenarios (passive, sliding-mode: the generator's counters index at most 2²⁶ − 1 points)."
   echo "Peak RSS from \`/usr/bin/time -v\`; bytes are the instance table's on disk. sel8-shards: the 16 shards run one after the other (wall = their sum, RSS = the largest)."
   echo
   cat "$scratch/rows.md"

@@ -47,8 +47,13 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str) -> String {
         d.rows,
         d.diverged
     );
+    // A merge lists every shard's backend; each distinct one is said once.
+    let mut seen: Vec<(&str, &str)> = Vec::new();
     for b in &info.backends {
-        w!(s, "| backend | {} on {} |", b.kind, b.device);
+        if !seen.contains(&(b.kind.as_str(), b.device.as_str())) {
+            seen.push((&b.kind, &b.device));
+            w!(s, "| backend | {} on {} |", b.kind, b.device);
+        }
     }
     w!(
         s,

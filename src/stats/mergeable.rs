@@ -234,23 +234,39 @@ impl ExactSum {
     }
 
     /// The sum as an f64: the bins are first carried into their unique form (every bin but
-    /// the top in [0, 2³²)), which depends only on the exact sum, then added from the top
-    /// down; so equal exact sums give equal f64s (within an ulp or two of the exact value).
+    /// the top in [0, 2³²); a negative sum is carried as its magnitude, so that no two
+    /// large digits of opposite sign cancel in floating point), which depends only on the
+    /// exact sum, then added from the top down; so equal exact sums give equal f64s
+    /// (within an ulp or two of the exact value).
     pub fn value(&self) -> f64 {
+        fn carry(b: &mut [i128]) {
+            for k in 0..b.len() - 1 {
+                let c = b[k] >> BIN_BITS;
+                b[k] -= c << BIN_BITS;
+                b[k + 1] += c;
+            }
+        }
         let mut b = self.bins.clone();
-        for k in 0..SUM_BINS - 1 {
-            let carry = b[k] >> BIN_BITS;
-            b[k] -= carry << BIN_BITS;
-            b[k + 1] += carry;
+        carry(&mut b);
+        let negative = b[SUM_BINS - 1] < 0;
+        if negative {
+            b.iter_mut().for_each(|x| *x = -*x);
+            carry(&mut b);
         }
         let mut s = 0.0f64;
         for k in (0..SUM_BINS).rev() {
             if b[k] != 0 {
+                // 2^scale in two halves: 2^−1074 alone is below f64's range as a factor.
                 let scale = (k as i32) * BIN_BITS - 1074;
-                s += (b[k] as f64) * 2f64.powi(scale);
+                let half = scale / 2;
+                s += (b[k] as f64) * 2f64.powi(half) * 2f64.powi(scale - half);
             }
         }
-        s
+        if negative {
+            -s
+        } else {
+            s
+        }
     }
 }
 

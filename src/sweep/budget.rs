@@ -15,8 +15,11 @@ pub const DEFAULT_SHARE: f64 = 0.25;
 /// The default where the machine's memory cannot be read (bytes): 2 GiB.
 pub const FALLBACK_BYTES: u64 = 2 << 30;
 /// Bytes a row read for the report or for exact statistics holds besides its metric
-/// values (index, point, scenario and class names, parameters, allocation overhead),
-/// measured with `/usr/bin/time -v` on `ridesweep report` (≈ 250 B; 320 for margin).
+/// values (index, point, scenario and class names, parameters, allocation overhead): the
+/// struct is ≈ 250 B and its two short strings two 32-byte allocations. Checked against
+/// `/usr/bin/time -v`: 10⁶ rows of 9 kept columns at `--memory 512M` estimate 392 MB and
+/// peaked at 444 MB RSS, the binary and the page of aggregates included
+/// (results/bench/growth.md, `sel6-parquet`).
 pub const ROW_OVERHEAD_BYTES: u64 = 320;
 
 /// The default budget: [`DEFAULT_SHARE`] of `MemTotal` in `/proc/meminfo` (Linux), else

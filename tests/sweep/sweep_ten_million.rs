@@ -55,11 +55,7 @@ fn ten_million_synthetic_instances_run_in_two_gigabytes_of_address_space() {
         .output()
         .unwrap();
     let secs = started.elapsed().as_secs_f64();
-    assert!(
-        o.status.success(),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     eprintln!("10⁷ synthetic instances under ulimit -v 2000000: {secs:.0} s");
     let manifest = read(&out.join("manifest.json"));
     assert!(manifest.contains("\"here\": 10000000"), "{manifest}");
