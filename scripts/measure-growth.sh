@@ -165,8 +165,11 @@ fi
   echo "One scenario (passive) up to 10⁷; 10⁸ = 5·10⁷ sample points × 2 scenarios (passive, sliding-mode: the generator's counters index at most 2²⁶ − 1 points)."
   echo "Peak RSS from \`/usr/bin/time -v\`; bytes are the instance table's on disk. sel8-shards: the 16 shards run one after the other (wall = their sum, RSS = the largest)."
   echo
-  cat "$scratch/rows.md"
+  # A case measured again replaces its earlier row (every measurement stays in rows-all.md).
+  head -2 "$scratch/rows.md"
+  tail -n +3 "$scratch/rows.md" | tac | awk -F'|' '!seen[$2]++' | tac
   echo
   [ -n "$sketch_note" ] && echo "Sketch vs exact at 10⁶ (sketch6 vs sel6-parquet): $sketch_note."
 } > "$out_md"
+cp "$scratch/rows.md" "$raw/rows-all.md"
 echo "written $out_md"

@@ -56,6 +56,16 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         }
         .into());
     }
+    // A parquet run's table is the folder instances/ (one file per part, or per shard part
+    // after a merge): its CSV is written from the files in instance order.
+    let folder = dir.join(crate::sweep::table_source::PARQUET_DIR);
+    if args.to == TableFormat::Csv && folder.is_dir() && !dir.join(PARQUET_FILE).exists() {
+        return export_folder(
+            &folder,
+            &args.out.clone().unwrap_or(dir.join("instances.csv")),
+            &id,
+        );
+    }
     let (from, default_to) = match args.to {
         TableFormat::Parquet => (dir.join("instances.csv"), dir.join(PARQUET_FILE)),
         TableFormat::Csv => (dir.join(PARQUET_FILE), dir.join("instances.csv")),
@@ -101,6 +111,87 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         from.display(),
         bytes(&from),
         100.0 * bytes(&to) as f64 / bytes(&from).max(1) as f64
+    );
+    Ok(())
+}
+
+/// `instances/`'s Parquet files as one CSV table `to`, rows in instance order: a run's
+/// parts are in order already and are streamed; a merge's (shard by shard) are gathered
+/// and sorted in memory (CSV is the format of runs that fit it). Refuses files of another
+/// run.
+fn export_folder(
+    folder: &std::path::Path,
+    to: &std::path::Path,
+    id: &crate::sweep::identity::RunIdentity,
+) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    if to.exists() {
+        return Err(Error::Input {
+            file: to.to_path_buf(),
+            line: None,
+            message: "exists; export never replaces a file: remove it or choose --out".into(),
+        }
+        .into());
+    }
+    let files = crate::sweep::table_source::parquet_files(folder)?;
+    let key = format!("{META_PREFIX}config_hash");
+    for f in &files {
+        let hash = read_metadata(f)?
+            .into_iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, v)| v);
+        if hash.as_deref() != Some(id.config_hash.as_str()) {
+            return Err(Error::Input {
+                file: f.clone(),
+                line: None,
+                message: format!(
+                    "its config hash {} is not this run's {} (a table of another run?)",
+                    hash.unwrap_or_else(|| "(none)".into()),
+                    id.config_hash
+                ),
+            }
+            .into());
+        }
+    }
+    let table = crate::sweep::table_source::TableSource::Parquet(files.clone());
+    let head = crate::sweep::table::header_of(&*table.layout()?);
+    let mut rows: Vec<(u64, String)> = Vec::new();
+    let mut in_order = true;
+    let mut last: Option<u64> = None;
+    for f in &files {
+        crate::sweep::parquet_table::for_each_line(f, |line| {
+            let i: u64 = line
+                .split(',')
+                .next()
+                .and_then(|x| x.parse().ok())
+                .unwrap_or(0);
+            in_order &= last.is_none_or(|l| i > l);
+            last = Some(i);
+            rows.push((i, line.to_string()));
+            Ok(())
+        })?;
+    }
+    if !in_order {
+        rows.sort_by_key(|r| r.0);
+    }
+    crate::sweep::fsio::write_atomic_with(to, |tmp| {
+        let file = std::fs::File::create(tmp).map_err(|e| Error::io(tmp, e))?;
+        let mut w = std::io::BufWriter::new(file);
+        let io = |e| Error::io(tmp, e);
+        writeln!(w, "{head}").map_err(io)?;
+        for (_, line) in &rows {
+            writeln!(w, "{line}").map_err(io)?;
+        }
+        w.into_inner()
+            .map_err(|e| io(e.into_error()))?
+            .sync_all()
+            .map_err(io)
+    })?;
+    eprintln!(
+        "{}: {} instances, from {}",
+        to.display(),
+        rows.len(),
+        folder.display()
     );
     Ok(())
 }

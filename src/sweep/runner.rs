@@ -729,57 +729,95 @@ fn fastest_speed(scn: &Scenario, sw: &SweepConfig) -> Option<f64> {
     }
 }
 
-/// The parts joined into the table one at a time (never the whole table in memory).
+/// The parts joined into the table one at a time, each streamed through a buffer (never a
+/// whole part in memory: a part of 2²⁰ rows of every column is 9 GB), its rows counted
+/// as they pass.
 fn join_parts(dir: &Path, table: &Path, batches: &ShardBatches, layout: &Layout) -> Result<()> {
+    use std::io::BufRead;
     write_atomic_with(table, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| Error::io(tmp, e))?;
-        let mut out = std::io::BufWriter::new(file);
+        let mut out = std::io::BufWriter::with_capacity(1 << 20, file);
         writeln!(out, "{}", header_of(layout)).map_err(|e| Error::io(tmp, e))?;
         for k in 0..batches.len() {
             let path = part_path(dir, k, TableFormat::Csv);
-            let text = std::fs::read_to_string(&path).map_err(|e| Error::io(&path, e))?;
+            let f = std::fs::File::open(&path).map_err(|e| Error::io(&path, e))?;
+            let mut r = std::io::BufReader::with_capacity(1 << 20, f);
             let expected = batches.get(k).len();
-            if text.lines().count() != expected {
+            let mut rows = 0usize;
+            loop {
+                let buf = r.fill_buf().map_err(|e| Error::io(&path, e))?;
+                if buf.is_empty() {
+                    break;
+                }
+                rows += buf.iter().filter(|&&b| b == b'\n').count();
+                out.write_all(buf).map_err(|e| Error::io(tmp, e))?;
+                let n = buf.len();
+                r.consume(n);
+            }
+            if rows != expected {
                 return Err(Error::Input {
                     file: path,
                     line: None,
-                    message: format!("holds {} rows, expected {expected}", text.lines().count()),
+                    message: format!("holds {rows} rows, expected {expected}"),
                 });
             }
-            out.write_all(text.as_bytes())
-                .map_err(|e| Error::io(tmp, e))?;
         }
-        out.flush().map_err(|e| Error::io(tmp, e))
+        out.into_inner()
+            .map_err(|e| Error::io(tmp, e.into_error()))?
+            .sync_all()
+            .map_err(|e| Error::io(tmp, e))
     })
 }
 
 /// Why a finished part file cannot be used, if it cannot: its rows must be those of its
-/// batch — one complete, parseable row per instance, in order.
-fn part_problem(
-    path: &Path,
-    text: &str,
-    idx: &[u64],
-    layout: &std::sync::Arc<Layout>,
-) -> Option<String> {
-    let lines: Vec<&str> = text.lines().collect();
-    if lines.len() != idx.len() {
-        return Some(format!(
-            "holds {} rows, expected {}",
-            lines.len(),
-            idx.len()
-        ));
+/// batch — one complete, parseable row per instance, in order. Streamed twice (rows and
+/// the last newline counted, then every row parsed): a part is never in memory whole.
+fn part_problem(path: &Path, idx: &[u64], layout: &std::sync::Arc<Layout>) -> Option<String> {
+    use std::io::BufRead;
+    let open = || std::fs::File::open(path).map(|f| std::io::BufReader::with_capacity(1 << 20, f));
+    let mut r = match open() {
+        Ok(r) => r,
+        Err(e) => return Some(e.to_string()),
+    };
+    let (mut rows, mut last) = (0usize, b'\n');
+    let mut any = false;
+    loop {
+        let buf = match r.fill_buf() {
+            Ok(b) => b,
+            Err(e) => return Some(e.to_string()),
+        };
+        if buf.is_empty() {
+            break;
+        }
+        any = true;
+        rows += buf.iter().filter(|&&b| b == b'\n').count();
+        last = buf[buf.len() - 1];
+        let n = buf.len();
+        r.consume(n);
     }
-    if !text.ends_with('\n') {
+    // A last line without its newline is a row too.
+    let lines = rows + (any && last != b'\n') as usize;
+    if lines != idx.len() {
+        return Some(format!("holds {lines} rows, expected {}", idx.len()));
+    }
+    if last != b'\n' {
         return Some("its last row is cut short".into());
     }
-    for (k, (line, &i)) in lines.iter().zip(idx).enumerate() {
-        match super::table::parse_row_of(path, k + 1, line, layout, layout) {
+    let r = match open() {
+        Ok(r) => r,
+        Err(e) => return Some(e.to_string()),
+    };
+    for (k, (line, &i)) in r.lines().zip(idx).enumerate() {
+        let Ok(line) = line else {
+            return Some("is not UTF-8 text".into());
+        };
+        match super::table::parse_row_of(path, k + 1, &line, layout, layout) {
             Err(e) => return Some(e.to_string()),
-            Ok(r) if r.index != i => {
+            Ok(rec) if rec.index != i => {
                 return Some(format!(
                     "row {} is instance {}, expected instance {i}",
                     k + 1,
-                    r.index
+                    rec.index
                 ))
             }
             Ok(_) => {}
@@ -847,13 +885,7 @@ fn verify_parts(parts: &Parts, batches: &ShardBatches) -> Result<HashSet<usize>>
         let path = part_path(dir, k, parts.format);
         let idx = batches.get(k);
         let problem = match parts.format {
-            TableFormat::Csv => {
-                let text = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
-                match String::from_utf8(text) {
-                    Ok(t) => part_problem(&path, &t, &idx, parts.layout),
-                    Err(_) => Some("is not UTF-8 text".into()),
-                }
-            }
+            TableFormat::Csv => part_problem(&path, &idx, parts.layout),
             TableFormat::Parquet => parquet_part_problem(&path, &idx, parts.layout),
         };
         let problem =
