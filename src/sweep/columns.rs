@@ -125,7 +125,7 @@ pub fn required(cfg: &Config, sw: &SweepConfig) -> Vec<(String, String)> {
         need("sweep.exceedance.health_zone", "seat.health_zone".into());
     }
     if !e.fdp_hours.is_empty() {
-        for seg in super::summary::segments() {
+        for seg in crate::sim::metrics::segment_channels() {
             need("sweep.exceedance.fdp_hours", format!("{seg}.fdp_hours"));
         }
     }
@@ -163,7 +163,7 @@ pub fn required(cfg: &Config, sw: &SweepConfig) -> Vec<(String, String)> {
         }
     }
     if sw.report.paper {
-        for seg in super::summary::segments() {
+        for seg in crate::sim::metrics::segment_channels() {
             for b in crate::sim::metrics::BAND_LABELS {
                 need("sweep.report.paper", format!("{seg}.band_{b}"));
             }
