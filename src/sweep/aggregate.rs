@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::columns::Layout;
 use super::config::SweepConfig;
 use super::plan::Plan;
-use super::summary::{events, Event, MetricRow};
+use super::summary::{events, Event, Exceedance, MetricRow, MetricSummary};
 use super::units;
 use crate::config::Config;
 use crate::error::{Error, Result};
@@ -240,4 +240,55 @@ impl Aggregates {
         }
         Ok(a)
     }
+}
+
+/// The summary of one column from its aggregates alone: count, exact mean, standard
+/// deviation (Welford, merged), min and max, and the sketch's quantiles.
+pub fn sketched_summary(
+    scenario: &str,
+    name: &str,
+    diverged: u64,
+    a: &ColumnAggregate,
+) -> MetricSummary {
+    let m = &a.moments;
+    let q = |p: f64| a.sketch.quantile(p).ok().flatten().unwrap_or(f64::NAN);
+    MetricSummary {
+        scenario: scenario.to_string(),
+        name: name.to_string(),
+        paired: false,
+        excluded: (diverged + m.excluded) as usize,
+        summary: a.mean().map(|mean| crate::stats::Summary {
+            n: m.n as usize,
+            mean,
+            std: m.std_dev(),
+            min: m.min,
+            p05: q(0.05),
+            p50: q(0.5),
+            p95: q(0.95),
+            max: m.max,
+        }),
+        sketched: true,
+    }
+}
+
+/// Exceedance probabilities per scenario from the aggregates' event counts (the same
+/// integers as [`exceedances`] counts from the rows).
+pub fn exceedances_of(
+    cfg: &Config,
+    sw: &SweepConfig,
+    aggs: &Aggregates,
+) -> Result<Vec<Exceedance>> {
+    let ev = events(cfg, sw);
+    let mut out = Vec::new();
+    for sa in &aggs.scenarios {
+        for ((name, threshold, _), c) in ev.iter().zip(&sa.events) {
+            out.push(Exceedance {
+                scenario: sa.name.clone(),
+                name: name.clone(),
+                threshold: *threshold,
+                proportion: super::summary::interval(sw, c.events, c.trials)?,
+            });
+        }
+    }
+    Ok(out)
 }

@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::aggregate::Aggregates;
+use super::aggregate::{exceedances_of, sketched_summary};
 use super::columns;
 use super::config::SweepConfig;
 use super::fsio::write_atomic;
@@ -16,10 +17,7 @@ use super::identity::{config_hash, git_commit, Counts, Manifest, Timings};
 use super::plan::Plan;
 use super::sensitivity::{sensitivity, Sensitivity};
 use super::shard::Shard;
-use super::summary::{
-    exceedances_of, metric_summaries_of, paired_summaries, sketched_summary, Exceedance,
-    MetricSummary,
-};
+use super::summary::{metric_summaries_of, paired_summaries, Exceedance, MetricSummary};
 use super::table::{num, Record, LEAD_COLUMNS};
 use super::table_source::TableSource;
 use super::units;

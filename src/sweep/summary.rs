@@ -142,35 +142,6 @@ pub fn paired_summaries(plan: &Plan, sw: &SweepConfig, records: &[Record]) -> Ve
     out
 }
 
-/// The summary of one column from its aggregates alone: count, exact mean, standard
-/// deviation (Welford, merged), min and max, and the sketch's quantiles.
-pub fn sketched_summary(
-    scenario: &str,
-    name: &str,
-    diverged: u64,
-    a: &super::aggregate::ColumnAggregate,
-) -> MetricSummary {
-    let m = &a.moments;
-    let q = |p: f64| a.sketch.quantile(p).ok().flatten().unwrap_or(f64::NAN);
-    MetricSummary {
-        scenario: scenario.to_string(),
-        name: name.to_string(),
-        paired: false,
-        excluded: (diverged + m.excluded) as usize,
-        summary: a.mean().map(|mean| Summary {
-            n: m.n as usize,
-            mean,
-            std: m.std_dev(),
-            min: m.min,
-            p05: q(0.05),
-            p50: q(0.5),
-            p95: q(0.95),
-            max: m.max,
-        }),
-        sketched: true,
-    }
-}
-
 /// One instance's metric values, indexed in `metric_names()` order: a backend's outcome
 /// (`[f64]`) or a row read back ([`super::table::Metrics`]).
 pub type MetricRow = dyn std::ops::Index<usize, Output = f64>;
@@ -338,28 +309,6 @@ pub fn exceedances(
                 name: name.clone(),
                 threshold: *threshold,
                 proportion: interval(sw, count, trials)?,
-            });
-        }
-    }
-    Ok(out)
-}
-
-/// Exceedance probabilities per scenario from the aggregates' event counts (the same
-/// integers as [`exceedances`] counts from the rows).
-pub fn exceedances_of(
-    cfg: &Config,
-    sw: &SweepConfig,
-    aggs: &super::aggregate::Aggregates,
-) -> Result<Vec<Exceedance>> {
-    let ev = events(cfg, sw);
-    let mut out = Vec::new();
-    for sa in &aggs.scenarios {
-        for ((name, threshold, _), c) in ev.iter().zip(&sa.events) {
-            out.push(Exceedance {
-                scenario: sa.name.clone(),
-                name: name.clone(),
-                threshold: *threshold,
-                proportion: interval(sw, c.events, c.trials)?,
             });
         }
     }
