@@ -27,6 +27,7 @@ mod plan_memory;
 mod plan_results;
 
 // src/sweep/: the instance table as Parquet, `ridesweep export`
+mod columnar;
 mod parquet_table;
 
 // src/sweep/: configs, running, resuming, sharding, statistics
@@ -37,6 +38,7 @@ mod sweep_passive_scales;
 mod sweep_reproducible;
 mod sweep_statistics;
 mod sweep_studies;
+mod sweep_ten_million;
 mod synthetic_backend;
 
 // src/report/
