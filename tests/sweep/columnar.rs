@@ -322,3 +322,60 @@ fn column_selections_that_match_nothing_or_drop_what_is_read_are_refused() {
     let e = load("d.toml", "[]");
     assert!(e.contains("keeps no metric column"), "{e}");
 }
+
+/// Parquet parts written by the runner carry the passive factor columns (`k_susp_scale` …
+/// `b_seat_scale`, between `force_limit` and `status`) where the CSV has them: a Parquet run
+/// with swept factors, exported to CSV, is the CSV run's instances.csv byte for byte.
+#[test]
+fn a_parquet_run_with_swept_passive_factors_exports_to_the_csv_run_s_table() {
+    use ridesweep::cli::export_cmd::{self, ExportArgs, TableFormat};
+    let t = tempfile::tempdir().unwrap();
+    let sweep = SWEEP.replace(
+        "[[sweep.scenario]]\nname = \"passive\"",
+        "b_susp_scale = { dist = \"uniform\", lo = 0.7, hi = 1.5 }\n\
+         k_seat_scale = { list = [0.8, 1.2] }\n\n[[sweep.scenario]]\nname = \"passive\"",
+    );
+    assert!(sweep.contains("b_susp_scale"));
+    let csv = run_synthetic(
+        t.path(),
+        "csv",
+        &format!("{sweep}\n[sweep.output]\nformat = \"csv\"\n"),
+        None,
+    );
+    let pq = run_synthetic(
+        t.path(),
+        "pq",
+        &format!("{sweep}\n[sweep.output]\nformat = \"parquet\"\n"),
+        None,
+    );
+    let back = t.path().join("back.csv");
+    export_cmd::run(&ExportArgs {
+        dir: pq.clone(),
+        to: TableFormat::Csv,
+        out: Some(back.clone()),
+    })
+    .unwrap();
+    let (a, b) = (read(&csv.join("instances.csv")), read(&back));
+    let head: Vec<&str> = a.lines().next().unwrap().split(',').collect();
+    let k = head.iter().position(|h| *h == "b_susp_scale").unwrap();
+    // The factor really varies between points (rows 1 and 2 are one point's two scenarios),
+    // so a shifted column could not pass.
+    let first: Vec<&str> = a
+        .lines()
+        .skip(1)
+        .take(3)
+        .map(|l| l.split(',').nth(k).unwrap())
+        .collect();
+    assert!(
+        first.iter().all(|v| *v != "1e0") && first[0] != first[2],
+        "{first:?}"
+    );
+    assert_eq!(a.lines().count(), b.lines().count());
+    for (n, (x, y)) in a.lines().zip(b.lines()).enumerate() {
+        assert_eq!(x, y, "line {} differs", n + 1);
+    }
+    assert_eq!(
+        read(&csv.join("summary.csv")),
+        read(&pq.join("summary.csv"))
+    );
+}
