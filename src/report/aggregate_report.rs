@@ -16,24 +16,7 @@ macro_rules! w {
 pub fn report(d: &Derived, info: &FinishInfo, commit: &str) -> String {
     let mut s = String::new();
     let sw = d.sw;
-    w!(s, "# Sweep report\n");
-    if info
-        .backends
-        .iter()
-        .any(|b| b.kind == crate::sim::synthetic_backend::SYNTHETIC_KIND)
-    {
-        w!(s, "> **Synthetic: not physics.** A rehearsal backend wrote these rows from a closed-form function of each instance's parameters (`--backend synthetic`); no number below describes a vehicle.\n");
-    }
-    w!(s, "| | |\n|---|---|");
-    w!(
-        s,
-        "| program | ridesweep {} (commit `{}`) |",
-        env!("CARGO_PKG_VERSION"),
-        commit
-    );
-    w!(s, "| generator | {} |", crate::road::rng::GENERATOR_NAME);
-    w!(s, "| master seed | {} |", sw.seed);
-    w!(s, "| sampling | {} |", sw.sampling.name());
+    super::markdown::head_rows(&mut s, d, info, commit);
     w!(
         s,
         "| sample points | {} (× {} scenarios = {} instances) |",

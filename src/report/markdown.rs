@@ -14,13 +14,11 @@ macro_rules! w {
     ($s:expr, $($t:tt)*) => { writeln!($s, $($t)*).expect("write to String") };
 }
 
-/// The report text; writes its figures into `plots` (linked as `plots/…`). `commit` is
-/// the build that computed the run (its manifest's), so that regenerating the report
-/// with another build gives the same text.
-pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) -> Result<String> {
-    let mut s = String::new();
+/// The report's title, the synthetic-backend banner where a rehearsal wrote the rows, and
+/// the first rows of its identity table (program, generator, master seed, sampling): the
+/// same for the full report and the one written from aggregates alone.
+pub(super) fn head_rows(s: &mut String, d: &Derived, info: &FinishInfo, commit: &str) {
     let sw = d.sw;
-    let n_div = d.diverged;
     w!(s, "# Sweep report\n");
     if info
         .backends
@@ -39,6 +37,16 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
     w!(s, "| generator | {} |", crate::road::rng::GENERATOR_NAME);
     w!(s, "| master seed | {} |", sw.seed);
     w!(s, "| sampling | {} |", sw.sampling.name());
+}
+
+/// The report text; writes its figures into `plots` (linked as `plots/…`). `commit` is
+/// the build that computed the run (its manifest's), so that regenerating the report
+/// with another build gives the same text.
+pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) -> Result<String> {
+    let mut s = String::new();
+    let sw = d.sw;
+    let n_div = d.diverged;
+    head_rows(&mut s, d, info, commit);
     w!(
         s,
         "| sample points | {} (× {} = {}) |",
