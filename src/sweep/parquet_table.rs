@@ -355,6 +355,23 @@ enum Column<'a> {
     F64(&'a Float64Array),
 }
 
+impl<'a> Column<'a> {
+    /// The typed view of one column of a batch read with this file's schema (the kinds
+    /// were checked against [`column_kind`] when the file was opened).
+    fn of(c: &'a ArrayRef) -> Self {
+        match c.data_type() {
+            DataType::UInt64 => Column::U64(c.as_any().downcast_ref().expect("checked")),
+            DataType::UInt32 => Column::U32(c.as_any().downcast_ref().expect("checked")),
+            DataType::Float64 => Column::F64(c.as_any().downcast_ref().expect("checked")),
+            _ => {
+                let d: &DictionaryArray<Int32Type> = c.as_any().downcast_ref().expect("checked");
+                let v = d.values().as_any().downcast_ref().expect("checked");
+                Column::Category(d, v)
+            }
+        }
+    }
+}
+
 impl Column<'_> {
     fn write(&self, i: usize, out: &mut String) {
         use std::fmt::Write as _;
@@ -391,21 +408,7 @@ pub fn for_each_line(parquet: &Path, mut each: impl FnMut(&str) -> Result<()>) -
     let mut line = String::with_capacity(8192);
     for batch in reader {
         let batch = batch.map_err(|e| pq_err(parquet, e))?;
-        let cols: Vec<Column> = batch
-            .columns()
-            .iter()
-            .map(|c| match c.data_type() {
-                DataType::UInt64 => Column::U64(c.as_any().downcast_ref().expect("checked")),
-                DataType::UInt32 => Column::U32(c.as_any().downcast_ref().expect("checked")),
-                DataType::Float64 => Column::F64(c.as_any().downcast_ref().expect("checked")),
-                _ => {
-                    let d: &DictionaryArray<Int32Type> =
-                        c.as_any().downcast_ref().expect("checked");
-                    let v = d.values().as_any().downcast_ref().expect("checked");
-                    Column::Category(d, v)
-                }
-            })
-            .collect();
+        let cols: Vec<Column> = batch.columns().iter().map(|c| Column::of(c)).collect();
         for i in 0..batch.num_rows() {
             line.clear();
             for (j, c) in cols.iter().enumerate() {
@@ -512,20 +515,7 @@ pub fn for_each_record(
     for batch in reader {
         let batch = batch.map_err(|e| pq_err(parquet, e))?;
         let text_cols: Vec<Column> = (0..LEAD_COLUMNS.len())
-            .map(|j| {
-                let c = batch.column(j);
-                match c.data_type() {
-                    DataType::UInt64 => Column::U64(c.as_any().downcast_ref().expect("checked")),
-                    DataType::UInt32 => Column::U32(c.as_any().downcast_ref().expect("checked")),
-                    DataType::Float64 => Column::F64(c.as_any().downcast_ref().expect("checked")),
-                    _ => {
-                        let d: &DictionaryArray<Int32Type> =
-                            c.as_any().downcast_ref().expect("checked");
-                        let v = d.values().as_any().downcast_ref().expect("checked");
-                        Column::Category(d, v)
-                    }
-                }
-            })
+            .map(|j| Column::of(batch.column(j)))
             .collect();
         let field = |j: usize, i: usize| {
             let mut t = String::new();
