@@ -56,7 +56,9 @@ use super::config::SweepConfig;
 use super::fsio::write_atomic_with;
 use super::identity::RunIdentity;
 use super::plan::Plan;
-use super::table::{header_of, num, parse_row, Metrics, Record, LEAD_COLUMNS};
+use super::table::{
+    header_of, num, parse_row, Metrics, Record, CONTROL_START, LEAD_COLUMNS, PASSIVE_START, STATUS,
+};
 use crate::error::{Error, Result};
 use crate::sim::InstanceOutcome;
 
@@ -526,11 +528,12 @@ pub fn for_each_record(
             (u64_col(&batch, 0), u64_col(&batch, 1), u64_col(&batch, 4));
         let pstart = super::table::PARAM_START;
         let (c, speed) = (f64_col(&batch, pstart), f64_col(&batch, pstart + 2));
-        let control: Vec<&Float64Array> = (0..8).map(|j| f64_col(&batch, pstart + 3 + j)).collect();
+        let control: Vec<&Float64Array> =
+            (0..8).map(|j| f64_col(&batch, CONTROL_START + j)).collect();
         let passive: Vec<&Float64Array> =
-            (0..4).map(|j| f64_col(&batch, pstart + 11 + j)).collect();
+            (0..4).map(|j| f64_col(&batch, PASSIVE_START + j)).collect();
         // status, steps, diverged_step, diverged_time_s, diverged_message follow the factors.
-        let status = pstart + 15;
+        let status = STATUS;
         let metric_cols: Vec<&Float64Array> = (0..keep.kept().len())
             .map(|j| f64_col(&batch, LEAD_COLUMNS.len() + j))
             .collect();
@@ -697,17 +700,17 @@ impl PartWriter {
             f(&mut b[6], Some(pt.values.c));
             cat(&mut b[7], Some(&pt.values.class.to_string()))?;
             f(&mut b[8], Some(pt.values.speed));
-            for (j, x) in ctl.gamma.iter().chain(&ctl.alpha).enumerate() {
-                f(&mut b[9 + j], Some(*x));
+            let controls = ctl.gamma.iter().chain(&ctl.alpha);
+            let controls = controls.chain([&ctl.tau, &ctl.force_limit]);
+            for (j, x) in controls.enumerate() {
+                f(&mut b[CONTROL_START + j], Some(*x));
             }
-            f(&mut b[15], Some(ctl.tau));
-            f(&mut b[16], Some(ctl.force_limit));
             // The passive factors, as the CSV row writes them (`table::row`).
             for (j, x) in pt.values.passive.values().iter().enumerate() {
-                f(&mut b[17 + j], Some(*x));
+                f(&mut b[PASSIVE_START + j], Some(*x));
             }
             // status, steps, diverged_step, diverged_time_s, diverged_message
-            let st = 21;
+            let st = STATUS;
             u(&mut b[st + 1], Some(o.steps_taken));
             let lead = LEAD_COLUMNS.len();
             match &o.metrics {

@@ -48,6 +48,36 @@ pub const LEAD_COLUMNS: [&str; 26] = [
 
 /// Index of the first parameter column (`c`) in [`LEAD_COLUMNS`].
 pub const PARAM_START: usize = 6;
+/// Index of `gamma[0]`, the first of the 8 controller columns (γ ×3, α ×3, τ, force limit).
+pub const CONTROL_START: usize = PARAM_START + 3;
+/// Index of `k_susp_scale`, the first of the 4 passive factor columns.
+pub const PASSIVE_START: usize = CONTROL_START + 8;
+/// Index of `status`; `steps`, `diverged_step`, `diverged_time_s` and `diverged_message`
+/// follow it.
+pub const STATUS: usize = PASSIVE_START + 4;
+
+// The offsets above name the columns they say they do.
+const _: () = {
+    const fn eq(a: &str, b: &str) -> bool {
+        let (a, b) = (a.as_bytes(), b.as_bytes());
+        if a.len() != b.len() {
+            return false;
+        }
+        let mut i = 0;
+        while i < a.len() {
+            if a[i] != b[i] {
+                return false;
+            }
+            i += 1;
+        }
+        true
+    }
+    assert!(eq(LEAD_COLUMNS[PARAM_START], "c"));
+    assert!(eq(LEAD_COLUMNS[CONTROL_START], "gamma[0]"));
+    assert!(eq(LEAD_COLUMNS[PASSIVE_START], "k_susp_scale"));
+    assert!(eq(LEAD_COLUMNS[STATUS], "status"));
+    assert!(STATUS + 5 == LEAD_COLUMNS.len());
+};
 
 /// The header line (no newline) of a table with every metric column.
 pub fn header() -> String {
@@ -308,13 +338,13 @@ pub fn parse_row_of(
     };
     let mut control = [0.0; 8];
     for (j, c) in control.iter_mut().enumerate() {
-        *c = float(PARAM_START + 3 + j)?;
+        *c = float(CONTROL_START + j)?;
     }
     let mut passive = [0.0; 4];
     for (j, c) in passive.iter_mut().enumerate() {
-        *c = float(PARAM_START + 11 + j)?;
+        *c = float(PASSIVE_START + j)?;
     }
-    let status = PARAM_START + 15;
+    let status = STATUS;
     let (metrics, divergence) = match f[status] {
         "ok" => {
             let vals = keep
