@@ -115,10 +115,9 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// `instances/`'s Parquet files as one CSV table `to`, rows in instance order: a run's
-/// parts are in order already and are streamed; a merge's (shard by shard) are gathered
-/// and sorted in memory (CSV is the format of runs that fit it). Refuses files of another
-/// run.
+/// `instances/`'s Parquet files as one CSV table `to`, rows in instance order, streamed: a
+/// run's parts are in order already; a merge's (shard by shard) are read at once and
+/// merged by index, a chunk of rows per shard in memory. Refuses files of another run.
 fn export_folder(
     folder: &std::path::Path,
     to: &std::path::Path,
@@ -155,33 +154,33 @@ fn export_folder(
     }
     let table = crate::sweep::table_source::TableSource::Parquet(files.clone());
     let head = crate::sweep::table::header_of(&*table.layout()?);
-    let mut rows: Vec<(u64, String)> = Vec::new();
-    let mut in_order = true;
-    let mut last: Option<u64> = None;
-    for f in &files {
-        crate::sweep::parquet_table::for_each_line(f, |line| {
-            let i: u64 = line
-                .split(',')
-                .next()
-                .and_then(|x| x.parse().ok())
-                .unwrap_or(0);
-            in_order &= last.is_none_or(|l| i > l);
-            last = Some(i);
-            rows.push((i, line.to_string()));
-            Ok(())
-        })?;
-    }
-    if !in_order {
-        rows.sort_by_key(|r| r.0);
-    }
+    // A run's parts are one source in index order; a merge's, one per shard, merged by
+    // index (a chunk of rows per shard in memory).
+    let runs = table.ordered_runs();
+    let names: Vec<String> = runs
+        .iter()
+        .map(|r| r.path().display().to_string())
+        .collect();
+    let sources = runs
+        .iter()
+        .map(|r| r.line_source(crate::sweep::table_source::MERGE_BATCH_ROWS))
+        .collect();
+    let mut rows = 0u64;
     crate::sweep::fsio::write_atomic_with(to, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| Error::io(tmp, e))?;
-        let mut w = std::io::BufWriter::new(file);
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
         let io = |e| Error::io(tmp, e);
         writeln!(w, "{head}").map_err(io)?;
-        for (_, line) in &rows {
-            writeln!(w, "{line}").map_err(io)?;
-        }
+        rows = crate::sweep::index_order::merge_by_index(
+            sources,
+            |r| r.0,
+            &|s| names[s].clone(),
+            &mut |(_, line)| {
+                w.write_all(line.as_bytes())
+                    .and_then(|()| w.write_all(b"\n"))
+                    .map_err(io)
+            },
+        )?;
         w.into_inner()
             .map_err(|e| io(e.into_error()))?
             .sync_all()
@@ -190,7 +189,7 @@ fn export_folder(
     eprintln!(
         "{}: {} instances, from {}",
         to.display(),
-        rows.len(),
+        rows,
         folder.display()
     );
     Ok(())

@@ -704,7 +704,44 @@ pub struct OutputConfig {
     /// 443 metric columns × 10⁸ instances is ≈ 190 GB even as f32 Parquet; a study of that
     /// size keeps the metrics it analyses. summary.csv covers the kept columns.
     pub columns: ColumnSelection,
+    /// How a Parquet table stores its metric columns: `"f64"` (default) or `"f32"` (no
+    /// unit). Default f64: the table holds the very numbers the run computed, and a CSV
+    /// export gives the CSV run's bytes. `"f32"` stores every metric column as IEEE
+    /// binary32, rounded to nearest: each stored value lies within 2⁻²⁴ ≈ 6·10⁻⁸ of the
+    /// computed one, relatively (magnitudes beyond 3.4·10³⁸ become ±∞, below 1.4·10⁻⁴⁵ zero),
+    /// and the table is about half the size (≈ 16 % of the CSV's bytes with every column,
+    /// against 32 %). The identity, parameter and integer columns stay as they are. What a
+    /// run computes from its outcomes in memory (counts, exceedances, sums and sketches of
+    /// the aggregates) uses the f64 values; what is read back from the table (exact
+    /// quantiles, the per-instance tables of the report, `export`) uses the stored ones;
+    /// the manifest and the report say so. Parquet only: a CSV table writes every digit of
+    /// the f64, so `"f32"` with `format = "csv"` is refused.
+    pub metric_precision: MetricPrecision,
 }
+
+/// The storage of a Parquet table's metric columns (`[sweep.output] metric_precision`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MetricPrecision {
+    /// IEEE binary64: the computed values, exactly.
+    #[default]
+    F64,
+    /// IEEE binary32, rounded to nearest (relative rounding ≤ 2⁻²⁴).
+    F32,
+}
+
+impl MetricPrecision {
+    /// The name used in the file.
+    pub fn name(self) -> &'static str {
+        match self {
+            MetricPrecision::F64 => "f64",
+            MetricPrecision::F32 => "f32",
+        }
+    }
+}
+
+/// The relative rounding of a value stored as f32 (round to nearest): 2⁻²⁴.
+pub const F32_RELATIVE_ROUNDING: f64 = 1.0 / 16_777_216.0;
 
 impl OutputConfig {
     /// Whether nothing is set (the serialised config then leaves the table out).

@@ -64,6 +64,14 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str) -> String {
             super::markdown::row_summary(&mut s, m, &x.scenario, x);
         }
     }
+    if d.plan.scenarios.len() > 1 {
+        w!(s, "\n### Paired differences on common roads\n");
+        w!(s, "Per sample point, the later scenario minus the first, on the same road and parameters (one pass over the report metrics' columns in instance order; quantiles from the sketches).\n");
+        w!(s, "| difference | unit | scenario | n | excl. | mean | std | 5 % | 50 % | 95 % |\n|---|---|---|---|---|---|---|---|---|---|");
+        for x in d.summaries.iter().filter(|x| x.paired) {
+            super::markdown::row_summary(&mut s, &x.name, &x.scenario, x);
+        }
+    }
     w!(s, "\n## Exceedance probabilities\n");
     w!(s, "Share of non-diverged instances, with {} % intervals ({}; the rule of three where the count is 0 or all); counted exactly in every part.\n", sw.exceedance.level * 100.0, crate::sweep::units::config_name(&sw.exceedance.method));
     w!(
@@ -85,6 +93,9 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str) -> String {
             ),
             None => w!(s, "| {} | {} | – | – | 0 trials |", e.name, e.scenario),
         }
+    }
+    if !d.plan.dims.is_empty() {
+        super::markdown::sensitivity_table(&mut s, d);
     }
     s
 }

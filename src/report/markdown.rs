@@ -350,6 +350,12 @@ fn sensitivity_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<
     if d.plan.dims.is_empty() {
         return Ok(());
     }
+    sensitivity_table(s, d);
+    sensitivity_plots(s, d, plots_dir)
+}
+
+/// The sensitivity table and its notes (also in the report written from aggregates).
+pub(crate) fn sensitivity_table(s: &mut String, d: &Derived) {
     w!(s, "\n## Sensitivity\n");
     w!(s, "Spearman ρ (monotone association) and standardised regression coefficients (SRC, with the fit's R²: they describe the model only as far as R² is near 1) of each output on the swept parameters{}. Table: `sensitivity.csv`.\n",
         if d.plan.saltelli.is_some() { "; first-order S and total ST Sobol' indices (Saltelli 2010 / Jansen estimators, 95 % bootstrap intervals). The road is an input that the design does not swap: 1 − Σ ST is roughly its share of the variance" } else { "" });
@@ -396,6 +402,10 @@ fn sensitivity_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<
     for n in &d.sensitivity.notes {
         w!(s, "\n- {n}");
     }
+}
+
+/// The sensitivity plots of `sensitivity_section`.
+fn sensitivity_plots(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
     for sc in &d.plan.scenarios {
         for out in &d.sw.sensitivity.outputs {
             let rows: Vec<_> = d

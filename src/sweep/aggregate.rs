@@ -46,7 +46,8 @@ impl ColumnAggregate {
         }
     }
 
-    fn add(&mut self, v: f64) {
+    /// Adds one value (a non-finite one is counted, not added).
+    pub fn add(&mut self, v: f64) {
         self.moments.add(v);
         self.sketch.add(v);
         if v.is_finite() {

@@ -259,7 +259,52 @@ pub struct Manifest {
     pub timings: Timings,
     /// Seconds since the Unix epoch when written.
     pub written_unix_s: u64,
+    /// How the table stores its metric columns where it is not their computed f64
+    /// (`[sweep.output] metric_precision = "f32"`): the precision and its relative
+    /// rounding, and which results use which values. Absent for f64 tables.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub metric_storage: Option<MetricStorage>,
     /// The configuration as parsed (JSON writes ±∞ as null; `run.json` keeps the exact
     /// TOML form).
     pub config: Config,
+}
+
+/// The manifest's statement of a lossy metric storage ([`Manifest::metric_storage`]).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MetricStorage {
+    /// `f32`.
+    pub precision: String,
+    /// The largest relative rounding of a stored value against the computed one
+    /// (dimensionless): 2⁻²⁴ for f32, round to nearest.
+    pub relative_rounding: f64,
+    /// Which results use the computed and which the stored values.
+    pub note: String,
+}
+
+impl MetricStorage {
+    /// The statement for a run whose config asks for `precision` (None for f64).
+    pub fn of(precision: crate::config::sweep_schema::MetricPrecision) -> Option<Self> {
+        use crate::config::sweep_schema::{MetricPrecision, F32_RELATIVE_ROUNDING};
+        match precision {
+            MetricPrecision::F64 => None,
+            MetricPrecision::F32 => Some(MetricStorage {
+                precision: "f32".into(),
+                relative_rounding: F32_RELATIVE_ROUNDING,
+                note: Self::note(),
+            }),
+        }
+    }
+
+    /// What the note says (also the report's methods line).
+    pub fn note() -> String {
+        "metric columns stored as IEEE binary32, rounded to nearest: each within 2^-24 \
+         (about 6e-8) of the computed f64, relatively. Computed from the f64 outcomes as the \
+         run went: counts, exceedances and the per-part aggregates (exact sums, moments, \
+         sketches); read back from the stored f32 values: exact quantiles and the means and \
+         standard deviations beside them, paired differences (a difference of two stored values \
+         carries both roundings, so its relative error grows where they cancel), \
+         sensitivities, the report's per-instance tables and `ridesweep export` (which writes each f32 as the f64 it \
+         widens to)"
+            .into()
+    }
 }

@@ -6,7 +6,8 @@
 //! differences, sensitivities and the report — and only while they fit the memory budget
 //! (`--memory`; beyond it the sketches answer). The table: shards with CSV tables are
 //! joined into the same `instances.csv` as the unsharded run's, byte for byte (rows kept
-//! verbatim, in index order; CSV is the format of small runs); shards with Parquet tables
+//! verbatim, streamed in index order by a k-way merge of the shards, one chunk of rows per
+//! shard in memory: `sweep::index_order`); shards with Parquet tables
 //! are not copied: their part files are hard-linked into `instances/` as
 //! `shard-KKKKK-part-NNNNNN.parquet` (no bytes are written; a copy only where the shards
 //! lie on another filesystem), one dataset for pandas, polars and DuckDB.
@@ -16,6 +17,7 @@ use std::path::{Path, PathBuf};
 use super::aggregate::{Aggregates, Aggregator, AGG_FILE};
 use super::fsio::{create_dir, write_atomic};
 use super::identity::{read_identity, write_identity, RunIdentity, Timings};
+use super::index_order::{merge_by_index, Source};
 use super::lock::FolderLock;
 use super::output::{finish, FinishInfo};
 use super::plan::Plan;
@@ -123,15 +125,8 @@ pub fn merge_runs_with(dirs: &[PathBuf], out: &Path, memory: Option<u64>) -> Res
     let table = if tables.iter().all(|t| matches!(t, TableSource::Parquet(_))) {
         link_tables(&shards, &tables, out)?
     } else {
-        let rows = gather_rows(&shards, &tables)?;
-        let mut text = header_of(&layout);
-        text.push('\n');
-        for (_, line) in &rows {
-            text.push_str(line);
-            text.push('\n');
-        }
         let path = out.join("instances.csv");
-        write_atomic(&path, text.as_bytes())?;
+        join_rows(&shards, &tables, &header_of(&layout), &path)?;
         TableSource::Csv(path)
     };
     write_atomic(&out.join(AGG_FILE), aggs.to_json().as_bytes())?;
@@ -227,57 +222,67 @@ fn check_shards(shards: &[ShardFolder]) -> Result<()> {
     Ok(())
 }
 
-/// Every shard's rows as CSV lines, in instance order; each instance exactly once, each
-/// in its shard.
-fn gather_rows(shards: &[ShardFolder], tables: &[TableSource]) -> Result<Vec<(u64, String)>> {
-    let mut rows: Vec<(u64, String)> = Vec::new();
-    for ((_, id, _), table) in shards.iter().zip(tables) {
-        let path = table.path();
-        let mut take = |line: &str| -> Result<()> {
-            let i: u64 = line
-                .split(',')
-                .next()
-                .and_then(|f| f.parse().ok())
-                .ok_or_else(|| input_err(&path, format!("a row without an index: `{line}`")))?;
-            if !id.shard.holds(i) {
-                return Err(input_err(
-                    &path,
-                    format!("row of instance {i} does not belong to shard {}", id.shard),
-                ));
+/// Every shard's rows as CSV lines, in instance order, written to `path` (atomically)
+/// under `header`: a k-way merge by index of the shards' tables (each in index order), one
+/// chunk of rows per shard in memory (`sweep::index_order`); each instance exactly once,
+/// each in its shard.
+fn join_rows(
+    shards: &[ShardFolder],
+    tables: &[TableSource],
+    header: &str,
+    path: &Path,
+) -> Result<()> {
+    use std::io::Write as _;
+    let sources = tables
+        .iter()
+        .zip(shards)
+        .map(|(t, (_, id, _))| {
+            let rows = t.line_source(super::table_source::MERGE_BATCH_ROWS);
+            let (shard, file) = (id.shard, t.path());
+            let s: Source<'static, (u64, String)> = Box::new(move |each| {
+                rows(&mut |r| {
+                    if !shard.holds(r.0) {
+                        return Err(input_err(
+                            &file,
+                            format!("row of instance {} does not belong to shard {shard}", r.0),
+                        ));
+                    }
+                    each(r)
+                })
+            });
+            s
+        })
+        .collect();
+    let name = |s: usize| tables[s].path().display().to_string();
+    let total = shards[0].1.total_instances;
+    super::fsio::write_atomic_with(path, |tmp| {
+        let file = std::fs::File::create(tmp).map_err(|e| Error::io(tmp, e))?;
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+        let io = |e| Error::io(tmp, e);
+        writeln!(w, "{header}").map_err(io)?;
+        // Rows come in ascending index order: the k-th must be instance k.
+        let mut next = 0u64;
+        merge_by_index(sources, |r| r.0, &name, &mut |(i, line)| {
+            if i != next {
+                return Err(Error::Other(format!(
+                    "merge: instance {next} is missing or duplicated (found {i})"
+                )));
             }
-            rows.push((i, line.to_string()));
-            Ok(())
-        };
-        match table {
-            TableSource::Csv(p) => {
-                let text = std::fs::read_to_string(p).map_err(|e| Error::io(p, e))?;
-                for line in text.lines().skip(1) {
-                    take(line)?;
-                }
-            }
-            TableSource::Parquet(files) => {
-                for f in files {
-                    super::parquet_table::for_each_line(f, &mut take)?;
-                }
-            }
-        }
-    }
-    rows.sort_by_key(|r| r.0);
-    for (k, (i, _)) in rows.iter().enumerate() {
-        if *i != k as u64 {
+            next += 1;
+            w.write_all(line.as_bytes())
+                .and_then(|()| w.write_all(b"\n"))
+                .map_err(io)
+        })?;
+        if next != total {
             return Err(Error::Other(format!(
-                "merge: instance {k} is missing or duplicated (found {i})"
+                "merge: {next} instances found, the run has {total}"
             )));
         }
-    }
-    let total = shards[0].1.total_instances;
-    if rows.len() as u64 != total {
-        return Err(Error::Other(format!(
-            "merge: {} instances found, the run has {total}",
-            rows.len()
-        )));
-    }
-    Ok(rows)
+        w.into_inner()
+            .map_err(|e| io(e.into_error()))?
+            .sync_all()
+            .map_err(io)
+    })
 }
 
 /// The merged folder's facts: shards in order, their backends, summed timings.

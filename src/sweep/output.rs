@@ -14,6 +14,7 @@ use super::columns;
 use super::config::SweepConfig;
 use super::fsio::write_atomic;
 use super::identity::{config_hash, git_commit, Counts, Manifest, Timings};
+use super::paired_stream::paired_sketched;
 use super::plan::Plan;
 use super::sensitivity::{sensitivity, Sensitivity};
 use super::shard::Shard;
@@ -256,8 +257,9 @@ fn diverged_csv(table: &TableSource, aggs: &Aggregates) -> Result<String> {
 /// The aggregation of a run of `plan` from its table and aggregates, holding at most
 /// about `budget` bytes of rows: summaries (exact quantiles from the values of one group
 /// of columns at a time while a column fits, else the sketches'), exceedances (from the
-/// aggregates' counts), paired differences and sensitivities (from the columns they read,
-/// where those fit). Pure: nothing is integrated or written.
+/// aggregates' counts), paired differences (exact where the report's rows fit, else from
+/// sketches in one pass in instance order) and sensitivities (from the report's rows, else
+/// one output column at a time). Pure: nothing is integrated or written.
 pub fn derive<'a>(
     cfg: &'a Config,
     sw: &'a SweepConfig,
@@ -271,6 +273,9 @@ pub fn derive<'a>(
     let complete = rows == plan.len();
     let layout = table.layout()?;
     let mut methods = Vec::new();
+    if let Some(m) = super::identity::MetricStorage::of(sw.output.metric_precision) {
+        methods.push(format!("The table's {}.", m.note));
+    }
     let names = crate::sim::metric_names_cached();
     // Exact summaries, a group of columns at a time.
     let per_row = |cols: usize| rows.max(1) * (OVH + 8 * cols as u64);
@@ -317,25 +322,27 @@ pub fn derive<'a>(
     } else {
         methods.push(format!(
             "The rows the report tabulates ({} instances × {} columns ≈ {} bytes) do not fit the \
-             memory budget of {budget} bytes (`--memory`): paired differences, sensitivities, \
-             histograms and the per-instance tables are left out; the table itself is complete \
+             memory budget of {budget} bytes (`--memory`): paired differences are summarised in \
+             one pass over the report metrics' columns in instance order, quantiles from \
+             mergeable sketches ({}); sensitivities are computed one output column at a time; \
+             histograms and the per-instance tables are left out. The table itself is complete \
              (read it with polars or DuckDB, or run `ridesweep report DIR --memory BYTES` with more).",
             rows,
             needed.kept().len(),
-            per_row(needed.kept().len())
+            per_row(needed.kept().len()),
+            crate::stats::sketch::error_statement()
         ));
         Vec::new()
     };
     if rows_loaded {
         summaries.extend(paired_summaries(plan, sw, &records));
+    } else {
+        summaries.extend(paired_sketched(plan, sw, table)?);
     }
     let sens = if rows_loaded {
         sensitivity(plan, sw, &records, complete)
     } else {
-        Sensitivity {
-            rows: Vec::new(),
-            notes: vec!["not computed: the rows it reads do not fit the memory budget".into()],
-        }
+        sensitivity_by_output(plan, sw, table, (rows, budget), complete, &mut methods)?
     };
     Ok(Derived {
         cfg,
@@ -351,6 +358,70 @@ pub fn derive<'a>(
         sensitivity: sens,
         complete,
     })
+}
+
+/// Bytes one row read for a sensitivity holds besides [`ROW_OVERHEAD_BYTES`]: its one
+/// output value, and the output, its tuple and the parameters' vector again as the
+/// estimators' inputs (8 B, 16 B and a 24-byte vector with 8 B per swept parameter).
+///
+/// [`ROW_OVERHEAD_BYTES`]: super::budget::ROW_OVERHEAD_BYTES
+const SENS_ROW_BYTES: u64 = 8 + 8 + 16 + 24;
+
+/// The sensitivities of a table whose report rows do not fit the budget, read one output
+/// column at a time (the parameters are in every row): each output's rows are read and
+/// analysed alone while they fit `budget`; an output that does not is named in a note and
+/// in `methods`. Rows in the order [`sensitivity`] gives them (scenario, output, parameter).
+fn sensitivity_by_output(
+    plan: &Plan,
+    sw: &SweepConfig,
+    table: &TableSource,
+    (rows, budget): (u64, u64),
+    complete: bool,
+    methods: &mut Vec<String>,
+) -> Result<Sensitivity> {
+    use super::budget::ROW_OVERHEAD_BYTES as OVH;
+    if plan.dims.is_empty() || sw.sensitivity.outputs.is_empty() {
+        return Ok(sensitivity(plan, sw, &[], complete));
+    }
+    let need = rows.max(1) * (OVH + SENS_ROW_BYTES + 8 * plan.dims.len() as u64);
+    if need > budget {
+        let why = format!(
+            "sensitivities not computed: the rows of one output ({rows} instances × the {} \
+             swept parameters ≈ {need} bytes) do not fit the memory budget of {budget} bytes \
+             (`--memory`)",
+            plan.dims.len()
+        );
+        methods.push(format!("{why}."));
+        return Ok(Sensitivity {
+            rows: Vec::new(),
+            notes: vec![why],
+        });
+    }
+    let names = crate::sim::metric_names_cached();
+    let mut out = Sensitivity::default();
+    for o in &sw.sensitivity.outputs {
+        let k = names.iter().position(|n| n == o).expect("validated metric");
+        let recs = table.read(&std::sync::Arc::new(columns::Layout::of_indices(vec![k])))?;
+        check_count(table, recs.len(), rows)?;
+        let mut one = sw.clone();
+        one.sensitivity.outputs = vec![o.clone()];
+        let s = sensitivity(plan, &one, &recs, complete);
+        out.rows.extend(s.rows);
+        for n in s.notes {
+            if !out.notes.contains(&n) {
+                out.notes.push(n);
+            }
+        }
+    }
+    // Scenario-major as in the single pass (the sort is stable: parameters keep their order).
+    let pos = |r: &super::sensitivity::SensRow| {
+        (
+            plan.scenarios.iter().position(|s| s.name == r.scenario),
+            sw.sensitivity.outputs.iter().position(|o| *o == r.output),
+        )
+    };
+    out.rows.sort_by_key(pos);
+    Ok(out)
 }
 
 /// Refuses a table that holds another number of rows than its aggregates (and manifest)
@@ -422,6 +493,7 @@ pub fn finish(
             .duration_since(std::time::UNIX_EPOCH)
             .map(|d| d.as_secs())
             .unwrap_or(0),
+        metric_storage: super::identity::MetricStorage::of(sw.output.metric_precision),
         config: cfg.clone(),
     };
     let text = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Other(e.to_string()))?;

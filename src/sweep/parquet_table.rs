@@ -11,7 +11,10 @@
 //!   dictionary-encoded strings (Int32 keys), a few distinct values stored once;
 //! - every other column (the parameters and the kept metrics): Float64. The table is
 //!   written in f64 on purpose: the host finishes every metric in f64 (the assessments, the
-//!   SEAT values, the IRI), so f32 would change digits the CSV holds.
+//!   SEAT values, the IRI), so f32 would change digits the CSV holds. A run may ask for its
+//!   metric columns as Float32 (`[sweep.output] metric_precision = "f32"`, lossy: see the
+//!   schema); the readers take either, and write an f32 value to CSV as the f64 it widens
+//!   to, so that the export reads back as the very numbers the table holds.
 //!
 //! # Encoding ([`writer_properties`])
 //!
@@ -33,11 +36,13 @@ use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::Path;
 use std::sync::Arc;
 
-use arrow_array::builder::{Float64Builder, StringDictionaryBuilder, UInt32Builder, UInt64Builder};
+use arrow_array::builder::{
+    Float32Builder, Float64Builder, StringDictionaryBuilder, UInt32Builder, UInt64Builder,
+};
 use arrow_array::types::Int32Type;
 use arrow_array::{
-    Array, ArrayRef, DictionaryArray, Float64Array, RecordBatch, StringArray, UInt32Array,
-    UInt64Array,
+    Array, ArrayRef, DictionaryArray, Float32Array, Float64Array, RecordBatch, StringArray,
+    UInt32Array, UInt64Array,
 };
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
@@ -52,7 +57,7 @@ use parquet::file::properties::EnabledStatistics;
 use parquet::schema::types::ColumnPath;
 
 use super::columns::Layout;
-use super::config::SweepConfig;
+use super::config::{MetricPrecision, SweepConfig};
 use super::fsio::write_atomic_with;
 use super::identity::RunIdentity;
 use super::plan::Plan;
@@ -111,9 +116,21 @@ pub fn schema() -> SchemaRef {
 
 /// The Arrow schema of a table keeping the metric columns of `layout`.
 pub fn schema_of(layout: &Layout) -> SchemaRef {
+    schema_with(layout, MetricPrecision::F64)
+}
+
+/// [`schema_of`] with the metric columns stored as `precision` says.
+pub fn schema_with(layout: &Layout, precision: MetricPrecision) -> SchemaRef {
     let fields: Vec<Field> = header_of(layout)
         .split(',')
-        .map(|n| Field::new(n, data_type(column_kind(n)), true))
+        .enumerate()
+        .map(|(j, n)| {
+            let t = match precision {
+                MetricPrecision::F32 if j >= LEAD_COLUMNS.len() => DataType::Float32,
+                _ => data_type(column_kind(n)),
+            };
+            Field::new(n, t, true)
+        })
         .collect();
     Arc::new(Schema::new(fields))
 }
@@ -162,8 +179,10 @@ fn layout_of_schema(file: &Path, found: &Schema) -> Result<Layout> {
     }
     let layout = Layout::of_names(&names[LEAD_COLUMNS.len()..]).map_err(refuse)?;
     let expected = schema_of(&layout);
-    for (a, b) in found.fields().iter().zip(expected.fields()) {
-        if a.data_type() != b.data_type() {
+    for (j, (a, b)) in found.fields().iter().zip(expected.fields()).enumerate() {
+        // A metric column may be stored as f32 (`metric_precision`).
+        let f32_metric = j >= LEAD_COLUMNS.len() && *a.data_type() == DataType::Float32;
+        if a.data_type() != b.data_type() && !f32_metric {
             return Err(refuse(format!(
                 "column `{}` is {}, not {}",
                 a.name(),
@@ -209,6 +228,7 @@ enum Builder {
     U32(UInt32Builder),
     Category(StringDictionaryBuilder<Int32Type>),
     F64(Float64Builder),
+    F32(Float32Builder),
 }
 
 impl Builder {
@@ -221,6 +241,14 @@ impl Builder {
         }
     }
 
+    /// The builder of a column of schema type `t` (f32 only for a metric column).
+    fn of_field(f: &Field) -> Self {
+        match f.data_type() {
+            DataType::Float32 => Builder::F32(Float32Builder::with_capacity(ROWS_PER_GROUP)),
+            _ => Builder::new(column_kind(f.name())),
+        }
+    }
+
     /// Appends one CSV field; `Err(what)` says what it is not.
     fn push(&mut self, field: &str) -> std::result::Result<(), &'static str> {
         if field.is_empty() {
@@ -229,6 +257,7 @@ impl Builder {
                 Builder::U32(b) => b.append_null(),
                 Builder::Category(b) => b.append_null(),
                 Builder::F64(b) => b.append_null(),
+                Builder::F32(b) => b.append_null(),
             }
             return Ok(());
         }
@@ -240,6 +269,7 @@ impl Builder {
                     .map_err(|_| "a category (too many distinct values)")?;
             }
             Builder::F64(b) => b.append_value(field.parse().map_err(|_| "a number")?),
+            Builder::F32(b) => b.append_value(field.parse().map_err(|_| "a number")?),
         }
         Ok(())
     }
@@ -250,6 +280,7 @@ impl Builder {
             Builder::U32(b) => Arc::new(b.finish()),
             Builder::Category(b) => Arc::new(b.finish()),
             Builder::F64(b) => Arc::new(b.finish()),
+            Builder::F32(b) => Arc::new(b.finish()),
         }
     }
 }
@@ -355,6 +386,7 @@ enum Column<'a> {
     U32(&'a UInt32Array),
     Category(&'a DictionaryArray<Int32Type>, &'a StringArray),
     F64(&'a Float64Array),
+    F32(&'a Float32Array),
 }
 
 impl<'a> Column<'a> {
@@ -365,6 +397,7 @@ impl<'a> Column<'a> {
             DataType::UInt64 => Column::U64(c.as_any().downcast_ref().expect("checked")),
             DataType::UInt32 => Column::U32(c.as_any().downcast_ref().expect("checked")),
             DataType::Float64 => Column::F64(c.as_any().downcast_ref().expect("checked")),
+            DataType::Float32 => Column::F32(c.as_any().downcast_ref().expect("checked")),
             _ => {
                 let d: &DictionaryArray<Int32Type> = c.as_any().downcast_ref().expect("checked");
                 let v = d.values().as_any().downcast_ref().expect("checked");
@@ -375,6 +408,15 @@ impl<'a> Column<'a> {
 }
 
 impl Column<'_> {
+    /// Row i of a float column (an f32 widened), None where null or not a float column.
+    fn float(&self, i: usize) -> Option<f64> {
+        match self {
+            Column::F64(a) if !a.is_null(i) => Some(a.value(i)),
+            Column::F32(a) if !a.is_null(i) => Some(f64::from(a.value(i))),
+            _ => None,
+        }
+    }
+
     fn write(&self, i: usize, out: &mut String) {
         use std::fmt::Write as _;
         let null = match self {
@@ -382,6 +424,7 @@ impl Column<'_> {
             Column::U32(a) => a.is_null(i),
             Column::Category(a, _) => a.is_null(i),
             Column::F64(a) => a.is_null(i),
+            Column::F32(a) => a.is_null(i),
         };
         if null {
             return;
@@ -391,6 +434,8 @@ impl Column<'_> {
             Column::U32(a) => write!(out, "{}", a.value(i)).expect("write to String"),
             Column::Category(a, v) => out.push_str(v.value(a.keys().value(i) as usize)),
             Column::F64(a) => out.push_str(&num(a.value(i))),
+            // The f64 the stored f32 widens to: read back, the same number.
+            Column::F32(a) => out.push_str(&num(f64::from(a.value(i)))),
         }
     }
 }
@@ -398,12 +443,22 @@ impl Column<'_> {
 /// Calls `each(line)` with every row of the Parquet table `parquet` as the CSV line
 /// `instances.csv` holds for it (no newline), in file order, one row group in memory at a
 /// time. Refused, naming the file, when its columns are not this version's.
-pub fn for_each_line(parquet: &Path, mut each: impl FnMut(&str) -> Result<()>) -> Result<u64> {
+pub fn for_each_line(parquet: &Path, each: impl FnMut(&str) -> Result<()>) -> Result<u64> {
+    for_each_line_by(parquet, ROWS_PER_GROUP, each)
+}
+
+/// [`for_each_line`] decoding `batch_rows` rows at a time (a reader among many, as in a
+/// k-way merge of shards, decodes fewer than a row group to keep its memory small).
+pub fn for_each_line_by(
+    parquet: &Path,
+    batch_rows: usize,
+    mut each: impl FnMut(&str) -> Result<()>,
+) -> Result<u64> {
     let f = File::open(parquet).map_err(|e| Error::io(parquet, e))?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
     layout_of_schema(parquet, &builder.schema().clone())?;
     let reader = builder
-        .with_batch_size(ROWS_PER_GROUP)
+        .with_batch_size(batch_rows.max(1))
         .build()
         .map_err(|e| pq_err(parquet, e))?;
     let mut rows = 0u64;
@@ -534,8 +589,8 @@ pub fn for_each_record(
             (0..4).map(|j| f64_col(&batch, PASSIVE_START + j)).collect();
         // status, steps, diverged_step, diverged_time_s, diverged_message follow the factors.
         let status = STATUS;
-        let metric_cols: Vec<&Float64Array> = (0..keep.kept().len())
-            .map(|j| f64_col(&batch, LEAD_COLUMNS.len() + j))
+        let metric_cols: Vec<Column> = (0..keep.kept().len())
+            .map(|j| Column::of(batch.column(LEAD_COLUMNS.len() + j)))
             .collect();
         let bad =
             |i: usize, what: &str| pq_err(parquet, format!("row {}: {what}", rows + i as u64 + 1));
@@ -546,11 +601,8 @@ pub fn for_each_record(
                     let vals = metric_cols
                         .iter()
                         .map(|a| {
-                            if a.is_null(i) {
-                                Err(bad(i, "a metric of an ok row is empty"))
-                            } else {
-                                Ok(a.value(i))
-                            }
+                            a.float(i)
+                                .ok_or_else(|| bad(i, "a metric of an ok row is empty"))
                         })
                         .collect::<Result<Vec<f64>>>()?;
                     (Some(Metrics::new(vals, keep.clone())), None)
@@ -624,8 +676,9 @@ impl PartWriter {
         path: &Path,
         layout: &Arc<Layout>,
         metadata: &[(String, String)],
+        precision: MetricPrecision,
     ) -> Result<Self> {
-        let schema = schema_of(layout);
+        let schema = schema_with(layout, precision);
         let props = writer_properties(&schema, metadata);
         let out = File::create(path).map_err(|e| Error::io(path, e))?;
         let w = ArrowWriter::try_new(BufWriter::new(out), schema.clone(), Some(props))
@@ -648,13 +701,12 @@ impl PartWriter {
         out: &[InstanceOutcome],
     ) -> Result<()> {
         let n = idx.len();
-        let kinds: Vec<ColumnKind> = self
+        let mut b: Vec<Builder> = self
             .schema
             .fields()
             .iter()
-            .map(|f| column_kind(f.name()))
+            .map(|f| Builder::of_field(f))
             .collect();
-        let mut b: Vec<Builder> = kinds.iter().map(|&k| Builder::new(k)).collect();
         for (&i, o) in idx.iter().zip(out) {
             let (p, s) = plan.split(i);
             let pt = plan.point(p)?;
@@ -668,6 +720,9 @@ impl PartWriter {
             let f = |b: &mut Builder, v: Option<f64>| match (b, v) {
                 (Builder::F64(b), Some(v)) => b.append_value(v),
                 (Builder::F64(b), None) => b.append_null(),
+                // A metric column kept as f32: rounded to nearest.
+                (Builder::F32(b), Some(v)) => b.append_value(v as f32),
+                (Builder::F32(b), None) => b.append_null(),
                 _ => unreachable!("column kinds are fixed"),
             };
             let cat = |b: &mut Builder, v: Option<&str>| match (b, v) {

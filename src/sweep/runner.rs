@@ -696,7 +696,12 @@ impl Batches<'_> {
                     csv = Some(std::io::BufWriter::new(f));
                 }
                 TableFormat::Parquet => {
-                    pq = Some(PartWriter::create(tmp, parts.layout, &parts.metadata)?);
+                    pq = Some(PartWriter::create(
+                        tmp,
+                        parts.layout,
+                        &parts.metadata,
+                        self.sw.output.metric_precision,
+                    )?);
                 }
             }
             for sub in idx.chunks(max) {

@@ -9,7 +9,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use super::columns::Layout;
-use super::parquet_table::{for_each_record, parquet_layout, parquet_rows, PARQUET_FILE};
+use super::index_order::{merge_by_index, Source};
+use super::parquet_table::{
+    for_each_line_by, for_each_record, parquet_layout, parquet_rows, PARQUET_FILE,
+};
 use super::table::{layout_of_header, parse_row_of, Record};
 use crate::error::{Error, Result};
 
@@ -33,6 +36,27 @@ fn input_err(file: &Path, msg: impl Into<String>) -> Error {
         line: None,
         message: msg.into(),
     }
+}
+
+/// Rows one reader among several decodes at a time in an ordered read of a merged Parquet
+/// table (count): 1024 rows of every column ≈ 4 MB per shard, against 30 MB for a whole
+/// row group, so that a read of 16 shards at once stays near 100 MB.
+pub const MERGE_BATCH_ROWS: usize = 1024;
+
+/// The instance index of a CSV line of the table (its first field), refused with the file
+/// and line number `ln` (1-based; 0: not known) when it has none.
+pub fn line_index(file: &Path, ln: usize, line: &str) -> Result<u64> {
+    line.split(',')
+        .next()
+        .and_then(|f| f.parse().ok())
+        .ok_or_else(|| Error::Input {
+            file: file.to_path_buf(),
+            line: (ln > 0).then_some(ln),
+            message: format!(
+                "a row without an instance index: `{}`",
+                line.chars().take(80).collect::<String>()
+            ),
+        })
 }
 
 /// The Parquet files of folder `dir`, by name (part and shard numbers are zero-padded, so
@@ -177,6 +201,89 @@ impl TableSource {
                 Ok(rows)
             }
         }
+    }
+
+    /// The parts of this table that are each in instance order: a CSV table, a run's
+    /// Parquet parts and an exported file are one; a merge's Parquet files
+    /// (`shard-KKKKK-part-NNNNNN.parquet`, see `merge`) one per shard, in file order.
+    pub fn ordered_runs(&self) -> Vec<TableSource> {
+        let TableSource::Parquet(files) = self else {
+            return vec![self.clone()];
+        };
+        let shard_of = |p: &PathBuf| -> String {
+            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+            match (name.strip_prefix("shard-"), name.find("-part-")) {
+                (Some(_), Some(end)) => name[..end].to_string(),
+                _ => String::new(),
+            }
+        };
+        let mut runs: Vec<(String, Vec<PathBuf>)> = Vec::new();
+        for f in files {
+            let key = shard_of(f);
+            match runs.last_mut() {
+                Some((k, v)) if *k == key => v.push(f.clone()),
+                _ => runs.push((key, vec![f.clone()])),
+            }
+        }
+        runs.into_iter()
+            .map(|(_, v)| TableSource::Parquet(v))
+            .collect()
+    }
+
+    /// A reader of this table's rows as (index, the CSV line `instances.csv` holds for
+    /// it), in file order, decoding `batch_rows` Parquet rows at a time.
+    pub fn line_source(&self, batch_rows: usize) -> Source<'static, (u64, String)> {
+        let me = self.clone();
+        Box::new(move |each| match &me {
+            TableSource::Csv(p) => {
+                let f = std::fs::File::open(p).map_err(|e| Error::io(p, e))?;
+                let mut rows = 0;
+                for (k, line) in std::io::BufReader::with_capacity(1 << 20, f)
+                    .lines()
+                    .enumerate()
+                    .skip(1)
+                {
+                    let line = line.map_err(|e| Error::io(p, e))?;
+                    each((line_index(p, k + 1, &line)?, line))?;
+                    rows += 1;
+                }
+                Ok(rows)
+            }
+            TableSource::Parquet(files) => {
+                let mut rows = 0;
+                for f in files {
+                    rows += for_each_line_by(f, batch_rows, |line| {
+                        each((line_index(f, 0, line)?, line.to_string()))
+                    })?;
+                }
+                Ok(rows)
+            }
+        })
+    }
+
+    /// Calls `each` with every row holding the metric columns of `keep`, in instance
+    /// order, holding a few chunks of rows per shard whatever the table's size: a merged
+    /// Parquet table's shards are read at once and merged by index
+    /// (`sweep::index_order`). Refused where a part is not in instance order.
+    pub fn for_each_ordered(
+        &self,
+        keep: &Arc<Layout>,
+        each: &mut dyn FnMut(Record) -> Result<()>,
+    ) -> Result<u64> {
+        let runs = self.ordered_runs();
+        let names: Vec<String> = runs
+            .iter()
+            .map(|r| r.path().display().to_string())
+            .collect();
+        let sources: Vec<Source<'static, Record>> = runs
+            .into_iter()
+            .map(|r| {
+                let keep = keep.clone();
+                let s: Source<'static, Record> = Box::new(move |each| r.for_each(&keep, each));
+                s
+            })
+            .collect();
+        merge_by_index(sources, |r| r.index, &|s| names[s].clone(), each)
     }
 
     /// Every row holding the metric columns of `keep`, in instance order.

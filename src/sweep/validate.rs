@@ -156,6 +156,15 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
     check_dimensions(sw)?;
     check_scenarios(cfg, sw)?;
     check_outputs(sw)?;
+    if sw.output.metric_precision == super::config::MetricPrecision::F32
+        && sw.output.format == super::config::TableFormat::Csv
+    {
+        return Err(Error::param(
+            "sweep.output.metric_precision",
+            "\"f32\" applies to Parquet tables only (a CSV table writes every digit of the \
+             f64 values): set `format = \"parquet\"` or remove `metric_precision`",
+        ));
+    }
     // `[sweep.output] columns`: every name matches, nothing read is dropped.
     super::columns::layout(cfg, sw).map(|_| ())
 }

@@ -170,9 +170,8 @@ fn shards_merged_from_their_aggregates_equal_the_single_pass() {
             .map(|l| l.split(',').map(String::from).collect())
             .collect()
     };
-    let (mut exact, sketched) = (rows(&whole), rows(&sk));
-    // Paired differences read the rows, which a budget below one column does not hold.
-    exact.retain(|r| r[1] != "paired_difference");
+    let (exact, sketched) = (rows(&whole), rows(&sk));
+    // Paired differences too: from the sketches, in one pass in instance order.
     assert_eq!(exact.len(), sketched.len());
     let mut n_sketched = 0;
     for (e, s) in exact.iter().zip(&sketched).skip(1) {
@@ -183,7 +182,7 @@ fn shards_merged_from_their_aggregates_equal_the_single_pass() {
             let (a, b): (f64, f64) = (e[6].parse().unwrap(), s[6].parse().unwrap());
             assert!((a - b).abs() <= 1e-14 * a.abs(), "mean {a} vs {b}");
         }
-        if s[1] == "metric" {
+        if s[1] == "metric" || s[1] == "paired_difference" {
             assert!(s[16].starts_with("ddsketch"), "{s:?}");
             n_sketched += 1;
         }

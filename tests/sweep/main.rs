@@ -26,9 +26,12 @@ mod stats_transform;
 mod plan_memory;
 mod plan_results;
 
-// src/sweep/: the instance table as Parquet, `ridesweep export`
+// src/sweep/: the instance table as Parquet, `ridesweep export`, bounded memory
+mod bounded_pairs;
 mod columnar;
+mod columnar_f32;
 mod parquet_table;
+mod streamed_join;
 
 // src/sweep/: configs, running, resuming, sharding, statistics
 mod sweep_bad_configs;
