@@ -6,7 +6,11 @@
 # Each figure carries the load average (1 min) at its start and end: the machine is shared.
 #
 # Usage: scripts/measure-growth.sh OUT.md [SCRATCH_DIR] [CASES…]
-#   CASES (default all, in this order): sel5 sel6 sketch6 sel7 sel8 full5 full6
+#   CASES (default all, in this order): sel5 sel6 sketch6 sel7 sel8 full5 full6 f32full5 pair6
+#   f32full5: full5's Parquet run with `metric_precision = "f32"`; pair6: 10⁶ instances of
+#   two scenarios (kept columns, `--memory 1M`: paired differences from the one-pass
+#   sketches), whole and as 4 shards plus `merge` (which reads the report metrics' columns
+#   of the shards at once, merged by index).
 #   Raw outputs (/usr/bin/time -v, manifests, summaries) go to OUT.md's folder, growth-raw/.
 # Needs ≥ 15 GB free beyond what it writes (checked: refuses below 30 GB free); every table
 # is deleted after it is measured.
@@ -16,7 +20,7 @@ out_md="${1:?usage: scripts/measure-growth.sh OUT.md [SCRATCH_DIR] [CASES…]}"
 scratch="${2:-$(mktemp -d)}"
 shift 2 || shift $#
 cases=("$@")
-[ ${#cases[@]} -gt 0 ] || cases=(sel5 sel6 sketch6 sel7 sel8 full5 full6)
+[ ${#cases[@]} -gt 0 ] || cases=(sel5 sel6 sketch6 sel7 sel8 full5 full6 f32full5 pair6)
 raw="$(dirname "$out_md")/growth-raw"
 mkdir -p "$scratch" "$raw"
 free_gb=$(df -BG --output=avail "$scratch" | tail -1 | tr -dc 0-9)
@@ -34,7 +38,7 @@ memory="${MEMORY:-512M}"
 # sliding-mode, with $5 = 2), the default exceedances but the FDP hours (whose 14 columns
 # the kept selection drops), no sensitivity. The generator's counters index at most
 # 2²⁶ − 1 sample points, so 10⁸ instances are 5·10⁷ points × 2 scenarios.
-config() { # $1 sample points, $2 format, $3 columns (TOML), $4 file, [$5 scenarios]
+config() { # $1 sample points, $2 format, $3 columns (TOML), $4 file, [$5 scenarios], [$6 metric precision]
   local smc=""
   [ "${5:-1}" = 2 ] && smc=$'[[sweep.scenario]]\nname = "smc"\ncontroller = "sliding_mode"\n'
   cat > "$4" <<EOF
@@ -66,6 +70,8 @@ metrics = ["seat.a_w", "seat.vdv", "seat.health_zone"]
 format = "$2"
 columns = $3
 EOF
+  [ -n "${6:-}" ] && echo "metric_precision = \"$6\"" >> "$4"
+  return 0
 }
 SEL='["seat.a_w", "seat.vdv", "seat.a8", "seat.health_zone", "travel_*.peak"]'
 ALL='"all"'
@@ -101,10 +107,10 @@ row() { # name n fmt cols mem dir
     "$(awk -v b="$b" -v n="$n" 'BEGIN{printf "%.1f", b/n}')" "$l0" "$l1" "$q" >> "$scratch/rows.md"
   cp "$6/summary.csv" "$raw/$1.summary.csv"; cp "$6/manifest.json" "$raw/$1.manifest.json"
 }
-run_case() { # name n fmt cols-toml cols-label
+run_case() { # name n fmt cols-toml cols-label [metric-precision]
   local name=$1 n=$2 fmt=$3
   local dir="$scratch/$name"; rm -rf "$dir"
-  config "$n" "$fmt" "$4" "$scratch/$name.toml"
+  config "$n" "$fmt" "$4" "$scratch/$name.toml" 1 "${6:-}"
   measure "$name" "$n" "$fmt" "$5" "$memory" $bin run "$scratch/$name.toml" --out "$dir" --backend synthetic --quiet --memory "$memory"
   row "$name" "$n" "$fmt" "$5" "$memory" "$dir"
   rm -rf "$dir/instances.csv" "$dir/instances"
@@ -141,6 +147,30 @@ for c in "${cases[@]}"; do
       rm -rf "$scratch"/sel8-s* "$scratch/sel8/instances" ;;
     full5) run_case full5-csv 100000 csv "$ALL" all; run_case full5-parquet 100000 parquet "$ALL" all ;;
     full6) run_case full6-csv 1000000 csv "$ALL" all; run_case full6-parquet 1000000 parquet "$ALL" all ;;
+    f32full5) run_case full5-parquet-f32 100000 parquet "$ALL" all f32 ;;
+    pair6)
+      # 5·10⁵ points × 2 scenarios, kept columns, a budget below one column: the paired
+      # differences from the one-pass sketches; then as 4 shards (each holding one scenario
+      # only: no pair within a shard) and their merge.
+      config 500000 parquet "$SEL" "$scratch/pair6.toml" 2
+      rm -rf "$scratch/pair6"
+      measure pair6 1000000 parquet kept 1M $bin run "$scratch/pair6.toml" --out "$scratch/pair6" --backend synthetic --quiet --memory 1M
+      row pair6 1000000 parquet kept 1M "$scratch/pair6"
+      for k in 1 2 3 4; do
+        rm -rf "$scratch/pair6-s$k"
+        $bin run "$scratch/pair6.toml" --out "$scratch/pair6-s$k" --shard "$k/4" --backend synthetic --quiet --memory 1M > "$raw/pair6-s$k.log" 2>&1
+      done
+      rm -rf "$scratch/pair6-merged"
+      measure pair6-merge 1000000 parquet kept 1M $bin merge "$scratch"/pair6-s1 "$scratch"/pair6-s2 "$scratch"/pair6-s3 "$scratch"/pair6-s4 \
+        --out "$scratch/pair6-merged" --memory 1M
+      row pair6-merge 1000000 parquet kept 1M "$scratch/pair6-merged"
+      # The paired rows of the merge equal the single pass's (same values, same order).
+      if diff <(grep paired_difference "$scratch/pair6/summary.csv") <(grep paired_difference "$scratch/pair6-merged/summary.csv") > /dev/null; then
+        echo "pair6: the merge's paired rows equal the single pass's." >> "$scratch/notes.txt"
+      else
+        echo "pair6: the merge's paired rows DIFFER from the single pass's." >> "$scratch/notes.txt"
+      fi
+      rm -rf "$scratch"/pair6-s* "$scratch/pair6/instances" "$scratch/pair6-merged/instances" ;;
     *) echo "unknown case $c" >&2; exit 2 ;;
   esac
 done
@@ -170,6 +200,7 @@ fi
   tail -n +3 "$scratch/rows.md" | tac | awk -F'|' '!seen[$2]++' | tac
   echo
   [ -n "$sketch_note" ] && echo "Sketch vs exact at 10⁶ (sketch6 vs sel6-parquet): $sketch_note."
+  [ -f "$scratch/notes.txt" ] && sort -u "$scratch/notes.txt" || true
 } > "$out_md"
 cp "$scratch/rows.md" "$raw/rows-all.md"
 echo "written $out_md"

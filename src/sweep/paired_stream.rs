@@ -11,13 +11,10 @@
 //! a single pair, and carrying the unpaired halves forward would carry every row. In
 //! instance order a point's S instances are adjacent, so the pass holds one point's base
 //! values at a time; a merged table is read shard by shard at once and merged by index
-//! (`sweep::index_order`). Memory: the (S − 1) × metrics aggregates and a chunk of rows
+//! (`sweep::index_order`), decoding only the index, status and report metric columns. Memory: the (S − 1) × metrics aggregates and a chunk of rows
 //! per shard, whatever the number of instances.
 
-use std::sync::Arc;
-
 use super::aggregate::{sketched_summary, ColumnAggregate};
-use super::columns::Layout;
 use super::config::SweepConfig;
 use super::plan::Plan;
 use super::summary::MetricSummary;
@@ -45,7 +42,6 @@ pub fn paired_sketched(
         .iter()
         .map(|m| names.iter().position(|n| n == m).expect("validated metric"))
         .collect();
-    let keep = Arc::new(Layout::of_indices(ks.clone()));
     // Per later scenario (s − 1) and report metric: the differences, and those excluded
     // for want of a pair.
     let mut aggs = vec![vec![ColumnAggregate::default(); ks.len()]; n_scen - 1];
@@ -53,25 +49,16 @@ pub fn paired_sketched(
     // The point whose first-scenario instance was read last, and its values (None: it
     // diverged).
     let mut base: Option<(usize, Option<Vec<f64>>)> = None;
-    table.for_each_ordered(&keep, &mut |r| {
-        let (p, s) = plan.split(r.index);
-        if p != r.point || s >= n_scen || plan.scenarios[s].name != r.scenario {
+    let total = plan.len();
+    table.for_each_values_ordered(&ks, &mut |(i, values)| {
+        if i >= total {
             return Err(Error::Input {
                 file: table.path(),
                 line: None,
-                message: format!(
-                    "instance {} is point {} of scenario `{}` there, the plan's point {p} of `{}`",
-                    r.index,
-                    r.point,
-                    r.scenario,
-                    plan.scenarios.get(s).map_or("?", |x| x.name.as_str())
-                ),
+                message: format!("holds instance {i}, the plan {total} instances"),
             });
         }
-        let values = r
-            .metrics
-            .as_ref()
-            .map(|m| ks.iter().map(|&k| m[k]).collect());
+        let (p, s) = plan.split(i);
         if s == 0 {
             base = Some((p, values));
             return Ok(());

@@ -661,6 +661,84 @@ pub fn for_each_record(
     Ok(rows)
 }
 
+/// One row's index and, for an ok instance, the values of some metric columns (None:
+/// diverged): what a pass over a few columns needs, without the row's other fields.
+pub type ValueRow = (u64, Option<Vec<f64>>);
+
+/// Calls `each` with every row of `parquet` as its index and the values of the metric
+/// columns `ks` (indices in `metric_names()` order, which the table must keep), in file
+/// order, decoding only those columns, the index and the status, `batch_rows` rows at a
+/// time: a pass over 10⁸ rows of a few columns reads a few of the table's 465 columns.
+pub fn for_each_value_row(
+    parquet: &Path,
+    ks: &[usize],
+    batch_rows: usize,
+    each: &mut dyn FnMut(ValueRow) -> Result<()>,
+) -> Result<u64> {
+    let f = File::open(parquet).map_err(|e| Error::io(parquet, e))?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
+    let table = layout_of_schema(parquet, &builder.schema().clone())?;
+    let mut cols = vec![0, STATUS];
+    for &k in ks {
+        let j = table.position(k).ok_or_else(|| {
+            pq_err(
+                parquet,
+                format!(
+                    "lacks the column `{}`",
+                    crate::sim::metric_names_cached()[k]
+                ),
+            )
+        })?;
+        cols.push(LEAD_COLUMNS.len() + j);
+    }
+    // The projection keeps the file's column order: where each asked column landed.
+    let mut order: Vec<usize> = cols.clone();
+    order.sort_unstable();
+    order.dedup();
+    let at = |c: usize| order.iter().position(|&o| o == c).expect("projected");
+    let mask = ProjectionMask::roots(builder.parquet_schema(), order.iter().copied());
+    let reader = builder
+        .with_projection(mask)
+        .with_batch_size(batch_rows.max(1))
+        .build()
+        .map_err(|e| pq_err(parquet, e))?;
+    let mut rows = 0u64;
+    for batch in reader {
+        let batch = batch.map_err(|e| pq_err(parquet, e))?;
+        let index = u64_col(&batch, at(0));
+        let status = Column::of(batch.column(at(STATUS)));
+        let metrics: Vec<Column> = cols[2..]
+            .iter()
+            .map(|&c| Column::of(batch.column(at(c))))
+            .collect();
+        let mut state = String::new();
+        for i in 0..batch.num_rows() {
+            let bad = |what: &str| pq_err(parquet, format!("row {}: {what}", rows + i as u64 + 1));
+            if index.is_null(i) {
+                return Err(bad("its index is empty"));
+            }
+            state.clear();
+            status.write(i, &mut state);
+            let values = match state.as_str() {
+                "ok" => Some(
+                    metrics
+                        .iter()
+                        .map(|c| {
+                            c.float(i)
+                                .ok_or_else(|| bad("a metric of an ok row is empty"))
+                        })
+                        .collect::<Result<Vec<f64>>>()?,
+                ),
+                "diverged" => None,
+                other => return Err(bad(&format!("status `{other}` is neither ok nor diverged"))),
+            };
+            each((index.value(i), values))?;
+        }
+        rows += batch.num_rows() as u64;
+    }
+    Ok(rows)
+}
+
 /// A Parquet part file being written (`runner`): rows go in as the backend returns them,
 /// straight from the outcomes into Arrow columns (no text), one row group at a time.
 pub struct PartWriter {

@@ -11,7 +11,8 @@ use std::sync::Arc;
 use super::columns::Layout;
 use super::index_order::{merge_by_index, Source};
 use super::parquet_table::{
-    for_each_line_by, for_each_record, parquet_layout, parquet_rows, PARQUET_FILE,
+    for_each_line_by, for_each_record, for_each_value_row, parquet_layout, parquet_rows, ValueRow,
+    PARQUET_FILE,
 };
 use super::table::{layout_of_header, parse_row_of, Record};
 use crate::error::{Error, Result};
@@ -284,6 +285,44 @@ impl TableSource {
             })
             .collect();
         merge_by_index(sources, |r| r.index, &|s| names[s].clone(), each)
+    }
+
+    /// Calls `each` with every row's index and the values of metric columns `ks` (None:
+    /// diverged), in instance order, decoding only those columns of a Parquet table (a CSV
+    /// line is parsed for them); a merged table's shards are read at once and merged by
+    /// index. For passes over a few columns of a table of any size.
+    pub fn for_each_values_ordered(
+        &self,
+        ks: &[usize],
+        each: &mut dyn FnMut(ValueRow) -> Result<()>,
+    ) -> Result<u64> {
+        let runs = self.ordered_runs();
+        let names: Vec<String> = runs
+            .iter()
+            .map(|r| r.path().display().to_string())
+            .collect();
+        let keep = Arc::new(Layout::of_indices(ks.to_vec()));
+        let sources: Vec<Source<'static, ValueRow>> = runs
+            .into_iter()
+            .map(|r| {
+                let (keep, ks) = (keep.clone(), ks.to_vec());
+                let s: Source<'static, ValueRow> = Box::new(move |each| match &r {
+                    TableSource::Csv(_) => r.for_each(&keep, &mut |rec| {
+                        let v = rec.metrics.map(|m| ks.iter().map(|&k| m[k]).collect());
+                        each((rec.index, v))
+                    }),
+                    TableSource::Parquet(files) => {
+                        let mut rows = 0;
+                        for f in files {
+                            rows += for_each_value_row(f, &ks, MERGE_BATCH_ROWS, each)?;
+                        }
+                        Ok(rows)
+                    }
+                });
+                s
+            })
+            .collect();
+        merge_by_index(sources, |r| r.0, &|s| names[s].clone(), each)
     }
 
     /// Every row holding the metric columns of `keep`, in instance order.
