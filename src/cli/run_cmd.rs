@@ -38,11 +38,18 @@ pub struct RunArgs {
     /// Memory the statistics may hold, bytes (suffix K, M, G or T: powers of 1024). Within
     /// it quantiles are exact (one group of columns read at a time) and the report reads its
     /// rows; beyond it quantiles come from mergeable sketches (0.5 % relative error, said in
-    /// summary.csv and report.md). Default: a quarter of the machine's memory.
+    /// summary.csv and report.md), paired differences from one pass over the report
+    /// metrics' columns, and sensitivities are computed one output column at a time.
+    /// Default: a quarter of the machine's memory.
     ///
     /// The table's format is the config's `[sweep.output] format`: csv (default) or
-    /// parquet, which pays from about 10⁵ instances (≈ 9 kB of CSV each, ≤ 25 % of that as
-    /// Parquet) and for pandas, polars and DuckDB (`instances/` is one dataset).
+    /// parquet, which pays from about 10⁵ instances and for pandas, polars and DuckDB
+    /// (`instances/` is one dataset): ≈ 9 kB of CSV per instance with every column, 32 % of
+    /// that as Parquet, 20 % with a column selection (`[sweep.output] columns`). With
+    /// `[sweep.output] metric_precision = "f32"` (Parquet only; default "f64") the metric
+    /// columns are stored as f32, each within 2⁻²⁴ ≈ 6e-8 relative of the computed value:
+    /// ≈ 15 % of the CSV with every column; the manifest and report say which results use
+    /// the stored values.
     #[arg(long, value_parser = crate::sweep::budget::parse_bytes)]
     pub memory: Option<u64>,
 }

@@ -13,8 +13,10 @@
 //!   [`number`]: numbers for people; [`parquet_table`]: the table as Apache Parquet;
 //!   [`columns`]: which metric columns a table keeps; [`table_source`]: a table read
 //!   column group by column group, whatever its format; [`aggregate`]: the mergeable
-//!   statistics each part carries; [`budget`]: the memory the statistics may hold. The
-//!   report itself is `crate::report`.
+//!   statistics each part carries; [`budget`]: the memory the statistics may hold;
+//!   [`index_order`]: several shards' rows as one stream in index order;
+//!   [`paired_stream`]: paired differences beyond the budget. The report itself is
+//!   `crate::report`.
 
 pub mod aggregate;
 pub mod budget;

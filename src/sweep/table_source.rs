@@ -262,31 +262,6 @@ impl TableSource {
         })
     }
 
-    /// Calls `each` with every row holding the metric columns of `keep`, in instance
-    /// order, holding a few chunks of rows per shard whatever the table's size: a merged
-    /// Parquet table's shards are read at once and merged by index
-    /// (`sweep::index_order`). Refused where a part is not in instance order.
-    pub fn for_each_ordered(
-        &self,
-        keep: &Arc<Layout>,
-        each: &mut dyn FnMut(Record) -> Result<()>,
-    ) -> Result<u64> {
-        let runs = self.ordered_runs();
-        let names: Vec<String> = runs
-            .iter()
-            .map(|r| r.path().display().to_string())
-            .collect();
-        let sources: Vec<Source<'static, Record>> = runs
-            .into_iter()
-            .map(|r| {
-                let keep = keep.clone();
-                let s: Source<'static, Record> = Box::new(move |each| r.for_each(&keep, each));
-                s
-            })
-            .collect();
-        merge_by_index(sources, |r| r.index, &|s| names[s].clone(), each)
-    }
-
     /// Calls `each` with every row's index and the values of metric columns `ks` (None:
     /// diverged), in instance order, decoding only those columns of a Parquet table (a CSV
     /// line is parsed for them); a merged table's shards are read at once and merged by

@@ -65,12 +65,12 @@ fn run(dir: &Path, name: &str, format: &str, shard: Option<String>) -> PathBuf {
     out
 }
 
-/// Address space for merge and export (KiB): the binary's own mappings (≈ 250 MB here:
-/// wgpu, rayon's threads) and the bounded buffers fit; the old code's table held twice
-/// (rows as strings, then the joined text: 2 × 45 MB) on top of a 16-shard… no: of this
-/// table's 5 shards does not have to fail for the test to mean something — the bytes are
-/// what is asserted; the limit keeps a regression to "hold everything" from going unseen
-/// at larger sizes.
+/// Address space for merge and export (KiB): the binary's own mappings (≈ 300 MB of
+/// address space before any row) and the bounded buffers fit with room for more cores'
+/// threads. It is a guard, not the measurement: at this test's 45 MB table the old join
+/// (every row held as a string, then the joined text) also fits; at 4 shards of 363 MB the
+/// old merge needed more than 600 MB of address space and this one runs in 450 MB
+/// (results/bench/growth.md).
 const LIMIT_KIB: u64 = 1_000_000;
 
 #[test]
