@@ -13,8 +13,10 @@
 //!   [`number`]: numbers for people; [`parquet_table`]: the table as Apache Parquet;
 //!   [`columns`]: which metric columns a table keeps; [`table_source`]: a table read
 //!   column group by column group, whatever its format; [`aggregate`]: the mergeable
-//!   statistics each part carries; [`budget`]: the memory the statistics may hold. The
-//!   report itself is `crate::report`.
+//!   statistics each part carries; [`budget`]: the memory the statistics may hold;
+//!   [`index_order`]: several shards' rows as one stream in index order;
+//!   [`paired_stream`]: paired differences beyond the budget. The report itself is
+//!   `crate::report`.
 
 pub mod aggregate;
 pub mod budget;
@@ -23,10 +25,12 @@ pub mod config_file;
 pub mod finished;
 pub mod fsio;
 pub mod identity;
+pub mod index_order;
 pub mod lock;
 pub mod merge;
 pub mod number;
 pub mod output;
+pub mod paired_stream;
 pub mod param_text;
 pub mod parquet_table;
 pub mod plan;
