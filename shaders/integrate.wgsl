@@ -31,10 +31,14 @@
 #generated accumulate
 #generated channels
 
-@compute @workgroup_size(64)
+// Invocations per workgroup: 64 on GPUs; the host overrides it on a software adapter so
+// that a small batch spreads over its threads (`gpu::backend::limits::stage_workgroup`).
+override WORKGROUP_SIZE: u32 = 64u;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
 fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     // Invocations folded into (x, y) workgroups by the host (`workgroups_2d`).
-    let i = gid.x + gid.y * (65535u * 64u);
+    let i = gid.x + gid.y * (65535u * WORKGROUP_SIZE);
     if (i >= globals.n_instances) {
         return;
     }

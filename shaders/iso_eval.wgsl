@@ -27,10 +27,14 @@
 #generated iso
 #generated iso_levels
 
-@compute @workgroup_size(64)
+// Invocations per workgroup, as in integrate.wgsl (the host overrides it on a software
+// adapter: `gpu::backend::limits::stage_workgroup`).
+override WORKGROUP_SIZE: u32 = 64u;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
 fn iso_eval(@builtin(global_invocation_id) gid: vec3<u32>) {
     // Invocations folded into (x, y) workgroups by the host (`workgroups_2d`).
-    let idx = gid.x + gid.y * (65535u * 64u);
+    let idx = gid.x + gid.y * (65535u * WORKGROUP_SIZE);
     let i = idx / N_CHANNELS;
     if (i >= globals.n_instances) {
         return;

@@ -318,6 +318,18 @@ impl GpuContext {
         source: &str,
         entry: &str,
     ) -> Result<wgpu::ComputePipeline> {
+        self.pipeline_with(label, source, entry, &[])
+    }
+
+    /// [`GpuContext::pipeline`] with values for the shader's `override` constants
+    /// ((name, value) pairs; the others keep their WGSL defaults).
+    pub fn pipeline_with(
+        &self,
+        label: &str,
+        source: &str,
+        entry: &str,
+        constants: &[(&str, f64)],
+    ) -> Result<wgpu::ComputePipeline> {
         // naga first: its messages name the line.
         super::validate::validate_wgsl(label, source)?;
         self.scoped(label, || {
@@ -333,7 +345,10 @@ impl GpuContext {
                     layout: None,
                     module: &module,
                     entry_point: Some(entry),
-                    compilation_options: Default::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants,
+                        ..Default::default()
+                    },
                     cache: None,
                 })
         })

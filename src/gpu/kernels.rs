@@ -89,20 +89,26 @@ pub struct Kernels {
     pub iso: wgpu::ComputePipeline,
     /// The generated pieces (flop counts for the bench).
     pub generated: GeneratedWgsl,
+    /// Invocations per workgroup of `integrate` and `iso` (their WGSL override
+    /// `WORKGROUP_SIZE`; [`crate::gpu::backend::stage_workgroup`] of the adapter).
+    pub workgroup: u32,
 }
 
 impl Kernels {
     /// Generates, composes and compiles the pipelines for scenario `scn`.
     pub fn new(ctx: &GpuContext, scn: &Scenario) -> Result<Self> {
         let s = ComposedShaders::for_scenario(scn)?;
+        let workgroup = crate::gpu::backend::stage_workgroup(ctx.adapter_info.device_type);
+        let size = [("WORKGROUP_SIZE", workgroup as f64)];
         Ok(Kernels {
             desc: scn.model.clone(),
             dt: scn.dt,
             road_phases: ctx.pipeline("road_synth.wgsl", &s.road, "road_phases")?,
             road_synth: ctx.pipeline("road_synth.wgsl", &s.road, "road_synth")?,
-            integrate: ctx.pipeline("integrate.wgsl", &s.integrate, "integrate")?,
-            iso: ctx.pipeline("iso_eval.wgsl", &s.iso, "iso_eval")?,
+            integrate: ctx.pipeline_with("integrate.wgsl", &s.integrate, "integrate", &size)?,
+            iso: ctx.pipeline_with("iso_eval.wgsl", &s.iso, "iso_eval", &size)?,
             generated: s.generated,
+            workgroup,
         })
     }
 }

@@ -25,3 +25,4 @@ mod rng;
 mod road;
 mod select;
 mod shared_roads;
+mod workgroups;

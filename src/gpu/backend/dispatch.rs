@@ -69,8 +69,8 @@ pub(super) fn integrate_chunks(
     let chunk = run.options.steps_per_dispatch as u64;
     let dispatches = scn.steps.div_ceil(chunk).max(1);
     let mut steps_dispatched = 0u64;
-    let wg_int = workgroups_2d(n);
-    let wg_iso = workgroups_2d(n * CHANNELS.len() as u64);
+    let wg_int = workgroups_2d(n, k.workgroup);
+    let wg_iso = workgroups_2d(n * CHANNELS.len() as u64, k.workgroup);
     let integrate = ("integrate", &k.integrate, &binds.integrate);
     let iso = ("iso_eval", &k.iso, &binds.iso);
     for _ in 0..dispatches {

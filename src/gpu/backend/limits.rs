@@ -17,20 +17,40 @@ pub const MAX_LOOP_ITERATIONS: u64 = 60_000;
 pub const LOOP_ITERATIONS_PER_STEP: u64 = 1;
 /// Grid samples per `road_synth` invocation (twin: `ROAD_BLOCK` in road_synth.wgsl).
 pub const ROAD_SYNTH_BLOCK: u64 = 16;
-/// Workgroup size of every stage.
+/// Workgroup size of the road stages, and of the per-instance stages on a GPU.
 pub(super) const WORKGROUP: u32 = 64;
+/// Workgroup size of the per-instance stages (integrate, ISO) on a software adapter
+/// (`wgpu::DeviceType::Cpu`: llvmpipe, SwiftShader, WARP). llvmpipe runs each workgroup on
+/// one of its threads, so a batch of 32 instances in one workgroup of 64 ran on one thread
+/// while the others idled (`validate --instances 32`); in workgroups of 8 the same batch is
+/// four workgroups. 8 is llvmpipe's f32 SIMD width at 256 bits (its invocations run eight at a
+/// time, so a smaller workgroup would leave vector lanes empty); big batches run as fast in
+/// workgroups of 8 as of 64 (measured: `results/bench/cpu-lanes-*.md`).
+pub const SOFTWARE_WORKGROUP: u32 = 8;
 /// Most workgroups per dispatch dimension.
 pub(super) const MAX_WORKGROUPS: u64 = 65_535;
 
-/// Workgroups covering `n` invocations along x (the road stages' harmonics and blocks).
+/// The workgroup size of the per-instance stages on an adapter of type `device_type`: the
+/// WGSL override `WORKGROUP_SIZE` of integrate.wgsl and iso_eval.wgsl, and the size the
+/// host's dispatch counts ([`workgroups_2d`]) use.
+pub fn stage_workgroup(device_type: wgpu::DeviceType) -> u32 {
+    match device_type {
+        wgpu::DeviceType::Cpu => SOFTWARE_WORKGROUP,
+        _ => WORKGROUP,
+    }
+}
+
+/// Workgroups of [`WORKGROUP`] invocations covering `n` invocations along x (the road
+/// stages' harmonics and blocks).
 pub(super) fn workgroups(n: u64) -> u32 {
     n.div_ceil(WORKGROUP as u64) as u32
 }
 
-/// Workgroups (x, y) covering `n` invocations in one dimension: x ≤ 65 535, and y > 1 only
-/// with x = 65 535, so the kernels' index gid.x + gid.y·65 535·64 is contiguous.
-pub fn workgroups_2d(n: u64) -> (u32, u32) {
-    let groups = n.div_ceil(WORKGROUP as u64).max(1);
+/// Workgroups (x, y) of `size` invocations covering `n` invocations in one dimension:
+/// x ≤ 65 535, and y > 1 only with x = 65 535, so the kernels' index
+/// gid.x + gid.y·65 535·size is contiguous.
+pub fn workgroups_2d(n: u64, size: u32) -> (u32, u32) {
+    let groups = n.div_ceil(size as u64).max(1);
     (
         groups.min(MAX_WORKGROUPS) as u32,
         groups.div_ceil(MAX_WORKGROUPS) as u32,

@@ -35,8 +35,8 @@ mod records;
 pub use buffer_plan::{ISO_CHANNEL_WORDS, ISO_STATE_PER_INSTANCE};
 pub use gpu_backend::GpuBackend;
 pub use limits::{
-    workgroups_2d, LLVMPIPE_LOOP_LIMIT, LOOP_ITERATIONS_PER_STEP, MAX_LOOP_ITERATIONS,
-    ROAD_SYNTH_BLOCK,
+    stage_workgroup, workgroups_2d, LLVMPIPE_LOOP_LIMIT, LOOP_ITERATIONS_PER_STEP,
+    MAX_LOOP_ITERATIONS, ROAD_SYNTH_BLOCK, SOFTWARE_WORKGROUP,
 };
 pub use options::{GpuOptions, GpuTiming};
 pub use records::{distinct_roads, gpu_globals, gpu_harmonics, gpu_instance};
