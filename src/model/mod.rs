@@ -6,6 +6,7 @@ pub mod description;
 pub mod eigen;
 pub mod linearise;
 pub mod passive_scales;
+pub mod quotient;
 pub mod rhs;
 pub mod small_angle;
 

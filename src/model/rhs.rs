@@ -110,10 +110,10 @@ pub fn rhs(
     }
     extras.actuator = corner;
     dx[..N_DOF].copy_from_slice(v);
-    // Times the reciprocal, not a division: the lane path forms the reciprocals once per
-    // group (a vector division costs about 16 multiplies' throughput) and must equal this.
+    // A division (the old semantics); the lane path gets the same bits from the reciprocal
+    // with an FMA correction (`model::quotient`).
     for i in 0..N_DOF {
-        dx[N_DOF + i] = gen[i] * (1.0 / desc.inertia[i]);
+        dx[N_DOF + i] = gen[i] / desc.inertia[i];
     }
     dx[2 * N_DOF..].copy_from_slice(&du_hat);
     extras

@@ -104,6 +104,12 @@ fn lane_rhs_equals_model_rhs_bit_for_bit() {
     // Angles at the polynomials' edges and beyond them, mixed within one vector.
     let e = pulp::Arch::new().dispatch(case(7, true));
     assert!(e >= 50, "{e}");
+    // AVX2 + FMA (4 lanes) where the machine has it, whatever the dispatch picks: the fused
+    // remainder of the quotient (`model::quotient`) on that instruction set too.
+    #[cfg(target_arch = "x86_64")]
+    if let Some(v3) = pulp::x86::V3::try_new() {
+        assert_eq!(case(8, true).with_simd(v3), 200);
+    }
 }
 
 #[test]

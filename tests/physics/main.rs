@@ -22,6 +22,7 @@ mod road_measured;
 mod cpu_backend;
 mod lanes_backend;
 mod lanes_kernels;
+mod lanes_quotient;
 mod lanes_road;
 mod passive_scales;
 

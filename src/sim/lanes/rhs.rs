@@ -33,7 +33,9 @@ pub struct LaneControl<S: Simd> {
     pub tau: V<S>,
     /// Per-corner force limit, N.
     pub force_limit: V<S>,
-    /// 1 / inertia of every degree of freedom (the model's, in every lane), 1/kg or 1/(kg m²).
+    /// Inertia of every degree of freedom (the model's, in every lane), kg or kg m².
+    pub inertia: [V<S>; N_DOF],
+    /// RN(1 / inertia) of every degree of freedom, 1/kg or 1/(kg m²).
     pub inv_inertia: [V<S>; N_DOF],
 }
 
@@ -51,6 +53,7 @@ impl<S: Simd> LaneControl<S> {
             v_ref: std::array::from_fn(|i| f(&|c| c.v_ref[i])),
             tau: f(&|c| c.tau),
             force_limit: f(&|c| c.force_limit),
+            inertia: std::array::from_fn(|i| V::splat(simd, desc.inertia[i])),
             inv_inertia: std::array::from_fn(|i| V::splat(simd, 1.0 / desc.inertia[i])),
         }
     }
@@ -263,8 +266,13 @@ pub fn lane_rhs<S: Simd>(
     }
     extras.actuator = corner;
     dx[..N_DOF].copy_from_slice(v);
+    // gen / inertia bit for bit without a vector division: `model::quotient`'s
+    // FMA-corrected reciprocal quotient (Markstein), the FMAs exact by construction.
     for i in 0..N_DOF {
-        dx[N_DOF + i] = gen[i] * ctl.inv_inertia[i];
+        let (m, r) = (ctl.inertia[i], ctl.inv_inertia[i]);
+        let q0 = gen[i] * r;
+        let e = q0.mul_add(m, -gen[i]);
+        dx[N_DOF + i] = (-e).mul_add(r, q0);
     }
     dx[2 * N_DOF..].copy_from_slice(&du_hat);
     extras

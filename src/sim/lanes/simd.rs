@@ -1,8 +1,10 @@
 //! One f64 vector of a lane group (`pulp`'s `S::f64s`: 8 lanes under AVX-512, 4 under
 //! AVX2+FMA, 1 on the scalar fallback) with the arithmetic operators, so that the lane code reads like the
-//! scalar reference it must equal bit for bit. Only IEEE add, sub, mul, div, neg, abs, max
-//! and selects are offered: no fused multiply-add, because the scalar path has none and a
-//! contraction would change the last bits.
+//! scalar reference it must equal bit for bit. IEEE add, sub, mul, div, neg, abs, max and
+//! selects, and a fused multiply-add only as a named method (`mul_add`), never behind an
+//! operator: the scalar path contracts nothing, and a contraction would change the last
+//! bits. Its one use is the exact remainder of `model::quotient`, whose result equals the
+//! scalar division.
 //!
 //! Everything is `#[inline(always)]`: the lane code runs inside `pulp::Arch::dispatch`,
 //! whose target features (AVX-512 or AVX2 + FMA) reach only the code inlined into it; a
@@ -71,6 +73,17 @@ impl<S: Simd> V<S> {
         V {
             simd: self.simd,
             v: self.simd.abs_f64s(self.v),
+        }
+    }
+
+    /// self·b + c with one rounding (`f64::mul_add` lane by lane). Only where the scalar
+    /// reference uses `f64::mul_add` too, or where the fused result is proved equal to the
+    /// scalar's operations (`model::quotient`).
+    #[inline(always)]
+    pub fn mul_add(self, b: Self, c: Self) -> Self {
+        V {
+            simd: self.simd,
+            v: self.simd.mul_add_f64s(self.v, b.v, c.v),
         }
     }
 
