@@ -1,40 +1,118 @@
-//! sin and cos of the body's pitch and roll angles: for |x| < [`SMALL_ANGLE`] the fdlibm
-//! kernel polynomials (`__kernel_sin`, `__kernel_cos` of Sun's fdlibm, which FreeBSD's and
-//! musl's libm still use: error below 1 ulp there, no range reduction needed), else
-//! `f64::sin_cos`. Plain multiplies and adds in a fixed order, so the lane path
-//! (`sim::lanes::rhs`) evaluates the same polynomials in vectors and equals this bit for bit;
-//! a library sine per lane, a call that also spills every vector register, cost about a
-//! fifth of the lane integration. Against `f64::sin_cos` the results differ by at most an
-//! ulp or two (`tests/physics/lanes_kernels.rs` holds it to 2e-16 relative).
+//! sin and cos of the body's pitch and roll angles: for |x| < [`SMALL_ANGLE`] Taylor
+//! polynomials whose last roundings are carried in double-double ([`sin_cos_kernel`]: error
+//! a small fraction of an ulp, so the results are the correctly rounded ones, as the
+//! library's nearly always are), else `f64::sin_cos`. The kernel is written once, generic
+//! over [`KernelArith`]: the scalar reference runs it on `f64`, the lane path
+//! (`sim::lanes::rhs`) on vectors, the same operations in the same order (fused multiply-adds
+//! in both), so the two agree bit for bit. A library sine per lane, a call that also spills
+//! every vector register, cost about a fifth of the lane integration.
+//!
+//! Why not the fdlibm kernel polynomials (the first lane version): they are minimax over
+//! [−π/4, π/4], and their S1 differs from −1/6 by 2·10⁻¹⁴ relative; on body angles of
+//! 10⁻³–10⁻² rad that put them 10⁻⁴–10⁻³ ulp off the true sine, so on a few inputs in 10⁴
+//! the result was the other neighbour of the library's, and over 20 000 steps those ulps
+//! reached the 50–80 Hz bands as 10⁻¹⁰ relative changes against the old (library) CPU path.
 
-/// Where the polynomials stop, rad: fdlibm's kernel cosine takes the simple form below
-/// 0.3 (beyond, it needs a correction term). Body angles on a road stay two orders of
-/// magnitude below it; a larger one takes the library path.
+use std::ops::{Add, Mul, Neg, Sub};
+
+/// Where the polynomials stop, rad: at 0.3 the truncated Taylor series' error is below
+/// 10⁻⁶ ulp. Body angles on a road stay two orders of magnitude below it; a larger one
+/// takes the library path.
 pub const SMALL_ANGLE: f64 = 0.3;
 
-/// Below 2⁻²⁷ rad, sin x = x and cos x = 1 in f64 (fdlibm's early return; it also keeps
-/// sin(−0) = −0).
+/// Below 2⁻²⁷ rad, sin x = x and cos x = 1 in f64 (x³/6 and x²/2 are below a quarter ulp; it
+/// also keeps sin(−0) = −0).
 pub const TINY_ANGLE: f64 = 7.450_580_596_923_828e-9;
 
-/// `__kernel_sin` coefficients S1..S6.
-pub const SIN_COEF: [f64; 6] = [
-    -1.666_666_666_666_663_243_48e-1,
-    8.333_333_333_322_489_461_24e-3,
-    -1.984_126_982_985_794_931_34e-4,
-    2.755_731_370_707_006_767_89e-6,
-    -2.505_076_025_340_686_341_95e-8,
-    1.589_690_995_211_550_102_21e-10,
+/// −1/6 rounded to nearest, and the rest: −1/6 = S1_HI + S1_LO within 10⁻³³ relative.
+const S1_HI: f64 = -1.0 / 6.0;
+const S1_LO: f64 = -9.251_858_538_542_97e-18;
+
+/// The sine's Taylor coefficients of x⁵ … x¹⁵ (±1/k!, rounded to nearest; k! is exact).
+/// Truncation after x¹⁵: x¹⁷/17! ≤ 4·10⁻²⁴ at 0.3 rad.
+pub const SIN_TAYLOR: [f64; 6] = [
+    1.0 / 120.0,
+    -1.0 / 5_040.0,
+    1.0 / 362_880.0,
+    -1.0 / 39_916_800.0,
+    1.0 / 6_227_020_800.0,
+    -1.0 / 1_307_674_368_000.0,
 ];
 
-/// `__kernel_cos` coefficients C1..C6.
-pub const COS_COEF: [f64; 6] = [
-    4.166_666_666_666_660_190_37e-2,
-    -1.388_888_888_887_410_957_49e-3,
-    2.480_158_728_947_672_941_78e-5,
-    -2.755_731_435_139_066_330_35e-7,
-    2.087_572_321_298_174_827_90e-9,
-    -1.135_964_755_778_819_482_65e-11,
+/// The cosine's Taylor coefficients of x⁴ … x¹⁶. Truncation after x¹⁶: x¹⁸/18! ≤ 10⁻²⁶.
+pub const COS_TAYLOR: [f64; 7] = [
+    1.0 / 24.0,
+    -1.0 / 720.0,
+    1.0 / 40_320.0,
+    -1.0 / 3_628_800.0,
+    1.0 / 479_001_600.0,
+    -1.0 / 87_178_291_200.0,
+    1.0 / 20_922_789_888_000.0,
 ];
+
+/// The arithmetic the kernel needs: IEEE +, −, ×, negation, a fused multiply-add, and
+/// constants, for `f64` (here) and for a lane vector (`sim::lanes::simd::V`).
+pub trait KernelArith:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
+{
+    /// The constant k (in every lane).
+    fn konst(self, k: f64) -> Self;
+    /// self·b + c with one rounding.
+    fn fma(self, b: Self, c: Self) -> Self;
+}
+
+impl KernelArith for f64 {
+    #[inline(always)]
+    fn konst(self, k: f64) -> f64 {
+        k
+    }
+    #[inline(always)]
+    fn fma(self, b: f64, c: f64) -> f64 {
+        self.mul_add(b, c)
+    }
+}
+
+/// (sin x, cos x) for TINY_ANGLE ≤ |x| < SMALL_ANGLE (outside, see [`body_sin_cos`]).
+///
+/// sin x = x + x³·(−1/6 + z·Q(z)), z = x²: x² and x³ are formed exactly as double-doubles
+/// (the FMA gives each product's rounding error), −1/6 is carried as S1_HI + S1_LO, the
+/// product x³·(…) as a double-double, and the final x + tail by Fast2Sum (|x| > |tail|), so
+/// the only roundings left are those of the small terms, below 10⁻³ ulp of the result at
+/// 0.3 rad and ≈ x²/6 ulp below it. cos x = 1 − z/2 + z²·C(z): z/2 exactly as a
+/// double-double, 1 − z/2 by Fast2Sum, and the z²·C term (≤ x⁴/24) in plain doubles.
+#[inline(always)]
+pub fn sin_cos_kernel<T: KernelArith>(x: T) -> (T, T) {
+    let z = x * x;
+    let zl = x.fma(x, -z);
+    // sin: x³ = a + al.
+    let a = x * z;
+    let al = x.fma(z, -a) + x * zl;
+    let [t2, t3, t4, t5, t6, t7] = SIN_TAYLOR;
+    let q = x.konst(t2)
+        + z * (x.konst(t3)
+            + z * (x.konst(t4) + z * (x.konst(t5) + z * (x.konst(t6) + z * x.konst(t7)))));
+    let pl = x.konst(S1_LO) + z * q;
+    let s1 = x.konst(S1_HI);
+    let th = a * s1;
+    let tl = a.fma(s1, -th) + (a * pl + al * s1);
+    let s = x + th;
+    let e = (x - s) + th;
+    let sin = s + (e + tl);
+    // cos: 1 − w + z²·C, w = z/2 + zl/2.
+    let [c2, c3, c4, c5, c6, c7, c8] = COS_TAYLOR;
+    let one = x.konst(1.0);
+    let half = x.konst(0.5);
+    let w = half * z;
+    let h = one - w;
+    let eh = (one - h) - w;
+    let c = x.konst(c2)
+        + z * (x.konst(c3)
+            + z * (x.konst(c4)
+                + z * (x.konst(c5) + z * (x.konst(c6) + z * (x.konst(c7) + z * x.konst(c8))))));
+    let tail = (eh - half * zl) + (z * z) * c;
+    let cos = h + tail;
+    (sin, cos)
+}
 
 /// (sin x, cos x) of a body angle x, rad.
 #[inline]
@@ -46,13 +124,18 @@ pub fn body_sin_cos(x: f64) -> (f64, f64) {
     if !(ax < SMALL_ANGLE) {
         return x.sin_cos();
     }
-    let [s1, s2, s3, s4, s5, s6] = SIN_COEF;
-    let [c1, c2, c3, c4, c5, c6] = COS_COEF;
-    let z = x * x;
-    let v = z * x;
-    let r = s2 + z * (s3 + z * (s4 + z * (s5 + z * s6)));
-    let sin = x + v * (s1 + z * r);
-    let rc = z * (c1 + z * (c2 + z * (c3 + z * (c4 + z * (c5 + z * c6)))));
-    let cos = 1.0 - (0.5 * z - z * rc);
-    (sin, cos)
+    sin_cos_kernel(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// S1_LO is the rest of −1/6: 6·(S1_HI + S1_LO) = −1 to within 10⁻³² (FMA-exact residue).
+    #[test]
+    fn the_split_of_minus_a_sixth_is_exact_to_double_double() {
+        let residue = 6f64.mul_add(S1_HI, 1.0); // 1 + 6·S1_HI, exact
+        assert!(residue != 0.0);
+        assert!((residue + 6.0 * S1_LO).abs() < 1e-32, "{residue:e}");
+    }
 }

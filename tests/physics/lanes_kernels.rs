@@ -112,37 +112,59 @@ fn lane_rhs_equals_model_rhs_bit_for_bit() {
     }
 }
 
+/// Distance in ulps between two finite f64 of one sign.
+fn ulps(a: f64, b: f64) -> u64 {
+    (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+}
+
+/// The small-angle kernel against the library (glibc's sin and cos, which the old CPU path
+/// called): never more than one ulp apart, and equal on all but a handful. Measured with
+/// this seed: 9 of 10⁶ body-angle values and 1 558 of 10⁶ over ±0.3 rad differ (the fdlibm
+/// polynomials of the first lane version: 132 and 11 353). Each of the 16 differences among
+/// the first 4 000 wide and all body samples checked against mpmath at 300 bits was glibc's
+/// last bit, not the kernel's: the kernel gave the correctly rounded value.
 #[test]
-fn body_sin_cos_is_within_two_ulp_of_the_library() {
+fn body_sin_cos_equals_the_library_on_nearly_every_angle() {
     use ridesweep::model::small_angle::{body_sin_cos, SMALL_ANGLE};
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
-    let mut worst = 0.0f64;
-    for i in 0..200_000 {
-        // Uniform over the range and log-uniform towards 0, both signs.
-        let x = if i % 2 == 0 {
-            rng.random_range(-SMALL_ANGLE..SMALL_ANGLE)
+    let (mut body, mut body_differ, mut wide, mut wide_differ) = (0u64, 0u64, 0u64, 0u64);
+    for i in 0..1_000_000 {
+        // Log-uniform over the body angles of a drive (10⁻⁶–0.05 rad), and uniform over the
+        // whole polynomial range, both signs.
+        let (x, is_body) = if i % 2 == 0 {
+            let m = 10f64.powf(rng.random_range(-6.0..-1.3));
+            (if i % 4 == 0 { m } else { -m }, true)
         } else {
-            let m = 10f64.powf(rng.random_range(-12.0..-0.53));
-            if i % 4 == 1 {
-                m
-            } else {
-                -m
-            }
+            (rng.random_range(-SMALL_ANGLE..SMALL_ANGLE), false)
         };
         let (s, c) = body_sin_cos(x);
         let (sr, cr) = x.sin_cos();
-        worst = worst.max(((s - sr) / sr).abs()).max(((c - cr) / cr).abs());
+        assert!(
+            ulps(s, sr) <= 1 && ulps(c, cr) <= 1,
+            "x = {x:e}: {s:e} {c:e}"
+        );
+        let differ = (s != sr) as u64 + (c != cr) as u64;
+        if is_body {
+            body += 2;
+            body_differ += differ;
+        } else {
+            wide += 2;
+            wide_differ += differ;
+        }
     }
-    // Two ulp of f64 (2⁻⁵² relative).
-    assert!(
-        worst <= 2.0 * f64::EPSILON,
-        "worst relative difference {worst:e}"
+    println!(
+        "differ from the library: {body_differ} of {body} body-angle values, \
+         {wide_differ} of {wide} over ±0.3 rad"
     );
-    // Outside the range, the library's values exactly; −0 keeps its sign.
+    assert!(body_differ <= 20, "{body_differ} of {body}");
+    assert!(wide_differ <= 3_000, "{wide_differ} of {wide}");
+    // Outside the range, the library's values exactly; −0 keeps its sign; tiny angles.
     for x in [0.3, -0.3, 1.0, 3.0, -100.0] {
         assert_eq!(body_sin_cos(x), x.sin_cos());
     }
     assert!(body_sin_cos(-0.0).0.is_sign_negative());
+    assert_eq!(body_sin_cos(1e-9), (1e-9, 1.0));
+    assert_eq!(body_sin_cos(1e-9), 1e-9f64.sin_cos());
 }
 
 struct IsoCase;

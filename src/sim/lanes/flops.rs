@@ -1,8 +1,8 @@
 //! Floating-point operations per instance-step of the lane path, counted from the same data
 //! the code walks (`ModelDescription`, the evaluator design), operation by operation of
-//! `rhs.rs`, `integrate.rs` and `iso.rs` (add, sub, mul, div each 1; negation, compare,
-//! select, max not counted; the body angles' sines and cosines as the polynomials of
-//! `model::small_angle` the lanes evaluate). The bench divides them by the stage times for
+//! `rhs.rs`, `integrate.rs` and `iso.rs` (add, sub, mul, div each 1, a fused multiply-add 2
+//! as in the peak microkernel; negation, compare, select, max not counted; the body angles'
+//! sines and cosines as the kernel of `model::small_angle` the lanes evaluate). The bench divides them by the stage times for
 //! the achieved flop/s it sets against the measured FMA peak.
 
 use crate::iso2631::evaluator::EvaluatorDesign;
@@ -28,9 +28,14 @@ fn apply(pt: Point) -> f64 {
     }
 }
 
-/// sin and cos of one body angle by `model::small_angle`'s polynomials: x², x³, the sine's
-/// 12 and the cosine's 15 multiplies and adds.
-pub const SIN_COS_FLOPS: f64 = 2.0 + 12.0 + 15.0;
+/// sin and cos of one body angle by `model::small_angle::sin_cos_kernel`: x² as a
+/// double-double 3, the sine 29 (x³ 5, Q 10, its low part 2, the product 7, Fast2Sum and
+/// the last add 5), the cosine 22 (z/2 and 1 − z/2 4, C 12, the tail 5, the last add 1).
+pub const SIN_COS_FLOPS: f64 = 3.0 + 29.0 + 22.0;
+
+/// One acceleration gen / inertia by `model::quotient` (a multiply and two fused
+/// multiply-adds), as executed.
+pub const QUOTIENT_FLOPS: f64 = 5.0;
 
 /// One right-hand side evaluation, passive or with the controller.
 pub fn rhs_flops(desc: &ModelDescription, active: bool) -> f64 {
@@ -42,8 +47,8 @@ pub fn rhs_flops(desc: &ModelDescription, active: bool) -> f64 {
     // sliding surfaces 12, body forces 6, distribution 20, totals 20, dû/dt 6.
     let control = if active { 64.0 } else { 0.0 };
     let actuators: f64 = desc.actuators.iter().map(|a| apply(a.body) + 1.0).sum();
-    // Pitch and roll; the accelerations are one multiply each (by 1/inertia).
-    links + control + actuators + N_DOF as f64 + 2.0 * SIN_COS_FLOPS
+    // Pitch and roll; the accelerations.
+    links + control + actuators + QUOTIENT_FLOPS * N_DOF as f64 + 2.0 * SIN_COS_FLOPS
 }
 
 /// The road lookups of one evaluation: four corners of `RoadGrid::scaled_height_and_slope`

@@ -10,7 +10,7 @@ use super::simd::{as_slice, mask_from_fn, MAX_LANES, V};
 use crate::model::description::{
     ModelDescription, Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL, N_DOF, N_STATE,
 };
-use crate::model::small_angle::{body_sin_cos, COS_COEF, SIN_COEF, SMALL_ANGLE, TINY_ANGLE};
+use crate::model::small_angle::{body_sin_cos, sin_cos_kernel, SMALL_ANGLE, TINY_ANGLE};
 use crate::model::ControlParams;
 
 /// The controller settings of a group's lanes, one vector per parameter, with the products
@@ -71,7 +71,8 @@ pub struct LaneExtras<S: Simd> {
 }
 
 /// The body's sines and cosines, per lane: `model::small_angle::body_sin_cos` of each lane,
-/// its polynomials in the vectors (the same operations, so bit for bit), and the scalar
+/// its kernel (`sin_cos_kernel`, generic) on the vectors (the same operations, so bit for
+/// bit), and the scalar
 /// function lane by lane when a lane's angle is outside the polynomials' range.
 #[derive(Clone, Copy)]
 struct LaneAngles<S: Simd> {
@@ -96,28 +97,11 @@ fn sin_cos<S: Simd>(x: V<S>) -> (V<S>, V<S>) {
         let w = xs.len();
         return (V::load(simd, &s[..w]), V::load(simd, &c[..w]));
     }
-    // Splats written out: a closure would not be inlined into the dispatch's features.
-    let [s1, s2, s3, s4, s5, s6] = splat6(simd, SIN_COEF);
-    let [c1, c2, c3, c4, c5, c6] = splat6(simd, COS_COEF);
-    let (one, half) = (V::splat(simd, 1.0), V::splat(simd, 0.5));
-    let z = x * x;
-    let v = z * x;
-    let r = s2 + z * (s3 + z * (s4 + z * (s5 + z * s6)));
-    let sin = x + v * (s1 + z * r);
-    let rc = z * (c1 + z * (c2 + z * (c3 + z * (c4 + z * (c5 + z * c6)))));
-    let cos = one - (half * z - z * rc);
+    let (sin, cos) = sin_cos_kernel(x);
+    let one = V::splat(simd, 1.0);
     // Below TINY_ANGLE: x and 1, as the scalar early return.
     let tiny = simd.less_than_f64s(ax.v, V::splat(simd, TINY_ANGLE).v);
     (sin.select_where(tiny, x), cos.select_where(tiny, one))
-}
-
-#[inline(always)]
-fn splat6<S: Simd>(simd: S, c: [f64; 6]) -> [V<S>; 6] {
-    let mut out = [V::splat(simd, 0.0); 6];
-    for i in 0..6 {
-        out[i] = V::splat(simd, c[i]);
-    }
-    out
 }
 
 #[inline(always)]

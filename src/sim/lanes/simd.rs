@@ -140,6 +140,18 @@ pub fn as_slice_mut<S: Simd>(v: &mut S::f64s) -> &mut [f64] {
     bytemuck::cast_slice_mut(std::slice::from_mut(v))
 }
 
+/// The small-angle sine/cosine kernel on vectors (`model::small_angle::sin_cos_kernel`).
+impl<S: Simd> crate::model::small_angle::KernelArith for V<S> {
+    #[inline(always)]
+    fn konst(self, k: f64) -> Self {
+        V::splat(self.simd, k)
+    }
+    #[inline(always)]
+    fn fma(self, b: Self, c: Self) -> Self {
+        self.mul_add(b, c)
+    }
+}
+
 macro_rules! binop {
     ($tr:ident, $f:ident, $op:ident) => {
         impl<S: Simd> $tr for V<S> {
