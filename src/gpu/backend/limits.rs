@@ -25,7 +25,7 @@ pub(super) const WORKGROUP: u32 = 64;
 /// while the others idled (`validate --instances 32`); in workgroups of 8 the same batch is
 /// four workgroups. 8 is llvmpipe's f32 SIMD width at 256 bits (its invocations run eight at a
 /// time, so a smaller workgroup would leave vector lanes empty); big batches run as fast in
-/// workgroups of 8 as of 64 (measured: `results/bench/cpu-lanes-*.md`).
+/// workgroups of 8 as of 64 (measured: `results/bench/cpu-lanes-cpufast2.md`).
 pub const SOFTWARE_WORKGROUP: u32 = 8;
 /// Most workgroups per dispatch dimension.
 pub(super) const MAX_WORKGROUPS: u64 = 65_535;
