@@ -86,8 +86,10 @@ struct LaneAngles<S: Simd> {
 fn sin_cos<S: Simd>(x: V<S>) -> (V<S>, V<S>) {
     let simd = x.simd;
     let ax = x.abs();
-    let xs = as_slice::<S>(&ax.v);
-    if !xs.iter().all(|&a| a < SMALL_ANGLE) {
+    // Every lane below SMALL_ANGLE (NaN lanes are not): one vector compare and a mask test,
+    // not a store and a compare per lane.
+    let small = simd.less_than_f64s(ax.v, V::splat(simd, SMALL_ANGLE).v);
+    if simd.first_true_m64s(simd.not_m64s(small)) < super::simd::lanes::<S>() {
         let xs = as_slice::<S>(&x.v);
         let mut s = [0.0; MAX_LANES];
         let mut c = [0.0; MAX_LANES];

@@ -118,12 +118,17 @@ impl<'a, S: Simd> LaneRoads<'a, S> {
                 let last = v.len() - 1;
                 let ji = js[l] as i64;
                 let out = &mut pts[corner];
-                if ji >= 1 && (ji as usize) + 2 <= last {
-                    let k = ji as usize;
-                    out[0][l] = v[k - 1];
-                    out[1][l] = v[k];
-                    out[2][l] = v[k + 1];
-                    out[3][l] = v[k + 2];
+                // One bounds check for the four samples.
+                let window = if ji >= 1 && (ji as usize) + 2 <= last {
+                    v.get(ji as usize - 1..ji as usize + 3)
+                } else {
+                    None
+                };
+                if let Some(&[a, b, c, d]) = window {
+                    out[0][l] = a;
+                    out[1][l] = b;
+                    out[2][l] = c;
+                    out[3][l] = d;
                 } else {
                     let sample = |k: i64| {
                         if k < 0 {
