@@ -160,10 +160,13 @@ fn run_group_with<S: Simd>(
             _ => roads.corner_inputs(t),
         };
         let extras = lane_rhs(desc, &ctl, &x, &z, &zd, &mut k1);
-        // x·0 is NaN exactly where x is not finite: one sum flags a lane's bad entries.
+        // x·0 is NaN exactly where x is not finite: one sum flags a lane's bad entries. As
+        // fused multiply-adds, one operation per entry: x·0 is exact (±0 or NaN), so
+        // fma(x, 0, s) = s + x·0 to the bit.
         let mut bad = zero;
         for i in 0..N_STATE {
-            bad = bad + x[i] * zero + k1[i] * zero;
+            bad = x[i].mul_add(zero, bad);
+            bad = k1[i].mul_add(zero, bad);
         }
         for l in 0..width {
             if alive[l] && bad.lane(l).is_nan() {
