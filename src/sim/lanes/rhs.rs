@@ -10,7 +10,7 @@ use super::simd::{as_slice, mask_from_fn, MAX_LANES, V};
 use crate::model::description::{
     ModelDescription, Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL, N_DOF, N_STATE,
 };
-use crate::model::small_angle::{body_sin_cos, COS_COEF, SIN_COEF, SMALL_ANGLE, TINY_ANGLE};
+use crate::model::small_angle::{body_sin_cos, sin_cos_kernel, SMALL_ANGLE, TINY_ANGLE};
 use crate::model::ControlParams;
 
 /// The controller settings of a group's lanes, one vector per parameter, with the products
@@ -33,7 +33,9 @@ pub struct LaneControl<S: Simd> {
     pub tau: V<S>,
     /// Per-corner force limit, N.
     pub force_limit: V<S>,
-    /// 1 / inertia of every degree of freedom (the model's, in every lane), 1/kg or 1/(kg m²).
+    /// Inertia of every degree of freedom (the model's, in every lane), kg or kg m².
+    pub inertia: [V<S>; N_DOF],
+    /// RN(1 / inertia) of every degree of freedom, 1/kg or 1/(kg m²).
     pub inv_inertia: [V<S>; N_DOF],
 }
 
@@ -51,6 +53,7 @@ impl<S: Simd> LaneControl<S> {
             v_ref: std::array::from_fn(|i| f(&|c| c.v_ref[i])),
             tau: f(&|c| c.tau),
             force_limit: f(&|c| c.force_limit),
+            inertia: std::array::from_fn(|i| V::splat(simd, desc.inertia[i])),
             inv_inertia: std::array::from_fn(|i| V::splat(simd, 1.0 / desc.inertia[i])),
         }
     }
@@ -68,7 +71,8 @@ pub struct LaneExtras<S: Simd> {
 }
 
 /// The body's sines and cosines, per lane: `model::small_angle::body_sin_cos` of each lane,
-/// its polynomials in the vectors (the same operations, so bit for bit), and the scalar
+/// its kernel (`sin_cos_kernel`, generic) on the vectors (the same operations, so bit for
+/// bit), and the scalar
 /// function lane by lane when a lane's angle is outside the polynomials' range.
 #[derive(Clone, Copy)]
 struct LaneAngles<S: Simd> {
@@ -82,8 +86,10 @@ struct LaneAngles<S: Simd> {
 fn sin_cos<S: Simd>(x: V<S>) -> (V<S>, V<S>) {
     let simd = x.simd;
     let ax = x.abs();
-    let xs = as_slice::<S>(&ax.v);
-    if !xs.iter().all(|&a| a < SMALL_ANGLE) {
+    // Every lane below SMALL_ANGLE (NaN lanes are not): one vector compare and a mask test,
+    // not a store and a compare per lane.
+    let small = simd.less_than_f64s(ax.v, V::splat(simd, SMALL_ANGLE).v);
+    if simd.first_true_m64s(simd.not_m64s(small)) < super::simd::lanes::<S>() {
         let xs = as_slice::<S>(&x.v);
         let mut s = [0.0; MAX_LANES];
         let mut c = [0.0; MAX_LANES];
@@ -93,28 +99,11 @@ fn sin_cos<S: Simd>(x: V<S>) -> (V<S>, V<S>) {
         let w = xs.len();
         return (V::load(simd, &s[..w]), V::load(simd, &c[..w]));
     }
-    // Splats written out: a closure would not be inlined into the dispatch's features.
-    let [s1, s2, s3, s4, s5, s6] = splat6(simd, SIN_COEF);
-    let [c1, c2, c3, c4, c5, c6] = splat6(simd, COS_COEF);
-    let (one, half) = (V::splat(simd, 1.0), V::splat(simd, 0.5));
-    let z = x * x;
-    let v = z * x;
-    let r = s2 + z * (s3 + z * (s4 + z * (s5 + z * s6)));
-    let sin = x + v * (s1 + z * r);
-    let rc = z * (c1 + z * (c2 + z * (c3 + z * (c4 + z * (c5 + z * c6)))));
-    let cos = one - (half * z - z * rc);
+    let (sin, cos) = sin_cos_kernel(x);
+    let one = V::splat(simd, 1.0);
     // Below TINY_ANGLE: x and 1, as the scalar early return.
     let tiny = simd.less_than_f64s(ax.v, V::splat(simd, TINY_ANGLE).v);
     (sin.select_where(tiny, x), cos.select_where(tiny, one))
-}
-
-#[inline(always)]
-fn splat6<S: Simd>(simd: S, c: [f64; 6]) -> [V<S>; 6] {
-    let mut out = [V::splat(simd, 0.0); 6];
-    for i in 0..6 {
-        out[i] = V::splat(simd, c[i]);
-    }
-    out
 }
 
 #[inline(always)]
@@ -263,8 +252,13 @@ pub fn lane_rhs<S: Simd>(
     }
     extras.actuator = corner;
     dx[..N_DOF].copy_from_slice(v);
+    // gen / inertia bit for bit without a vector division: `model::quotient`'s
+    // FMA-corrected reciprocal quotient (Markstein), the FMAs exact by construction.
     for i in 0..N_DOF {
-        dx[N_DOF + i] = gen[i] * ctl.inv_inertia[i];
+        let (m, r) = (ctl.inertia[i], ctl.inv_inertia[i]);
+        let q0 = gen[i] * r;
+        let e = q0.mul_add(m, -gen[i]);
+        dx[N_DOF + i] = (-e).mul_add(r, q0);
     }
     dx[2 * N_DOF..].copy_from_slice(&du_hat);
     extras
