@@ -46,5 +46,15 @@ fn auto_follows_the_bench_record() {
     write_record(&r).unwrap();
     let why = prefer_cpu_path(DeviceType::Cpu, adapter).unwrap_err();
     assert!(why.contains("measured faster than the CPU path"), "{why}");
+    // A near tie (CPU 5 % faster, inside the bench's run-to-run spread): the shaders keep
+    // the choice, so that reruns do not flip between paths; 10 % faster takes the CPU path.
+    r.cpu_instance_steps_per_s = 1.05e6;
+    r.gpu_instance_steps_per_s = 1.0e6;
+    write_record(&r).unwrap();
+    let why = prefer_cpu_path(DeviceType::Cpu, adapter).unwrap_err();
+    assert!(why.contains("within 10 %") && why.contains("1.05"), "{why}");
+    r.cpu_instance_steps_per_s = 1.1e6;
+    write_record(&r).unwrap();
+    assert!(prefer_cpu_path(DeviceType::Cpu, adapter).is_ok());
     std::env::remove_var("RIDESWEEP_BENCH_RECORD");
 }

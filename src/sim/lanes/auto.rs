@@ -6,7 +6,8 @@
 //! The measure is `ridesweep bench`'s, on this machine: a bench run on a software adapter
 //! records both paths' instance-steps/s of that one run ([`BenchRecord`], a small JSON file
 //! in the user's cache folder, or `$RIDESWEEP_BENCH_RECORD`), and `auto` takes the CPU path
-//! when a record of this CPU, this adapter and this lane width says the CPU path was faster.
+//! when a record of this CPU, this adapter and this lane width says the CPU path was
+//! faster by at least [`CPU_PATH_MARGIN`].
 //! Measuring at every start instead would first compile the shaders on the software driver
 //! (seconds of every run); a record of another machine says nothing about this one. With no
 //! record the shaders keep the choice, as before; `--backend gpu` and `--backend cpu` force.
@@ -16,6 +17,15 @@ use std::path::PathBuf;
 
 use super::integrate::lane_width;
 use crate::sim::cpu_backend::cpu_model_name;
+
+/// How much faster the CPU path must have measured for `auto` to take it: 1.10 (10 %).
+/// Why not 1: on this project's 2-core machine the two paths measured within 2 % of each
+/// other (CPU/GPU 0.87–1.02 over one day's bench runs), and back-to-back bench runs of one
+/// binary spread by 5–10 %; with a threshold of 1 each new bench record could flip the
+/// choice, and the two paths' results differ in the 7th significant digit (f32 shaders,
+/// f64 CPU), so reruns of one config would stop reproducing. Near a tie the shaders keep
+/// the choice, as with no record.
+pub const CPU_PATH_MARGIN: f64 = 1.10;
 
 /// One bench run's throughputs of both paths on a software adapter.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -93,14 +103,16 @@ pub fn prefer_cpu_path(
         "CPU path {:.3e} vs shaders {:.3e} instance-steps/s in `ridesweep {}` on this machine",
         r.cpu_instance_steps_per_s, r.gpu_instance_steps_per_s, r.bench
     );
-    if ratio > 1.0 {
+    if ratio >= CPU_PATH_MARGIN {
         Ok(format!(
             "the only adapter is a software one and the f64 CPU path ({lanes} SIMD lanes) \
              measured {ratio:.2}× faster ({measured}); `--backend gpu` forces the shaders"
         ))
     } else {
         Err(format!(
-            "a software adapter, measured faster than the CPU path ({measured})"
+            "a software adapter, measured faster than the CPU path or within {:.0} % of it \
+             ({measured}; CPU/shaders {ratio:.2}, the CPU path is taken from {CPU_PATH_MARGIN:.2})",
+            (CPU_PATH_MARGIN - 1.0) * 100.0
         ))
     }
 }
