@@ -8,6 +8,7 @@ use crate::common;
 use pulp::{Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use ridesweep::iso2631::{Evaluator, EvaluatorConfig, EvaluatorDesign, Weighting};
+use ridesweep::model::description::{ModelDescription, Point, DOF_PELVIS, DOF_SEAT};
 use ridesweep::model::{rhs, ControlParams, N_STATE};
 use ridesweep::sim::lanes::iso::{LaneChannel, LaneCoefficients};
 use ridesweep::sim::lanes::rhs::{lane_rhs, LaneControl};
@@ -18,6 +19,9 @@ struct RhsCase {
     /// Pitch and roll angles beside the small random ones: the polynomials' edges (tiny,
     /// −0, just below `SMALL_ANGLE`) and angles beyond it (the library sine lane by lane).
     edge_angles: bool,
+    /// Changes to the description (none: the model's, walked by `lanes::straight`; any:
+    /// the generic walk, whose topology check this must fail).
+    modify: Option<fn(&mut ModelDescription)>,
 }
 
 /// Angles (rad) at and around the ends of `model::small_angle`'s polynomial range.
@@ -27,7 +31,11 @@ impl WithSimd for RhsCase {
     type Output = usize;
     fn with_simd<S: Simd>(self, simd: S) -> usize {
         let scn = common::scenario_with(|_| {});
-        let desc = &scn.model;
+        let mut modified = scn.model.clone();
+        if let Some(m) = self.modify {
+            m(&mut modified);
+        }
+        let desc = &modified;
         let w = lanes::<S>();
         let mut rng = rand::rngs::StdRng::seed_from_u64(self.seed);
         let mut checked = 0;
@@ -68,6 +76,7 @@ impl WithSimd for RhsCase {
                 .map(|_| std::array::from_fn(|_| rng.random_range(-0.5..0.5)))
                 .collect();
             let ctl = LaneControl::new(simd, desc, &ctrl);
+            assert_eq!(ctl.straight.is_some(), self.modify.is_none());
             let x: [V<S>; N_STATE] = std::array::from_fn(|i| V::from_fn(simd, |l| xs[l][i]));
             let z: [V<S>; 4] = std::array::from_fn(|c| V::from_fn(simd, |l| zs[l][c]));
             let zd: [V<S>; 4] = std::array::from_fn(|c| V::from_fn(simd, |l| zds[l][c]));
@@ -96,7 +105,11 @@ impl WithSimd for RhsCase {
 
 #[test]
 fn lane_rhs_equals_model_rhs_bit_for_bit() {
-    let case = |seed, edge_angles| RhsCase { seed, edge_angles };
+    let case = |seed, edge_angles| RhsCase {
+        seed,
+        edge_angles,
+        modify: None,
+    };
     let n = pulp::Arch::new().dispatch(case(5, false));
     // The scalar fallback runs the same generic code with one lane.
     let m = case(6, false).with_simd(pulp::Scalar::new());
@@ -109,6 +122,40 @@ fn lane_rhs_equals_model_rhs_bit_for_bit() {
     #[cfg(target_arch = "x86_64")]
     if let Some(v3) = pulp::x86::V3::try_new() {
         assert_eq!(case(8, true).with_simd(v3), 200);
+    }
+}
+
+/// Descriptions the straight-line walk must refuse (another topology): the generic walk
+/// over their links, still `model::rhs` bit for bit.
+#[test]
+fn lane_rhs_of_a_modified_description_walks_its_links_bit_for_bit() {
+    let mods: [fn(&mut ModelDescription); 4] = [
+        // k159 joined to the neck instead of the thoracic spine.
+        |d| d.links[20].lower = Point::Dof(DOF_PELVIS + 3),
+        // A 22nd link: head to seat.
+        |d| {
+            let mut l = d.links[9].clone();
+            l.name = "head_seat".into();
+            l.lower = Point::Dof(DOF_SEAT);
+            l.upper = Point::Dof(DOF_PELVIS + 4);
+            l.k = 3.1e4;
+            l.c = 410.0;
+            d.links.push(l);
+        },
+        // The seat on the road under corner 2 (a body point no more).
+        |d| d.links[8].lower = Point::Road { corner: 2 },
+        // Actuator 1 at other lever arms than its suspension.
+        |d| d.actuators[0].body = Point::Body { p: 0.9, r: -0.31 },
+    ];
+    for (i, m) in mods.into_iter().enumerate() {
+        let case = |seed| RhsCase {
+            seed,
+            edge_angles: true,
+            modify: Some(m),
+        };
+        let n = pulp::Arch::new().dispatch(case(20 + i as u64));
+        let s = case(30 + i as u64).with_simd(pulp::Scalar::new());
+        assert!(n >= 50 && s == 50, "modification {i}: {n} {s}");
     }
 }
 

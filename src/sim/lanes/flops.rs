@@ -5,6 +5,7 @@
 //! sines and cosines as the kernel of `model::small_angle` the lanes evaluate). The bench divides them by the stage times for
 //! the achieved flop/s it sets against the measured FMA peak.
 
+use super::straight::has_topology;
 use crate::iso2631::evaluator::EvaluatorDesign;
 use crate::iso2631::octaves::{level_bands, NUM_DECIMATORS, NUM_LEVELS, WF_LEVEL};
 use crate::model::description::{ModelDescription, Point, N_DOF, N_STATE};
@@ -20,9 +21,13 @@ fn motion(pt: Point) -> f64 {
     }
 }
 
-fn apply(pt: Point) -> f64 {
+/// `straight`: the straight-line walk (`lanes::straight`), which forms a body point's
+/// p·cos θ and r·cos α once for its motion and its forces (3 adds + 2 multiplies), where the
+/// generic walk forms them again for each force (3 adds + 4 multiplies).
+fn apply(pt: Point, straight: bool) -> f64 {
     match pt {
         Point::Dof(_) => 1.0,
+        Point::Body { .. } if straight => 5.0,
         Point::Body { .. } => 7.0,
         Point::Road { .. } => 0.0,
     }
@@ -39,6 +44,8 @@ pub const QUOTIENT_FLOPS: f64 = 5.0;
 
 /// One right-hand side evaluation, passive or with the controller.
 pub fn rhs_flops(desc: &ModelDescription, active: bool) -> f64 {
+    let st = has_topology(desc);
+    let apply = |pt| apply(pt, st);
     let links: f64 = desc
         .links
         .iter()

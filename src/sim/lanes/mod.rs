@@ -13,6 +13,7 @@ pub mod road;
 pub mod road_inputs;
 pub mod simd;
 pub mod stages;
+pub mod straight;
 
 pub use integrate::{lane_width, run_group, Member};
 pub use peak::{measure_cpu_peak, CpuPeak};

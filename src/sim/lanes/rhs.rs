@@ -7,6 +7,7 @@
 use pulp::Simd;
 
 use super::simd::{as_slice, mask_from_fn, MAX_LANES, V};
+use super::straight::{StraightLinks, WalkInput};
 use crate::model::description::{
     ModelDescription, Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL, N_DOF, N_STATE,
 };
@@ -37,6 +38,9 @@ pub struct LaneControl<S: Simd> {
     pub inertia: [V<S>; N_DOF],
     /// RN(1 / inertia) of every degree of freedom, 1/kg or 1/(kg m²).
     pub inv_inertia: [V<S>; N_DOF],
+    /// The description's links for the straight-line walk (`lanes::straight`), where the
+    /// description has the model's topology; `None`: the generic walk over its links.
+    pub straight: Option<StraightLinks<S>>,
 }
 
 impl<S: Simd> LaneControl<S> {
@@ -55,6 +59,7 @@ impl<S: Simd> LaneControl<S> {
             force_limit: f(&|c| c.force_limit),
             inertia: std::array::from_fn(|i| V::splat(simd, desc.inertia[i])),
             inv_inertia: std::array::from_fn(|i| V::splat(simd, 1.0 / desc.inertia[i])),
+            straight: StraightLinks::new(simd, desc),
         }
     }
 }
@@ -203,6 +208,41 @@ fn control<S: Simd>(
     (corner, du)
 }
 
+/// The generalised forces of `desc`'s links and actuators (`corner`), walking its links as
+/// `model::rhs` does: any description.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn generic_walk<S: Simd>(
+    desc: &ModelDescription,
+    q: &[V<S>],
+    v: &[V<S>],
+    ang: &LaneAngles<S>,
+    road_z: &[V<S>; 4],
+    road_zd: &[V<S>; 4],
+    corner: &[V<S>; 4],
+    extras: &mut LaneExtras<S>,
+) -> [V<S>; N_DOF] {
+    let mut gen = [V::splat(q[0].simd, 0.0); N_DOF];
+    for (li, link) in desc.links.iter().enumerate() {
+        let (zl, vl) = motion(link.lower, q, v, ang, road_z, road_zd);
+        let (zu, vu) = motion(link.upper, q, v, ang, road_z, road_zd);
+        let f = V::splat(q[0].simd, link.k) * (zu - zl) + V::splat(q[0].simd, link.c) * (vu - vl);
+        apply(link.upper, -f, ang, &mut gen);
+        apply(link.lower, f, ang, &mut gen);
+        // Links 0..4 are the suspensions, 4..8 the tyres (description order).
+        if li < 4 {
+            extras.travel[li] = zu - zl;
+        } else if li < 8 {
+            extras.tyre_force[li - 4] = -f;
+        }
+    }
+    for (act, &f) in desc.actuators.iter().zip(corner) {
+        apply(act.body, f, ang, &mut gen);
+        gen[act.wheel] = gen[act.wheel] - f;
+    }
+    gen
+}
+
 /// dx/dt of every lane for states `x` (one vector per state entry) and the corner road
 /// inputs; the lanes' `model::rhs`.
 #[inline(always)]
@@ -226,31 +266,30 @@ pub fn lane_rhs<S: Simd>(
         sin_a,
         cos_a,
     };
-    let mut gen = [zero; N_DOF];
+    let (corner, du_hat) = control(desc, ctl, q, v, u_hat);
     let mut extras = LaneExtras {
-        actuator: [zero; 4],
+        actuator: corner,
         travel: [zero; 4],
         tyre_force: [zero; 4],
     };
-    for (li, link) in desc.links.iter().enumerate() {
-        let (zl, vl) = motion(link.lower, q, v, &ang, road_z, road_zd);
-        let (zu, vu) = motion(link.upper, q, v, &ang, road_z, road_zd);
-        let f = V::splat(simd, link.k) * (zu - zl) + V::splat(simd, link.c) * (vu - vl);
-        apply(link.upper, -f, &ang, &mut gen);
-        apply(link.lower, f, &ang, &mut gen);
-        // Links 0..4 are the suspensions, 4..8 the tyres (description order).
-        if li < 4 {
-            extras.travel[li] = zu - zl;
-        } else if li < 8 {
-            extras.tyre_force[li - 4] = -f;
-        }
-    }
-    let (corner, du_hat) = control(desc, ctl, q, v, u_hat);
-    for (act, &f) in desc.actuators.iter().zip(&corner) {
-        apply(act.body, f, &ang, &mut gen);
-        gen[act.wheel] = gen[act.wheel] - f;
-    }
-    extras.actuator = corner;
+    let gen = if let Some(st) = &ctl.straight {
+        let inp = WalkInput {
+            q,
+            v,
+            sin_t,
+            cos_t,
+            sin_a,
+            cos_a,
+            road_z,
+            road_zd,
+        };
+        let out = st.walk(&inp, &corner);
+        extras.travel = out.travel;
+        extras.tyre_force = out.tyre_force;
+        out.gen
+    } else {
+        generic_walk(desc, q, v, &ang, road_z, road_zd, &corner, &mut extras)
+    };
     dx[..N_DOF].copy_from_slice(v);
     // gen / inertia bit for bit without a vector division: `model::quotient`'s
     // FMA-corrected reciprocal quotient (Markstein), the FMAs exact by construction.
