@@ -1,8 +1,10 @@
 //! The right-hand side of `model::rhs` for a group of instances at once, one instance per
 //! lane: the same `ModelDescription` data walked link by link, with the scalar reference's
 //! operations in the scalar reference's order, so every lane equals `model::rhs` of its
-//! instance bit for bit (`tests/lanes_rhs.rs`). Per-instance data (the controller setting,
-//! the road inputs) is one vector per quantity (structure of arrays).
+//! instance bit for bit (`tests/physics/lanes_kernels.rs`). Per-instance data (the controller
+//! setting, the road inputs) is one vector per quantity (structure of arrays). A description
+//! with the model's topology is walked in straight-line code (`lanes::straight`, the same
+//! operations in the same order); any other by the generic walk over its links here.
 
 use pulp::Simd;
 

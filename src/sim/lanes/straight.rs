@@ -85,21 +85,32 @@ struct BodyPoint<S: Simd> {
 /// The lane state a link walk reads: positions, velocities, the body's sines and cosines,
 /// the road inputs.
 pub struct WalkInput<'a, S: Simd> {
+    /// Positions q (N_DOF vectors), m or rad.
     pub q: &'a [V<S>],
+    /// Velocities (N_DOF vectors), m/s or rad/s.
     pub v: &'a [V<S>],
+    /// sin θ of the body's pitch.
     pub sin_t: V<S>,
+    /// cos θ.
     pub cos_t: V<S>,
+    /// sin α of the body's roll.
     pub sin_a: V<S>,
+    /// cos α.
     pub cos_a: V<S>,
+    /// Road height under each corner, m.
     pub road_z: &'a [V<S>; 4],
+    /// Its time derivative, m/s.
     pub road_zd: &'a [V<S>; 4],
 }
 
 /// What a link walk gives: generalised forces of the links and actuators, suspension
 /// travels and tyre forces.
 pub struct WalkOutput<S: Simd> {
+    /// Generalised force of every degree of freedom, N or N m.
     pub gen: [V<S>; N_DOF],
+    /// Suspension travel per corner (body point minus wheel), m.
     pub travel: [V<S>; 4],
+    /// Dynamic tyre force per corner (compression +), N.
     pub tyre_force: [V<S>; 4],
 }
 
