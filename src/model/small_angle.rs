@@ -1,7 +1,13 @@
 //! sin and cos of the body's pitch and roll angles: for |x| < [`SMALL_ANGLE`] Taylor
 //! polynomials whose last roundings are carried in double-double ([`sin_cos_kernel`]: error
-//! a small fraction of an ulp, so the results are the correctly rounded ones, as the
-//! library's nearly always are), else `f64::sin_cos`. The kernel is written once, generic
+//! a small fraction of an ulp, so the results are the correctly rounded ones), else
+//! `f64::sin_cos`. The library (glibc, which the old CPU path called) is off by its last bit
+//! on a few angles in 10⁵ body angles (10⁻³ over ±0.3 rad), always where the exact value
+//! lies close to a rounding midpoint; those last bits reach the ill-conditioned 50–80 Hz
+//! band metrics as 10⁻¹¹–10⁻¹⁰ relative changes. So where the kernel's double-double says
+//! the value lies that close ([`MIDPOINT_TIERS`]), the library's pair is taken for that
+//! angle (0.4–0.7 % of the angles of real runs): glibc's bits everywhere, 0 differences in
+//! 10⁷ random angles. The kernel is written once, generic
 //! over [`KernelArith`]: the scalar reference runs it on `f64`, the lane path
 //! (`sim::lanes::rhs`) on vectors, the same operations in the same order (fused multiply-adds
 //! in both), so the two agree bit for bit. A library sine per lane, a call that also spills
@@ -72,6 +78,60 @@ impl KernelArith for f64 {
     }
 }
 
+/// How close to a rounding midpoint the kernel's exact value may lie before the library
+/// decides the angle, by |x|: (up to this |x| rad, the threshold). The threshold is in units
+/// of the gap from hi to its neighbour on lo's side (½ is the midpoint): the library's pair
+/// is taken where |lo| > threshold · gap for the sine or the cosine, tested as
+/// fl(hi + lo·½/threshold) ≠ hi, one fused multiply-add ([`midpoint_probe_factor`]).
+/// Chosen from measurement (`examples/sin_cos_midpoints.rs`, 10⁷ angles, "glibc's bits" in
+/// `results/bench/cpu-lanes-cpufast2.md`): every value where glibc's sin or cos differs from
+/// the kernel's lies at |lo| ≥ 0.499989 gap below 0.01 rad, ≥ 0.4969 gap below 0.1 rad and
+/// ≥ 0.4847 gap up to 0.3 rad (glibc's own error grows with its range split at 0.126 rad),
+/// so the distances from the midpoint that trigger, 10⁻³, 10⁻² and 0.05 gap, are 90, 3.3
+/// and 3.3 times the farthest disagreement seen, and all are beyond the kernel's own error
+/// (< 10⁻³ ulp at 0.3 rad, ≈ x²/6 ulp below). Body angles on a road lie mostly in the
+/// first tier, where 0.4 % of angles go to the library.
+pub const MIDPOINT_TIERS: [(f64, f64); 3] = [(0.01, 0.499), (0.1, 0.49), (SMALL_ANGLE, 0.45)];
+
+/// ½ / threshold of [`MIDPOINT_TIERS`] for |x| = `ax` (the caller's probe factor; the lane
+/// path selects the same constants by vector compares).
+#[inline(always)]
+pub fn midpoint_probe_factor(ax: f64) -> f64 {
+    let [(x0, t0), (x1, t1), (_, t2)] = MIDPOINT_TIERS;
+    0.5 / if ax < x0 {
+        t0
+    } else if ax < x1 {
+        t1
+    } else {
+        t2
+    }
+}
+
+/// The kernel's results: the rounded sine and cosine and what their last roundings dropped
+/// (sin x ≈ sin + sin_lo within 10⁻³ ulp), from which the caller tells whether the exact
+/// value lies near a rounding midpoint, where the library may round the other way.
+#[derive(Clone, Copy, Debug)]
+pub struct KernelSinCos<T> {
+    /// sin x, rounded to nearest (within the kernel's 10⁻³ ulp).
+    pub sin: T,
+    /// cos x, likewise.
+    pub cos: T,
+    /// What the sine's last rounding dropped: sin x ≈ sin + sin_lo.
+    pub sin_lo: T,
+    /// What the cosine's last rounding dropped.
+    pub cos_lo: T,
+}
+
+impl<T: KernelArith + PartialEq> KernelSinCos<T> {
+    /// Whether the sine or the cosine lies near a rounding midpoint, given the probe factor
+    /// k = [`midpoint_probe_factor`]: fl(hi + lo·k) ≠ hi. Then the library's pair is taken
+    /// (both, so an angle's pair is the library's or the kernel's, never mixed).
+    #[inline(always)]
+    pub fn near_midpoint(&self, k: T) -> bool {
+        self.sin_lo.fma(k, self.sin) != self.sin || self.cos_lo.fma(k, self.cos) != self.cos
+    }
+}
+
 /// (sin x, cos x) for TINY_ANGLE ≤ |x| < SMALL_ANGLE (outside, see [`body_sin_cos`]).
 ///
 /// sin x = x + x³·(−1/6 + z·Q(z)), z = x²: x² and x³ are formed exactly as double-doubles
@@ -81,7 +141,7 @@ impl KernelArith for f64 {
 /// 0.3 rad and ≈ x²/6 ulp below it. cos x = 1 − z/2 + z²·C(z): z/2 exactly as a
 /// double-double, 1 − z/2 by Fast2Sum, and the z²·C term (≤ x⁴/24) in plain doubles.
 #[inline(always)]
-pub fn sin_cos_kernel<T: KernelArith>(x: T) -> (T, T) {
+pub fn sin_cos_kernel<T: KernelArith>(x: T) -> KernelSinCos<T> {
     let z = x * x;
     let zl = x.fma(x, -z);
     // sin: x³ = a + al.
@@ -97,7 +157,8 @@ pub fn sin_cos_kernel<T: KernelArith>(x: T) -> (T, T) {
     let tl = a.fma(s1, -th) + (a * pl + al * s1);
     let s = x + th;
     let e = (x - s) + th;
-    let sin = s + (e + tl);
+    let r = e + tl;
+    let sin = s + r;
     // cos: 1 − w + z²·C, w = z/2 + zl/2.
     let [c2, c3, c4, c5, c6, c7, c8] = COS_TAYLOR;
     let one = x.konst(1.0);
@@ -111,7 +172,15 @@ pub fn sin_cos_kernel<T: KernelArith>(x: T) -> (T, T) {
                 + z * (x.konst(c5) + z * (x.konst(c6) + z * (x.konst(c7) + z * x.konst(c8))))));
     let tail = (eh - half * zl) + (z * z) * c;
     let cos = h + tail;
-    (sin, cos)
+    // What each last rounding dropped (Fast2Sum: |s| ≥ |r|, |h| ≥ |tail|).
+    let sin_lo = (s - sin) + r;
+    let cos_lo = (h - cos) + tail;
+    KernelSinCos {
+        sin,
+        cos,
+        sin_lo,
+        cos_lo,
+    }
 }
 
 /// (sin x, cos x) of a body angle x, rad.
@@ -124,7 +193,11 @@ pub fn body_sin_cos(x: f64) -> (f64, f64) {
     if !(ax < SMALL_ANGLE) {
         return x.sin_cos();
     }
-    sin_cos_kernel(x)
+    let k = sin_cos_kernel(x);
+    if k.near_midpoint(midpoint_probe_factor(ax)) {
+        return x.sin_cos();
+    }
+    (k.sin, k.cos)
 }
 
 #[cfg(test)]

@@ -112,52 +112,58 @@ fn lane_rhs_equals_model_rhs_bit_for_bit() {
     }
 }
 
-/// Distance in ulps between two finite f64 of one sign.
-fn ulps(a: f64, b: f64) -> u64 {
-    (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
-}
-
-/// The small-angle kernel against the library (glibc's sin and cos, which the old CPU path
-/// called): never more than one ulp apart, and equal on all but a handful. Measured with
-/// this seed: 9 of 10⁶ body-angle values and 1 558 of 10⁶ over ±0.3 rad differ (the fdlibm
-/// polynomials of the first lane version: 132 and 11 353). Each of the 16 differences among
-/// the first 4 000 wide and all body samples checked against mpmath at 300 bits was glibc's
-/// last bit, not the kernel's: the kernel gave the correctly rounded value.
+/// The small-angle kernel with its midpoint fallback against the library (glibc's sin and
+/// cos, which the old CPU path called): equal on every angle. Without the fallback, with
+/// this seed, 9 of 10⁶ body-angle values and 1 558 of 10⁶ over ±0.3 rad differed (glibc's
+/// last bit, checked against mpmath at 300 bits); `examples/sin_cos_midpoints.rs` in
+/// release found 0 differences of 10⁷ angles with the fallback (92 body and 15 401 wide
+/// values without it). Also how often the fallback fires, per tier of
+/// `MIDPOINT_TIERS` (the rates stated there and in the record: 0.4 %, 4 %, 20 % of angles,
+/// measured on 10⁷).
 #[test]
-fn body_sin_cos_equals_the_library_on_nearly_every_angle() {
-    use ridesweep::model::small_angle::{body_sin_cos, SMALL_ANGLE};
+fn body_sin_cos_equals_the_library_on_every_angle() {
+    use ridesweep::model::small_angle::{
+        body_sin_cos, midpoint_probe_factor, sin_cos_kernel, MIDPOINT_TIERS, SMALL_ANGLE,
+        TINY_ANGLE,
+    };
     let mut rng = rand::rngs::StdRng::seed_from_u64(11);
-    let (mut body, mut body_differ, mut wide, mut wide_differ) = (0u64, 0u64, 0u64, 0u64);
+    let (mut angles, mut fired) = ([0u64; 3], [0u64; 3]);
     for i in 0..1_000_000 {
         // Log-uniform over the body angles of a drive (10⁻⁶–0.05 rad), and uniform over the
         // whole polynomial range, both signs.
-        let (x, is_body) = if i % 2 == 0 {
+        let x = if i % 2 == 0 {
             let m = 10f64.powf(rng.random_range(-6.0..-1.3));
-            (if i % 4 == 0 { m } else { -m }, true)
+            if i % 4 == 0 {
+                m
+            } else {
+                -m
+            }
         } else {
-            (rng.random_range(-SMALL_ANGLE..SMALL_ANGLE), false)
+            rng.random_range(-SMALL_ANGLE..SMALL_ANGLE)
         };
-        let (s, c) = body_sin_cos(x);
-        let (sr, cr) = x.sin_cos();
-        assert!(
-            ulps(s, sr) <= 1 && ulps(c, cr) <= 1,
-            "x = {x:e}: {s:e} {c:e}"
-        );
-        let differ = (s != sr) as u64 + (c != cr) as u64;
-        if is_body {
-            body += 2;
-            body_differ += differ;
-        } else {
-            wide += 2;
-            wide_differ += differ;
+        assert_eq!(body_sin_cos(x), x.sin_cos(), "x = {x:e}");
+        if x.abs() >= TINY_ANGLE {
+            let tier = MIDPOINT_TIERS
+                .iter()
+                .position(|(up_to, _)| x.abs() < *up_to)
+                .unwrap();
+            angles[tier] += 1;
+            fired[tier] += sin_cos_kernel(x).near_midpoint(midpoint_probe_factor(x.abs())) as u64;
         }
     }
-    println!(
-        "differ from the library: {body_differ} of {body} body-angle values, \
-         {wide_differ} of {wide} over ±0.3 rad"
-    );
-    assert!(body_differ <= 20, "{body_differ} of {body}");
-    assert!(wide_differ <= 3_000, "{wide_differ} of {wide}");
+    let rate: Vec<f64> = (0..3).map(|t| fired[t] as f64 / angles[t] as f64).collect();
+    println!("fallback per angle by tier: {rate:?} of {angles:?}");
+    for (t, (lo, hi)) in [(0.003, 0.005), (0.03, 0.05), (0.17, 0.23)]
+        .iter()
+        .enumerate()
+    {
+        assert!(
+            (*lo..*hi).contains(&rate[t]),
+            "tier {t}: {} of {}",
+            fired[t],
+            angles[t]
+        );
+    }
     // Outside the range, the library's values exactly; −0 keeps its sign; tiny angles.
     for x in [0.3, -0.3, 1.0, 3.0, -100.0] {
         assert_eq!(body_sin_cos(x), x.sin_cos());

@@ -30,8 +30,11 @@ fn apply(pt: Point) -> f64 {
 
 /// sin and cos of one body angle by `model::small_angle::sin_cos_kernel`: x² as a
 /// double-double 3, the sine 29 (x³ 5, Q 10, its low part 2, the product 7, Fast2Sum and
-/// the last add 5), the cosine 22 (z/2 and 1 − z/2 4, C 12, the tail 5, the last add 1).
-pub const SIN_COS_FLOPS: f64 = 3.0 + 29.0 + 22.0;
+/// the last add 5), the cosine 22 (z/2 and 1 − z/2 4, C 12, the tail 5, the last add 1),
+/// and the midpoint test 8 (each last rounding's error 2, each probe a fused multiply-add
+/// 2; the tier selects and compares not counted, nor the library calls of the few lanes
+/// near a midpoint).
+pub const SIN_COS_FLOPS: f64 = 3.0 + 29.0 + 22.0 + 8.0;
 
 /// One acceleration gen / inertia by `model::quotient` (a multiply and two fused
 /// multiply-adds), as executed.

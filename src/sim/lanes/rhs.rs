@@ -6,11 +6,13 @@
 
 use pulp::Simd;
 
-use super::simd::{as_slice, mask_from_fn, MAX_LANES, V};
+use super::simd::{as_slice, as_slice_mut, mask_from_fn, MAX_LANES, V};
 use crate::model::description::{
     ModelDescription, Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL, N_DOF, N_STATE,
 };
-use crate::model::small_angle::{body_sin_cos, sin_cos_kernel, SMALL_ANGLE, TINY_ANGLE};
+use crate::model::small_angle::{
+    body_sin_cos, midpoint_probe_factor, sin_cos_kernel, MIDPOINT_TIERS, SMALL_ANGLE, TINY_ANGLE,
+};
 use crate::model::ControlParams;
 
 /// The controller settings of a group's lanes, one vector per parameter, with the products
@@ -72,8 +74,9 @@ pub struct LaneExtras<S: Simd> {
 
 /// The body's sines and cosines, per lane: `model::small_angle::body_sin_cos` of each lane,
 /// its kernel (`sin_cos_kernel`, generic) on the vectors (the same operations, so bit for
-/// bit), and the scalar
-/// function lane by lane when a lane's angle is outside the polynomials' range.
+/// bit), and the library's `f64::sin_cos` for the lanes whose angle is outside the
+/// polynomials' range or whose sine or cosine lies near a rounding midpoint (the scalar
+/// rule, lane by lane: the library only where it may differ from the kernel).
 #[derive(Clone, Copy)]
 struct LaneAngles<S: Simd> {
     sin_t: V<S>,
@@ -89,21 +92,47 @@ fn sin_cos<S: Simd>(x: V<S>) -> (V<S>, V<S>) {
     // Every lane below SMALL_ANGLE (NaN lanes are not): one vector compare and a mask test,
     // not a store and a compare per lane.
     let small = simd.less_than_f64s(ax.v, V::splat(simd, SMALL_ANGLE).v);
-    if simd.first_true_m64s(simd.not_m64s(small)) < super::simd::lanes::<S>() {
+    let w = super::simd::lanes::<S>();
+    if simd.first_true_m64s(simd.not_m64s(small)) < w {
         let xs = as_slice::<S>(&x.v);
         let mut s = [0.0; MAX_LANES];
         let mut c = [0.0; MAX_LANES];
         for l in 0..xs.len() {
             (s[l], c[l]) = body_sin_cos(xs[l]);
         }
-        let w = xs.len();
         return (V::load(simd, &s[..w]), V::load(simd, &c[..w]));
     }
-    let (sin, cos) = sin_cos_kernel(x);
+    let k = sin_cos_kernel(x);
     let one = V::splat(simd, 1.0);
     // Below TINY_ANGLE: x and 1, as the scalar early return.
     let tiny = simd.less_than_f64s(ax.v, V::splat(simd, TINY_ANGLE).v);
-    (sin.select_where(tiny, x), cos.select_where(tiny, one))
+    let (mut sin, mut cos) = (k.sin.select_where(tiny, x), k.cos.select_where(tiny, one));
+    // Near a midpoint (and not tiny, where the probes are moot): the library, lane by lane.
+    // The probe factor of `midpoint_probe_factor`, by the same tiers (its value at each
+    // tier's lower end).
+    let [(x0, _), (x1, _), _] = MIDPOINT_TIERS;
+    let f = |a: f64| V::splat(simd, midpoint_probe_factor(a));
+    let kf = f(x1)
+        .select_where(simd.less_than_f64s(ax.v, V::splat(simd, x1).v), f(x0))
+        .select_where(simd.less_than_f64s(ax.v, V::splat(simd, x0).v), f(0.0));
+    let exact = simd.and_m64s(
+        simd.equal_f64s(k.sin_lo.mul_add(kf, k.sin).v, k.sin.v),
+        simd.equal_f64s(k.cos_lo.mul_add(kf, k.cos).v, k.cos.v),
+    );
+    let near = simd.and_m64s(simd.not_m64s(exact), simd.not_m64s(tiny));
+    if simd.first_true_m64s(near) < w {
+        let xs = as_slice::<S>(&x.v);
+        let flag_v = V::splat(simd, 0.0).select_where(near, one);
+        let flags = as_slice::<S>(&flag_v.v);
+        let ss = as_slice_mut::<S>(&mut sin.v);
+        let cs = as_slice_mut::<S>(&mut cos.v);
+        for l in 0..w {
+            if flags[l] != 0.0 {
+                (ss[l], cs[l]) = xs[l].sin_cos();
+            }
+        }
+    }
+    (sin, cos)
 }
 
 #[inline(always)]
