@@ -2,8 +2,8 @@
 //! polynomials whose last roundings are carried in double-double ([`sin_cos_kernel`]: error
 //! a small fraction of an ulp, so the results are the correctly rounded ones), else
 //! `f64::sin_cos`. The library (glibc, which the old CPU path called) is off by its last bit
-//! on about one value in 10⁵ body angles (1.6·10⁻³ over ±0.3 rad), always where the exact value
-//! lies close to a rounding midpoint; those last bits reach the ill-conditioned 50–80 Hz
+//! on about one value in 10⁵ body angles (1.6·10⁻³ over ±0.3 rad), always where the exact
+//! value lies close to a rounding midpoint; those last bits reach the ill-conditioned 50–80 Hz
 //! band metrics as 10⁻¹¹–10⁻¹⁰ relative changes. So where the kernel's double-double says
 //! the value lies that close ([`MIDPOINT_TIERS`]), the library's pair is taken for that
 //! angle (0.4–0.7 % of the angles of real runs): glibc's bits everywhere, 0 differences in
