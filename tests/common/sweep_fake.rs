@@ -143,6 +143,29 @@ pub fn write_config(dir: &Path, name: &str, sweep: &str) -> PathBuf {
     p
 }
 
+/// Speed swept uniformly over 10–30 m/s (a `[sweep.params]` line).
+pub const SPEED_10_30: &str = "speed = { dist = \"uniform\", lo = 10.0, hi = 30.0 }";
+/// Roughness C swept log-uniformly over 5e-7–4e-6 m³/cycle, classes A–C (a `[sweep.params]` line).
+pub const C_LOG_UNIFORM: &str = "c = { dist = \"log_uniform\", lo = 5e-7, hi = 4e-6 }";
+
+/// The `[sweep]` text of the columnar and memory-budget tests: `instances` points drawn at
+/// random (`seed`), in batches of `batch`, the `params` lines under `[sweep.params]`, each
+/// point run passive and sliding-mode, then `rest` (further sections, as TOML text).
+pub fn passive_and_smc(
+    instances: u64,
+    seed: u64,
+    batch: u64,
+    params: &[&str],
+    rest: &str,
+) -> String {
+    format!(
+        "\n[sweep]\ninstances = {instances}\nseed = {seed}\nsampling = \"random\"\nbatch = {batch}\n\n\
+         [sweep.params]\n{}\n\n[[sweep.scenario]]\nname = \"passive\"\ncontroller = \"passive\"\n\n\
+         [[sweep.scenario]]\nname = \"smc\"\ncontroller = \"sliding_mode\"\n{rest}",
+        params.join("\n")
+    )
+}
+
 /// A two-scenario sweep on common random roads.
 pub const TWO_SCENARIOS: &str = r#"
 [sweep]

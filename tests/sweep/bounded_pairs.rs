@@ -13,37 +13,27 @@ use ridesweep::stats::sketch::RELATIVE_ERROR;
 
 /// Two scenarios on 700 points with swept C and speed, batches of 96 (parts that cut
 /// points in two: 96 is even, but the sharded runs' batches hold every 4th instance).
-const SWEEP: &str = r#"
-[sweep]
-instances = 700
-seed = 2718
-sampling = "random"
-batch = 96
-
-[sweep.params]
-speed = { dist = "uniform", lo = 10.0, hi = 30.0 }
-c = { dist = "log_uniform", lo = 5e-7, hi = 4e-6 }
-
-[[sweep.scenario]]
-name = "passive"
-controller = "passive"
-
-[[sweep.scenario]]
-name = "smc"
-controller = "sliding_mode"
-
+static SWEEP: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| {
+    passive_and_smc(
+        700,
+        2718,
+        96,
+        &[SPEED_10_30, C_LOG_UNIFORM],
+        r#"
 [sweep.sensitivity]
 outputs = ["seat.a_w", "head.vdv"]
 
 [sweep.report]
 metrics = ["seat.a_w", "head.vdv", "seat.a8"]
-"#;
+"#,
+    )
+});
 
 /// Below one column of these runs (1400 rows × 328 B): every quantile from the sketches.
 const TINY: u64 = 64 << 10;
 
 fn sweep(format: &str) -> String {
-    format!("{SWEEP}\n[sweep.output]\nformat = \"{format}\"\n")
+    format!("{}\n[sweep.output]\nformat = \"{format}\"\n", *SWEEP)
 }
 
 fn run(dir: &Path, name: &str, text: &str, shard: Option<&str>, memory: Option<u64>) -> PathBuf {

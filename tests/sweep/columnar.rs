@@ -13,28 +13,18 @@ use ridesweep::sweep::aggregate::AGG_FILE;
 
 /// Two scenarios on 600 points with swept C and speed, batches of 256 (several parts,
 /// the last one short), every column kept.
-const SWEEP: &str = r#"
-[sweep]
-instances = 600
-seed = 1818
-sampling = "random"
-batch = 256
-
-[sweep.params]
-speed = { dist = "uniform", lo = 10.0, hi = 30.0 }
-c = { dist = "log_uniform", lo = 5e-7, hi = 4e-6 }
-
-[[sweep.scenario]]
-name = "passive"
-controller = "passive"
-
-[[sweep.scenario]]
-name = "smc"
-controller = "sliding_mode"
-
+static SWEEP: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| {
+    passive_and_smc(
+        600,
+        1818,
+        256,
+        &[SPEED_10_30, C_LOG_UNIFORM],
+        r#"
 [sweep.sensitivity]
 outputs = ["seat.a_w"]
-"#;
+"#,
+    )
+});
 
 /// A memory budget below one column of the runs here (1200 rows × 328 B), so that the
 /// summary takes the sketches' quantiles (the CLI refuses less than 1 MiB; the library
@@ -42,7 +32,10 @@ outputs = ["seat.a_w"]
 const TINY: u64 = 64 << 10;
 
 fn with_output(format: &str, columns: &str) -> String {
-    format!("{SWEEP}\n[sweep.output]\nformat = \"{format}\"\ncolumns = {columns}\n")
+    format!(
+        "{}\n[sweep.output]\nformat = \"{format}\"\ncolumns = {columns}\n",
+        *SWEEP
+    )
 }
 
 fn run_synthetic(dir: &Path, name: &str, sweep: &str, memory: Option<u64>) -> std::path::PathBuf {

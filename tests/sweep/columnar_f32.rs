@@ -15,31 +15,21 @@ use crate::common::sweep_fake::*;
 use ridesweep::sim::synthetic_backend::SyntheticBackend;
 use ridesweep::sweep::table::LEAD_COLUMNS;
 
-const SWEEP: &str = r#"
-[sweep]
-instances = 400
-seed = 3232
-sampling = "random"
-batch = 300
-
-[sweep.params]
-speed = { dist = "uniform", lo = 10.0, hi = 30.0 }
-c = { dist = "log_uniform", lo = 5e-7, hi = 4e-6 }
-
-[[sweep.scenario]]
-name = "passive"
-controller = "passive"
-
-[[sweep.scenario]]
-name = "smc"
-controller = "sliding_mode"
-
+static SWEEP: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| {
+    passive_and_smc(
+        400,
+        3232,
+        300,
+        &[SPEED_10_30, C_LOG_UNIFORM],
+        r#"
 [sweep.output]
 format = "parquet"
-"#;
+"#,
+    )
+});
 
 fn run(dir: &Path, name: &str, extra: &str) -> PathBuf {
-    let cfg = write_config(dir, &format!("{name}.toml"), &format!("{SWEEP}{extra}"));
+    let cfg = write_config(dir, &format!("{name}.toml"), &format!("{}{extra}", *SWEEP));
     let out = dir.join(name);
     ridesweep::cli::run_cmd::run_with_backend(&run_args(&cfg, &out), &SyntheticBackend).unwrap();
     out

@@ -11,24 +11,8 @@ use crate::common::sweep_fake::*;
 
 /// Two scenarios on 2500 points, every column (≈ 9 kB of CSV per instance: 45 MB), batches
 /// of 700 (parts that end mid-point).
-const SWEEP: &str = r#"
-[sweep]
-instances = 2500
-seed = 4242
-sampling = "random"
-batch = 700
-
-[sweep.params]
-speed = { dist = "uniform", lo = 10.0, hi = 30.0 }
-
-[[sweep.scenario]]
-name = "passive"
-controller = "passive"
-
-[[sweep.scenario]]
-name = "smc"
-controller = "sliding_mode"
-"#;
+static SWEEP: std::sync::LazyLock<String> =
+    std::sync::LazyLock::new(|| passive_and_smc(2500, 4242, 700, &[SPEED_10_30], ""));
 
 /// The binary with `args`, under `ulimit -v` of `kib` KiB; its stderr on failure.
 fn ridesweep(kib: u64, args: &[&str]) {
@@ -50,7 +34,7 @@ fn ridesweep(kib: u64, args: &[&str]) {
 }
 
 fn run(dir: &Path, name: &str, format: &str, shard: Option<String>) -> PathBuf {
-    let text = format!("{SWEEP}\n[sweep.output]\nformat = \"{format}\"\n");
+    let text = format!("{}\n[sweep.output]\nformat = \"{format}\"\n", *SWEEP);
     let cfg = write_config(dir, &format!("{name}.toml"), &text);
     let out = dir.join(name);
     let mut args = run_args(&cfg, &out);
