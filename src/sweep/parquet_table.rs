@@ -164,6 +164,25 @@ pub fn writer_properties(schema: &Schema, metadata: &[(String, String)]) -> Writ
     b.build()
 }
 
+/// The file's column index of each metric `ks` (indices into `metric_names()`) in a table
+/// laid out as `table`; an error naming the file and the first metric it lacks.
+fn metric_file_columns(parquet: &Path, table: &Layout, ks: &[usize]) -> Result<Vec<usize>> {
+    ks.iter()
+        .map(|&k| {
+            let j = table.position(k).ok_or_else(|| {
+                pq_err(
+                    parquet,
+                    format!(
+                        "lacks the column `{}`",
+                        crate::sim::metric_names_cached()[k]
+                    ),
+                )
+            })?;
+            Ok(LEAD_COLUMNS.len() + j)
+        })
+        .collect()
+}
+
 /// The layout of a Parquet table's metric columns, checking that its lead columns and
 /// types are this version's.
 fn layout_of_schema(file: &Path, found: &Schema) -> Result<Layout> {
@@ -549,18 +568,7 @@ pub fn for_each_record(
     let builder = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
     let table = layout_of_schema(parquet, &builder.schema().clone())?;
     let mut cols: Vec<usize> = (0..LEAD_COLUMNS.len()).collect();
-    for &k in keep.kept() {
-        let j = table.position(k).ok_or_else(|| {
-            pq_err(
-                parquet,
-                format!(
-                    "lacks the column `{}`",
-                    crate::sim::metric_names_cached()[k]
-                ),
-            )
-        })?;
-        cols.push(LEAD_COLUMNS.len() + j);
-    }
+    cols.extend(metric_file_columns(parquet, &table, keep.kept())?);
     let mask = ProjectionMask::roots(builder.parquet_schema(), cols);
     let reader = builder
         .with_projection(mask)
@@ -679,18 +687,7 @@ pub fn for_each_value_row(
     let builder = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
     let table = layout_of_schema(parquet, &builder.schema().clone())?;
     let mut cols = vec![0, STATUS];
-    for &k in ks {
-        let j = table.position(k).ok_or_else(|| {
-            pq_err(
-                parquet,
-                format!(
-                    "lacks the column `{}`",
-                    crate::sim::metric_names_cached()[k]
-                ),
-            )
-        })?;
-        cols.push(LEAD_COLUMNS.len() + j);
-    }
+    cols.extend(metric_file_columns(parquet, &table, ks)?);
     // The projection keeps the file's column order: where each asked column landed.
     let mut order: Vec<usize> = cols.clone();
     order.sort_unstable();

@@ -181,18 +181,9 @@ impl TableSource {
             TableSource::Csv(p) => {
                 let table = self.layout()?;
                 let keep = Arc::new(keep.intersect(&table));
-                let f = std::fs::File::open(p).map_err(|e| Error::io(p, e))?;
-                let mut rows = 0;
-                for (k, line) in std::io::BufReader::with_capacity(1 << 20, f)
-                    .lines()
-                    .enumerate()
-                    .skip(1)
-                {
-                    let line = line.map_err(|e| Error::io(p, e))?;
-                    each(parse_row_of(p, k + 1, &line, &table, &keep)?)?;
-                    rows += 1;
-                }
-                Ok(rows)
+                for_each_csv_line(p, &mut |line_no, line| {
+                    each(parse_row_of(p, line_no, &line, &table, &keep)?)
+                })
             }
             TableSource::Parquet(files) => {
                 let mut rows = 0;
@@ -236,20 +227,9 @@ impl TableSource {
     pub fn line_source(&self, batch_rows: usize) -> Source<'static, (u64, String)> {
         let me = self.clone();
         Box::new(move |each| match &me {
-            TableSource::Csv(p) => {
-                let f = std::fs::File::open(p).map_err(|e| Error::io(p, e))?;
-                let mut rows = 0;
-                for (k, line) in std::io::BufReader::with_capacity(1 << 20, f)
-                    .lines()
-                    .enumerate()
-                    .skip(1)
-                {
-                    let line = line.map_err(|e| Error::io(p, e))?;
-                    each((line_index(p, k + 1, &line)?, line))?;
-                    rows += 1;
-                }
-                Ok(rows)
-            }
+            TableSource::Csv(p) => for_each_csv_line(p, &mut |line_no, line| {
+                each((line_index(p, line_no, &line)?, line))
+            }),
             TableSource::Parquet(files) => {
                 let mut rows = 0;
                 for f in files {
@@ -313,4 +293,21 @@ impl TableSource {
         }
         Ok(out)
     }
+}
+
+/// Calls `each` with the (1-based) line number and text of every row of the CSV table `p`
+/// (the header skipped), read through a 1 MiB buffer. Returns the rows read.
+fn for_each_csv_line(p: &Path, each: &mut dyn FnMut(usize, String) -> Result<()>) -> Result<u64> {
+    let f = std::fs::File::open(p).map_err(|e| Error::io(p, e))?;
+    let mut rows = 0;
+    for (k, line) in std::io::BufReader::with_capacity(1 << 20, f)
+        .lines()
+        .enumerate()
+        .skip(1)
+    {
+        let line = line.map_err(|e| Error::io(p, e))?;
+        each(k + 1, line)?;
+        rows += 1;
+    }
+    Ok(rows)
 }
