@@ -11,6 +11,7 @@
 set -euo pipefail
 old=${1:?old binary}; new=${2:?new binary}
 work=${3:-$(mktemp -d)}
+mkdir -p "$work"
 export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-$(mktemp -d)}
 studies=${STUDIES:-"study_paper:40 study_paper_calibrated:40 study_gains:40 study_gains_calibrated:40 study_road_classes:50 study_road_classes_calibrated:50"}
 [ -n "${COMPARE_ONLY:-}" ] || for sn in $studies; do
