@@ -21,7 +21,9 @@ use parquet::arrow::ArrowWriter;
 use parquet::basic::{Compression, Encoding, ZstdLevel};
 use parquet::file::properties::{WriterProperties, WriterPropertiesBuilder};
 use parquet::schema::types::ColumnPath;
-use ridesweep::sweep::parquet_table::{column_kind, writer_properties, ColumnKind};
+use ridesweep::sweep::parquet_table::{
+    column_kind, writer_properties, writer_properties_builder, ColumnKind,
+};
 use ridesweep::sweep::table::LEAD_COLUMNS;
 
 type Variant = (&'static str, Box<dyn Fn(&Schema) -> WriterProperties>, bool);
@@ -30,29 +32,12 @@ fn base(schema: &Schema) -> WriterProperties {
     writer_properties(schema, &[])
 }
 
-/// The table's settings with `edit` applied to the builder (re-made from scratch: the
-/// builder of a built WriterProperties is not public).
+/// The table's settings with `edit` applied to their builder.
 fn edited(
     schema: &Schema,
     edit: &dyn Fn(WriterPropertiesBuilder) -> WriterPropertiesBuilder,
 ) -> WriterProperties {
-    let p = base(schema);
-    let mut b = WriterProperties::builder()
-        .set_compression(Compression::ZSTD(ZstdLevel::try_new(3).unwrap()))
-        .set_statistics_enabled(parquet::file::properties::EnabledStatistics::None)
-        .set_dictionary_enabled(false)
-        .set_max_row_group_row_count(p.max_row_group_row_count());
-    for f in schema.fields() {
-        let col = ColumnPath::from(f.name().as_str());
-        b = match column_kind(f.name()) {
-            ColumnKind::Category => b.set_column_dictionary_enabled(col, true),
-            ColumnKind::F64 => b.set_column_encoding(col, Encoding::BYTE_STREAM_SPLIT),
-            ColumnKind::U64 | ColumnKind::U32 => {
-                b.set_column_encoding(col, Encoding::DELTA_BINARY_PACKED)
-            }
-        };
-    }
-    edit(b).build()
+    edit(writer_properties_builder(schema, &[])).build()
 }
 
 fn float_cols(schema: &Schema) -> Vec<ColumnPath> {

@@ -59,13 +59,6 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
     // A parquet run's table is the folder instances/ (one file per part, or per shard part
     // after a merge): its CSV is written from the files in instance order.
     let folder = dir.join(crate::sweep::table_source::PARQUET_DIR);
-    if args.to == TableFormat::Csv && folder.is_dir() && !dir.join(PARQUET_FILE).exists() {
-        return export_folder(
-            &folder,
-            &args.out.clone().unwrap_or(dir.join("instances.csv")),
-            &id,
-        );
-    }
     let (from, default_to) = match args.to {
         TableFormat::Parquet => (dir.join("instances.csv"), dir.join(PARQUET_FILE)),
         TableFormat::Csv => (dir.join(PARQUET_FILE), dir.join("instances.csv")),
@@ -79,27 +72,14 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         }
         .into());
     }
+    if args.to == TableFormat::Csv && folder.is_dir() && !from.exists() {
+        return export_folder(&folder, &to, &id);
+    }
     let rows = match args.to {
         TableFormat::Parquet => csv_to_parquet(&from, &to, &identity_metadata(&id))?,
         TableFormat::Csv => {
             // A table of another run is refused, not mixed into this folder.
-            let key = format!("{META_PREFIX}config_hash");
-            let hash = read_metadata(&from)?
-                .into_iter()
-                .find(|(k, _)| *k == key)
-                .map(|(_, v)| v);
-            if hash.as_deref() != Some(id.config_hash.as_str()) {
-                return Err(Error::Input {
-                    file: from,
-                    line: None,
-                    message: format!(
-                        "its config hash {} is not this run's {} (a table of another run?)",
-                        hash.unwrap_or_else(|| "(none)".into()),
-                        id.config_hash
-                    ),
-                }
-                .into());
-            }
+            check_same_run(&from, &id)?;
             parquet_to_csv(&from, &to)?
         }
     };
@@ -115,42 +95,45 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Refuses the Parquet file `f` unless its metadata's config hash is the run's `id`'s (a
+/// table of another run is never mixed into an export).
+fn check_same_run(
+    f: &std::path::Path,
+    id: &crate::sweep::identity::RunIdentity,
+) -> anyhow::Result<()> {
+    let key = format!("{META_PREFIX}config_hash");
+    let hash = read_metadata(f)?
+        .into_iter()
+        .find(|(k, _)| *k == key)
+        .map(|(_, v)| v);
+    if hash.as_deref() == Some(id.config_hash.as_str()) {
+        return Ok(());
+    }
+    Err(Error::Input {
+        file: f.to_path_buf(),
+        line: None,
+        message: format!(
+            "its config hash {} is not this run's {} (a table of another run?)",
+            hash.unwrap_or_else(|| "(none)".into()),
+            id.config_hash
+        ),
+    }
+    .into())
+}
+
 /// `instances/`'s Parquet files as one CSV table `to`, rows in instance order, streamed: a
 /// run's parts are in order already; a merge's (shard by shard) are read at once and
-/// merged by index, a chunk of rows per shard in memory. Refuses files of another run.
+/// merged by index, a chunk of rows per shard in memory. Refuses files of another run;
+/// `to` does not exist (the caller checked).
 fn export_folder(
     folder: &std::path::Path,
     to: &std::path::Path,
     id: &crate::sweep::identity::RunIdentity,
 ) -> anyhow::Result<()> {
     use std::io::Write as _;
-    if to.exists() {
-        return Err(Error::Input {
-            file: to.to_path_buf(),
-            line: None,
-            message: "exists; export never replaces a file: remove it or choose --out".into(),
-        }
-        .into());
-    }
     let files = crate::sweep::table_source::parquet_files(folder)?;
-    let key = format!("{META_PREFIX}config_hash");
     for f in &files {
-        let hash = read_metadata(f)?
-            .into_iter()
-            .find(|(k, _)| *k == key)
-            .map(|(_, v)| v);
-        if hash.as_deref() != Some(id.config_hash.as_str()) {
-            return Err(Error::Input {
-                file: f.clone(),
-                line: None,
-                message: format!(
-                    "its config hash {} is not this run's {} (a table of another run?)",
-                    hash.unwrap_or_else(|| "(none)".into()),
-                    id.config_hash
-                ),
-            }
-            .into());
-        }
+        check_same_run(f, id)?;
     }
     let table = crate::sweep::table_source::TableSource::Parquet(files.clone());
     let head = crate::sweep::table::header_of(&*table.layout()?);

@@ -49,7 +49,7 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
 use parquet::file::metadata::KeyValue;
-use parquet::file::properties::WriterProperties;
+use parquet::file::properties::{WriterProperties, WriterPropertiesBuilder};
 
 use parquet::arrow::ProjectionMask;
 use parquet::basic::{Encoding, ZstdLevel};
@@ -138,6 +138,15 @@ pub fn schema_with(layout: &Layout, precision: MetricPrecision) -> SchemaRef {
 /// How every table is written (see the module text): encodings per column kind, zstd,
 /// no statistics, row groups of [`ROWS_PER_GROUP`], `metadata` in the footer.
 pub fn writer_properties(schema: &Schema, metadata: &[(String, String)]) -> WriterProperties {
+    writer_properties_builder(schema, metadata).build()
+}
+
+/// [`writer_properties`] before it is built, for measuring variants of the settings
+/// (`examples/parquet_recode.rs`).
+pub fn writer_properties_builder(
+    schema: &Schema,
+    metadata: &[(String, String)],
+) -> WriterPropertiesBuilder {
     let mut b = WriterProperties::builder()
         .set_compression(Compression::ZSTD(
             ZstdLevel::try_new(3).expect("level 3 is valid"),
@@ -161,7 +170,7 @@ pub fn writer_properties(schema: &Schema, metadata: &[(String, String)]) -> Writ
             }
         };
     }
-    b.build()
+    b
 }
 
 /// The file's column index of each metric `ks` (indices into `metric_names()`) in a table

@@ -17,6 +17,24 @@ use ridesweep::sim::{metric_names, Backend, CpuBackend};
 
 const TOLERANCE: f64 = 1e-3;
 
+/// `batch` through the shaders and through the f64 CPU path: (GPU outcomes, CPU outcomes).
+fn both_paths(
+    ctx: ridesweep::gpu::GpuContext,
+    scn: &ridesweep::sim::Scenario,
+    batch: &[ridesweep::sim::InstanceParams],
+) -> (
+    Vec<ridesweep::sim::InstanceOutcome>,
+    Vec<ridesweep::sim::InstanceOutcome>,
+) {
+    let g = GpuBackend::new(ctx, GpuOptions::default())
+        .run_batch(scn, batch, &|_| {})
+        .unwrap();
+    let c = CpuBackend::default()
+        .run_batch(scn, batch, &|_| {})
+        .unwrap();
+    (g, c)
+}
+
 #[test]
 fn gpu_metrics_agree_with_cpu() {
     let Some(ctx) = context() else { return };
@@ -80,12 +98,7 @@ fn paper_controller_agrees_with_cpu() {
         p.control.active = i % 2 == 1;
         batch.push(p);
     }
-    let g = GpuBackend::new(ctx, GpuOptions::default())
-        .run_batch(&scn, &batch, &|_| {})
-        .unwrap();
-    let c = CpuBackend::default()
-        .run_batch(&scn, &batch, &|_| {})
-        .unwrap();
+    let (g, c) = both_paths(ctx, &scn, &batch);
     let names = metric_names();
     let mut worst: (f64, String) = (0.0, String::new());
     for (go, co) in g.iter().zip(&c) {
@@ -132,12 +145,7 @@ fn gpu_metrics_agree_with_cpu_with_passive_factors() {
         })
         .collect();
     assert!(batch.len() >= 32, "{} stable instances", batch.len());
-    let g = GpuBackend::new(ctx, GpuOptions::default())
-        .run_batch(&scn, &batch, &|_| {})
-        .unwrap();
-    let c = CpuBackend::default()
-        .run_batch(&scn, &batch, &|_| {})
-        .unwrap();
+    let (g, c) = both_paths(ctx, &scn, &batch);
     let unit: Vec<_> = batch
         .iter()
         .map(|p| ridesweep::sim::InstanceParams {
