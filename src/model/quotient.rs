@@ -16,16 +16,22 @@
 //!   2⁹⁰⁰, m between 2⁻⁹⁰ and 2⁹⁰. The inertias are 1–10⁴ kg or kg·m²; a generalised force
 //!   below 10⁻²⁷⁰ N is zero for every purpose, and g = ±0 gives ±0 exactly as g / m does.
 //!
-//! `tests/physics/lanes_kernels.rs` checks it against `g / m` for every inertia of the
+//! `tests/physics/lanes_quotient.rs` checks it against `g / m` for every inertia of the
 //! paper's and the calibrated occupant's model, on random and edge g.
+//!
+//! Written once, generic over the arithmetic ([`KernelArith`]: `f64` for the tests, a lane
+//! vector in `sim::lanes::rhs`), so the sequence the tests hold to the division is the one
+//! the lanes execute.
+
+use super::small_angle::KernelArith;
 
 /// g / m from r = RN(1/m) (`1.0 / m`): q0 = g·r, the negated remainder e = fma(q0, m, −g),
 /// q = fma(−e, r, q0); equal to `g / m` under the module's conditions. The remainder is
 /// formed negated (the same number, sign flipped exactly) so that the signed zeros come out
 /// as the division's: for g = −0 the textbook fma(−q0, m, g) gives +0 and the result +0.
-#[inline]
-pub fn reciprocal_quotient(g: f64, m: f64, r: f64) -> f64 {
+#[inline(always)]
+pub fn reciprocal_quotient<T: KernelArith>(g: T, m: T, r: T) -> T {
     let q0 = g * r;
-    let e = q0.mul_add(m, -g);
-    (-e).mul_add(r, q0)
+    let e = q0.fma(m, -g);
+    (-e).fma(r, q0)
 }

@@ -56,8 +56,9 @@ pub const COS_TAYLOR: [f64; 7] = [
     1.0 / 20_922_789_888_000.0,
 ];
 
-/// The arithmetic the kernel needs: IEEE +, −, ×, negation, a fused multiply-add, and
-/// constants, for `f64` (here) and for a lane vector (`sim::lanes::simd::V`).
+/// The arithmetic the kernel (and `model::quotient`) needs: IEEE +, −, ×, negation, a fused
+/// multiply-add, and constants, for `f64` (here) and for a lane vector
+/// (`sim::lanes::simd::V`).
 pub trait KernelArith:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
 {

@@ -2,8 +2,9 @@
 //! the code walks (`ModelDescription`, the evaluator design), operation by operation of
 //! `rhs.rs`, `integrate.rs` and `iso.rs` (add, sub, mul, div each 1, a fused multiply-add 2
 //! as in the peak microkernel; negation, compare, select, max not counted; the body angles'
-//! sines and cosines as the kernel of `model::small_angle` the lanes evaluate). The bench divides them by the stage times for
-//! the achieved flop/s it sets against the measured FMA peak.
+//! sines and cosines as the kernel of `model::small_angle` the lanes evaluate). The bench
+//! divides them by the stage times for the achieved flop/s it sets against the measured FMA
+//! peak.
 
 use super::straight::has_topology;
 use crate::iso2631::evaluator::EvaluatorDesign;

@@ -13,6 +13,7 @@ use super::straight::{StraightLinks, WalkInput};
 use crate::model::description::{
     ModelDescription, Point, DOF_BOUNCE, DOF_PITCH, DOF_ROLL, N_DOF, N_STATE,
 };
+use crate::model::quotient::reciprocal_quotient;
 use crate::model::small_angle::{
     body_sin_cos, midpoint_probe_factor, sin_cos_kernel, MIDPOINT_TIERS, SMALL_ANGLE, TINY_ANGLE,
 };
@@ -325,10 +326,7 @@ pub fn lane_rhs<S: Simd>(
     // gen / inertia bit for bit without a vector division: `model::quotient`'s
     // FMA-corrected reciprocal quotient (Markstein), the FMAs exact by construction.
     for i in 0..N_DOF {
-        let (m, r) = (ctl.inertia[i], ctl.inv_inertia[i]);
-        let q0 = gen[i] * r;
-        let e = q0.mul_add(m, -gen[i]);
-        dx[N_DOF + i] = (-e).mul_add(r, q0);
+        dx[N_DOF + i] = reciprocal_quotient(gen[i], ctl.inertia[i], ctl.inv_inertia[i]);
     }
     dx[2 * N_DOF..].copy_from_slice(&du_hat);
     extras

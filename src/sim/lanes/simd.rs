@@ -3,8 +3,9 @@
 //! scalar reference it must equal bit for bit. IEEE add, sub, mul, div, neg, abs, max and
 //! selects, and a fused multiply-add only as a named method (`mul_add`), never behind an
 //! operator: the scalar path contracts nothing, and a contraction would change the last
-//! bits. Its one use is the exact remainder of `model::quotient`, whose result equals the
-//! scalar division.
+//! bits. Its uses: where the scalar reference fuses too (`model::small_angle`'s kernel and
+//! `model::quotient`, both generic and run on these vectors), and where the fused result is
+//! the same number (the divergence check's x·0 + s).
 //!
 //! Everything is `#[inline(always)]`: the lane code runs inside `pulp::Arch::dispatch`,
 //! whose target features (AVX-512 or AVX2 + FMA) reach only the code inlined into it; a
