@@ -14,8 +14,15 @@ use super::simd::lanes;
 
 /// Independent FMA chains per thread.
 pub const PEAK_CHAINS: usize = 12;
-/// Iterations per measurement and thread (about 0.1 s at 2 GHz with 4 lanes).
+/// Iterations per measurement and thread (about 0.1 s at 2 GHz with 4 lanes, 37 ms at
+/// 3.2 GHz with 8).
 pub const PEAK_ITERATIONS: u64 = 20_000_000;
+
+/// Timed repetitions, the best kept, after one untimed: measured at a process's start, three
+/// repetitions with no warm-up read 1.63–2.06·10¹¹ flop/s on the 2-core development machine
+/// (six processes), the low ones while the cores were still leaving idle or were lent to
+/// another tenant; this many read within a few per cent of each other (issue 20's record).
+pub const PEAK_REPETITIONS: usize = 7;
 
 /// The measured f64 peak.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,7 +64,8 @@ impl WithSimd for Kernel {
     }
 }
 
-/// Measures the peak: three repetitions on every rayon thread, the best kept.
+/// Measures the peak: one untimed run, then [`PEAK_REPETITIONS`] on every rayon thread, the
+/// best kept.
 pub fn measure_cpu_peak() -> CpuPeak {
     let threads = rayon::current_num_threads();
     let mut best = CpuPeak {
@@ -66,7 +74,7 @@ pub fn measure_cpu_peak() -> CpuPeak {
         lanes: 1,
         seconds: 0.0,
     };
-    for _ in 0..3 {
+    for rep in 0..=PEAK_REPETITIONS {
         let t0 = Instant::now();
         let runs: Vec<(f64, usize)> = (0..threads)
             .into_par_iter()
@@ -82,7 +90,8 @@ pub fn measure_cpu_peak() -> CpuPeak {
         let flops = (threads as u64 * PEAK_ITERATIONS * PEAK_CHAINS as u64 * lanes as u64 * 2)
             as f64
             / seconds;
-        if flops > best.flops {
+        // Repetition 0 only wakes the cores.
+        if rep > 0 && flops > best.flops {
             best = CpuPeak {
                 flops,
                 threads,
