@@ -185,12 +185,14 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         "cpu_achieved_flops": cpu_achieved,
         "cpu_measured_peak_flops": cpu_peak.flops,
         "cpu_peak_measurement": format!(
-            "lanes::peak: {} threads × {} FMA chains × {} f64 lanes × {} iterations in {:.4} s",
+            "lanes::peak: {} threads × {} FMA chains × {} f64 lanes × {} iterations in {:.4} s \
+             (the best of {} after an untimed one)",
             cpu_peak.threads,
             crate::sim::lanes::peak::PEAK_CHAINS,
             cpu_peak.lanes,
             crate::sim::lanes::peak::PEAK_ITERATIONS,
-            cpu_peak.seconds
+            cpu_peak.seconds,
+            crate::sim::lanes::peak::PEAK_REPETITIONS
         ),
         "cpu_integrate_fraction_of_peak": cpu_integrate_achieved / cpu_peak.flops,
         "cpu_fraction_of_peak": cpu_achieved / cpu_peak.flops,
