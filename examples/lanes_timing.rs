@@ -147,12 +147,7 @@ fn main() -> anyhow::Result<()> {
     let scn = Scenario::new(cfg)?;
     let batch = sample_instances_on_roads(&scn, n, 10, 7)?;
     let threads = rayon::current_num_threads() as f64;
-    let lookups = flops::road_lookups_per_step(scn.dt, scn.steps);
-    let per_step: f64 = batch
-        .iter()
-        .map(|p| flops::integrate_flops(&scn.model, p.control.active, lookups))
-        .sum::<f64>()
-        / batch.len() as f64;
+    let per_step = flops::batch_integrate_flops(&scn, &batch);
     let work = (batch.len() as u64 * scn.steps) as f64;
     let peak = measure_cpu_peak();
     println!(

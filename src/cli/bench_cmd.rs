@@ -143,11 +143,7 @@ pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
         st.integrate_s / threads as f64,
         st.iso_s / threads as f64,
     );
-    let mean_over_batch = |f: &dyn Fn(bool) -> f64| {
-        batch.iter().map(|p| f(p.control.active)).sum::<f64>() / batch.len() as f64
-    };
-    let lookups = flops::road_lookups_per_step(scn.dt, scn.steps);
-    let cpu_integrate_flops = mean_over_batch(&|a| flops::integrate_flops(&scn.model, a, lookups));
+    let cpu_integrate_flops = flops::batch_integrate_flops(&scn, &batch);
     let cpu_iso_flops = flops::iso_flops(&scn.model, &evaluator_design(&scn, &batch[0])?);
     let cpu_integrate_achieved = work * cpu_integrate_flops / cpu_integrate_s;
     let cpu_achieved = cpu_rate * (cpu_integrate_flops + cpu_iso_flops);

@@ -11,6 +11,7 @@ use crate::iso2631::evaluator::EvaluatorDesign;
 use crate::iso2631::octaves::{level_bands, NUM_DECIMATORS, NUM_LEVELS, WF_LEVEL};
 use crate::model::description::{ModelDescription, Point, N_DOF, N_STATE};
 use crate::sim::metrics::CHANNELS;
+use crate::sim::{InstanceParams, Scenario};
 
 /// `Svf::tick`: 1 + 4 + 2 + 2 + 2 + 5.
 const TICK: f64 = 16.0;
@@ -83,6 +84,18 @@ pub fn road_lookups_per_step(h: f64, steps: u64) -> f64 {
 /// stage combinations (3 × 2 per entry) and the update (7 per entry).
 pub fn integrate_flops(desc: &ModelDescription, active: bool, lookups: f64) -> f64 {
     4.0 * rhs_flops(desc, active) + lookups * ROAD_FLOPS + (6.0 + 7.0) * N_STATE as f64
+}
+
+/// Mean [`integrate_flops`] per instance-step over `batch` (passive and controlled
+/// instances each at their own count), with the lookups of `scn`'s step and duration: what
+/// the bench and `examples/lanes_timing` divide by the integration's time.
+pub fn batch_integrate_flops(scn: &Scenario, batch: &[InstanceParams]) -> f64 {
+    let lookups = road_lookups_per_step(scn.dt, scn.steps);
+    batch
+        .iter()
+        .map(|p| integrate_flops(&scn.model, p.control.active, lookups))
+        .sum::<f64>()
+        / batch.len() as f64
 }
 
 /// The ISO stage per input sample: every channel's evaluator (its input combination, the
