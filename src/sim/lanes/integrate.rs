@@ -10,7 +10,8 @@ use pulp::{Simd, WithSimd};
 use std::time::Instant;
 
 use super::evaluate::LaneEvaluator;
-use super::rhs::{lane_rhs, LaneControl};
+use super::rhs::{lane_rhs_into, LaneControl};
+use super::rk4_stages::{FirstStage, LastStage, MiddleStage};
 use super::road_inputs::LaneRoads;
 use super::simd::{lanes, mask_from_fn, V};
 use super::stages::StageTimes;
@@ -136,14 +137,14 @@ fn run_group_with<S: Simd>(
 
     let zero = V::splat(simd, 0.0);
     let mut x = [zero; N_STATE];
-    let mut k1 = [zero; N_STATE];
-    let mut k2 = [zero; N_STATE];
-    let mut k3 = [zero; N_STATE];
-    let mut k4 = [zero; N_STATE];
-    let mut tmp = [zero; N_STATE];
+    // k1 after the first right-hand side (the ISO sample), then the running RK4 sum.
+    let mut k = [zero; N_STATE];
+    // The stage inputs, alternating (`lanes::rk4_stages`).
+    let mut stage_a = [zero; N_STATE];
+    let mut stage_b = [zero; N_STATE];
     let h = scn.dt;
     let (hh, h6) = (V::splat(simd, 0.5 * h), V::splat(simd, h / 6.0));
-    let (vh, two) = (V::splat(simd, h), V::splat(simd, 2.0));
+    let vh = V::splat(simd, h);
     let clock = || times.map(|_| Instant::now());
     let since = |t0: Option<Instant>| t0.map_or(0, |t| t.elapsed().as_nanos() as u64);
     // Two clock reads per step (around the ISO stage); the integration is the loop's
@@ -159,15 +160,11 @@ fn run_group_with<S: Simd>(
             Some((te, z, zd)) if te.to_bits() == t.to_bits() => (z, zd),
             _ => roads.corner_inputs(t),
         };
-        let extras = lane_rhs(desc, &ctl, &x, &z, &zd, &mut k1);
-        // x·0 is NaN exactly where x is not finite: one sum flags a lane's bad entries. As
-        // fused multiply-adds, one operation per entry: x·0 is exact (±0 or NaN), so
-        // fma(x, 0, s) = s + x·0 to the bit.
-        let mut bad = zero;
-        for i in 0..N_STATE {
-            bad = x[i].mul_add(zero, bad);
-            bad = k1[i].mul_add(zero, bad);
-        }
+        // k1, stage 2's input and the divergence check in one pass (`Rk4::step`'s first
+        // stage; its input is formed here even on the last step, where it goes unused).
+        let mut first = FirstStage::new(&x, &mut k, &mut stage_a, hh);
+        let extras = lane_rhs_into(desc, &ctl, &x, &z, &zd, &mut first);
+        let bad = first.non_finite();
         for l in 0..width {
             if alive[l] && bad.lane(l).is_nan() {
                 alive[l] = false;
@@ -189,7 +186,7 @@ fn run_group_with<S: Simd>(
         }
         let t1 = clock();
         let on = mask_from_fn(simd, |l| alive[l] && n >= start[l]);
-        eval.push(n, on, &k1, &extras);
+        eval.push(n, on, &k, &extras);
         for l in 0..width {
             if alive[l] {
                 samples[l] += 1;
@@ -202,25 +199,23 @@ fn run_group_with<S: Simd>(
         if n == scn.steps {
             break;
         }
-        // `Rk4::step`, operation for operation.
-        for i in 0..N_STATE {
-            tmp[i] = x[i] + hh * k1[i];
-        }
+        // `Rk4::step`, operation for operation, each stage update done as the right-hand
+        // side hands over its entries (`lanes::rk4_stages`).
         let (zm, zdm) = roads.corner_inputs(t + 0.5 * h);
-        lane_rhs(desc, &ctl, &tmp, &zm, &zdm, &mut k2);
-        for i in 0..N_STATE {
-            tmp[i] = x[i] + hh * k2[i];
-        }
-        lane_rhs(desc, &ctl, &tmp, &zm, &zdm, &mut k3);
-        for i in 0..N_STATE {
-            tmp[i] = x[i] + vh * k3[i];
-        }
+        let mut k2 = MiddleStage::new(&x, &mut k, &mut stage_b, hh);
+        lane_rhs_into(desc, &ctl, &stage_a, &zm, &zdm, &mut k2);
+        let mut k3 = MiddleStage::new(&x, &mut k, &mut stage_a, vh);
+        lane_rhs_into(desc, &ctl, &stage_b, &zm, &zdm, &mut k3);
         let (ze, zde) = roads.corner_inputs(t + h);
         end_roads = Some((t + h, ze, zde));
-        lane_rhs(desc, &ctl, &tmp, &ze, &zde, &mut k4);
-        for i in 0..N_STATE {
-            x[i] = x[i] + h6 * (k1[i] + two * k2[i] + two * k3[i] + k4[i]);
-        }
+        lane_rhs_into(
+            desc,
+            &ctl,
+            &stage_a,
+            &ze,
+            &zde,
+            &mut LastStage::new(&mut x, &k, h6),
+        );
     }
     if let Some(times) = times {
         times.add_integrate(since(loop_start).saturating_sub(iso_ns));

@@ -9,6 +9,7 @@ pub mod integrate;
 pub mod iso;
 pub mod peak;
 pub mod rhs;
+pub mod rk4_stages;
 pub mod road;
 pub mod road_inputs;
 pub mod simd;

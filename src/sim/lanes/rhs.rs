@@ -275,6 +275,22 @@ fn generic_walk<S: Simd>(
     gen
 }
 
+/// Where a lane right-hand side hands its derivative entries, one vector per state entry,
+/// each once and while still in a register: an array ([`lane_rhs`]) or an RK4 stage update
+/// that consumes it at once (`lanes::rk4_stages`, no derivative array in between).
+pub trait DerivativeSink<S: Simd> {
+    /// Entry `i` (0..N_STATE) of dx/dt.
+    fn put(&mut self, i: usize, d: V<S>);
+}
+
+/// The array form: entry i of dx/dt into element i.
+impl<S: Simd> DerivativeSink<S> for [V<S>; N_STATE] {
+    #[inline(always)]
+    fn put(&mut self, i: usize, d: V<S>) {
+        self[i] = d;
+    }
+}
+
 /// dx/dt of every lane for states `x` (one vector per state entry) and the corner road
 /// inputs; the lanes' `model::rhs`.
 #[inline(always)]
@@ -285,6 +301,21 @@ pub fn lane_rhs<S: Simd>(
     road_z: &[V<S>; 4],
     road_zd: &[V<S>; 4],
     dx: &mut [V<S>; N_STATE],
+) -> LaneExtras<S> {
+    lane_rhs_into(desc, ctl, x, road_z, road_zd, dx)
+}
+
+/// [`lane_rhs`] with each entry of dx/dt handed to `sink` instead of stored: the same
+/// values, bit for bit (`tests/physics/lanes_kernels.rs`). Entries come accelerations
+/// first (as they leave the quotients), then dû/dt, then the velocities (copies of x).
+#[inline(always)]
+pub fn lane_rhs_into<S: Simd, K: DerivativeSink<S>>(
+    desc: &ModelDescription,
+    ctl: &LaneControl<S>,
+    x: &[V<S>; N_STATE],
+    road_z: &[V<S>; 4],
+    road_zd: &[V<S>; 4],
+    sink: &mut K,
 ) -> LaneExtras<S> {
     let simd = x[0].simd;
     let zero = V::splat(simd, 0.0);
@@ -322,12 +353,19 @@ pub fn lane_rhs<S: Simd>(
     } else {
         generic_walk(desc, q, v, &ang, road_z, road_zd, &corner, &mut extras)
     };
-    dx[..N_DOF].copy_from_slice(v);
     // gen / inertia bit for bit without a vector division: `model::quotient`'s
     // FMA-corrected reciprocal quotient (Markstein), the FMAs exact by construction.
     for i in 0..N_DOF {
-        dx[N_DOF + i] = reciprocal_quotient(gen[i], ctl.inertia[i], ctl.inv_inertia[i]);
+        sink.put(
+            N_DOF + i,
+            reciprocal_quotient(gen[i], ctl.inertia[i], ctl.inv_inertia[i]),
+        );
     }
-    dx[2 * N_DOF..].copy_from_slice(&du_hat);
+    for (i, &d) in du_hat.iter().enumerate() {
+        sink.put(2 * N_DOF + i, d);
+    }
+    for (i, &vi) in v.iter().enumerate() {
+        sink.put(i, vi);
+    }
     extras
 }
