@@ -202,9 +202,9 @@ fn run_group_with<S: Simd>(
         // `Rk4::step`, operation for operation, each stage update done as the right-hand
         // side hands over its entries (`lanes::rk4_stages`).
         let (zm, zdm) = roads.corner_inputs(t + 0.5 * h);
-        let mut k2 = MiddleStage::new(&x, &mut k, &mut stage_b, hh);
+        let mut k2 = MiddleStage::<_, true>::new(&x, &mut k, &mut stage_b, hh);
         lane_rhs_into(desc, &ctl, &stage_a, &zm, &zdm, &mut k2);
-        let mut k3 = MiddleStage::new(&x, &mut k, &mut stage_a, vh);
+        let mut k3 = MiddleStage::<_, false>::new(&x, &mut k, &mut stage_a, vh);
         lane_rhs_into(desc, &ctl, &stage_b, &zm, &zdm, &mut k3);
         let (ze, zde) = roads.corner_inputs(t + h);
         end_roads = Some((t + h, ze, zde));

@@ -335,7 +335,9 @@ pub fn lane_rhs_into<S: Simd, K: DerivativeSink<S>>(
         travel: [zero; 4],
         tyre_force: [zero; 4],
     };
-    let gen = if let Some(st) = &ctl.straight {
+    // The derivatives handed over inside each branch: the straight walk's generalised forces
+    // go to the sink from registers, not through an array both branches would share.
+    if let Some(st) = &ctl.straight {
         let inp = WalkInput {
             q,
             v,
@@ -349,23 +351,42 @@ pub fn lane_rhs_into<S: Simd, K: DerivativeSink<S>>(
         let out = st.walk(&inp, &corner);
         extras.travel = out.travel;
         extras.tyre_force = out.tyre_force;
-        out.gen
+        put_derivatives(ctl, &out.gen, v, &du_hat, sink);
     } else {
-        generic_walk(desc, q, v, &ang, road_z, road_zd, &corner, &mut extras)
-    };
-    // gen / inertia bit for bit without a vector division: `model::quotient`'s
-    // FMA-corrected reciprocal quotient (Markstein), the FMAs exact by construction.
-    for i in 0..N_DOF {
-        sink.put(
-            N_DOF + i,
-            reciprocal_quotient(gen[i], ctl.inertia[i], ctl.inv_inertia[i]),
-        );
-    }
-    for (i, &d) in du_hat.iter().enumerate() {
-        sink.put(2 * N_DOF + i, d);
-    }
-    for (i, &vi) in v.iter().enumerate() {
-        sink.put(i, vi);
+        let gen = generic_walk(desc, q, v, &ang, road_z, road_zd, &corner, &mut extras);
+        put_derivatives(ctl, &gen, v, &du_hat, sink);
     }
     extras
+}
+
+// `put_derivatives` names every degree of freedom.
+const _: () = assert!(N_DOF == 19);
+
+/// Hands dx/dt to `sink`: the accelerations gen / inertia, then dû/dt, then the velocities.
+/// Written out entry by entry (a macro, not a loop): with every index a constant the
+/// generalised forces and whatever the sink keeps stay in registers (a loop over them was
+/// not unrolled, and its run-time indices kept them in stack arrays).
+#[inline(always)]
+fn put_derivatives<S: Simd, K: DerivativeSink<S>>(
+    ctl: &LaneControl<S>,
+    gen: &[V<S>; N_DOF],
+    v: &[V<S>],
+    du_hat: &[V<S>; 3],
+    sink: &mut K,
+) {
+    // gen / inertia bit for bit without a vector division: `model::quotient`'s
+    // FMA-corrected reciprocal quotient (Markstein), the FMAs exact by construction.
+    macro_rules! entries {
+        ($($i:literal)*) => {
+            $( sink.put(
+                N_DOF + $i,
+                reciprocal_quotient(gen[$i], ctl.inertia[$i], ctl.inv_inertia[$i]),
+            ); )*
+            sink.put(2 * N_DOF, du_hat[0]);
+            sink.put(2 * N_DOF + 1, du_hat[1]);
+            sink.put(2 * N_DOF + 2, du_hat[2]);
+            $( sink.put($i, v[$i]); )*
+        };
+    }
+    entries!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18);
 }

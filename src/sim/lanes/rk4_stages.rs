@@ -77,7 +77,10 @@ impl<S: Simd> DerivativeSink<S> for FirstStage<'_, S> {
     fn put(&mut self, i: usize, d: V<S>) {
         let zero = V::splat(d.simd, 0.0);
         let x = self.x[i];
-        self.sum[i] = d;
+        // k1's velocity entries are copies of x's: [`MiddleStage`] after k2 reads them there.
+        if i >= N_DOF {
+            self.sum[i] = d;
+        }
         self.next[i] = x + self.half_h * d;
         let s = i % NON_FINITE_SUMS;
         self.bad[s] = x.mul_add(zero, self.bad[s]);
@@ -92,7 +95,7 @@ impl<S: Simd> DerivativeSink<S> for FirstStage<'_, S> {
 /// k2 or k3: adds 2·k to the RK4 sum (`k1 + 2.0 * k2`, then `+ 2.0 * k3`) and writes
 /// `next` = x + c·k, the next stage's input (c = h/2 after k2, h after k3, as
 /// `Rk4::step` forms them).
-pub struct MiddleStage<'a, S: Simd> {
+pub struct MiddleStage<'a, S: Simd, const AFTER_K1: bool> {
     x: &'a [V<S>; N_STATE],
     sum: &'a mut [V<S>; N_STATE],
     next: &'a mut [V<S>; N_STATE],
@@ -100,7 +103,7 @@ pub struct MiddleStage<'a, S: Simd> {
     c: V<S>,
 }
 
-impl<'a, S: Simd> MiddleStage<'a, S> {
+impl<'a, S: Simd, const AFTER_K1: bool> MiddleStage<'a, S, AFTER_K1> {
     /// For the step from `x`, the running sum `sum`, the next stage's input into `next` at
     /// offset `c` (s).
     #[inline(always)]
@@ -114,11 +117,18 @@ impl<'a, S: Simd> MiddleStage<'a, S> {
     }
 }
 
-impl<S: Simd> DerivativeSink<S> for MiddleStage<'_, S> {
+impl<S: Simd, const AFTER_K1: bool> DerivativeSink<S> for MiddleStage<'_, S, AFTER_K1> {
     #[inline(always)]
     fn put(&mut self, i: usize, d: V<S>) {
         let two = V::splat(d.simd, 2.0);
-        self.sum[i] = self.sum[i] + two * d;
+        // After k2 the sum so far is k1, whose velocity entries [`FirstStage`] did not store:
+        // they are x's, the same numbers.
+        let prev = if AFTER_K1 && i < N_DOF {
+            self.x[N_DOF + i]
+        } else {
+            self.sum[i]
+        };
+        self.sum[i] = prev + two * d;
         self.next[i] = self.x[i] + self.c * d;
     }
 }
