@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use super::evaluate::LaneEvaluator;
 use super::rhs::{lane_rhs_into, LaneControl};
-use super::rk4_stages::{FirstStage, LastStage, MiddleStage};
+use super::rk4_stages::{FirstStage, LastStage, MiddleStage, StateArray};
 use super::road_inputs::LaneRoads;
 use super::simd::{lanes, mask_from_fn, V};
 use super::stages::StageTimes;
@@ -136,12 +136,13 @@ fn run_group_with<S: Simd>(
     let mut in_window = vec![0u64; width];
 
     let zero = V::splat(simd, 0.0);
-    let mut x = [zero; N_STATE];
+    // Each array on cache-line boundaries (`StateArray`): one line per vector access.
+    let mut x = StateArray([zero; N_STATE]);
     // k1 after the first right-hand side (the ISO sample), then the running RK4 sum.
-    let mut k = [zero; N_STATE];
+    let mut k = StateArray([zero; N_STATE]);
     // The stage inputs, alternating (`lanes::rk4_stages`).
-    let mut stage_a = [zero; N_STATE];
-    let mut stage_b = [zero; N_STATE];
+    let mut stage_a = StateArray([zero; N_STATE]);
+    let mut stage_b = StateArray([zero; N_STATE]);
     let h = scn.dt;
     let (hh, h6) = (V::splat(simd, 0.5 * h), V::splat(simd, h / 6.0));
     let vh = V::splat(simd, h);
@@ -162,8 +163,8 @@ fn run_group_with<S: Simd>(
         };
         // k1, stage 2's input and the divergence check in one pass (`Rk4::step`'s first
         // stage; its input is formed here even on the last step, where it goes unused).
-        let mut first = FirstStage::new(&x, &mut k, &mut stage_a, hh);
-        let extras = lane_rhs_into(desc, &ctl, &x, &z, &zd, &mut first);
+        let mut first = FirstStage::new(&x.0, &mut k.0, &mut stage_a.0, hh);
+        let extras = lane_rhs_into(desc, &ctl, &x.0, &z, &zd, &mut first);
         let bad = first.non_finite();
         for l in 0..width {
             if alive[l] && bad.lane(l).is_nan() {
@@ -186,7 +187,7 @@ fn run_group_with<S: Simd>(
         }
         let t1 = clock();
         let on = mask_from_fn(simd, |l| alive[l] && n >= start[l]);
-        eval.push(n, on, &k, &extras);
+        eval.push(n, on, &k.0, &extras);
         for l in 0..width {
             if alive[l] {
                 samples[l] += 1;
@@ -202,19 +203,19 @@ fn run_group_with<S: Simd>(
         // `Rk4::step`, operation for operation, each stage update done as the right-hand
         // side hands over its entries (`lanes::rk4_stages`).
         let (zm, zdm) = roads.corner_inputs(t + 0.5 * h);
-        let mut k2 = MiddleStage::<_, true>::new(&x, &mut k, &mut stage_b, hh);
-        lane_rhs_into(desc, &ctl, &stage_a, &zm, &zdm, &mut k2);
-        let mut k3 = MiddleStage::<_, false>::new(&x, &mut k, &mut stage_a, vh);
-        lane_rhs_into(desc, &ctl, &stage_b, &zm, &zdm, &mut k3);
+        let mut k2 = MiddleStage::<_, true>::new(&x.0, &mut k.0, &mut stage_b.0, hh);
+        lane_rhs_into(desc, &ctl, &stage_a.0, &zm, &zdm, &mut k2);
+        let mut k3 = MiddleStage::<_, false>::new(&x.0, &mut k.0, &mut stage_a.0, vh);
+        lane_rhs_into(desc, &ctl, &stage_b.0, &zm, &zdm, &mut k3);
         let (ze, zde) = roads.corner_inputs(t + h);
         end_roads = Some((t + h, ze, zde));
         lane_rhs_into(
             desc,
             &ctl,
-            &stage_a,
+            &stage_a.0,
             &ze,
             &zde,
-            &mut LastStage::new(&mut x, &k, h6),
+            &mut LastStage::new(&mut x.0, &k.0, h6),
         );
     }
     if let Some(times) = times {
