@@ -14,15 +14,19 @@ use crate::sim::metrics::{CornerAccumulators, CHANNELS};
 use crate::sim::{InstanceParams, Scenario};
 
 /// The streaming evaluators of a group's lanes.
+///
+/// On a cache-line boundary, its vectors first (`repr(C)`: declaration order), so that
+/// every vector it reads and writes per sample is one line (`lanes::simd::CacheAligned`).
+#[repr(C, align(64))]
 pub struct LaneEvaluator<S: Simd> {
-    coeffs: LaneCoefficients<S>,
-    channels: Vec<LaneChannel<S>>,
-    /// Each channel's (dof, weight) terms (`Channel::terms`).
-    terms: Vec<Vec<(usize, f64)>>,
     /// Σ value² per quantity (travel, tyre force, actuator force) and corner.
     sum_sq: [[V<S>; 4]; 3],
     /// max |value| per quantity and corner.
     peak: [[V<S>; 4]; 3],
+    coeffs: LaneCoefficients<S>,
+    channels: Vec<LaneChannel<S>>,
+    /// Each channel's (dof, weight) terms (`Channel::terms`).
+    terms: Vec<Vec<(usize, f64)>>,
 }
 
 impl<S: Simd> LaneEvaluator<S> {

@@ -11,9 +11,9 @@ use std::time::Instant;
 
 use super::evaluate::LaneEvaluator;
 use super::rhs::{lane_rhs_into, LaneControl};
-use super::rk4_stages::{FirstStage, LastStage, MiddleStage, StateArray};
+use super::rk4_stages::{FirstStage, LastStage, MiddleStage};
 use super::road_inputs::LaneRoads;
-use super::simd::{lanes, mask_from_fn, V};
+use super::simd::{lanes, mask_from_fn, CacheAligned, V};
 use super::stages::StageTimes;
 use crate::model::{ControlParams, N_STATE};
 use crate::road::grid::RoadScale;
@@ -136,13 +136,13 @@ fn run_group_with<S: Simd>(
     let mut in_window = vec![0u64; width];
 
     let zero = V::splat(simd, 0.0);
-    // Each array on cache-line boundaries (`StateArray`): one line per vector access.
-    let mut x = StateArray([zero; N_STATE]);
+    // Each array on cache-line boundaries (`CacheAligned`): one line per vector access.
+    let mut x = CacheAligned([zero; N_STATE]);
     // k1 after the first right-hand side (the ISO sample), then the running RK4 sum.
-    let mut k = StateArray([zero; N_STATE]);
+    let mut k = CacheAligned([zero; N_STATE]);
     // The stage inputs, alternating (`lanes::rk4_stages`).
-    let mut stage_a = StateArray([zero; N_STATE]);
-    let mut stage_b = StateArray([zero; N_STATE]);
+    let mut stage_a = CacheAligned([zero; N_STATE]);
+    let mut stage_b = CacheAligned([zero; N_STATE]);
     let h = scn.dt;
     let (hh, h6) = (V::splat(simd, 0.5 * h), V::splat(simd, h / 6.0));
     let vh = V::splat(simd, h);

@@ -9,7 +9,7 @@
 
 use pulp::Simd;
 
-use super::simd::V;
+use super::simd::{CacheAligned, V};
 use crate::iso2631::bands::BAND_SECTIONS;
 use crate::iso2631::biquad::{SVF_COEFFS, SVF_STATES};
 use crate::iso2631::evaluator::{
@@ -21,10 +21,13 @@ use crate::iso2631::octaves::{level_bands, DECIMATOR_SECTIONS, NUM_DECIMATORS, N
 use crate::iso2631::weighting::WEIGHTING_SECTIONS;
 
 /// The coefficients of a design, splatted once per group and shared by its channels.
+/// On a cache-line boundary, its vector first (`lanes::simd::CacheAligned`).
 #[derive(Clone, Debug)]
+#[repr(C, align(64))]
 pub struct LaneCoefficients<S: Simd> {
-    sections: Vec<[V<S>; SVF_COEFFS]>,
     run: V<S>,
+    /// Each section's coefficients on a cache-line boundary.
+    sections: Vec<CacheAligned<[V<S>; SVF_COEFFS]>>,
     decim_w: u64,
     decim_b: u64,
 }
@@ -36,7 +39,11 @@ impl<S: Simd> LaneCoefficients<S> {
         let t = design.coefficient_table_f64();
         LaneCoefficients {
             sections: (0..NUM_SECTIONS)
-                .map(|s| std::array::from_fn(|j| V::splat(simd, t[SVF_COEFFS * s + j])))
+                .map(|s| {
+                    CacheAligned(std::array::from_fn(|j| {
+                        V::splat(simd, t[SVF_COEFFS * s + j])
+                    }))
+                })
                 .collect(),
             run: V::splat(simd, t[COEFF_RUN]),
             decim_w: design.weighting_decimation() as u64,
@@ -95,8 +102,9 @@ impl Ticks {
     }
 }
 
-/// One channel's state, per lane.
+/// One channel's state, per lane (on cache-line boundaries: see `CacheAligned`).
 #[derive(Clone, Debug)]
+#[repr(align(64))]
 pub struct LaneChannel<S: Simd> {
     state: [V<S>; STATE_LEN],
 }
@@ -126,12 +134,12 @@ impl<S: Simd> LaneChannel<S> {
         st[ST_SUM_X2] = add_on(on, st[ST_SUM_X2], x * x);
         let mut u = x;
         for s in 0..AA_SECTIONS {
-            u = tick(&cs[s], &mut st[SVF_STATES * s..SVF_STATES * s + 2], u);
+            u = tick(&cs[s].0, &mut st[SVF_STATES * s..SVF_STATES * s + 2], u);
         }
         if ticks.weighting {
             let mut w = u;
             for s in SEC_WEIGHTING..SEC_WEIGHTING + WEIGHTING_SECTIONS {
-                w = tick(&cs[s], &mut st[SVF_STATES * s..SVF_STATES * s + 2], w);
+                w = tick(&cs[s].0, &mut st[SVF_STATES * s..SVF_STATES * s + 2], w);
             }
             let w2 = w * w;
             st[ST_MS] = st[ST_MS] + c.run * (w2 - st[ST_MS]);
@@ -147,21 +155,21 @@ impl<S: Simd> LaneChannel<S> {
                 let mut b = y;
                 for j in 0..BAND_SECTIONS {
                     let s = SEC_BANDS + BAND_SECTIONS * i + j;
-                    b = tick(&cs[s], &mut st[SVF_STATES * s..SVF_STATES * s + 2], b);
+                    b = tick(&cs[s].0, &mut st[SVF_STATES * s..SVF_STATES * s + 2], b);
                 }
                 st[ST_BANDS + i] = add_on(on, st[ST_BANDS + i], b * b);
             }
             if k == crate::iso2631::octaves::WF_LEVEL {
                 let mut f = y;
                 for s in SEC_WF..SEC_WF + WEIGHTING_SECTIONS {
-                    f = tick(&cs[s], &mut st[SVF_STATES * s..SVF_STATES * s + 2], f);
+                    f = tick(&cs[s].0, &mut st[SVF_STATES * s..SVF_STATES * s + 2], f);
                 }
                 st[ST_SUM_WF2] = add_on(on, st[ST_SUM_WF2], f * f);
             }
             if k < NUM_DECIMATORS {
                 for j in 0..DECIMATOR_SECTIONS {
                     let s = SEC_DECIMATORS + DECIMATOR_SECTIONS * k + j;
-                    y = tick(&cs[s], &mut st[SVF_STATES * s..SVF_STATES * s + 2], y);
+                    y = tick(&cs[s].0, &mut st[SVF_STATES * s..SVF_STATES * s + 2], y);
                 }
             }
         }

@@ -21,12 +21,11 @@ use crate::model::ControlParams;
 
 /// The controller settings of a group's lanes, one vector per parameter, with the products
 /// the scalar code forms first (inertia·Γ) already formed: `a * b * c` is `(a * b) * c`.
+/// On a cache-line boundary, its vectors first (`repr(C)`: declaration order), so that
+/// every vector the right-hand side reads is one line (`lanes::simd::CacheAligned`).
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 pub struct LaneControl<S: Simd> {
-    /// Lanes whose controller is active (the others get no actuator force, û stays 0).
-    pub active: S::m64s,
-    /// Whether any lane is active (an all-passive group skips the controller).
-    pub any_active: bool,
     /// inertia[i]·Γ_i, i over bounce, pitch, roll.
     pub inertia_gamma: [V<S>; 3],
     /// α_i.
@@ -46,6 +45,10 @@ pub struct LaneControl<S: Simd> {
     /// The description's links for the straight-line walk (`lanes::straight`), where the
     /// description has the model's topology; `None`: the generic walk over its links.
     pub straight: Option<StraightLinks<S>>,
+    /// Lanes whose controller is active (the others get no actuator force, û stays 0).
+    pub active: S::m64s,
+    /// Whether any lane is active (an all-passive group skips the controller).
+    pub any_active: bool,
 }
 
 impl<S: Simd> LaneControl<S> {

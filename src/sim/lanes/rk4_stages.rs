@@ -17,13 +17,6 @@ use super::rhs::DerivativeSink;
 use super::simd::V;
 use crate::model::{N_DOF, N_STATE};
 
-/// One vector per state entry, on a 64-byte boundary: a lane vector of `S::f64s` is
-/// aligned only to its f64s, so an AVX-512 vector in a plain array mostly straddles two
-/// cache lines (a split load or store on every access).
-#[derive(Clone, Copy, Debug)]
-#[repr(C, align(64))]
-pub struct StateArray<S: Simd>(pub [V<S>; N_STATE]);
-
 /// Independent sums of the divergence check: enough to keep both FMA pipes busy through
 /// their 4-cycle latency (one sum was a chain of 82 dependent FMAs, 4.5 % of the
 /// integration).

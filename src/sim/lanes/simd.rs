@@ -26,6 +26,15 @@ pub struct V<S: Simd> {
     pub v: S::f64s,
 }
 
+/// `T` on a 64-byte (cache-line) boundary. A lane vector `S::f64s` is aligned only to its
+/// f64s, so an AVX-512 vector in a plain array, struct or stack slot mostly straddles two
+/// cache lines: a split load or store on every access. Arrays of vectors the hot loops
+/// read and write are held in this (a function holding one realigns its stack frame, and
+/// its spill slots are then aligned too).
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
+pub struct CacheAligned<T>(pub T);
+
 /// Number of f64 lanes of `S`.
 #[inline(always)]
 pub fn lanes<S: Simd>() -> usize {

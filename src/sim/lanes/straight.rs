@@ -59,7 +59,9 @@ const fn topology() -> [(End, End); N_LINKS] {
 }
 
 /// A description's numbers in the topology of [`TOPOLOGY`], as vectors (every lane the same).
+/// On a cache-line boundary, so every vector is one line (`lanes::simd::CacheAligned`).
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 pub struct StraightLinks<S: Simd> {
     /// Stiffness of each link, N/m.
     k: [V<S>; N_LINKS],
