@@ -23,6 +23,7 @@ mod cpu_backend;
 mod lanes_backend;
 mod lanes_kernels;
 mod lanes_quotient;
+mod lanes_rk4_stages;
 mod lanes_road;
 mod passive_scales;
 

@@ -203,9 +203,9 @@ fn run_group_with<S: Simd>(
         // `Rk4::step`, operation for operation, each stage update done as the right-hand
         // side hands over its entries (`lanes::rk4_stages`).
         let (zm, zdm) = roads.corner_inputs(t + 0.5 * h);
-        let mut k2 = MiddleStage::<_, true>::new(&x.0, &mut k.0, &mut stage_b.0, hh);
+        let mut k2 = MiddleStage::new(&x.0, &mut k.0, &mut stage_b.0, hh);
         lane_rhs_into(desc, &ctl, &stage_a.0, &zm, &zdm, &mut k2);
-        let mut k3 = MiddleStage::<_, false>::new(&x.0, &mut k.0, &mut stage_a.0, vh);
+        let mut k3 = MiddleStage::new(&x.0, &mut k.0, &mut stage_a.0, vh);
         lane_rhs_into(desc, &ctl, &stage_b.0, &zm, &zdm, &mut k3);
         let (ze, zde) = roads.corner_inputs(t + h);
         end_roads = Some((t + h, ze, zde));

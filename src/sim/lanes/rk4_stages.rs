@@ -77,14 +77,11 @@ impl<S: Simd> DerivativeSink<S> for FirstStage<'_, S> {
     fn put(&mut self, i: usize, d: V<S>) {
         let zero = V::splat(d.simd, 0.0);
         let x = self.x[i];
-        // k1's velocity entries are copies of x's: [`MiddleStage`] after k2 reads them there.
-        if i >= N_DOF {
-            self.sum[i] = d;
-        }
+        self.sum[i] = d;
         self.next[i] = x + self.half_h * d;
         let s = i % NON_FINITE_SUMS;
         self.bad[s] = x.mul_add(zero, self.bad[s]);
-        // The velocity entries of k1 are copies of x's (checked just above, at N_DOF + i).
+        // k1's velocity entries are copies of x's (x[N_DOF + i], summed with the rest of x).
         if i >= N_DOF {
             let s = (i + NON_FINITE_SUMS / 2) % NON_FINITE_SUMS;
             self.bad[s] = d.mul_add(zero, self.bad[s]);
@@ -95,7 +92,7 @@ impl<S: Simd> DerivativeSink<S> for FirstStage<'_, S> {
 /// k2 or k3: adds 2·k to the RK4 sum (`k1 + 2.0 * k2`, then `+ 2.0 * k3`) and writes
 /// `next` = x + c·k, the next stage's input (c = h/2 after k2, h after k3, as
 /// `Rk4::step` forms them).
-pub struct MiddleStage<'a, S: Simd, const AFTER_K1: bool> {
+pub struct MiddleStage<'a, S: Simd> {
     x: &'a [V<S>; N_STATE],
     sum: &'a mut [V<S>; N_STATE],
     next: &'a mut [V<S>; N_STATE],
@@ -103,7 +100,7 @@ pub struct MiddleStage<'a, S: Simd, const AFTER_K1: bool> {
     c: V<S>,
 }
 
-impl<'a, S: Simd, const AFTER_K1: bool> MiddleStage<'a, S, AFTER_K1> {
+impl<'a, S: Simd> MiddleStage<'a, S> {
     /// For the step from `x`, the running sum `sum`, the next stage's input into `next` at
     /// offset `c` (s).
     #[inline(always)]
@@ -117,18 +114,11 @@ impl<'a, S: Simd, const AFTER_K1: bool> MiddleStage<'a, S, AFTER_K1> {
     }
 }
 
-impl<S: Simd, const AFTER_K1: bool> DerivativeSink<S> for MiddleStage<'_, S, AFTER_K1> {
+impl<S: Simd> DerivativeSink<S> for MiddleStage<'_, S> {
     #[inline(always)]
     fn put(&mut self, i: usize, d: V<S>) {
         let two = V::splat(d.simd, 2.0);
-        // After k2 the sum so far is k1, whose velocity entries [`FirstStage`] did not store:
-        // they are x's, the same numbers.
-        let prev = if AFTER_K1 && i < N_DOF {
-            self.x[N_DOF + i]
-        } else {
-            self.sum[i]
-        };
-        self.sum[i] = prev + two * d;
+        self.sum[i] = self.sum[i] + two * d;
         self.next[i] = self.x[i] + self.c * d;
     }
 }
