@@ -21,12 +21,11 @@ use crate::model::ControlParams;
 
 /// The controller settings of a group's lanes, one vector per parameter, with the products
 /// the scalar code forms first (inertia·Γ) already formed: `a * b * c` is `(a * b) * c`.
+/// On a cache-line boundary, its vectors first (`repr(C)`: declaration order), so that
+/// every vector the right-hand side reads is one line (`lanes::simd::CacheAligned`).
 #[derive(Clone, Copy, Debug)]
+#[repr(C, align(64))]
 pub struct LaneControl<S: Simd> {
-    /// Lanes whose controller is active (the others get no actuator force, û stays 0).
-    pub active: S::m64s,
-    /// Whether any lane is active (an all-passive group skips the controller).
-    pub any_active: bool,
     /// inertia[i]·Γ_i, i over bounce, pitch, roll.
     pub inertia_gamma: [V<S>; 3],
     /// α_i.
@@ -46,6 +45,10 @@ pub struct LaneControl<S: Simd> {
     /// The description's links for the straight-line walk (`lanes::straight`), where the
     /// description has the model's topology; `None`: the generic walk over its links.
     pub straight: Option<StraightLinks<S>>,
+    /// Lanes whose controller is active (the others get no actuator force, û stays 0).
+    pub active: S::m64s,
+    /// Whether any lane is active (an all-passive group skips the controller).
+    pub any_active: bool,
 }
 
 impl<S: Simd> LaneControl<S> {
@@ -275,6 +278,22 @@ fn generic_walk<S: Simd>(
     gen
 }
 
+/// Where a lane right-hand side hands its derivative entries, one vector per state entry,
+/// each once and while still in a register: an array ([`lane_rhs`]) or an RK4 stage update
+/// that consumes it at once (`lanes::rk4_stages`, no derivative array in between).
+pub trait DerivativeSink<S: Simd> {
+    /// Entry `i` (0..N_STATE) of dx/dt.
+    fn put(&mut self, i: usize, d: V<S>);
+}
+
+/// The array form: entry i of dx/dt into element i.
+impl<S: Simd> DerivativeSink<S> for [V<S>; N_STATE] {
+    #[inline(always)]
+    fn put(&mut self, i: usize, d: V<S>) {
+        self[i] = d;
+    }
+}
+
 /// dx/dt of every lane for states `x` (one vector per state entry) and the corner road
 /// inputs; the lanes' `model::rhs`.
 #[inline(always)]
@@ -285,6 +304,21 @@ pub fn lane_rhs<S: Simd>(
     road_z: &[V<S>; 4],
     road_zd: &[V<S>; 4],
     dx: &mut [V<S>; N_STATE],
+) -> LaneExtras<S> {
+    lane_rhs_into(desc, ctl, x, road_z, road_zd, dx)
+}
+
+/// [`lane_rhs`] with each entry of dx/dt handed to `sink` instead of stored: the same
+/// values, bit for bit (`tests/physics/lanes_kernels.rs`). Entries come accelerations
+/// first (as they leave the quotients), then dû/dt, then the velocities (copies of x).
+#[inline(always)]
+pub fn lane_rhs_into<S: Simd, K: DerivativeSink<S>>(
+    desc: &ModelDescription,
+    ctl: &LaneControl<S>,
+    x: &[V<S>; N_STATE],
+    road_z: &[V<S>; 4],
+    road_zd: &[V<S>; 4],
+    sink: &mut K,
 ) -> LaneExtras<S> {
     let simd = x[0].simd;
     let zero = V::splat(simd, 0.0);
@@ -304,7 +338,9 @@ pub fn lane_rhs<S: Simd>(
         travel: [zero; 4],
         tyre_force: [zero; 4],
     };
-    let gen = if let Some(st) = &ctl.straight {
+    // The derivatives handed over inside each branch: the straight walk's generalised forces
+    // go to the sink from registers, not through an array both branches would share.
+    if let Some(st) = &ctl.straight {
         let inp = WalkInput {
             q,
             v,
@@ -318,16 +354,42 @@ pub fn lane_rhs<S: Simd>(
         let out = st.walk(&inp, &corner);
         extras.travel = out.travel;
         extras.tyre_force = out.tyre_force;
-        out.gen
+        put_derivatives(ctl, &out.gen, v, &du_hat, sink);
     } else {
-        generic_walk(desc, q, v, &ang, road_z, road_zd, &corner, &mut extras)
-    };
-    dx[..N_DOF].copy_from_slice(v);
+        let gen = generic_walk(desc, q, v, &ang, road_z, road_zd, &corner, &mut extras);
+        put_derivatives(ctl, &gen, v, &du_hat, sink);
+    }
+    extras
+}
+
+// `put_derivatives` names every degree of freedom.
+const _: () = assert!(N_DOF == 19);
+
+/// Hands dx/dt to `sink`: the accelerations gen / inertia, then dû/dt, then the velocities.
+/// Written out entry by entry (a macro, not a loop): with every index a constant the
+/// generalised forces and whatever the sink keeps stay in registers (a loop over them was
+/// not unrolled, and its run-time indices kept them in stack arrays).
+#[inline(always)]
+fn put_derivatives<S: Simd, K: DerivativeSink<S>>(
+    ctl: &LaneControl<S>,
+    gen: &[V<S>; N_DOF],
+    v: &[V<S>],
+    du_hat: &[V<S>; 3],
+    sink: &mut K,
+) {
     // gen / inertia bit for bit without a vector division: `model::quotient`'s
     // FMA-corrected reciprocal quotient (Markstein), the FMAs exact by construction.
-    for i in 0..N_DOF {
-        dx[N_DOF + i] = reciprocal_quotient(gen[i], ctl.inertia[i], ctl.inv_inertia[i]);
+    macro_rules! entries {
+        ($($i:literal)*) => {
+            $( sink.put(
+                N_DOF + $i,
+                reciprocal_quotient(gen[$i], ctl.inertia[$i], ctl.inv_inertia[$i]),
+            ); )*
+            sink.put(2 * N_DOF, du_hat[0]);
+            sink.put(2 * N_DOF + 1, du_hat[1]);
+            sink.put(2 * N_DOF + 2, du_hat[2]);
+            $( sink.put($i, v[$i]); )*
+        };
     }
-    dx[2 * N_DOF..].copy_from_slice(&du_hat);
-    extras
+    entries!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18);
 }
