@@ -14,7 +14,9 @@
 //! - the cost of one lane right-hand side plus its RK4 stage update, each depending on the
 //!   last (the integration's chain), and of one evaluation whose input does not depend on
 //!   the last (what the core does when it may overlap evaluations), and of one road lookup
-//!   (`LaneRoads::corner_inputs`), in ns per call for all lanes.
+//!   (`LaneRoads::corner_inputs`), in ns per call for all lanes, and of the same lookups
+//!   block by block vectorised over time (`road_block::RoadsAhead`: a step's midpoint and
+//!   end, ns per lookup, refills included).
 //!
 //! `RAYON_NUM_THREADS=1` runs one thread (steadier on a shared machine). Compare binaries
 //! alternately, several rounds each: on the 2-core development machine back-to-back runs
@@ -27,6 +29,7 @@ use ridesweep::model::{ControlParams, N_STATE};
 use ridesweep::road::RoadGrid;
 use ridesweep::sim::cpu_backend::unit_roads;
 use ridesweep::sim::lanes::rhs::{lane_rhs, LaneControl};
+use ridesweep::sim::lanes::road_block::{Ahead, RoadsAhead};
 use ridesweep::sim::lanes::road_inputs::LaneRoads;
 use ridesweep::sim::lanes::simd::{lanes, V};
 use ridesweep::sim::lanes::{flops, measure_cpu_peak, StageTimes};
@@ -101,11 +104,14 @@ impl WithSimd for RhsTiming<'_> {
     }
 }
 
-/// One road lookup for the lanes of the batch's first group, s per call.
+/// One road lookup for the lanes of the batch's first group, s per call: in line
+/// (`corner_inputs`) or through `RoadsAhead` (`block`: a step's midpoint and end per two
+/// calls).
 struct RoadTiming<'a> {
     scn: &'a Scenario,
     grids: Vec<&'a RoadGrid>,
     batch: &'a [InstanceParams],
+    block: bool,
 }
 
 impl WithSimd for RoadTiming<'_> {
@@ -122,6 +128,22 @@ impl WithSimd for RoadTiming<'_> {
         let roads = LaneRoads::new(simd, &self.grids[..w], &speeds, &scales, wheelbase);
         let mut acc = V::splat(simd, 0.0);
         let h = self.scn.dt;
+        if self.block {
+            let mut ahead = RoadsAhead::with_mode(&roads, h, Ahead::Block);
+            // Steps 4000–7999 (1–2 s into the drive: past every ramp-in), over and over.
+            let first = (1.0 / h) as u64;
+            let t0 = Instant::now();
+            for i in 0..(KERNEL_CALLS / 2) as u64 {
+                let n = first + i % 4000;
+                let (z, zd) = ahead.mid(n);
+                acc = acc + z[0] + zd[3];
+                let (z, zd) = ahead.end(n);
+                acc = acc + z[1] + zd[2];
+            }
+            let s = t0.elapsed().as_secs_f64();
+            std::hint::black_box(acc.lane(0));
+            return s / KERNEL_CALLS as f64;
+        }
         let t0 = Instant::now();
         for i in 0..KERNEL_CALLS {
             // 1–2 s into the drive, half steps: past every ramp-in.
@@ -198,11 +220,22 @@ fn main() -> anyhow::Result<()> {
     }
     let roads = unit_roads(&scn, &batch);
     let grids: Vec<&RoadGrid> = batch.iter().map(|p| &roads[&p.road_seed]).collect();
-    let s = pulp::Arch::new().dispatch(RoadTiming {
-        scn: &scn,
-        grids,
-        batch: &batch,
-    });
-    println!("road lookup (four corners): {:.1} ns per call", s * 1e9);
+    for block in [false, true] {
+        let s = pulp::Arch::new().dispatch(RoadTiming {
+            scn: &scn,
+            grids: grids.clone(),
+            batch: &batch,
+            block,
+        });
+        println!(
+            "road lookup (four corners, {}): {:.1} ns per call",
+            if block {
+                "block by block over time, per lookup"
+            } else {
+                "in line"
+            },
+            s * 1e9
+        );
+    }
     Ok(())
 }

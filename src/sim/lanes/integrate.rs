@@ -11,6 +11,7 @@ use std::time::Instant;
 
 use super::evaluate::LaneEvaluator;
 use super::rhs::{lane_rhs, LaneControl};
+use super::road_block::RoadsAhead;
 use super::road_inputs::LaneRoads;
 use super::simd::{lanes, mask_from_fn, V};
 use super::stages::StageTimes;
@@ -142,6 +143,8 @@ fn run_group_with<S: Simd>(
     let mut k4 = [zero; N_STATE];
     let mut tmp = [zero; N_STATE];
     let h = scn.dt;
+    // The midpoints' and step ends' inputs, a block of steps ahead (`road_block`).
+    let mut ahead = RoadsAhead::new(&roads, h);
     let (hh, h6) = (V::splat(simd, 0.5 * h), V::splat(simd, h / 6.0));
     let (vh, two) = (V::splat(simd, h), V::splat(simd, 2.0));
     let clock = || times.map(|_| Instant::now());
@@ -206,7 +209,7 @@ fn run_group_with<S: Simd>(
         for i in 0..N_STATE {
             tmp[i] = x[i] + hh * k1[i];
         }
-        let (zm, zdm) = roads.corner_inputs(t + 0.5 * h);
+        let (zm, zdm) = ahead.mid(n);
         lane_rhs(desc, &ctl, &tmp, &zm, &zdm, &mut k2);
         for i in 0..N_STATE {
             tmp[i] = x[i] + hh * k2[i];
@@ -215,7 +218,7 @@ fn run_group_with<S: Simd>(
         for i in 0..N_STATE {
             tmp[i] = x[i] + vh * k3[i];
         }
-        let (ze, zde) = roads.corner_inputs(t + h);
+        let (ze, zde) = ahead.end(n);
         end_roads = Some((t + h, ze, zde));
         lane_rhs(desc, &ctl, &tmp, &ze, &zde, &mut k4);
         for i in 0..N_STATE {

@@ -10,6 +10,8 @@ pub mod iso;
 pub mod peak;
 pub mod rhs;
 pub mod road;
+pub mod road_block;
+pub mod road_block_avx512;
 pub mod road_inputs;
 pub mod simd;
 pub mod stages;

@@ -11,6 +11,7 @@
 use pulp::Simd;
 
 use super::simd::{as_slice, MAX_LANES, V};
+use crate::model::quotient::reciprocal_quotient;
 use crate::road::grid::{RoadScale, CORNER_TRACK};
 use crate::road::RoadGrid;
 
@@ -21,25 +22,28 @@ const TWO_52: f64 = 4_503_599_627_370_496.0;
 /// What a group's road lookups need that does not change from step to step.
 pub struct LaneRoads<'a, S: Simd> {
     /// Forward speed per lane, m/s.
-    speed: V<S>,
+    pub(super) speed: V<S>,
     /// Grid spacing per lane, m.
-    dx: V<S>,
+    pub(super) dx: V<S>,
+    /// RN(1/dx) per lane, 1/m: the divisions by dx as `model::quotient`'s reciprocal
+    /// quotient (equal to them bit for bit; see `cell_and_floor`).
+    pub(super) inv_dx: V<S>,
     /// √C per lane (1 where unscaled), m^1.5.
-    sqrt_c: V<S>,
+    pub(super) sqrt_c: V<S>,
     /// Lanes that read their grid as it is (`RoadScale::NONE`).
-    unscaled: S::m64s,
+    pub(super) unscaled: S::m64s,
     /// Whether any lane is scaled (and so may be inside its ramp-in).
     any_scaled: bool,
     /// Each lane's scale (the scalar window inside the ramp-in).
-    scales: [RoadScale; MAX_LANES],
+    pub(super) scales: [RoadScale; MAX_LANES],
     /// Each lane's ramp-in length, m (0 where unscaled).
-    ramp: [f64; MAX_LANES],
+    pub(super) ramp: [f64; MAX_LANES],
     /// Each lane's two tracks.
-    tracks: [[&'a [f64]; 2]; MAX_LANES],
+    pub(super) tracks: [[&'a [f64]; 2]; MAX_LANES],
     /// Wheelbase, m (the rear corners' distance behind the front ones).
-    wheelbase: f64,
+    pub(super) wheelbase: f64,
     /// Lanes in use (the vector width).
-    width: usize,
+    pub(super) width: usize,
 }
 
 impl<'a, S: Simd> LaneRoads<'a, S> {
@@ -71,6 +75,7 @@ impl<'a, S: Simd> LaneRoads<'a, S> {
         LaneRoads {
             speed: V::from_fn(simd, |l| speeds[l]),
             dx: V::from_fn(simd, |l| grids[l].dx),
+            inv_dx: V::from_fn(simd, |l| 1.0 / grids[l].dx),
             sqrt_c: V::from_fn(simd, |l| if unscaled(l) { 1.0 } else { scales[l].sqrt_c }),
             unscaled: super::simd::mask_from_fn(simd, unscaled),
             any_scaled: (0..width).any(|l| !unscaled(l)),
@@ -88,7 +93,6 @@ impl<'a, S: Simd> LaneRoads<'a, S> {
         let simd = self.speed.simd;
         let zero = V::splat(simd, 0.0);
         let one = V::splat(simd, 1.0);
-        let big = V::splat(simd, TWO_52);
         let width = self.width;
         let st = self.speed * V::splat(simd, t);
         let (mut z, mut zd) = ([zero; 4], [zero; 4]);
@@ -100,13 +104,7 @@ impl<'a, S: Simd> LaneRoads<'a, S> {
         for corner in 0..4 {
             let back = if corner >= 2 { self.wheelbase } else { 0.0 };
             dist[corner] = st - V::splat(simd, back);
-            cell[corner] = dist[corner] / self.dx;
-            // floor(cell) for cell ∈ [0, 2⁵²): round to an integer, step down where it rounded
-            // up. Lanes with cell ≤ 0 are off (their samples are not read).
-            let c = cell[corner].max(zero);
-            let r = (c + big) - big;
-            let up = simd.less_than_f64s(c.v, r.v);
-            j[corner] = r.select_where(up, r - one);
+            (cell[corner], j[corner]) = cell_and_floor(dist[corner], self.dx, self.inv_dx);
             let track = CORNER_TRACK[corner];
             let js = as_slice::<S>(&j[corner].v);
             let ds = as_slice::<S>(&dist[corner].v);
@@ -114,43 +112,14 @@ impl<'a, S: Simd> LaneRoads<'a, S> {
                 if ds[l] <= 0.0 {
                     continue;
                 }
-                let v = self.tracks[l][track];
-                let last = v.len() - 1;
-                let ji = js[l] as i64;
+                let [a, b, c, d] = four_samples(self.tracks[l][track], js[l] as i64);
                 let out = &mut pts[corner];
-                // One bounds check for the four samples.
-                let window = if ji >= 1 && (ji as usize) + 2 <= last {
-                    v.get(ji as usize - 1..ji as usize + 3)
-                } else {
-                    None
-                };
-                if let Some(&[a, b, c, d]) = window {
-                    out[0][l] = a;
-                    out[1][l] = b;
-                    out[2][l] = c;
-                    out[3][l] = d;
-                } else {
-                    let sample = |k: i64| {
-                        if k < 0 {
-                            0.0
-                        } else {
-                            v[(k as usize).min(last)]
-                        }
-                    };
-                    out[0][l] = sample(ji - 1);
-                    out[1][l] = sample(ji);
-                    out[2][l] = sample(ji + 1);
-                    out[3][l] = sample(ji + 2);
-                }
+                out[0][l] = a;
+                out[1][l] = b;
+                out[2][l] = c;
+                out[3][l] = d;
             }
         }
-        let (c2, c3, c4, c5) = (
-            V::splat(simd, 2.0),
-            V::splat(simd, 3.0),
-            V::splat(simd, 4.0),
-            V::splat(simd, 5.0),
-        );
-        let half = V::splat(simd, 0.5);
         for corner in 0..4 {
             let d = dist[corner];
             // `RoadScale::window`: outside every lane's ramp-in, √C beyond it and 0 before
@@ -174,28 +143,131 @@ impl<'a, S: Simd> LaneRoads<'a, S> {
                 let w = zero.select_where(after, self.sqrt_c);
                 (w.select_where(self.unscaled, one), zero)
             };
-            // On: l > 0 and not (w = 0 and dw = 0).
-            let on_w = simd.less_than_f64s(zero.v, w.abs().v);
-            let on_dw = simd.less_than_f64s(zero.v, dw.abs().v);
-            let on = simd.and_m64s(after, simd.or_m64s(on_w, on_dw));
             let p = &pts[corner];
-            let p0 = V::load(simd, &p[0][..width]);
-            let p1 = V::load(simd, &p[1][..width]);
-            let p2 = V::load(simd, &p[2][..width]);
-            let p3 = V::load(simd, &p[3][..width]);
-            let frac = cell[corner] - j[corner];
-            // `catmull_rom` and `catmull_rom_slope`.
-            let a = -p0 + c3 * p1 - c3 * p2 + p3;
-            let b = c2 * p0 - c5 * p1 + c4 * p2 - p3;
-            let c = -p0 + p2;
-            let h = half * (((a * frac + b) * frac + c) * frac + c2 * p1);
-            let slope = half * ((c3 * a * frac + c2 * b) * frac + c) / self.dx;
-            let (zh, zs) = (w * h, w * slope + dw * h);
-            let hv = zh.select_where(self.unscaled, h);
-            let sv = zs.select_where(self.unscaled, slope);
-            z[corner] = zero.select_where(on, hv);
-            zd[corner] = zero.select_where(on, sv) * self.speed;
+            let p = [
+                V::load(simd, &p[0][..width]),
+                V::load(simd, &p[1][..width]),
+                V::load(simd, &p[2][..width]),
+                V::load(simd, &p[3][..width]),
+            ];
+            let at = Cell {
+                d,
+                cell: cell[corner],
+                j: j[corner],
+            };
+            (z[corner], zd[corner]) = corner_value(
+                p,
+                at,
+                (self.dx, self.inv_dx),
+                (w, dw),
+                self.unscaled,
+                self.speed,
+            );
         }
         (z, zd)
     }
+}
+
+/// Where a corner reads its track: distance, cell and the cell's floor, per lane.
+#[derive(Clone, Copy)]
+pub(super) struct Cell<S: Simd> {
+    /// Distance along the track, m (≤ 0: before the start, off).
+    pub d: V<S>,
+    /// `d / dx`, cells.
+    pub cell: V<S>,
+    /// floor(max(cell, 0)), cells (an integer in f64).
+    pub j: V<S>,
+}
+
+/// `d / dx` and its floor (of `max(cell, 0)`), as `RoadGrid::height_and_slope`, from
+/// `inv_dx` = RN(1/dx): shared by [`LaneRoads::corner_inputs`] and the block path
+/// (`road_block`), so both compute the same bits.
+///
+/// The quotient is `model::quotient::reciprocal_quotient`, equal to `d / dx` where its
+/// conditions hold: dx (a grid spacing, mm to m) within 2^±90; d = V·t − back either 0 or
+/// at least an ulp of the wheelbase (≈ 2⁻⁵¹ m), far above 2⁻⁹⁰⁰, and below 2⁹⁰⁰. A
+/// vector division costs about 16 multiplies' throughput; the block path, with the
+/// per-lane scalar work gone, was bound by its two per corner (measured: 96 → see the
+/// report of the branch `roadblock`).
+#[inline(always)]
+pub(super) fn cell_and_floor<S: Simd>(d: V<S>, dx: V<S>, inv_dx: V<S>) -> (V<S>, V<S>) {
+    let simd = d.simd;
+    let zero = V::splat(simd, 0.0);
+    let big = V::splat(simd, TWO_52);
+    let cell = reciprocal_quotient(d, dx, inv_dx);
+    // floor(cell) for cell ∈ [0, 2⁵²): round to an integer, step down where it rounded
+    // up. Lanes with cell ≤ 0 are off (their samples are not read).
+    let c = cell.max(zero);
+    let r = (c + big) - big;
+    let up = simd.less_than_f64s(c.v, r.v);
+    (cell, r.select_where(up, r - V::splat(simd, 1.0)))
+}
+
+/// Samples j − 1 … j + 2 of track `v` as `RoadGrid::sample` reads them (0 before the
+/// start, the last sample past the end), one bounds check where all four lie inside.
+#[inline(always)]
+pub(super) fn four_samples(v: &[f64], ji: i64) -> [f64; 4] {
+    let last = v.len() - 1;
+    let window = if ji >= 1 && (ji as usize) + 2 <= last {
+        v.get(ji as usize - 1..ji as usize + 3)
+    } else {
+        None
+    };
+    if let Some(&[a, b, c, d]) = window {
+        [a, b, c, d]
+    } else {
+        let sample = |k: i64| {
+            if k < 0 {
+                0.0
+            } else {
+                v[(k as usize).min(last)]
+            }
+        };
+        [sample(ji - 1), sample(ji), sample(ji + 1), sample(ji + 2)]
+    }
+}
+
+/// One corner's height (m) and vertical velocity (m/s) from its four samples `p`, its cell
+/// `at`, the grid spacing dx (m) and RN(1/dx) (1/m), the window (w, dw) = `RoadScale::window` (√C included;
+/// dw in 1/m), the lanes read unscaled and the speed (m/s): `catmull_rom`,
+/// `catmull_rom_slope` and `RoadGrid::scaled_height_and_slope` operation for operation,
+/// 0 where off (l ≤ 0, or w = dw = 0). Shared by [`LaneRoads::corner_inputs`] and the
+/// block path (`road_block`).
+#[inline(always)]
+pub(super) fn corner_value<S: Simd>(
+    p: [V<S>; 4],
+    at: Cell<S>,
+    (dx, inv_dx): (V<S>, V<S>),
+    (w, dw): (V<S>, V<S>),
+    unscaled: S::m64s,
+    speed: V<S>,
+) -> (V<S>, V<S>) {
+    let simd = speed.simd;
+    let zero = V::splat(simd, 0.0);
+    let (c2, c3, c4, c5) = (
+        V::splat(simd, 2.0),
+        V::splat(simd, 3.0),
+        V::splat(simd, 4.0),
+        V::splat(simd, 5.0),
+    );
+    let half = V::splat(simd, 0.5);
+    // On: l > 0 and not (w = 0 and dw = 0).
+    let after = simd.less_than_f64s(zero.v, at.d.v);
+    let on_w = simd.less_than_f64s(zero.v, w.abs().v);
+    let on_dw = simd.less_than_f64s(zero.v, dw.abs().v);
+    let on = simd.and_m64s(after, simd.or_m64s(on_w, on_dw));
+    let [p0, p1, p2, p3] = p;
+    let frac = at.cell - at.j;
+    // `catmull_rom` and `catmull_rom_slope`.
+    let a = -p0 + c3 * p1 - c3 * p2 + p3;
+    let b = c2 * p0 - c5 * p1 + c4 * p2 - p3;
+    let c = -p0 + p2;
+    let h = half * (((a * frac + b) * frac + c) * frac + c2 * p1);
+    // The slope's numerator is 0 or above 2⁻¹²⁰ (its terms are multiples of the samples'
+    // and frac's ulps), inside the quotient's conditions (see `cell_and_floor`).
+    let slope = reciprocal_quotient(half * ((c3 * a * frac + c2 * b) * frac + c), dx, inv_dx);
+    let (zh, zs) = (w * h, w * slope + dw * h);
+    let hv = zh.select_where(unscaled, h);
+    let sv = zs.select_where(unscaled, slope);
+    (zero.select_where(on, hv), zero.select_where(on, sv) * speed)
 }
