@@ -24,6 +24,7 @@ mod lanes_backend;
 mod lanes_kernels;
 mod lanes_quotient;
 mod lanes_road;
+mod lanes_road_block;
 mod passive_scales;
 
 // src/analysis/: the linearised model, frequency responses, the occupant's biodynamics

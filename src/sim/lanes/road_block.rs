@@ -25,7 +25,9 @@
 use pulp::Simd;
 
 use super::road_block_avx512 as avx512;
-use super::road_inputs::{cell_and_floor, corner_value, four_samples, Cell, LaneRoads};
+use super::road_inputs::{
+    cell_and_floor, corner_value, four_samples, height_and_slope, Cell, LaneRoads,
+};
 use super::simd::{as_slice, lanes, mask_from_fn, MAX_LANES, V};
 use crate::road::grid::{RoadScale, CORNER_TRACK};
 
@@ -105,6 +107,11 @@ impl<'r, 'a, S: Simd> RoadsAhead<'r, 'a, S> {
         }
     }
 
+    /// How the inputs are obtained.
+    pub fn mode(&self) -> Ahead {
+        self.mode
+    }
+
     /// Heights (m) and vertical velocities (m/s) at step n's midpoint, t = n·h + 0.5·h.
     #[inline(always)]
     pub fn mid(&mut self, n: u64) -> ([V<S>; 4], [V<S>; 4]) {
@@ -157,16 +164,21 @@ impl<'r, 'a, S: Simd> RoadsAhead<'r, 'a, S> {
                     t + h
                 }
             });
-            for corner in 0..4 {
-                let (mut zl, mut zdl) = ([zero; MAX_LANES], [zero; MAX_LANES]);
+            for axle in 0..2 {
+                // [side · 2 + (0 z, 1 zd)][lane], each over the times.
+                let mut rows = [[zero; MAX_LANES]; 4];
                 for l in 0..w {
-                    (zl[l], zdl[l]) = self.lane_corner(l, corner, tv);
+                    let v = self.lane_axle(l, axle, tv);
+                    for (k, x) in v.into_iter().enumerate() {
+                        rows[k][l] = x;
+                    }
                 }
-                let zt = transpose(zl);
-                let zdt = transpose(zdl);
-                for i in 0..w {
-                    self.inputs[q * w + i][0][corner] = zt[i];
-                    self.inputs[q * w + i][1][corner] = zdt[i];
+                for (k, r) in rows.into_iter().enumerate() {
+                    let cols = transpose(r);
+                    let corner = 2 * axle + k / 2;
+                    for (i, c) in cols.into_iter().enumerate().take(w) {
+                        self.inputs[q * w + i][k % 2][corner] = c;
+                    }
                 }
             }
         }
@@ -174,57 +186,83 @@ impl<'r, 'a, S: Simd> RoadsAhead<'r, 'a, S> {
         self.held = BLOCK_STEPS as u64;
     }
 
-    /// Lane l's height (m) and vertical velocity (m/s) under `corner` at the times `tv`
-    /// (s, one per element): `LaneRoads::corner_inputs`'s operations on lane l's values.
+    /// Lane l's heights (m) and vertical velocities (m/s) under the two corners of `axle`
+    /// (0 front: corners 0, 1; 1 rear: corners 2, 3) at the times `tv` (s, one per
+    /// element): [z, zd of corner 2·axle, z, zd of corner 2·axle + 1], by
+    /// `LaneRoads::corner_inputs`'s operations on lane l's values. The two corners share
+    /// their distance, cell and window (the lane code computes them once per corner: the
+    /// same operations on the same numbers).
     #[inline(always)]
-    fn lane_corner(&self, l: usize, corner: usize, tv: V<S>) -> (V<S>, V<S>) {
+    fn lane_axle(&self, l: usize, axle: usize, tv: V<S>) -> [V<S>; 4] {
         let r = self.roads;
         let simd = tv.simd;
-        let w = lanes::<S>();
         let zero = V::splat(simd, 0.0);
         let speed = V::splat(simd, r.speed.lane(l));
-        let dx = V::splat(simd, r.dx.lane(l));
-        let inv_dx = V::splat(simd, r.inv_dx.lane(l));
-        let back = if corner >= 2 { r.wheelbase } else { 0.0 };
+        let dx = (
+            V::splat(simd, r.dx.lane(l)),
+            V::splat(simd, r.inv_dx.lane(l)),
+        );
+        let back = if axle == 1 { r.wheelbase } else { 0.0 };
         let d = speed * tv - V::splat(simd, back);
-        let (cell, j) = cell_and_floor(d, dx, inv_dx);
-        let track = r.tracks[l][CORNER_TRACK[corner]];
-        let p = match avx512::window_samples(track, j) {
-            Some(p) => p,
-            None => {
-                // Element by element, as the lane code reads each lane (0 where off).
-                let (js, ds) = (as_slice::<S>(&j.v), as_slice::<S>(&d.v));
-                let mut pts = [[0.0f64; MAX_LANES]; 4];
-                for i in 0..w {
-                    if ds[i] <= 0.0 {
-                        continue;
-                    }
-                    let s = four_samples(track, js[i] as i64);
-                    for (k, x) in s.into_iter().enumerate() {
-                        pts[k][i] = x;
-                    }
-                }
-                [
-                    V::load(simd, &pts[0][..w]),
-                    V::load(simd, &pts[1][..w]),
-                    V::load(simd, &pts[2][..w]),
-                    V::load(simd, &pts[3][..w]),
-                ]
-            }
-        };
+        let (cell, j) = cell_and_floor(d, dx.0, dx.1);
+        let at = Cell { d, cell, j };
         let scale = r.scales[l];
         let unscaled = scale == RoadScale::NONE;
-        // `RoadScale::window` as the lane code takes it: 1 unscaled; outside the ramp-in √C
-        // after the start and 0 before (dw = 0); inside, the scalar window.
-        let (win, dwin) = if unscaled {
+        let in_ramp = !unscaled
+            && any(
+                simd,
+                simd.and_m64s(
+                    simd.less_than_f64s(zero.v, d.v),
+                    simd.less_than_f64s(d.v, simd.splat_f64s(r.ramp[l])),
+                ),
+            );
+        let mut out = [zero; 4];
+        for side in 0..2 {
+            let track = r.tracks[l][CORNER_TRACK[2 * axle + side]];
+            let (z, zd) = match avx512::window_samples(track, j) {
+                // Every element after the start (j ≥ 1) and outside the ramp-in: the window
+                // is √C (1 unscaled) with dw = 0, on where √C ≠ 0; `corner_value`'s
+                // selects are then the identity or 0 for the whole vector.
+                Some(p) if !in_ramp => {
+                    let (hv, slope) = height_and_slope(p, at, dx);
+                    if unscaled {
+                        (hv, slope * speed)
+                    } else if 0.0 < r.sqrt_c.lane(l).abs() {
+                        let w = V::splat(simd, r.sqrt_c.lane(l));
+                        (w * hv, (w * slope + zero * hv) * speed)
+                    } else {
+                        (zero, zero * speed)
+                    }
+                }
+                p => {
+                    let p = match p {
+                        Some(p) => p,
+                        None => samples_by_element(track, j, d),
+                    };
+                    let win = self.window(l, d, in_ramp);
+                    let mask = if unscaled { self.all } else { self.none };
+                    corner_value(p, at, dx, win, mask, speed)
+                }
+            };
+            out[2 * side] = z;
+            out[2 * side + 1] = zd;
+        }
+        out
+    }
+
+    /// Lane l's `RoadScale::window` (w, dw) at the distances `d` (m) as the lane code takes
+    /// it: 1 unscaled; outside the ramp-in √C after the start and 0 before (dw = 0);
+    /// inside (`in_ramp`: some element is), the scalar window element by element.
+    #[inline(always)]
+    fn window(&self, l: usize, d: V<S>, in_ramp: bool) -> (V<S>, V<S>) {
+        let r = self.roads;
+        let simd = d.simd;
+        let zero = V::splat(simd, 0.0);
+        let scale = r.scales[l];
+        if scale == RoadScale::NONE {
             (V::splat(simd, 1.0), zero)
-        } else if any(
-            simd,
-            simd.and_m64s(
-                simd.less_than_f64s(zero.v, d.v),
-                simd.less_than_f64s(d.v, simd.splat_f64s(r.ramp[l])),
-            ),
-        ) {
+        } else if in_ramp {
+            let w = lanes::<S>();
             let ds = as_slice::<S>(&d.v);
             let (mut wv, mut dwv) = ([0.0; MAX_LANES], [0.0; MAX_LANES]);
             for i in 0..w {
@@ -237,17 +275,33 @@ impl<'r, 'a, S: Simd> RoadsAhead<'r, 'a, S> {
                 zero.select_where(after, V::splat(simd, r.sqrt_c.lane(l))),
                 zero,
             )
-        };
-        let mask = if unscaled { self.all } else { self.none };
-        corner_value(
-            p,
-            Cell { d, cell, j },
-            (dx, inv_dx),
-            (win, dwin),
-            mask,
-            speed,
-        )
+        }
     }
+}
+
+/// The four samples of `track` at the cells `j` element by element, as the lane code reads
+/// each lane (`four_samples`; 0 where off: d ≤ 0).
+#[inline(always)]
+fn samples_by_element<S: Simd>(track: &[f64], j: V<S>, d: V<S>) -> [V<S>; 4] {
+    let simd = j.simd;
+    let w = lanes::<S>();
+    let (js, ds) = (as_slice::<S>(&j.v), as_slice::<S>(&d.v));
+    let mut pts = [[0.0f64; MAX_LANES]; 4];
+    for i in 0..w {
+        if ds[i] <= 0.0 {
+            continue;
+        }
+        let s = four_samples(track, js[i] as i64);
+        for (k, x) in s.into_iter().enumerate() {
+            pts[k][i] = x;
+        }
+    }
+    [
+        V::load(simd, &pts[0][..w]),
+        V::load(simd, &pts[1][..w]),
+        V::load(simd, &pts[2][..w]),
+        V::load(simd, &pts[3][..w]),
+    ]
 }
 
 /// Whether any lane of `m` is set (a set lane has a nonzero byte on every instruction

@@ -228,22 +228,44 @@ pub(super) fn four_samples(v: &[f64], ji: i64) -> [f64; 4] {
 }
 
 /// One corner's height (m) and vertical velocity (m/s) from its four samples `p`, its cell
-/// `at`, the grid spacing dx (m) and RN(1/dx) (1/m), the window (w, dw) = `RoadScale::window` (√C included;
-/// dw in 1/m), the lanes read unscaled and the speed (m/s): `catmull_rom`,
-/// `catmull_rom_slope` and `RoadGrid::scaled_height_and_slope` operation for operation,
-/// 0 where off (l ≤ 0, or w = dw = 0). Shared by [`LaneRoads::corner_inputs`] and the
-/// block path (`road_block`).
+/// `at`, the grid spacing dx (m) and RN(1/dx) (1/m), the window (w, dw) =
+/// `RoadScale::window` (√C included; dw in 1/m), the lanes read unscaled and the speed
+/// (m/s): `catmull_rom`, `catmull_rom_slope` and `RoadGrid::scaled_height_and_slope`
+/// operation for operation, 0 where off (l ≤ 0, or w = dw = 0). Shared by
+/// [`LaneRoads::corner_inputs`] and the block path (`road_block`).
 #[inline(always)]
 pub(super) fn corner_value<S: Simd>(
     p: [V<S>; 4],
     at: Cell<S>,
-    (dx, inv_dx): (V<S>, V<S>),
+    dx: (V<S>, V<S>),
     (w, dw): (V<S>, V<S>),
     unscaled: S::m64s,
     speed: V<S>,
 ) -> (V<S>, V<S>) {
     let simd = speed.simd;
     let zero = V::splat(simd, 0.0);
+    // On: l > 0 and not (w = 0 and dw = 0).
+    let after = simd.less_than_f64s(zero.v, at.d.v);
+    let on_w = simd.less_than_f64s(zero.v, w.abs().v);
+    let on_dw = simd.less_than_f64s(zero.v, dw.abs().v);
+    let on = simd.and_m64s(after, simd.or_m64s(on_w, on_dw));
+    let (h, slope) = height_and_slope(p, at, dx);
+    let (zh, zs) = (w * h, w * slope + dw * h);
+    let hv = zh.select_where(unscaled, h);
+    let sv = zs.select_where(unscaled, slope);
+    (zero.select_where(on, hv), zero.select_where(on, sv) * speed)
+}
+
+/// The unit road's height (m) and slope (m/m) from the four samples `p` at the cell `at`:
+/// `catmull_rom` and `catmull_rom_slope` / dx (with dx, RN(1/dx) in m, 1/m), operation for
+/// operation.
+#[inline(always)]
+pub(super) fn height_and_slope<S: Simd>(
+    p: [V<S>; 4],
+    at: Cell<S>,
+    (dx, inv_dx): (V<S>, V<S>),
+) -> (V<S>, V<S>) {
+    let simd = dx.simd;
     let (c2, c3, c4, c5) = (
         V::splat(simd, 2.0),
         V::splat(simd, 3.0),
@@ -251,14 +273,8 @@ pub(super) fn corner_value<S: Simd>(
         V::splat(simd, 5.0),
     );
     let half = V::splat(simd, 0.5);
-    // On: l > 0 and not (w = 0 and dw = 0).
-    let after = simd.less_than_f64s(zero.v, at.d.v);
-    let on_w = simd.less_than_f64s(zero.v, w.abs().v);
-    let on_dw = simd.less_than_f64s(zero.v, dw.abs().v);
-    let on = simd.and_m64s(after, simd.or_m64s(on_w, on_dw));
     let [p0, p1, p2, p3] = p;
     let frac = at.cell - at.j;
-    // `catmull_rom` and `catmull_rom_slope`.
     let a = -p0 + c3 * p1 - c3 * p2 + p3;
     let b = c2 * p0 - c5 * p1 + c4 * p2 - p3;
     let c = -p0 + p2;
@@ -266,8 +282,5 @@ pub(super) fn corner_value<S: Simd>(
     // The slope's numerator is 0 or above 2⁻¹²⁰ (its terms are multiples of the samples'
     // and frac's ulps), inside the quotient's conditions (see `cell_and_floor`).
     let slope = reciprocal_quotient(half * ((c3 * a * frac + c2 * b) * frac + c), dx, inv_dx);
-    let (zh, zs) = (w * h, w * slope + dw * h);
-    let hv = zh.select_where(unscaled, h);
-    let sv = zs.select_where(unscaled, slope);
-    (zero.select_where(on, hv), zero.select_where(on, sv) * speed)
+    (h, slope)
 }
