@@ -10,8 +10,11 @@
 //!
 //! Bit for bit [`LaneRoads::corner_inputs`]: the times are `n as f64 · h + 0.5 · h` and
 //! `n as f64 · h + h` as the integration forms them, and every element goes through the
-//! same operations (`road_inputs::cell_and_floor`, `four_samples`, `corner_value`, shared
-//! with it). Where the window does not cover a vector (the track's ends, a lane before its
+//! same operations (`road_inputs::cell_and_floor`, `four_samples`, `height_and_slope`,
+//! `corner_value`, shared with it). The two corners of an axle share their distance, cell
+//! and window (the same operations on the same numbers); where a whole vector lies past
+//! the lane's ramp-in and inside the window, `corner_value`'s selects are the identity
+//! (or 0 where √C = 0) and are left out. Where the window does not cover a vector (the track's ends, a lane before its
 //! start, a span of more than [`road_block_avx512::MAX_SPAN`] cells between its first and
 //! last time), its samples are read element by element by `four_samples`, as the lane code
 //! reads them; a vector with a time inside its lane's ramp-in takes the scalar
@@ -34,8 +37,10 @@ use crate::road::grid::{RoadScale, CORNER_TRACK};
 /// Steps whose inputs one refill computes (B), RK4 steps; default 8. Its buffer holds
 /// 2·B lookups of 8 vectors (z and zd at 4 corners), 64 B each under AVX-512: 8 kB at
 /// B = 8, a sixth of the 48 kB L1 beside the ISO stage's working set. A multiple of 4
-/// (2·B lookup times fill whole vectors of 8). Measured (2 threads, 512 instances):
-/// 4, 8 and 16 within noise of each other; see the report of the branch `roadblock`.
+/// (2·B lookup times fill whole vectors of 8). Measured (`lanes_timing`, 2 threads, 512
+/// instances, 9 rounds each, alternating): integration median 0.901 s at B = 4, 0.885 s
+/// at 8, 0.882 s at 16 (main 0.931 s); integration + ISO 1.328, 1.300, 1.312 s: 8 is as
+/// fast as 16 in half the cache.
 pub const BLOCK_STEPS: usize = 8;
 
 /// Lookup times per block: each step's midpoint and end.

@@ -6,7 +6,10 @@
 //! gathered into plain arrays that are loaded whole (writing single lanes of a vector in
 //! memory and then loading it stalls store forwarding: measured, that and the per-lane
 //! divisions were a third of the integration). Lanes inside their ramp-in take the scalar
-//! window (a sine) for that call.
+//! window (a sine) for that call. The divisions by dx are `model::quotient`'s reciprocal
+//! quotient, equal to them (see `cell_and_floor`). The distance-to-cell, sample and
+//! Catmull–Rom steps are functions shared with the block path (`road_block`), which
+//! computes the same inputs ahead, vectorised over time.
 
 use pulp::Simd;
 
@@ -187,8 +190,8 @@ pub(super) struct Cell<S: Simd> {
 /// conditions hold: dx (a grid spacing, mm to m) within 2^±90; d = V·t − back either 0 or
 /// at least an ulp of the wheelbase (≈ 2⁻⁵¹ m), far above 2⁻⁹⁰⁰, and below 2⁹⁰⁰. A
 /// vector division costs about 16 multiplies' throughput; the block path, with the
-/// per-lane scalar work gone, was bound by its two per corner (measured: 96 → see the
-/// report of the branch `roadblock`).
+/// per-lane scalar work gone, was bound by its two per corner (measured, `lanes_timing`,
+/// one lookup alone: block path 96 → 84 ns, in line 149 → 130 ns).
 #[inline(always)]
 pub(super) fn cell_and_floor<S: Simd>(d: V<S>, dx: V<S>, inv_dx: V<S>) -> (V<S>, V<S>) {
     let simd = d.simd;
