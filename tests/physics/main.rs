@@ -25,6 +25,7 @@ mod lanes_kernels;
 mod lanes_quotient;
 mod lanes_rk4_stages;
 mod lanes_road;
+mod lanes_road_block;
 mod passive_scales;
 
 // src/analysis/: the linearised model, frequency responses, the occupant's biodynamics

@@ -12,6 +12,7 @@ use std::time::Instant;
 use super::evaluate::LaneEvaluator;
 use super::rhs::{lane_rhs_into, LaneControl};
 use super::rk4_stages::{FirstStage, LastStage, MiddleStage};
+use super::road_block::RoadsAhead;
 use super::road_inputs::LaneRoads;
 use super::simd::{lanes, mask_from_fn, CacheAligned, V};
 use super::stages::StageTimes;
@@ -144,6 +145,8 @@ fn run_group_with<S: Simd>(
     let mut stage_a = CacheAligned([zero; N_STATE]);
     let mut stage_b = CacheAligned([zero; N_STATE]);
     let h = scn.dt;
+    // The midpoints' and step ends' inputs, a block of steps ahead (`road_block`).
+    let mut ahead = RoadsAhead::new(&roads, h);
     let (hh, h6) = (V::splat(simd, 0.5 * h), V::splat(simd, h / 6.0));
     let vh = V::splat(simd, h);
     let clock = || times.map(|_| Instant::now());
@@ -202,12 +205,12 @@ fn run_group_with<S: Simd>(
         }
         // `Rk4::step`, operation for operation, each stage update done as the right-hand
         // side hands over its entries (`lanes::rk4_stages`).
-        let (zm, zdm) = roads.corner_inputs(t + 0.5 * h);
+        let (zm, zdm) = ahead.mid(n);
         let mut k2 = MiddleStage::new(&x.0, &mut k.0, &mut stage_b.0, hh);
         lane_rhs_into(desc, &ctl, &stage_a.0, &zm, &zdm, &mut k2);
         let mut k3 = MiddleStage::new(&x.0, &mut k.0, &mut stage_a.0, vh);
         lane_rhs_into(desc, &ctl, &stage_b.0, &zm, &zdm, &mut k3);
-        let (ze, zde) = roads.corner_inputs(t + h);
+        let (ze, zde) = ahead.end(n);
         end_roads = Some((t + h, ze, zde));
         lane_rhs_into(
             desc,

@@ -11,6 +11,8 @@ pub mod peak;
 pub mod rhs;
 pub mod rk4_stages;
 pub mod road;
+pub mod road_block;
+pub mod road_block_avx512;
 pub mod road_inputs;
 pub mod simd;
 pub mod stages;
