@@ -17,7 +17,7 @@ for s in "${studies[@]}"; do
   out="$scratch/study_$s"
   rm -rf "$out"
   start=$(date +%s)
-  target/release/ridesweep run "configs/study_$s.toml" --out "$out" --backend auto >"$scratch/study_$s.log" 2>&1 \
+  target/release/ridesweep run "configs/study_$s.toml" --out "$out" --backend cpu >"$scratch/study_$s.log" 2>&1 \
     || { echo "study_$s: run failed (log: $scratch/study_$s.log)"; status=1; continue; }
   for f in summary.csv report.md; do
     # The report's program line names the commit, its backend-time line this run's timing.

@@ -3,6 +3,9 @@
 # on the calibrated one) with the release binary, in the order their reports need:
 # study_paper before study_paper_calibrated (whose report compares the allowed hours with it).
 # Run it from a clean commit, so that every manifest names a commit without `-dirty`.
+# On the f64 CPU path (`--backend cpu`): the reference, the same bits on AVX-512, AVX2 and
+# scalar CPUs, so the committed files do not depend on the machine (`auto` would choose by
+# its bench record).
 # Usage: scripts/regenerate-studies.sh [study …]   (default: all six)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,6 +17,6 @@ for s in "${studies[@]}"; do
   rm -rf "$out"
   echo "== study_$s"
   start=$(date +%s)
-  target/release/ridesweep run "configs/study_$s.toml" --out "$out" --backend auto
+  target/release/ridesweep run "configs/study_$s.toml" --out "$out" --backend cpu
   echo "== study_$s: $(( $(date +%s) - start )) s"
 done
