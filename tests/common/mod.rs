@@ -1,12 +1,14 @@
 //! The shared test harness of every test crate (`tests/<crate>/main.rs` declares it with
 //! `#[path = "../common/mod.rs"] mod common;`, its modules reach it as `crate::common`):
 //! configs, scenarios, test models with known solutions, and a runner for the binary here;
-//! the GPU tests' device and samplings (`gpu_support`), the sweep tests' fake backend
+//! the GPU tests' device and samplings (`gpu_support`), the lane-kernel tests' random
+//! controller settings (`lane_cases`), the sweep tests' fake backend
 //! (`sweep_fake`) and the occupant criteria of issue 8 (`biodynamics_criteria`) beside it.
 #![allow(dead_code)]
 
 pub mod biodynamics_criteria;
 pub mod gpu_support;
+pub mod lane_cases;
 pub mod sweep_fake;
 pub mod test_models;
 

@@ -9,7 +9,7 @@ use pulp::{Simd, WithSimd};
 use rand::{Rng, SeedableRng};
 use ridesweep::iso2631::{Evaluator, EvaluatorConfig, EvaluatorDesign, Weighting};
 use ridesweep::model::description::{ModelDescription, Point, DOF_PELVIS, DOF_SEAT};
-use ridesweep::model::{rhs, ControlParams, N_STATE};
+use ridesweep::model::{rhs, N_STATE};
 use ridesweep::sim::lanes::iso::{LaneChannel, LaneCoefficients};
 use ridesweep::sim::lanes::rhs::{lane_rhs, LaneControl};
 use ridesweep::sim::lanes::simd::{lanes, mask_from_fn, V};
@@ -40,23 +40,7 @@ impl WithSimd for RhsCase {
         let mut rng = rand::rngs::StdRng::seed_from_u64(self.seed);
         let mut checked = 0;
         for _ in 0..50 {
-            let ctrl: Vec<ControlParams> = (0..w)
-                .map(|l| {
-                    let mut c = scn.base_control();
-                    c.active = rng.random_bool(0.6);
-                    c.gamma = std::array::from_fn(|_| rng.random_range(10.0..1000.0));
-                    c.alpha = std::array::from_fn(|_| rng.random_range(0.1..5.0));
-                    c.tau = rng.random_range(0.01..0.3);
-                    c.x_ref = std::array::from_fn(|_| rng.random_range(-0.01..0.01));
-                    c.v_ref = std::array::from_fn(|_| rng.random_range(-0.01..0.01));
-                    c.force_limit = if l % 2 == 0 {
-                        f64::INFINITY
-                    } else {
-                        rng.random_range(10.0..500.0)
-                    };
-                    c
-                })
-                .collect();
+            let ctrl = common::lane_cases::random_controls(&mut rng, scn.base_control(), w);
             let xs: Vec<[f64; N_STATE]> = (0..w)
                 .map(|l| {
                     let mut x: [f64; N_STATE] =

@@ -108,21 +108,7 @@ impl WithSimd for StepCase {
         let mut rng = rand::rngs::StdRng::seed_from_u64(self.seed);
         let mut checked = 0;
         for _ in 0..40 {
-            let ctrl: Vec<ControlParams> = (0..w)
-                .map(|l| {
-                    let mut c = scn.base_control();
-                    c.active = rng.random_bool(0.6);
-                    c.gamma = std::array::from_fn(|_| rng.random_range(10.0..1000.0));
-                    c.alpha = std::array::from_fn(|_| rng.random_range(0.1..5.0));
-                    c.tau = rng.random_range(0.01..0.3);
-                    c.force_limit = if l % 2 == 0 {
-                        f64::INFINITY
-                    } else {
-                        rng.random_range(10.0..500.0)
-                    };
-                    c
-                })
-                .collect();
+            let ctrl = common::lane_cases::random_controls(&mut rng, scn.base_control(), w);
             let xs: Vec<[f64; N_STATE]> = (0..w)
                 .map(|_| std::array::from_fn(|_| rng.random_range(-0.05..0.05)))
                 .collect();

@@ -40,24 +40,14 @@ pub fn window_samples<S: Simd>(track: &[f64], j: V<S>) -> Option<[V<S>; 4]> {
         let v4 = unsafe { pulp::x86::V4::new_unchecked() };
         let p = x86::window_samples(v4, track, bytemuck::cast(j.v))?;
         let simd = j.simd;
-        return Some([
-            V {
-                simd,
-                v: bytemuck::cast(p[0]),
-            },
-            V {
-                simd,
-                v: bytemuck::cast(p[1]),
-            },
-            V {
-                simd,
-                v: bytemuck::cast(p[2]),
-            },
-            V {
-                simd,
-                v: bytemuck::cast(p[3]),
-            },
-        ]);
+        let mut out = [V {
+            simd,
+            v: bytemuck::cast(p[0]),
+        }; 4];
+        for (o, &pk) in out.iter_mut().zip(&p).skip(1) {
+            o.v = bytemuck::cast(pk);
+        }
+        return Some(out);
     }
     let _ = (track, j);
     None
