@@ -309,7 +309,7 @@ pub fn lane_rhs<S: Simd>(
 }
 
 /// [`lane_rhs`] with each entry of dx/dt handed to `sink` instead of stored: the same
-/// values, bit for bit (`tests/physics/lanes_kernels.rs`). Entries come accelerations
+/// values, bit for bit (`tests/physics/lanes_rk4_stages.rs`). Entries come accelerations
 /// first (as they leave the quotients), then dû/dt, then the velocities (copies of x).
 #[inline(always)]
 pub fn lane_rhs_into<S: Simd, K: DerivativeSink<S>>(

@@ -4,7 +4,8 @@
 //! never go to an array and no loop reloads them. The operations and their order are the
 //! scalar step's, value by value: `x + h/6·(((k1 + 2·k2) + 2·k3) + k4)` is summed left to
 //! right there, so the sum after k2 is `k1 + 2·k2`, after k3 that `+ 2·k3`, and k4 closes it
-//! (`tests/physics/lanes_kernels.rs` holds the fused step to the array form bit for bit).
+//! (`tests/physics/lanes_rk4_stages.rs` holds the fused step to the scalar `Rk4::step` bit
+//! for bit).
 //!
 //! A step: [`FirstStage`] (k1 at x: stored, for the ISO sample and as the sum's start; the
 //! stage-2 input; the divergence check), [`MiddleStage`] twice (k2 and k3), [`LastStage`]

@@ -29,9 +29,9 @@ use pulp::Simd;
 
 use super::road_block_avx512 as avx512;
 use super::road_inputs::{
-    cell_and_floor, corner_value, four_samples, height_and_slope, Cell, LaneRoads,
+    cell_and_floor, corner_value, four_samples, height_and_slope, load_four, Cell, LaneRoads,
 };
-use super::simd::{as_slice, lanes, mask_from_fn, MAX_LANES, V};
+use super::simd::{any_lane, as_slice, lanes, mask_from_fn, MAX_LANES, V};
 use crate::road::grid::{RoadScale, CORNER_TRACK};
 
 /// Steps whose inputs one refill computes (B), RK4 steps; default 8. Its buffer holds
@@ -163,7 +163,7 @@ impl<'r, 'a, S: Simd> RoadsAhead<'r, 'a, S> {
             let tv = V::from_fn(simd, |i| {
                 let k = q * w + i;
                 let t = (n0 + (k / 2) as u64) as f64 * h;
-                if k % 2 == 0 {
+                if k.is_multiple_of(2) {
                     t + 0.5 * h
                 } else {
                     t + h
@@ -214,13 +214,10 @@ impl<'r, 'a, S: Simd> RoadsAhead<'r, 'a, S> {
         let scale = r.scales[l];
         let unscaled = scale == RoadScale::NONE;
         let in_ramp = !unscaled
-            && any(
-                simd,
-                simd.and_m64s(
-                    simd.less_than_f64s(zero.v, d.v),
-                    simd.less_than_f64s(d.v, simd.splat_f64s(r.ramp[l])),
-                ),
-            );
+            && any_lane::<S>(simd.and_m64s(
+                simd.less_than_f64s(zero.v, d.v),
+                simd.less_than_f64s(d.v, simd.splat_f64s(r.ramp[l])),
+            ));
         let mut out = [zero; 4];
         for side in 0..2 {
             let track = r.tracks[l][CORNER_TRACK[2 * axle + side]];
@@ -301,19 +298,7 @@ fn samples_by_element<S: Simd>(track: &[f64], j: V<S>, d: V<S>) -> [V<S>; 4] {
             pts[k][i] = x;
         }
     }
-    [
-        V::load(simd, &pts[0][..w]),
-        V::load(simd, &pts[1][..w]),
-        V::load(simd, &pts[2][..w]),
-        V::load(simd, &pts[3][..w]),
-    ]
-}
-
-/// Whether any lane of `m` is set (a set lane has a nonzero byte on every instruction
-/// set: all ones per lane, a bit per lane under AVX-512, `true` on the scalar one).
-#[inline(always)]
-fn any<S: Simd>(_simd: S, m: S::m64s) -> bool {
-    bytemuck::bytes_of(&m).iter().any(|&b| b != 0)
+    load_four(simd, &pts, w)
 }
 
 /// Rows (one lane's vector over time each) to columns (one time's vector over lanes).

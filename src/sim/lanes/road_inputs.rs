@@ -146,13 +146,7 @@ impl<'a, S: Simd> LaneRoads<'a, S> {
                 let w = zero.select_where(after, self.sqrt_c);
                 (w.select_where(self.unscaled, one), zero)
             };
-            let p = &pts[corner];
-            let p = [
-                V::load(simd, &p[0][..width]),
-                V::load(simd, &p[1][..width]),
-                V::load(simd, &p[2][..width]),
-                V::load(simd, &p[3][..width]),
-            ];
+            let p = load_four(simd, &pts[corner], width);
             let at = Cell {
                 d,
                 cell: cell[corner],
@@ -228,6 +222,18 @@ pub(super) fn four_samples(v: &[f64], ji: i64) -> [f64; 4] {
         };
         [sample(ji - 1), sample(ji), sample(ji + 1), sample(ji + 2)]
     }
+}
+
+/// The four sample vectors of a corner from their per-lane arrays `pts[sample][lane]`
+/// (filled lane by lane, loaded whole: see the module's note on store forwarding).
+#[inline(always)]
+pub(super) fn load_four<S: Simd>(simd: S, pts: &[[f64; MAX_LANES]; 4], width: usize) -> [V<S>; 4] {
+    [
+        V::load(simd, &pts[0][..width]),
+        V::load(simd, &pts[1][..width]),
+        V::load(simd, &pts[2][..width]),
+        V::load(simd, &pts[3][..width]),
+    ]
 }
 
 /// One corner's height (m) and vertical velocity (m/s) from its four samples `p`, its cell

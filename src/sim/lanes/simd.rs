@@ -138,6 +138,13 @@ pub fn mask_from_fn<S: Simd>(simd: S, f: impl Fn(usize) -> bool) -> S::m64s {
     simd.less_than_f64s(simd.splat_f64s(0.5), ones.v)
 }
 
+/// Whether any lane of `m` is set (a set lane has a nonzero byte on every instruction set:
+/// all ones per lane, a bit per lane under AVX-512, `true` on the scalar one).
+#[inline(always)]
+pub fn any_lane<S: Simd>(m: S::m64s) -> bool {
+    bytemuck::bytes_of(&m).iter().any(|&b| b != 0)
+}
+
 /// The lanes of one vector as a slice.
 #[inline(always)]
 pub fn as_slice<S: Simd>(v: &S::f64s) -> &[f64] {
