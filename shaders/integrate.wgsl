@@ -63,13 +63,14 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
             break;
         }
         let r1 = model_rhs(x, road.z, road.zd, inst);
-        if (!state_finite(x, r1.dx)) {
+        if (!state_finite(x, r1.dx) || !state_plausible(x, r1.travel)) {
             diverged = true;
             break;
         }
         let on1 = n >= inst.start_index;
         if (on1) {
             accumulate(&part, &peak, r1);
+            accumulate_regime(&st, r1, inst);
         }
         store_accels(acc_base + (st.samples_done - first), cap, r1);
         st.samples_done = st.samples_done + 1u;
@@ -85,12 +86,13 @@ fn integrate(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (!diverged && n == globals.steps && st.samples_done == globals.steps) {
         // The final sample t = steps·dt.
         let r = model_rhs(x, road.z, road.zd, inst);
-        if (!state_finite(x, r.dx)) {
+        if (!state_finite(x, r.dx) || !state_plausible(x, r.travel)) {
             diverged = true;
         } else {
             let on = n >= inst.start_index;
             if (on) {
                 accumulate(&part, &peak, r);
+                accumulate_regime(&st, r, inst);
             }
             store_accels(acc_base + (st.samples_done - first), cap, r);
             st.samples_done = st.samples_done + 1u;

@@ -60,6 +60,7 @@ struct Instance {
     b_susp_scale: f32,    // the generated RHS multiplies those links' literals by them
     k_seat_scale: f32,
     b_seat_scale: f32,
+    tyre_preload: array<f32, 4>, // N, static wheel loads: the unilateral tyres' preloads
 }
 
 // Twin: `GpuState`. One per instance, persisted between dispatches.
@@ -72,6 +73,11 @@ struct State {
     chunk_count: u32,             // samples of the last dispatch (in acc_out)
     corner_sum_sq: array<f32, 12>,// Σ v² of travel, tyre force, actuator force (quantity·4 + corner)
     corner_peak: array<f32, 12>,  // max |v|, same order
+    regime_count: array<u32, 16>, // per corner: airborne samples, lift-offs, current run, longest run (quantity·4 + corner)
+    regime_stop: array<u32, 4>,   // samples beyond a bump-stop clearance, per corner
+    tyre_min: array<f32, 4>,      // smallest dynamic tyre force, N (compression +)
+    travel_min: array<f32, 4>,    // smallest suspension travel, m
+    travel_max: array<f32, 4>,    // largest suspension travel, m
 }
 
 const NO_DIVERGENCE: u32 = 0xffffffffu;

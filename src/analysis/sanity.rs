@@ -98,6 +98,12 @@ pub struct SanityReport {
     pub occupant_with_k15_k159_swapped: Option<OccupantResonance>,
     /// (k, c) pairs used by more than one link.
     pub shared_pairs: Vec<PairGroup>,
+    /// Static wheel load of each corner's tyre from the static solve of the description, N
+    /// (`model::static_load`: what lift-off is judged against).
+    pub static_wheel_loads_n: [f64; 4],
+    /// The lever-arm estimate of the same (body split by a/b, c/d, plus each wheel; seat
+    /// and occupant left out), N: a check on the solve.
+    pub lever_arm_wheel_loads_n: [f64; 4],
     /// Every flag raised, one line each.
     pub flags: Vec<String>,
 }
@@ -242,6 +248,17 @@ pub fn sanity_report(desc: &ModelDescription) -> SanityReport {
         ));
     }
 
+    let wheel_loads = crate::model::static_loads(desc).map_or([f64::NAN; 4], |l| l.tyre);
+    for (c, &f) in wheel_loads.iter().enumerate() {
+        if !(f > 0.0) {
+            flags.push(format!(
+                "tyre_{}: static wheel load {f:.1} N ≤ 0: the car does not stand on four wheels \
+                 (check the lever arms a, b, c, d and the seat position)",
+                c + 1
+            ));
+        }
+    }
+
     let swaps = suspected_swaps(desc);
     for &(i, j) in &swaps {
         let (a, b) = (&desc.links[i], &desc.links[j]);
@@ -287,6 +304,8 @@ pub fn sanity_report(desc: &ModelDescription) -> SanityReport {
         occupant,
         occupant_with_k15_k159_swapped,
         shared_pairs,
+        static_wheel_loads_n: wheel_loads,
+        lever_arm_wheel_loads_n: crate::model::static_load::lever_arm_loads(desc),
         flags,
     }
 }
@@ -337,6 +356,13 @@ impl SanityReport {
                 100.0 * w.principal_fraction
             );
         }
+        let _ = writeln!(
+            s,
+            "\n  static wheel loads (N), corners 1–4: {} (lever arms alone, without seat and \
+             occupant: {})",
+            join_loads(&self.static_wheel_loads_n),
+            join_loads(&self.lever_arm_wheel_loads_n)
+        );
         if !self.shared_pairs.is_empty() {
             let _ = writeln!(s, "\n  (k, c) pairs shared by several links:");
             for g in &self.shared_pairs {
@@ -349,4 +375,12 @@ impl SanityReport {
         }
         s
     }
+}
+
+/// "4431.2, 2540.7, …" for four loads in N.
+fn join_loads(f: &[f64; 4]) -> String {
+    f.iter()
+        .map(|v| format!("{v:.1}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

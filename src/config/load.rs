@@ -448,6 +448,31 @@ fn each(key: &str, vs: &[f64], check: fn(&str, f64) -> Result<()>) -> Result<()>
     Ok(())
 }
 
+/// `[model.bump_stops]`: clearances inside the travel a road vehicle can have (0, 1] m,
+/// rates and damping ≥ 0 with a stop that pushes (k1 > 0).
+fn validate_bump_stops(b: &super::contact_schema::BumpStopsConfig) -> Result<()> {
+    for (key, vs) in [
+        ("model.bump_stops.jounce_clearance_m", &b.jounce_clearance_m),
+        (
+            "model.bump_stops.rebound_clearance_m",
+            &b.rebound_clearance_m,
+        ),
+    ] {
+        each(key, vs, positive)?;
+        for (i, &v) in vs.iter().enumerate() {
+            if v > 1.0 {
+                return Err(Error::param(
+                    &format!("{key}[{i}]"),
+                    format!("{v} m is beyond the 1 m a suspension can travel"),
+                ));
+            }
+        }
+    }
+    positive("model.bump_stops.k1_n_per_m", b.k1_n_per_m)?;
+    non_negative("model.bump_stops.k3_n_per_m3", b.k3_n_per_m3)?;
+    non_negative("model.bump_stops.c_n_s_per_m", b.c_n_s_per_m)
+}
+
 /// Checks every value for range and finiteness. Errors carry the dotted key.
 pub fn validate(cfg: &Config) -> Result<()> {
     let m = &cfg.model;
@@ -478,6 +503,9 @@ pub fn validate(cfg: &Config) -> Result<()> {
     each("model.m_body", &m.m_body, positive)?;
     each("model.k_body", &m.k_body, positive)?;
     each("model.b_body", &m.b_body, non_negative)?;
+    if let Some(stops) = &m.bump_stops {
+        validate_bump_stops(stops)?;
+    }
 
     let r = &cfg.road;
     match (r.c, &r.class) {

@@ -3,6 +3,7 @@
 //! table a `class` is read through (`road_class`), so it imports nothing above it.
 
 pub mod bounds;
+pub mod contact_schema;
 pub mod controller_kind;
 pub mod load;
 pub mod optimize;

@@ -85,6 +85,18 @@ pub struct ModelConfig {
     pub k159: f64,
     /// Torso–thoracic-spine damper b159, N·s/m. Paper: 3581.6.
     pub b159: f64,
+    /// How the tyres meet the road: `"linear"` (default: the paper's model, a tyre that
+    /// pulls as readily as it pushes) or `"unilateral"` (it never pulls; the wheel leaves
+    /// the road and lands). `shared/spec/contact.md`.
+    #[serde(
+        default,
+        skip_serializing_if = "super::contact_schema::TyreContact::is_linear"
+    )]
+    pub tyre_contact: super::contact_schema::TyreContact,
+    /// Bump stops of the four suspensions; absent (default): none, the paper's unlimited
+    /// travel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bump_stops: Option<super::contact_schema::BumpStopsConfig>,
 }
 
 /// Which tracks the left and right wheels run on.

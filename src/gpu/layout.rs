@@ -125,6 +125,9 @@ pub struct GpuInstance {
     pub k_seat_scale: f32,
     /// Factor on the seat's damping (`b_seat_scale`, -).
     pub b_seat_scale: f32,
+    /// Static wheel load of each corner's tyre on this instance's (scaled) car, N: the
+    /// unilateral tyre's preload (`model::contact`; 0 where the tyres are linear).
+    pub tyre_preload: [f32; 4],
 }
 
 /// Per-instance integration state and accumulators, persisted between dispatches.
@@ -148,6 +151,17 @@ pub struct GpuState {
     pub corner_sum_sq: [f32; 12],
     /// max |v|, same order.
     pub corner_peak: [f32; 12],
+    /// Per corner (quantity·4 + corner): samples airborne, lift-offs, the current airborne
+    /// run and the longest (`sim::regime::RegimeAccumulators`).
+    pub regime_count: [u32; 16],
+    /// Samples beyond a bump-stop clearance, per corner.
+    pub regime_stop: [u32; 4],
+    /// Smallest dynamic tyre force, N (compression +), per corner.
+    pub tyre_min: [f32; 4],
+    /// Smallest suspension travel, m, per corner.
+    pub travel_min: [f32; 4],
+    /// Largest suspension travel, m, per corner.
+    pub travel_max: [f32; 4],
 }
 
 impl GpuState {
@@ -155,6 +169,9 @@ impl GpuState {
     pub fn initial() -> Self {
         GpuState {
             diverged_at: NO_DIVERGENCE,
+            tyre_min: [f32::INFINITY; 4],
+            travel_min: [f32::INFINITY; 4],
+            travel_max: [f32::NEG_INFINITY; 4],
             ..Zeroable::zeroed()
         }
     }

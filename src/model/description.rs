@@ -4,7 +4,8 @@
 //! it, and the GPU code generator (`gpu/codegen/rhs.rs`) writes the WGSL right-hand side from it,
 //! so the paths cannot drift apart.
 
-use super::passive_scales::{LinkScale, PassiveScales};
+use super::contact::{LinkLaw, Stops, TyreContact};
+use super::passive_scales::LinkScale;
 use crate::config::ModelConfig;
 
 /// Number of mechanical degrees of freedom (body bounce, pitch, roll, 4 wheels, seat, 11 segments).
@@ -107,6 +108,9 @@ pub struct Link {
     pub c: f64,
     /// Which per-instance factors scale k and c (`[sweep.params]` `*_scale`).
     pub scale: LinkScale,
+    /// What the link does beyond its linear force: a tyre that never pulls, bump stops
+    /// (`model::contact`); `Linear` in the paper's model.
+    pub law: LinkLaw,
 }
 
 /// The actuator of one corner: force u on the body point (+) and on the wheel (−).
@@ -133,11 +137,25 @@ pub struct ModelDescription {
     pub seat_arm: (f64, f64),
     /// Wheelbase a + b, m (the rear wheels' distance behind the front ones).
     pub wheelbase: f64,
+    /// The contact choices the links' laws come from (`[model] tyre_contact`,
+    /// `[model.bump_stops]`).
+    pub contact: Contact,
+}
+
+/// The model's contact choices.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Contact {
+    /// How the tyres meet the road.
+    pub tyres: TyreContact,
+    /// Bump stops of the four suspensions (corner order), or none.
+    pub stops: Option<[Stops; 4]>,
 }
 
 impl ModelDescription {
-    /// Builds the model of `shared/spec/model.md` from validated parameters.
-    pub fn from_config(m: &ModelConfig) -> Self {
+    /// Builds the model of `shared/spec/model.md` from validated parameters, every link
+    /// linear (its contact choices recorded in `contact`; `ModelDescription::from_config`
+    /// in `static_load.rs` sets the laws they imply from the static solve).
+    pub(super) fn from_config_linear(m: &ModelConfig) -> Self {
         let arms = corner_arms(m.a, m.b, m.c, m.d);
         let mut inertia = [0.0; N_DOF];
         inertia[DOF_BOUNCE] = m.m5;
@@ -158,6 +176,7 @@ impl ModelDescription {
                 k: m.k_susp[i],
                 c: m.b_susp[i],
                 scale: LinkScale::Suspension,
+                law: LinkLaw::Linear,
             });
         }
         for i in 0..4 {
@@ -168,6 +187,7 @@ impl ModelDescription {
                 k: m.k_tyre[i],
                 c: m.b_tyre[i],
                 scale: LinkScale::None,
+                law: LinkLaw::Linear,
             });
         }
         let seat_arm = (m.s_y, -m.s_a);
@@ -181,6 +201,7 @@ impl ModelDescription {
             k: m.k_seat,
             c: m.b_seat,
             scale: LinkScale::Seat,
+            law: LinkLaw::Linear,
         });
         for (j, &parent) in SEGMENT_PARENT.iter().enumerate() {
             links.push(Link {
@@ -190,6 +211,7 @@ impl ModelDescription {
                 k: m.k_body[j],
                 c: m.b_body[j],
                 scale: LinkScale::None,
+                law: LinkLaw::Linear,
             });
         }
         links.push(Link {
@@ -199,6 +221,7 @@ impl ModelDescription {
             k: m.k159,
             c: m.b159,
             scale: LinkScale::None,
+            law: LinkLaw::Linear,
         });
         let actuators = std::array::from_fn(|i| Actuator {
             body: Point::Body {
@@ -214,6 +237,18 @@ impl ModelDescription {
             arms,
             seat_arm,
             wheelbase: m.a + m.b,
+            contact: Contact {
+                tyres: m.tyre_contact,
+                stops: m.bump_stops.as_ref().map(|b| {
+                    std::array::from_fn(|i| Stops {
+                        jounce: b.jounce_clearance_m[i],
+                        rebound: b.rebound_clearance_m[i],
+                        k1: b.k1_n_per_m,
+                        k3: b.k3_n_per_m3,
+                        c: b.c_n_s_per_m,
+                    })
+                }),
+            },
         }
     }
 
@@ -224,21 +259,30 @@ impl ModelDescription {
 }
 
 impl ModelDescription {
-    /// The description with the scaled links' k and c multiplied by the factors (k · s
-    /// in f64, as a config whose `[model]` value were k · s would give: `k_susp_scale = 2`
-    /// equals `k_susp` doubled bit for bit).
-    pub fn scaled(&self, s: &PassiveScales) -> ModelDescription {
+    /// The description with every link linear (the static solve's model).
+    pub fn without_contact_laws(&self) -> ModelDescription {
         let mut d = self.clone();
-        if s.is_unit() {
-            return d;
-        }
         for l in &mut d.links {
-            let (fk, fc) = s.of(l.scale);
-            if l.scale != LinkScale::None {
-                l.k *= fk;
-                l.c *= fc;
-            }
+            l.law = LinkLaw::Linear;
         }
         d
+    }
+
+    /// The unilateral tyres' preloads (their static wheel loads, N), where the tyres are
+    /// unilateral.
+    pub fn tyre_preloads(&self) -> Option<[f64; 4]> {
+        let mut out = [0.0; 4];
+        for (i, o) in out.iter_mut().enumerate() {
+            let LinkLaw::Unilateral { preload } = self.links[4 + i].law else {
+                return None;
+            };
+            *o = preload;
+        }
+        Some(out)
+    }
+
+    /// Whether any link has a law beyond its linear force.
+    pub fn has_contact_laws(&self) -> bool {
+        self.links.iter().any(|l| l.law != LinkLaw::Linear)
     }
 }

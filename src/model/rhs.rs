@@ -93,7 +93,9 @@ pub fn rhs(
     for (li, link) in desc.links.iter().enumerate() {
         let (zl, vl) = point_motion(link.lower, q, v, &ang, road_z, road_zd);
         let (zu, vu) = point_motion(link.upper, q, v, &ang, road_z, road_zd);
-        let f = link.k * (zu - zl) + link.c * (vu - vl);
+        let f = link
+            .law
+            .apply(link.k * (zu - zl) + link.c * (vu - vl), zu - zl, vu - vl);
         apply_force(link.upper, -f, &ang, &mut gen);
         apply_force(link.lower, f, &ang, &mut gen);
         // Links 0..4 are the suspensions, 4..8 the tyres (description order).

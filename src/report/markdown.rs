@@ -240,6 +240,7 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
     }
 
     super::stability::stability_section(&mut s, d)?;
+    super::validity::validity_section(&mut s, d);
     sensitivity_section(&mut s, d, plots_dir)?;
     super::grid_report::grid_section(&mut s, d, plots_dir)?;
     super::iri_report::iri_section(&mut s, d, plots_dir)?;

@@ -2,7 +2,7 @@
 //! and writes `report.md` with its SVG figures. Nothing in `src/sweep/` imports it.
 //!
 //! - [`markdown`]: `report.md`, its tables and the number format for people.
-//! - [`stability`], [`grid_report`], [`iri_report`], [`paper`]: report sections; [`plots`]: the SVG charts.
+//! - [`stability`], [`validity`], [`grid_report`], [`iri_report`], [`paper`]: report sections; [`plots`]: the SVG charts.
 //! - [`aggregate_report`]: the report of a run whose rows do not fit the memory budget.
 //! - [`write`]: the report of a finished run folder ([`write_report`]).
 
@@ -15,6 +15,7 @@ pub mod paper_hours;
 pub mod paper_statements;
 pub mod plots;
 pub mod stability;
+pub mod validity;
 pub mod write;
 
 pub use write::{write_report, write_report_with};

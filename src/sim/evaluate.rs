@@ -4,6 +4,7 @@
 
 pub use super::metrics::SEAT_CHANNEL;
 use super::metrics::{CornerAccumulators, CHANNELS, FLOOR_CHANNEL};
+use super::regime::{regime_columns, RegimeAccumulators};
 use super::road_columns::road_iri;
 use super::scenario::{InstanceParams, Scenario};
 use super::vehicle_ode::Sample;
@@ -46,7 +47,10 @@ impl InstanceEvaluator {
                 .collect(),
             start_step: design.start_index(),
             design,
-            corners: CornerAccumulators::default(),
+            corners: CornerAccumulators::new(RegimeAccumulators::new(
+                scn.tyre_static_loads(&p.passive),
+                scn.model.contact.stops,
+            )),
             params: *p,
             terms: CHANNELS.iter().map(|c| c.terms(&scn.model)).collect(),
         })
@@ -179,6 +183,13 @@ pub fn finish_metrics_fdp_of(
             out.push(corners.peak[q][c]);
         }
     }
+    let tyre_rms = std::array::from_fn(|c| corners.rms(1, c));
+    out.extend(regime_columns(
+        &corners.regime,
+        corners.count,
+        scn.dt,
+        tyre_rms,
+    ));
     out.extend(iri);
     debug_assert_eq!(out.len(), super::metrics::metric_count());
     out

@@ -1,6 +1,7 @@
 //! Which signals an instance is judged by, and the streaming accumulators of the
 //! non-ISO quantities (suspension travel, tyre force, actuator force).
 
+use super::regime::{regime_column_names, RegimeAccumulators};
 use crate::model::description::{
     ModelDescription, DOF_BOUNCE, DOF_PELVIS, DOF_PITCH, DOF_ROLL, DOF_SEAT,
 };
@@ -110,7 +111,7 @@ pub const CORNER_QUANTITIES: [&str; 3] = ["travel", "tyre_force", "actuator_forc
 
 /// Sum of squares and peak |value| of the per-corner quantities over the metrics window:
 /// `sum_sq[q][corner]`, `peak[q][corner]`, q in [`CORNER_QUANTITIES`] order.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CornerAccumulators {
     /// Σ value² over the window.
     pub sum_sq: [[f64; 4]; 3],
@@ -118,9 +119,21 @@ pub struct CornerAccumulators {
     pub peak: [[f64; 4]; 3],
     /// Number of samples accumulated.
     pub count: u64,
+    /// Lift-offs and stop contact (`sim::regime`).
+    pub regime: RegimeAccumulators,
 }
 
 impl CornerAccumulators {
+    /// Empty accumulators for a car with these regime references.
+    pub fn new(regime: RegimeAccumulators) -> Self {
+        CornerAccumulators {
+            sum_sq: [[0.0; 4]; 3],
+            peak: [[0.0; 4]; 3],
+            count: 0,
+            regime,
+        }
+    }
+
     /// Adds one sample of (travel m, tyre force N, actuator force N) per corner.
     #[inline]
     pub fn push(&mut self, values: [&[f64; 4]; 3]) {
@@ -130,6 +143,7 @@ impl CornerAccumulators {
                 self.peak[q][c] = self.peak[q][c].max(v[c].abs());
             }
         }
+        self.regime.push(values[1], values[0]);
         self.count += 1;
     }
 
@@ -186,7 +200,8 @@ pub const ROAD_COLUMNS: [&str; 2] = [
 
 /// Every metric column of an instance, in the order backends return them:
 /// per channel `{channel}.{scalar}` then `{channel}.band_{label}`; the seat assessments;
-/// per corner `{quantity}_{corner}.rms` and `.peak`; the road columns.
+/// per corner `{quantity}_{corner}.rms` and `.peak`; the regime columns (`sim::regime`); the
+/// road columns.
 pub fn metric_names() -> Vec<String> {
     metric_names_cached().to_vec()
 }
@@ -220,6 +235,7 @@ fn build_metric_names() -> Vec<String> {
             names.push(format!("{q}_{c}.peak"));
         }
     }
+    names.extend(regime_column_names());
     names.extend(ROAD_COLUMNS.iter().map(|s| s.to_string()));
     names
 }

@@ -5,6 +5,7 @@ pub mod cpu_backend;
 pub mod evaluate;
 pub mod lanes;
 pub mod metrics;
+pub mod regime;
 pub mod road_columns;
 pub mod scenario;
 pub mod synthetic_backend;

@@ -101,6 +101,8 @@ pub struct Scenario {
     /// The factors `model` holds applied (all 1 for the config's own model; see
     /// [`Scenario::scaled_for`]).
     pub scales: PassiveScales,
+    /// Static wheel loads of `model`, N ([`Scenario::tyre_static_loads`]).
+    pub static_tyre: [f64; 4],
 }
 
 impl Scenario {
@@ -124,11 +126,39 @@ impl Scenario {
             metrics_start_s: s.metrics_start_s,
             measured,
             scales: PassiveScales::UNIT,
+            static_tyre: [f64::NAN; 4],
             config,
         };
+        let scn = Scenario {
+            static_tyre: static_tyre_of(&scn.model),
+            ..scn
+        };
+        scn.check_stands()?;
         let base_speed = scn.config.simulation.speed_mps;
         scn.check_road(base_speed)?;
         Ok(scn)
+    }
+
+    /// Refuses unilateral tyres on a car that does not stand on four wheels: a static wheel
+    /// load ≤ 0 (a lever arm or seat position far off) would be a tyre that never touches.
+    fn check_stands(&self) -> Result<()> {
+        if self.model.contact.tyres != crate::model::TyreContact::Unilateral {
+            return Ok(());
+        }
+        for (c, &f) in self.static_tyre.iter().enumerate() {
+            if !(f > 0.0) {
+                return Err(Error::param(
+                    "model.tyre_contact",
+                    format!(
+                        "unilateral tyres need a car that stands on four wheels, but the static \
+                         wheel load at corner {} is {f:.1} N (see `ridesweep modes`: check the \
+                         lever arms a, b, c, d and the seat position s_y, s_a)",
+                        c + 1
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// Refuses a speed whose drive a measured profile cannot hold, or whose synthetic road
@@ -187,6 +217,16 @@ impl Scenario {
         ModelDescription::from_config(&self.config.model).scaled(s)
     }
 
+    /// The static wheel loads (N) of the car scaled by `s`: the unilateral tyres' preloads
+    /// and what every backend judges lift-off against (`sim::regime`), in either tyre mode.
+    /// NaN where the car has no static equilibrium (`modes`' sanity report says why).
+    pub fn tyre_static_loads(&self, s: &PassiveScales) -> [f64; 4] {
+        if *s == self.scales {
+            return self.static_tyre;
+        }
+        static_tyre_of(&self.model_for(s))
+    }
+
     /// This scenario with its model scaled by `s` (itself, borrowed, when it holds those
     /// factors already): what the lane groups and the stability checks of instances with
     /// factors `s` run on.
@@ -197,6 +237,7 @@ impl Scenario {
         let mut scn = self.clone();
         scn.model = self.model_for(s);
         scn.scales = *s;
+        scn.static_tyre = static_tyre_of(&scn.model);
         std::borrow::Cow::Owned(scn)
     }
 
@@ -333,4 +374,12 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// The static wheel loads of `model` (its unilateral tyres' preloads where it has them),
+/// NaN without a static equilibrium.
+fn static_tyre_of(model: &ModelDescription) -> [f64; 4] {
+    model
+        .tyre_preloads()
+        .unwrap_or_else(|| crate::model::static_loads(model).map_or([f64::NAN; 4], |l| l.tyre))
 }

@@ -32,6 +32,7 @@
 use super::backend::{Backend, BackendInfo, InstanceOutcome};
 use super::evaluate::finish_metrics_fdp_of;
 use super::metrics::{CornerAccumulators, CHANNELS};
+use super::regime::RegimeAccumulators;
 use super::scenario::{InstanceParams, Scenario};
 use crate::error::Result;
 use crate::iso2631::{ChannelMetrics, BAND_NOMINAL_HZ, NUM_BANDS};
@@ -155,10 +156,13 @@ pub fn synthetic_metrics_fdp_of(
         600.0 * scale,
         if p.control.active { 900.0 * scale } else { 0.0 },
     ];
-    let mut corners = CornerAccumulators {
-        count: 1,
-        ..Default::default()
-    };
+    // Rehearsal rows: the car's static loads, no lift-off, no stop contact.
+    let mut corners = CornerAccumulators::new(RegimeAccumulators::new(
+        scn.static_tyre,
+        scn.model.contact.stops,
+    ));
+    corners.count = 1;
+    corners.regime.push(&[0.0; 4], &[0.0; 4]);
     for (q, r) in rms_of.iter().enumerate() {
         for c in 0..4 {
             corners.sum_sq[q][c] = r * r;

@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::integrate::{OdeModel, Rk4};
+use crate::model::plausibility::violation;
 use crate::model::{rhs, ControlParams, ModelDescription, RhsExtras, N_DOF, N_STATE};
 use crate::road::grid::{scaled_corner_inputs, RoadScale};
 use crate::road::RoadGrid;
@@ -138,12 +139,17 @@ pub fn integrate_instance(
     for n in 0..=scn.steps {
         let t = n as f64 * h;
         let (extras, road) = ode.eval(t, &x, &mut dx);
-        if !dx.iter().all(|v| v.is_finite()) || !x.iter().all(|v| v.is_finite()) {
+        let message = if !dx.iter().all(|v| v.is_finite()) || !x.iter().all(|v| v.is_finite()) {
+            Some("non-finite state or derivative".to_string())
+        } else {
+            violation(desc, &x[..N_DOF], &extras.travel)
+        };
+        if let Some(message) = message {
             return Err(Error::Diverged {
                 instance,
                 step: n,
                 time_s: t,
-                message: "non-finite state or derivative".into(),
+                message,
             });
         }
         sink(&Sample {

@@ -225,9 +225,14 @@ pub fn layout(cfg: &Config, sw: &SweepConfig) -> Result<Arc<Layout>> {
 /// the required columns of [`required`] that it keeps.
 pub fn needed(cfg: &Config, sw: &SweepConfig, table: &Layout) -> Layout {
     let names = metric_names();
+    // The report's validity section reads the regime columns where the table keeps them
+    // (never required: a table of `seat.*` alone is still a valid run).
+    let validity = crate::sim::regime::VALIDITY_COLUMNS.map(String::from);
     let want: Vec<usize> = required(cfg, sw)
         .into_iter()
-        .filter_map(|(_, m)| names.iter().position(|n| *n == m))
+        .map(|(_, m)| m)
+        .chain(validity)
+        .filter_map(|m| names.iter().position(|n| *n == m))
         .collect();
     table.intersect(&Layout::of_indices(want))
 }

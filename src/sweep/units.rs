@@ -22,6 +22,9 @@ pub fn metric_unit(name: &str) -> &'static str {
         return "m/s²";
     }
     let (head, last) = name.rsplit_once('.').unwrap_or(("", name));
+    if let Some(unit) = regime_unit(head, last) {
+        return unit;
+    }
     if head.starts_with("travel_") {
         return "m";
     }
@@ -44,6 +47,24 @@ pub fn metric_unit(name: &str) -> &'static str {
     }
 }
 
+/// The units of the regime columns (`sim::regime`), if `head.last` is one.
+fn regime_unit(head: &str, last: &str) -> Option<&'static str> {
+    let unit = match (head, last) {
+        (h, _) if h.starts_with("tyre_load_") => "N",
+        (h, "dlc") if h.starts_with("tyre_force_") => "-",
+        (h, "share") if h.starts_with("airborne_") || h.starts_with("stop_") => "-",
+        (h, "liftoffs") if h.starts_with("airborne_") => "count",
+        (h, "longest_s") if h.starts_with("airborne_") => "s",
+        (h, "peak_force") if h.starts_with("stop_") => "N",
+        ("regime", "dlc_max" | "airborne_share_max" | "stop_share_max") => "-",
+        ("regime", "liftoffs_max") => "count",
+        ("regime", "longest_airborne_s") => "s",
+        ("regime", "min_tyre_load" | "stop_peak_force") => "N",
+        _ => return None,
+    };
+    Some(unit)
+}
+
 /// Which form of the Directive 2002/44/EC exposure reaches a value first
 /// (`seat.eav_form`, `seat.elv_form`: 0 the A(8) form, 1 the VDV form).
 pub const GOVERNING_FORM_LABELS: [&str; 2] = ["A(8) governs", "VDV governs"];
@@ -54,6 +75,7 @@ pub fn categories(name: &str) -> Option<&'static [&'static str]> {
         "seat.comfort_index" => Some(&COMFORT_LABELS),
         "seat.health_zone" => Some(&HEALTH_ZONE_LABELS),
         "seat.eav_form" | "seat.elv_form" => Some(&GOVERNING_FORM_LABELS),
+        "regime.code" => Some(&crate::sim::regime::REGIME_LABELS),
         _ => None,
     }
 }

@@ -98,6 +98,7 @@ fn pod_structs_match_wgsl() {
             b_susp_scale,
             k_seat_scale,
             b_seat_scale,
+            tyre_preload,
         ]
     );
     check!(
@@ -112,6 +113,11 @@ fn pod_structs_match_wgsl() {
             chunk_count,
             corner_sum_sq,
             corner_peak,
+            regime_count,
+            regime_stop,
+            tyre_min,
+            travel_min,
+            travel_max,
         ]
     );
 }

@@ -18,6 +18,7 @@ mod shaders;
 // On the device
 mod agreement;
 mod batches;
+mod contact;
 mod cut_short;
 mod measured_floor;
 mod rhs;

@@ -10,6 +10,7 @@
 mod common;
 
 // src/model/ and src/integrate/
+mod contact;
 mod integrator;
 mod model;
 

@@ -9,9 +9,11 @@ use crate::error::{Error, Result};
 use crate::gpu::layout::{GpuInstance, GpuState};
 use crate::iso2631::evaluator::STATE_LEN;
 use crate::iso2631::{ChannelAccumulators, ChannelMetrics, EvaluatorDesign};
+use crate::model::plausibility;
 use crate::road::grid::grid_len;
 use crate::sim::evaluate::{evaluator_design, finish_metrics_with_iri};
 use crate::sim::metrics::{CornerAccumulators, CHANNELS};
+use crate::sim::regime::RegimeAccumulators;
 use crate::sim::road_columns::driven_samples;
 use crate::sim::{Divergence, InstanceOutcome, InstanceParams, Scenario};
 
@@ -56,7 +58,7 @@ pub(super) fn outcome(
             metrics: Err(Divergence {
                 step,
                 time_s: step as f64 * scn.dt,
-                message: "non-finite state or derivative (GPU, f32)".into(),
+                message: divergence_message(scn, st),
             }),
         });
     }
@@ -66,7 +68,8 @@ pub(super) fn outcome(
         check_channel(rec, samples, &design, (index, ch))?;
         channels.push(channel_metrics(rec, samples, &design));
     }
-    let values = finish_metrics_with_iri(scn, &channels, &corners(st, samples, &design), iri);
+    let values =
+        finish_metrics_with_iri(scn, &channels, &corners(scn, p, st, samples, &design), iri);
     if values.iter().any(|v| !v.is_finite()) {
         return Err(Error::Gpu(format!(
             "instance {index}: non-finite accumulator read back"
@@ -93,8 +96,14 @@ fn channel_metrics(rec: &[u32], samples: u64, design: &EvaluatorDesign) -> Chann
 
 /// The corner accumulators (suspension travel, tyre and actuator force) of state `st`,
 /// counted over the samples from the metrics start on.
-fn corners(st: &GpuState, samples: u64, design: &EvaluatorDesign) -> CornerAccumulators {
-    let mut corners = CornerAccumulators::default();
+fn corners(
+    scn: &Scenario,
+    p: &InstanceParams,
+    st: &GpuState,
+    samples: u64,
+    design: &EvaluatorDesign,
+) -> CornerAccumulators {
+    let mut corners = CornerAccumulators::new(regime(scn, p, st));
     for q in 0..3 {
         for c in 0..4 {
             corners.sum_sq[q][c] = st.corner_sum_sq[4 * q + c] as f64;
@@ -103,4 +112,37 @@ fn corners(st: &GpuState, samples: u64, design: &EvaluatorDesign) -> CornerAccum
     }
     corners.count = samples.saturating_sub(design.start_index());
     corners
+}
+
+/// The regime accumulators of state `st`, judged against instance `p`'s static loads (in
+/// f64, as the CPU path) and the model's stops.
+fn regime(scn: &Scenario, p: &InstanceParams, st: &GpuState) -> RegimeAccumulators {
+    let mut r = RegimeAccumulators::new(scn.tyre_static_loads(&p.passive), scn.model.contact.stops);
+    let count = |k: usize| std::array::from_fn(|c| st.regime_count[4 * k + c] as f64);
+    r.airborne = count(0);
+    r.liftoffs = count(1);
+    r.run = count(2);
+    r.longest = count(3);
+    r.on_stop = st.regime_stop.map(|n| n as f64);
+    r.min_tyre = st.tyre_min.map(|v| v as f64);
+    r.travel_min = st.travel_min.map(|v| v as f64);
+    r.travel_max = st.travel_max.map(|v| v as f64);
+    r
+}
+
+/// Why a diverged instance stopped, from its state at that step (the kernel's coordinates:
+/// occupant entries relative to what each rests on, as `model::plausibility` bounds them).
+fn divergence_message(scn: &Scenario, st: &GpuState) -> String {
+    let rel: Vec<f64> = st.x[..crate::model::N_DOF]
+        .iter()
+        .map(|&v| v as f64)
+        .collect();
+    if !st.x.iter().all(|v| v.is_finite()) {
+        return "non-finite state or derivative (GPU, f32)".into();
+    }
+    let travel = plausibility::travels(&scn.model, &rel);
+    match plausibility::violation_relative(&scn.model, &rel, &travel) {
+        Some(m) => format!("{m} (GPU, f32)"),
+        None => "non-finite derivative (GPU, f32)".into(),
+    }
 }

@@ -29,6 +29,7 @@ pub fn gpu_instance(scn: &Scenario, p: &InstanceParams) -> Result<GpuInstance> {
     let c = &p.control;
     let f3 = |v: [f64; 3]| v.map(|x| x as f32);
     let start_index = evaluator_design(scn, p)?.start_index();
+    let static_loads = scn.tyre_static_loads(&p.passive);
     Ok(GpuInstance {
         seed: p.road_seed,
         ctrl_on: c.active as u32,
@@ -61,6 +62,7 @@ pub fn gpu_instance(scn: &Scenario, p: &InstanceParams) -> Result<GpuInstance> {
         b_susp_scale: p.passive.b_susp as f32,
         k_seat_scale: p.passive.k_seat as f32,
         b_seat_scale: p.passive.b_seat as f32,
+        tyre_preload: static_loads.map(|f| f as f32),
     })
 }
 

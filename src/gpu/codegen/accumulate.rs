@@ -37,6 +37,7 @@ pub(super) fn generate_accumulate(desc: &ModelDescription) -> String {
         }
     }
     writeln!(w, "}}\n").unwrap();
+    regime_accumulate(w, desc);
     writeln!(
         w,
         "// The chunk's partial sums into the persistent totals.\n\
@@ -79,4 +80,48 @@ pub(super) fn generate_accumulate(desc: &ModelDescription) -> String {
     }
     writeln!(w, "}}").unwrap();
     s
+}
+
+/// `accumulate_regime`: the twin of `sim::regime::RegimeAccumulators::push` (lift-offs
+/// against the instance's static loads, stop contact against the model's clearances).
+fn regime_accumulate(w: &mut String, desc: &ModelDescription) {
+    writeln!(
+        w,
+        "// One sample's lift-off and stop accounting (sim::regime::RegimeAccumulators::push).\n\
+         fn accumulate_regime(st: ptr<function, State>, r: RhsOut, inst: Instance) {{"
+    )
+    .unwrap();
+    for (c, comp) in ROAD_COMPONENTS.iter().enumerate() {
+        let (n, lift, run, long) = (c, 4 + c, 8 + c, 12 + c);
+        writeln!(
+            w,
+            "    if (inst.tyre_preload[{c}] + r.tyre.{comp} <= 0.0) {{\n\
+             \x20       if ((*st).regime_count[{run}] == 0u) {{\n\
+             \x20           (*st).regime_count[{lift}] = (*st).regime_count[{lift}] + 1u;\n\
+             \x20       }}\n\
+             \x20       (*st).regime_count[{n}] = (*st).regime_count[{n}] + 1u;\n\
+             \x20       (*st).regime_count[{run}] = (*st).regime_count[{run}] + 1u;\n\
+             \x20       (*st).regime_count[{long}] = max((*st).regime_count[{long}], (*st).regime_count[{run}]);\n\
+             \x20   }} else {{\n\
+             \x20       (*st).regime_count[{run}] = 0u;\n\
+             \x20   }}\n\
+             \x20   (*st).tyre_min[{c}] = min((*st).tyre_min[{c}], r.tyre.{comp});\n\
+             \x20   (*st).travel_min[{c}] = min((*st).travel_min[{c}], r.travel.{comp});\n\
+             \x20   (*st).travel_max[{c}] = max((*st).travel_max[{c}], r.travel.{comp});"
+        )
+        .unwrap();
+        if let Some(stops) = &desc.contact.stops {
+            let s = stops[c];
+            writeln!(
+                w,
+                "    if (r.travel.{comp} < {} || r.travel.{comp} > {}) {{\n\
+                 \x20       (*st).regime_stop[{c}] = (*st).regime_stop[{c}] + 1u;\n\
+                 \x20   }}",
+                lit(-s.jounce),
+                lit(s.rebound)
+            )
+            .unwrap();
+        }
+    }
+    writeln!(w, "}}\n").unwrap();
 }

@@ -15,13 +15,15 @@ use super::chains::Chains;
 use super::emit::{lit, paren, state_array, ROAD_COMPONENTS};
 use super::points::{apply_force, position, sum_expr, velocity, Terms};
 use crate::model::description::{Point, DOF_PITCH, DOF_ROLL};
-use crate::model::{LinkScale, ModelDescription, N_DOF, N_STATE};
+use crate::model::plausibility::{dof_bounds, MAX_TRAVEL_M};
+use crate::model::{LinkLaw, LinkScale, ModelDescription, N_DOF, N_STATE};
 
 /// The model constants, `RhsOut` and `model_rhs`, then the state helpers; returns both,
 /// the helpers also apart (their flops are counted apart).
 pub(super) fn generate_rhs(desc: &ModelDescription) -> (String, String) {
     let chains = Chains::new(desc);
     let mut out = model_constants(desc);
+    out.push_str(CONTACT_LAWS);
     let body = model_rhs_body(desc, &chains);
     writeln!(
         out,
@@ -31,7 +33,7 @@ pub(super) fn generate_rhs(desc: &ModelDescription) -> (String, String) {
     )
     .unwrap();
 
-    let helpers = state_helpers(&chains);
+    let helpers = state_helpers(desc, &chains);
     out.push_str(&helpers);
     (out, helpers)
 }
@@ -121,7 +123,7 @@ fn link_forces(bw: &mut String, desc: &ModelDescription, chains: &Chains) -> Lin
         if link.k != 0.0 {
             terms.push(format!("{}{k_scale} * d{li}", lit(link.k)));
         }
-        if link.c != 0.0 {
+        if link.c != 0.0 || matches!(link.law, LinkLaw::Stops(_)) {
             let v = match (link.upper, link.lower) {
                 (Point::Dof(u), Point::Dof(l)) => chains.difference(u, l, N_DOF),
                 _ => None,
@@ -131,14 +133,16 @@ fn link_forces(bw: &mut String, desc: &ModelDescription, chains: &Chains) -> Lin
                 format!("{} - {}", paren(&vu), paren(&vl))
             });
             writeln!(bw, "    let v{li} = {v};").unwrap();
-            terms.push(format!("{}{c_scale} * v{li}", lit(link.c)));
+            if link.c != 0.0 {
+                terms.push(format!("{}{c_scale} * v{li}", lit(link.c)));
+            }
         }
         let f = if terms.is_empty() {
             "0.0f".to_string()
         } else {
             terms.join(" + ")
         };
-        writeln!(bw, "    let f{li} = {f};").unwrap();
+        writeln!(bw, "    let f{li} = {};", with_law(&link.law, &f, li)).unwrap();
         let var = format!("f{li}");
         apply_force(link.upper, -1.0, &var, &mut gen);
         apply_force(link.lower, 1.0, &var, &mut gen);
@@ -151,6 +155,50 @@ fn link_forces(bw: &mut String, desc: &ModelDescription, chains: &Chains) -> Lin
     }
     LinkTerms { gen, travel, tyre }
 }
+
+/// Link `li`'s force expression after its contact law (`model::contact::LinkLaw`): the
+/// tyre's preload is the instance's (it depends on the suspension factors), the stops'
+/// numbers are the model's, baked in.
+fn with_law(law: &LinkLaw, f: &str, li: usize) -> String {
+    match law {
+        LinkLaw::Linear => f.to_string(),
+        LinkLaw::Unilateral { .. } => {
+            let corner = li.checked_sub(4).filter(|c| *c < 4);
+            let corner = corner.expect("unilateral laws sit on the tyre links 4..8");
+            format!("unilateral({f}, inst.tyre_preload[{corner}])")
+        }
+        LinkLaw::Stops(s) => format!(
+            "bump_stops({f}, d{li}, v{li}, {}, {}, {}, {}, {})",
+            lit(s.jounce),
+            lit(s.rebound),
+            lit(s.k1),
+            lit(s.k3),
+            lit(s.c)
+        ),
+    }
+}
+
+/// The WGSL twins of `model::contact::LinkLaw::apply` (the same branches as the CPU).
+const CONTACT_LAWS: &str = "\
+// A tyre that never pulls: the linear force f, or the preload where f would exceed it.
+fn unilateral(f: f32, preload: f32) -> f32 {
+    return select(f, preload, f > preload);
+}
+
+// Bump stops beyond the jounce (x < -j) and rebound (x > r) clearances: k1·e + k3·e³ and
+// c·ẋ while engaged, added to the link's linear force f.
+fn bump_stops(f: f32, x: f32, xd: f32, j: f32, r: f32, k1: f32, k3: f32, c: f32) -> f32 {
+    if (x < -j) {
+        let e = -x - j;
+        return f + (-(k1 * e + k3 * (e * e * e)) + c * xd);
+    }
+    if (x > r) {
+        let e = x - r;
+        return f + ((k1 * e + k3 * (e * e * e)) + c * xd);
+    }
+    return f;
+}
+";
 
 /// The controller call and the actuator forces between body and wheels.
 fn actuator_forces(bw: &mut String, desc: &ModelDescription, gen: &mut Terms) {
@@ -226,7 +274,7 @@ fn rhs_return(bw: &mut String, chains: &Chains, links: &LinkTerms) {
 }
 
 /// `state_axpy`, `state_rk4`, `state_finite` and `state_from_absolute`, unrolled.
-fn state_helpers(chains: &Chains) -> String {
+fn state_helpers(desc: &ModelDescription, chains: &Chains) -> String {
     let mut helpers = String::new();
     let hw = &mut helpers;
     writeln!(
@@ -250,6 +298,7 @@ fn state_helpers(chains: &Chains) -> String {
         sum.join(" + ")
     )
     .unwrap();
+    hw.push_str(&state_plausible(desc, chains));
     let conv = state_array(|k| {
         let i = k % N_DOF;
         match (k < 2 * N_DOF, chains.parent[i]) {
@@ -264,4 +313,27 @@ fn state_helpers(chains: &Chains) -> String {
     )
     .unwrap();
     helpers
+}
+
+/// `state_plausible`: the bounds of `model::plausibility` on the kernel's state, whose
+/// occupant entries are already relative to what each rests on (`Chains` and the bounds
+/// name the same parent) and whose other entries are absolute.
+fn state_plausible(desc: &ModelDescription, chains: &Chains) -> String {
+    let bounds = dof_bounds(desc);
+    let mut terms = vec![format!(
+        "all(abs(travel) <= vec4<f32>({}))",
+        lit(MAX_TRAVEL_M)
+    )];
+    for (i, b) in bounds.iter().enumerate() {
+        assert_eq!(
+            b.rests_on, chains.parent[i],
+            "the plausibility bounds and the kernel's chains must name the same parents"
+        );
+        terms.push(format!("abs(x[{i}]) <= {}", lit(b.limit)));
+    }
+    format!(
+        "// Whether the state lies within the bounds of plausibility (model::plausibility).\n\
+         fn state_plausible(x: array<f32, {N_STATE}>, travel: vec4<f32>) -> bool {{\n    return {};\n}}\n\n",
+        terms.join("\n        && ")
+    )
 }

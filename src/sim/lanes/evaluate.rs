@@ -5,12 +5,14 @@
 use pulp::Simd;
 
 use super::iso::{LaneChannel, LaneCoefficients};
+use super::regime::LaneRegime;
 use super::rhs::LaneExtras;
 use super::simd::V;
 use crate::iso2631::evaluator::EvaluatorDesign;
 use crate::model::N_DOF;
 use crate::sim::evaluate::finish_metrics;
 use crate::sim::metrics::{CornerAccumulators, CHANNELS};
+use crate::sim::regime::RegimeAccumulators;
 use crate::sim::{InstanceParams, Scenario};
 
 /// The streaming evaluators of a group's lanes.
@@ -23,6 +25,8 @@ pub struct LaneEvaluator<S: Simd> {
     sum_sq: [[V<S>; 4]; 3],
     /// max |value| per quantity and corner.
     peak: [[V<S>; 4]; 3],
+    /// Lift-offs and stop contact (`sim::regime`).
+    regime: LaneRegime<S>,
     coeffs: LaneCoefficients<S>,
     channels: Vec<LaneChannel<S>>,
     /// Each channel's (dof, weight) terms (`Channel::terms`).
@@ -42,6 +46,11 @@ impl<S: Simd> LaneEvaluator<S> {
             terms: CHANNELS.iter().map(|c| c.terms(&scn.model)).collect(),
             sum_sq: [[zero; 4]; 3],
             peak: [[zero; 4]; 3],
+            // The group's car (one scaled scenario per group): its static loads and stops.
+            regime: LaneRegime::new(
+                simd,
+                RegimeAccumulators::new(scn.static_tyre, scn.model.contact.stops),
+            ),
         }
     }
 
@@ -71,6 +80,7 @@ impl<S: Simd> LaneEvaluator<S> {
                 self.peak[q][c] = p.select_where(on, p.max(v.abs()));
             }
         }
+        self.regime.push(on, &extras.tyre_force, &extras.travel);
     }
 
     /// Lane l's metric columns after `n_total` samples, `corner_count` of them in its
@@ -93,6 +103,7 @@ impl<S: Simd> LaneEvaluator<S> {
             sum_sq: self.sum_sq.map(|q| q.map(|v| v.lane(l))),
             peak: self.peak.map(|q| q.map(|v| v.lane(l))),
             count: corner_count,
+            regime: self.regime.lane(l),
         };
         finish_metrics(scn, p, &channels, &corners)
     }

@@ -9,14 +9,16 @@
 use pulp::{Simd, WithSimd};
 use std::time::Instant;
 
+use super::contact::LaneBounds;
 use super::evaluate::LaneEvaluator;
 use super::rhs::{lane_rhs_into, LaneControl};
 use super::rk4_stages::{FirstStage, LastStage, MiddleStage};
 use super::road_block::RoadsAhead;
 use super::road_inputs::LaneRoads;
-use super::simd::{lanes, mask_from_fn, CacheAligned, V};
+use super::simd::{any_lane, lanes, mask_from_fn, CacheAligned, V};
 use super::stages::StageTimes;
-use crate::model::{ControlParams, N_STATE};
+use crate::model::plausibility::violation;
+use crate::model::{ControlParams, N_DOF, N_STATE};
 use crate::road::grid::RoadScale;
 use crate::road::RoadGrid;
 use crate::sim::backend::{Divergence, InstanceOutcome};
@@ -129,6 +131,7 @@ fn run_group_with<S: Simd>(
     let ctrls: Vec<ControlParams> = lane_members.iter().map(|m| m.params.control).collect();
     let desc = &scn.model;
     let ctl = LaneControl::new(simd, desc, &ctrls);
+    let bounds = LaneBounds::new(simd, desc);
     let grids: Vec<&RoadGrid> = lane_members.iter().map(|m| m.grid).collect();
     let speeds: Vec<f64> = lane_members.iter().map(|m| m.params.speed).collect();
     let roads = LaneRoads::new(simd, &grids, &speeds, &scales, desc.wheelbase);
@@ -169,21 +172,21 @@ fn run_group_with<S: Simd>(
         let mut first = FirstStage::new(&x.0, &mut k.0, &mut stage_a.0, hh);
         let extras = lane_rhs_into(desc, &ctl, &x.0, &z, &zd, &mut first);
         let bad = first.non_finite();
-        for l in 0..width {
-            if alive[l] && bad.lane(l).is_nan() {
-                alive[l] = false;
-                if l < members.len() {
-                    outcomes[l] = Some(InstanceOutcome {
-                        params: members[l].params,
-                        steps_taken: samples[l].saturating_sub(1),
-                        metrics: Err(Divergence {
-                            step: n,
-                            time_s: t,
-                            message: "non-finite state or derivative".into(),
-                        }),
-                    });
-                }
-            }
+        let crossed = bounds.crossed(&x.0[..N_DOF], &extras.travel);
+        let mut retire = Retire {
+            n,
+            t,
+            members,
+            alive: &mut alive,
+            outcomes: &mut outcomes,
+            samples: &samples,
+        };
+        retire.lanes(|l| bad.lane(l).is_nan().then(|| NON_FINITE.to_string()));
+        if any_lane::<S>(crossed) {
+            retire.lanes(|l| {
+                let q: Vec<f64> = x.0[..N_DOF].iter().map(|v| v.lane(l)).collect();
+                violation(desc, &q, &extras.travel.map(|v| v.lane(l)))
+            });
         }
         if !alive[..members.len()].iter().any(|&a| a) {
             break;
@@ -236,4 +239,41 @@ fn run_group_with<S: Simd>(
         }
     }
     outcomes.into_iter().map(|o| o.expect("set")).collect()
+}
+
+/// The divergence message of a non-finite lane (the scalar path's words).
+const NON_FINITE: &str = "non-finite state or derivative";
+
+/// Takes lanes out of a group at sample `n`: each alive lane for which `why` gives a
+/// message gets its divergence outcome (spare lanes beyond the members are only stopped).
+struct Retire<'a, 'b> {
+    n: u64,
+    t: f64,
+    members: &'a [Member<'b>],
+    alive: &'a mut Vec<bool>,
+    outcomes: &'a mut Vec<Option<InstanceOutcome>>,
+    samples: &'a [u64],
+}
+
+impl Retire<'_, '_> {
+    fn lanes(&mut self, why: impl Fn(usize) -> Option<String>) {
+        for l in 0..self.alive.len() {
+            if !self.alive[l] {
+                continue;
+            }
+            let Some(message) = why(l) else { continue };
+            self.alive[l] = false;
+            if l < self.members.len() {
+                self.outcomes[l] = Some(InstanceOutcome {
+                    params: self.members[l].params,
+                    steps_taken: self.samples[l].saturating_sub(1),
+                    metrics: Err(Divergence {
+                        step: self.n,
+                        time_s: self.t,
+                        message,
+                    }),
+                });
+            }
+        }
+    }
 }

@@ -3,11 +3,13 @@
 //! evaluated together, one instance per lane, equal to the scalar reference bit for bit.
 
 pub mod auto;
+pub mod contact;
 pub mod evaluate;
 pub mod flops;
 pub mod integrate;
 pub mod iso;
 pub mod peak;
+pub mod regime;
 pub mod rhs;
 pub mod rk4_stages;
 pub mod road;

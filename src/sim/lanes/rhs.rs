@@ -261,7 +261,13 @@ fn generic_walk<S: Simd>(
     for (li, link) in desc.links.iter().enumerate() {
         let (zl, vl) = motion(link.lower, q, v, ang, road_z, road_zd);
         let (zu, vu) = motion(link.upper, q, v, ang, road_z, road_zd);
-        let f = V::splat(q[0].simd, link.k) * (zu - zl) + V::splat(q[0].simd, link.c) * (vu - vl);
+        let (x, xd) = (zu - zl, vu - vl);
+        let simd = q[0].simd;
+        let f = super::contact::LaneLaw::new(simd, &link.law).apply(
+            V::splat(simd, link.k) * x + V::splat(simd, link.c) * xd,
+            x,
+            xd,
+        );
         apply(link.upper, -f, ang, &mut gen);
         apply(link.lower, f, ang, &mut gen);
         // Links 0..4 are the suspensions, 4..8 the tyres (description order).

@@ -13,6 +13,7 @@
 
 use pulp::Simd;
 
+use super::contact::LaneLaw;
 use super::simd::V;
 use crate::model::description::{
     dof_wheel, ModelDescription, Point, DOF_BOUNCE, DOF_PELVIS, DOF_PITCH, DOF_ROLL, DOF_SEAT,
@@ -71,6 +72,8 @@ pub struct StraightLinks<S: Simd> {
     p: [V<S>; N_BODY],
     /// Lateral lever arm of each body point, m.
     r: [V<S>; N_BODY],
+    /// Each link's contact law (`model::contact`).
+    law: [LaneLaw<S>; N_LINKS],
 }
 
 /// One body point's motion and lever-arm products at the current state.
@@ -174,6 +177,7 @@ impl<S: Simd> StraightLinks<S> {
             c: std::array::from_fn(|l| V::splat(simd, desc.links[l].c)),
             p,
             r,
+            law: std::array::from_fn(|l| LaneLaw::new(simd, &desc.links[l].law)),
         })
     }
 
@@ -233,11 +237,12 @@ impl<S: Simd> StraightLinks<S> {
         let (lo, up) = TOPOLOGY[L];
         let (zl, vl) = motion(lo, inp, body);
         let (zu, vu) = motion(up, inp, body);
-        let f = self.k[L] * (zu - zl) + self.c[L] * (vu - vl);
+        let (x, xd) = (zu - zl, vu - vl);
+        let f = self.law[L].apply(self.k[L] * x + self.c[L] * xd, x, xd);
         apply(up, -f, body, &mut out.gen);
         apply(lo, f, body, &mut out.gen);
         if L < 4 {
-            out.travel[L] = zu - zl;
+            out.travel[L] = x;
         } else if L < 8 {
             out.tyre_force[L - 4] = -f;
         }
