@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use crate::error::Error;
 use crate::sweep::identity::read_identity;
 use crate::sweep::parquet_table::{
-    csv_to_parquet, identity_metadata, parquet_to_csv, read_metadata, META_PREFIX, PARQUET_FILE,
+    csv_to_parquet_expecting, identity_metadata, parquet_rows, parquet_to_csv, read_metadata,
+    META_PREFIX, PARQUET_FILE,
 };
 
 /// The table format to write.
@@ -72,14 +73,19 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         }
         .into());
     }
+    refuse_inside_a_table(&to)?;
+    let here = manifest_rows(&manifest)?;
     if args.to == TableFormat::Csv && folder.is_dir() && !from.exists() {
-        return export_folder(&folder, &to, &id);
+        return export_folder(&folder, &to, &id, here);
     }
     let rows = match args.to {
-        TableFormat::Parquet => csv_to_parquet(&from, &to, &identity_metadata(&id))?,
+        TableFormat::Parquet => {
+            csv_to_parquet_expecting(&from, &to, &identity_metadata(&id), Some(here))?
+        }
         TableFormat::Csv => {
             // A table of another run is refused, not mixed into this folder.
             check_same_run(&from, &id)?;
+            check_rows(&from, parquet_rows(&from)?, here)?;
             parquet_to_csv(&from, &to)?
         }
     };
@@ -92,6 +98,68 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         bytes(&from),
         100.0 * bytes(&to) as f64 / bytes(&from).max(1) as f64
     );
+    Ok(())
+}
+
+/// The instances the run's manifest counts in its folder (`counts.here`).
+fn manifest_rows(manifest: &std::path::Path) -> anyhow::Result<u64> {
+    let text = std::fs::read_to_string(manifest).map_err(|e| Error::io(manifest, e))?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Input {
+        file: manifest.to_path_buf(),
+        line: Some(e.line()),
+        message: format!("not a ridesweep manifest: {e}"),
+    })?;
+    v["counts"]["here"].as_u64().ok_or_else(|| {
+        Error::Input {
+            file: manifest.to_path_buf(),
+            line: None,
+            message: "has no `counts.here`: not a ridesweep manifest".into(),
+        }
+        .into()
+    })
+}
+
+/// Refuses a table `from` of `rows` rows where the manifest counts `here`: a part lost, a
+/// file cut short, rows added (nothing is written).
+fn check_rows(from: &std::path::Path, rows: u64, here: u64) -> anyhow::Result<()> {
+    if rows == here {
+        return Ok(());
+    }
+    Err(Error::Input {
+        file: from.to_path_buf(),
+        line: None,
+        message: format!(
+            "holds {rows} instances, its manifest {here}: the table is incomplete or holds \
+             rows twice; nothing was written"
+        ),
+    }
+    .into())
+}
+
+/// Refuses an output inside a run's table folder (`instances/` or `parts/` beside a
+/// run.json): a file there becomes part of that run's table for every reader.
+fn refuse_inside_a_table(to: &std::path::Path) -> anyhow::Result<()> {
+    let parent = to
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    let parent = std::fs::canonicalize(parent).unwrap_or_else(|_| parent.to_path_buf());
+    let named = parent.file_name().and_then(|n| n.to_str());
+    let in_run = parent
+        .parent()
+        .is_some_and(|run| run.join(crate::sweep::identity::RUN_FILE).exists());
+    if in_run && matches!(named, Some("instances") | Some("parts")) {
+        return Err(Error::Input {
+            file: to.to_path_buf(),
+            line: None,
+            message: format!(
+                "is inside {}, the table folder of a run: a file there becomes part of its \
+                 table; choose --out elsewhere",
+                parent.display()
+            ),
+        }
+        .into());
+    }
     Ok(())
 }
 
@@ -129,6 +197,7 @@ fn export_folder(
     folder: &std::path::Path,
     to: &std::path::Path,
     id: &crate::sweep::identity::RunIdentity,
+    here: u64,
 ) -> anyhow::Result<()> {
     use std::io::Write as _;
     let files = crate::sweep::table_source::parquet_files(folder)?;
@@ -136,6 +205,7 @@ fn export_folder(
         check_same_run(f, id)?;
     }
     let table = crate::sweep::table_source::TableSource::Parquet(files.clone());
+    check_rows(folder, table.rows_known()?.unwrap_or(0), here)?;
     let head = crate::sweep::table::header_of(&*table.layout()?);
     // A run's parts are one source in index order; a merge's, one per shard, merged by
     // index (a chunk of rows per shard in memory).

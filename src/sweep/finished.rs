@@ -91,6 +91,34 @@ pub fn check_rows_match(table: &Path, plan: &Plan, records: &[Record]) -> Result
     Ok(())
 }
 
+/// The aggregates of `table` counted again from its rows (a folder of an earlier version,
+/// or whose aggregates are not this run's), checking that its rows are the plan's.
+fn recount(agg: &Aggregator, plan: &Plan, table: &TableSource) -> Result<Aggregates> {
+    let mut a = agg.empty();
+    let all = table.layout()?;
+    let mut first_err = None;
+    table.for_each(&all, &mut |r| {
+        if first_err.is_none() {
+            if let Err(e) = check_rows_match(&table.path(), plan, std::slice::from_ref(&r)) {
+                first_err = Some(e);
+            }
+        }
+        if r.index < plan.len() {
+            let s = plan.split(r.index).1;
+            agg.add(
+                &mut a,
+                s,
+                r.metrics.as_ref().map(|m| m as &super::summary::MetricRow),
+            );
+        }
+        Ok(())
+    })?;
+    match first_err {
+        Some(e) => Err(e),
+        None => Ok(a),
+    }
+}
+
 impl FinishedRun {
     /// Reads the finished run in `dir`; refuses a folder that is not a ridesweep run, is
     /// not finished (no `manifest.json`) or lacks its `instances.csv` (the committed
@@ -124,39 +152,22 @@ impl FinishedRun {
             .clone()
             .ok_or_else(|| input_err(&dir.join("run.json"), "its config has no [sweep] section"))?;
         let plan = Plan::new(&cfg, &sw)?;
+        // Another run's part, a part twice, a row over another: refused, not summarised.
+        super::table_check::check_table(
+            &table,
+            &super::table_check::Expected {
+                id: &id,
+                shards: &manifest.shards,
+                precision: sw.output.metric_precision,
+            },
+        )?;
         let layout = table.layout()?;
         let agg = Aggregator::new(&cfg, &sw, &plan, layout);
         let aggs = match Aggregates::read(&dir.join(AGG_FILE), &agg.empty()) {
             Ok(a) => a,
             // A folder of an earlier version (or whose aggregates are not this run's):
             // counted again from the table, checking that its rows are the plan's.
-            Err(_) => {
-                let mut a = agg.empty();
-                let all = table.layout()?;
-                let mut first_err = None;
-                table.for_each(&all, &mut |r| {
-                    if first_err.is_none() {
-                        if let Err(e) =
-                            check_rows_match(&table.path(), &plan, std::slice::from_ref(&r))
-                        {
-                            first_err = Some(e);
-                        }
-                    }
-                    if r.index < plan.len() {
-                        let s = plan.split(r.index).1;
-                        agg.add(
-                            &mut a,
-                            s,
-                            r.metrics.as_ref().map(|m| m as &super::summary::MetricRow),
-                        );
-                    }
-                    Ok(())
-                })?;
-                if let Some(e) = first_err {
-                    return Err(e);
-                }
-                a
-            }
+            Err(_) => recount(&agg, &plan, &table)?,
         };
         let rows = table.rows_known()?.unwrap_or(aggs.rows());
         for n in [rows, aggs.rows()] {

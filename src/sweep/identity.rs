@@ -70,8 +70,8 @@ impl RunIdentity {
 }
 
 /// The parts of a config that decide the instance table, as JSON: the model, road,
-/// controller and simulation sections and the sweep's instances, seed, sampling, params and
-/// scenarios. The exceedance, sensitivity and report settings are left out on purpose:
+/// controller and simulation sections and the sweep's instances, seed, sampling, params,
+/// scenarios and (where set) its table's columns and precision ([`table_key`]). The exceedance, sensitivity and report settings are left out on purpose:
 /// changing them and running `--resume` re-derives the reports without rerunning. The
 /// batch size is left out too: the results do not depend on it (a resumed run keeps the
 /// batch size it started with, see [`RunIdentity::batch`]).
@@ -84,7 +84,7 @@ pub fn identity_key(cfg: &Config, sw: &SweepConfig) -> serde_json::Value {
     if let (Some(path), Some(obj)) = (&cfg.road.profile, road.as_object_mut()) {
         obj.insert("profile".into(), serde_json::json!(profile_digest(path)));
     }
-    serde_json::json!({
+    let mut key = serde_json::json!({
         "model": cfg.model,
         "road": road,
         "controller": cfg.controller,
@@ -96,7 +96,32 @@ pub fn identity_key(cfg: &Config, sw: &SweepConfig) -> serde_json::Value {
             "params": sw.params,
             "scenario": sw.scenario,
         },
-    })
+    });
+    if let (Some(output), Some(sweep)) = (table_key(sw), key["sweep"].as_object_mut()) {
+        sweep.insert("output".into(), output);
+    }
+    key
+}
+
+/// What of `[sweep.output]` decides the table's contents: the metric columns kept and
+/// their precision. A part of f32 columns beside f64 ones, or a finished table re-derived
+/// under another column selection, would be a table no config describes. Only the
+/// settings that differ from the defaults enter, so that the hash of a run that sets
+/// neither is the one it always had (the committed studies keep theirs). The format is
+/// left out: parts of the other format are not this run's files and are never read.
+fn table_key(sw: &SweepConfig) -> Option<serde_json::Value> {
+    use super::config::{ColumnSelection, MetricPrecision};
+    let mut out = serde_json::Map::new();
+    if sw.output.columns != ColumnSelection::All {
+        out.insert("columns".into(), serde_json::json!(sw.output.columns));
+    }
+    if sw.output.metric_precision != MetricPrecision::F64 {
+        out.insert(
+            "metric_precision".into(),
+            serde_json::json!(sw.output.metric_precision),
+        );
+    }
+    (!out.is_empty()).then_some(serde_json::Value::Object(out))
 }
 
 /// The measured profile's identity: its length in bytes and the FNV-1a hash of its bytes

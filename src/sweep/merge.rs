@@ -85,15 +85,7 @@ pub fn merge_runs_with(dirs: &[PathBuf], out: &Path, memory: Option<u64>) -> Res
             TableSource::of_run(d)?.ok_or_else(|| input_err(d, "has no instance table"))
         })
         .collect::<Result<Vec<_>>>()?;
-    let layout = tables[0].layout()?;
-    for (t, (d, _, _)) in tables.iter().zip(&shards) {
-        if t.layout()? != layout {
-            return Err(input_err(
-                d,
-                "keeps other metric columns than the first shard",
-            ));
-        }
-    }
+    let layout = check_tables(&shards, &tables, sw.output.metric_precision)?;
     let agg = Aggregator::new(&cfg, &sw, &plan, layout.clone());
     let mut aggs = agg.empty();
     for (t, (d, id, _)) in tables.iter().zip(&shards) {
@@ -134,6 +126,32 @@ pub fn merge_runs_with(dirs: &[PathBuf], out: &Path, memory: Option<u64>) -> Res
     let budget = super::budget::resolve(memory);
     finish(out, &cfg, &sw, &plan, &table, &aggs, &info, budget)?;
     Ok(aggs.rows())
+}
+
+/// The metric columns the shards' tables keep, refusing tables that keep others than the
+/// first, or whose rows are not their shard's own (a part of another shard copied over
+/// one of its own would give instances twice and others never), or of another precision.
+fn check_tables(
+    shards: &[ShardFolder],
+    tables: &[TableSource],
+    precision: super::config::MetricPrecision,
+) -> Result<std::sync::Arc<super::columns::Layout>> {
+    let layout = tables[0].layout()?;
+    for (t, (d, id, _)) in tables.iter().zip(shards) {
+        if t.layout()? != layout {
+            return Err(input_err(
+                d,
+                "keeps other metric columns than the first shard",
+            ));
+        }
+        let exp = super::table_check::Expected {
+            id,
+            shards: &[id.shard],
+            precision,
+        };
+        super::table_check::check_table(t, &exp)?;
+    }
+    Ok(layout)
 }
 
 /// The shards' Parquet files hard-linked (copied across filesystems) into
@@ -178,10 +196,16 @@ fn check_shards(shards: &[ShardFolder]) -> Result<()> {
     let first = &shards[0].1;
     for (dir, id, _) in shards {
         if id.config_hash != first.config_hash {
+            let keys = super::runner::differences(first, id);
+            let which = if keys.is_empty() {
+                String::new()
+            } else {
+                format!("; different settings: {}", keys.join(", "))
+            };
             return Err(input_err(
                 dir,
                 format!(
-                    "is a shard of another run (config hash {}, not {} of {})",
+                    "is a shard of another run (config hash {}, not {} of {}{which})",
                     id.config_hash,
                     first.config_hash,
                     shards[0].0.display()

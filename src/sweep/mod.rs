@@ -12,7 +12,8 @@
 //!   [`output`]: what is written; [`finished`]: a finished folder read back;
 //!   [`number`]: numbers for people; [`parquet_table`]: the table as Apache Parquet;
 //!   [`columns`]: which metric columns a table keeps; [`table_source`]: a table read
-//!   column group by column group, whatever its format; [`aggregate`]: the mergeable
+//!   column group by column group, whatever its format; [`table_check`]: whether a
+//!   finished table is its run's; [`aggregate`]: the mergeable
 //!   statistics each part carries; [`budget`]: the memory the statistics may hold;
 //!   [`index_order`]: several shards' rows as one stream in index order;
 //!   [`paired_stream`]: paired differences beyond the budget. The report itself is
@@ -39,6 +40,7 @@ pub mod sensitivity;
 pub mod shard;
 pub mod summary;
 pub mod table;
+pub mod table_check;
 pub mod table_source;
 pub mod units;
 pub mod validate;

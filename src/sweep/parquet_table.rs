@@ -324,6 +324,17 @@ fn pq_err(file: &Path, e: impl std::fmt::Display) -> Error {
 /// Converts the CSV table `csv` (with its header) into `parquet` (written atomically),
 /// with `metadata` pairs in the file's key–value metadata. Returns the rows written.
 pub fn csv_to_parquet(csv: &Path, parquet: &Path, metadata: &[(String, String)]) -> Result<u64> {
+    csv_to_parquet_expecting(csv, parquet, metadata, None)
+}
+
+/// [`csv_to_parquet`] refusing, before `parquet` appears, a table of other than
+/// `expected` rows (a file cut short, rows added: its manifest's count).
+pub fn csv_to_parquet_expecting(
+    csv: &Path,
+    parquet: &Path,
+    metadata: &[(String, String)],
+    expected: Option<u64>,
+) -> Result<u64> {
     let f = File::open(csv).map_err(|e| Error::io(csv, e))?;
     let mut lines = BufReader::new(f).lines();
     let bad = |line: usize, message: String| Error::Input {
@@ -383,6 +394,7 @@ pub fn csv_to_parquet(csv: &Path, parquet: &Path, metadata: &[(String, String)])
         if in_group > 0 || rows == 0 {
             flush(&mut builders, &mut w)?;
         }
+        rows_as_expected(csv, rows, expected)?;
         let inner = w.into_inner().map_err(|e| pq_err(tmp, e))?;
         inner
             .into_inner()
@@ -391,6 +403,21 @@ pub fn csv_to_parquet(csv: &Path, parquet: &Path, metadata: &[(String, String)])
             .map_err(|e| Error::io(tmp, e))
     })?;
     Ok(rows)
+}
+
+/// Refuses a table `file` of `rows` rows where its manifest counts `expected`.
+fn rows_as_expected(file: &Path, rows: u64, expected: Option<u64>) -> Result<()> {
+    match expected.filter(|&n| n != rows) {
+        None => Ok(()),
+        Some(n) => Err(Error::Input {
+            file: file.to_path_buf(),
+            line: None,
+            message: format!(
+                "holds {rows} instances, its manifest {n}: the table is incomplete or holds \
+                 rows twice; nothing was written"
+            ),
+        }),
+    }
 }
 
 /// The key–value metadata of a Parquet table (all pairs, the `ridesweep.` ones included).
@@ -536,6 +563,29 @@ pub fn parquet_layout(parquet: &Path) -> Result<Layout> {
     let f = File::open(parquet).map_err(|e| Error::io(parquet, e))?;
     let b = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
     layout_of_schema(parquet, &b.schema().clone())
+}
+
+/// The precision of the Parquet table `parquet`'s metric columns (None: it keeps none);
+/// refused, naming the file, when they are of both.
+pub fn metric_precision_of(parquet: &Path) -> Result<Option<MetricPrecision>> {
+    let f = File::open(parquet).map_err(|e| Error::io(parquet, e))?;
+    let b = ParquetRecordBatchReaderBuilder::try_new(f).map_err(|e| pq_err(parquet, e))?;
+    let metrics = &b.schema().fields()[LEAD_COLUMNS.len().min(b.schema().fields().len())..];
+    let f32s = metrics
+        .iter()
+        .filter(|f| *f.data_type() == DataType::Float32)
+        .count();
+    Ok(match (f32s, metrics.len()) {
+        (_, 0) => None,
+        (0, _) => Some(MetricPrecision::F64),
+        (n, m) if n == m => Some(MetricPrecision::F32),
+        (n, m) => {
+            return Err(pq_err(
+                parquet,
+                format!("{n} of its {m} metric columns are f32, the others f64"),
+            ))
+        }
+    })
 }
 
 /// Rows of the Parquet table `parquet` (from its footer, reading no data page).

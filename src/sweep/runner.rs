@@ -5,13 +5,14 @@
 //! `.parquet` (`[sweep.output] format`; the rows of batch N of this shard, each written
 //! atomically: a part file exists only complete) and `parts/part-NNNNNN.agg.json` (its
 //! mergeable statistics, `sweep::aggregate`), `journal.jsonl` (one line per finished
-//! batch: timing and counts, for the manifest). When all batches are done a CSV run's
-//! parts are joined into `instances.csv`; a Parquet run's part files are moved (renamed,
-//! not copied) into `instances/`, which pandas, polars and DuckDB read as one dataset —
-//! joining them would copy the table for no reader's benefit. The parts' statistics are
-//! merged into `aggregates.json`, the statistics derived (`output::finish`),
-//! `manifest.json` written last, and `parts/` goes (the report follows, from
-//! `crate::report`, called by the run command).
+//! batch: timing and counts, for the manifest). When all batches are done the parts'
+//! statistics are merged into `aggregates.json`; a CSV run's parts are joined into
+//! `instances.csv`; a Parquet run's part files are hard-linked (not copied) into
+//! `instances.publishing/`, renamed to `instances/` in one step (so that `instances/` is
+//! never a part of the table: see [`Parts::publish_parquet`]), which pandas, polars and
+//! DuckDB read as one dataset — joining them would copy the table for no reader's benefit.
+//! The statistics are derived (`output::finish`), `manifest.json` written last, and
+//! `parts/` goes (the report follows, from `crate::report`, called by the run command).
 
 use std::collections::{HashMap, HashSet};
 use std::io::{IsTerminal, Write};
@@ -34,7 +35,7 @@ use super::parquet_table::{identity_metadata, PartWriter};
 use super::plan::Plan;
 use super::shard::{Shard, ShardBatches};
 use super::table::{header_of, row_of};
-use super::table_source::{TableSource, CSV_FILE, PARQUET_DIR};
+use super::table_source::{parquet_files, TableSource, CSV_FILE, PARQUET_DIR};
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::model::{ControlParams, PassiveScales};
@@ -169,10 +170,13 @@ fn not_resumable(
 
 /// The dotted keys whose settings differ between two runs' identities; a measured profile
 /// whose contents changed under the same path is named as such.
-fn differences(old: &RunIdentity, id: &RunIdentity) -> Vec<String> {
+pub(crate) fn differences(old: &RunIdentity, id: &RunIdentity) -> Vec<String> {
     let mut keys = match (old.config(), id.config()) {
         (Ok(a), Ok(b)) => match (&a.sweep, &b.sweep) {
-            (Some(sa), Some(sb)) => differing_keys(&identity_key(&a, sa), &identity_key(&b, sb)),
+            (Some(sa), Some(sb)) => differing_keys(
+                &with_output(identity_key(&a, sa)),
+                &with_output(identity_key(&b, sb)),
+            ),
             _ => Vec::new(),
         },
         _ => Vec::new(),
@@ -182,6 +186,17 @@ fn differences(old: &RunIdentity, id: &RunIdentity) -> Vec<String> {
         keys.push("road.profile (the file's contents changed)".into());
     }
     keys
+}
+
+/// An identity key with `sweep.output` present (empty where the run sets nothing there:
+/// see `identity::table_key`), so that a difference there is named by its setting.
+fn with_output(mut key: serde_json::Value) -> serde_json::Value {
+    if let Some(sweep) = key["sweep"].as_object_mut() {
+        sweep
+            .entry("output")
+            .or_insert_with(|| serde_json::json!({}));
+    }
+    key
 }
 
 /// Refuses a time step beyond the RK4 limit of any controller setting of the shard, on
@@ -455,37 +470,30 @@ pub fn run_sweep(
     // One batch's indices at a time, made when needed (a shard of 10⁷ instances is never
     // listed whole).
     let batches = opts.shard.batches(plan.len(), id.batch.max(1));
-    let finished = TableSource::of_run(dir)?;
-    let (work, table, aggs) = match finished {
-        Some(table) => {
-            // A finished run re-derived: its aggregates, or (a run of an earlier version)
-            // computed again from its table.
-            let aggs = match Aggregates::read(&dir.join(AGG_FILE), &agg.empty()) {
-                Ok(a) => a,
-                Err(_) => aggregate_table(&agg, &plan, &table)?,
-            };
-            let work = Work {
-                resumed: batches.len(),
-                ..Work::default()
-            };
-            (work, table, aggs)
-        }
+    let parts = Parts {
+        dir,
+        id: &id,
+        precision: sw.output.metric_precision,
+        format,
+        layout: &layout,
+        agg: &agg,
+        metadata: identity_metadata(&id),
+        kept: (0..crate::sim::metric_count())
+            .map(|k| layout.position(k).is_some())
+            .collect(),
+    };
+    parts.take_back_unpublished(&batches)?;
+    let (work, table, aggs) = match TableSource::of_run(dir)? {
+        Some(table) => parts.rederive(&plan, &batches, table)?,
         None => {
             let n = opts.shard.count(plan.len());
-            let parts = Parts {
-                dir,
-                format,
-                layout: &layout,
-                agg: &agg,
-                metadata: identity_metadata(&id),
-                kept: (0..crate::sim::metric_count())
-                    .map(|k| layout.position(k).is_some())
-                    .collect(),
-            };
             let work = ctx.compute(backend, &parts, &batches, progress_bar(n, opts.progress))?;
             let aggs = parts.merged(&batches)?;
-            let table = parts.publish(&batches)?;
+            // The aggregates go first: a folder whose table is published has them (the
+            // parts' f64 statistics, not a recount of a table stored as f32).
+            publish_fault::step("aggregates.json")?;
             write_atomic(&dir.join(AGG_FILE), aggs.to_json().as_bytes())?;
+            let table = parts.publish(&batches)?;
             (work, table, aggs)
         }
     };
@@ -500,8 +508,10 @@ pub fn run_sweep(
         total_instances: plan.len(),
     };
     let budget = super::budget::resolve(opts.memory);
+    publish_fault::step("summary and manifest")?;
     finish(dir, cfg, sw, &plan, &table, &aggs, &info, budget)?;
     // The table holds everything the parts did; they would only double the folder.
+    publish_fault::step("parts/ removed")?;
     let _ = std::fs::remove_dir_all(dir.join("parts"));
     Ok(RunReport {
         instances: aggs.rows(),
@@ -531,6 +541,10 @@ pub fn aggregate_table(agg: &Aggregator, plan: &Plan, table: &TableSource) -> Re
 /// Where and how a shard's parts are written.
 struct Parts<'a> {
     dir: &'a Path,
+    /// The run's identity (each Parquet part's footer must carry its hash and shard).
+    id: &'a RunIdentity,
+    /// How the metric columns are stored.
+    precision: super::config::MetricPrecision,
     format: TableFormat,
     layout: &'a std::sync::Arc<Layout>,
     agg: &'a Aggregator,
@@ -553,28 +567,239 @@ impl Parts<'_> {
         Ok(all)
     }
 
-    /// The finished table from the parts: CSV joined into `instances.csv`, Parquet parts
-    /// moved into `instances/`.
+    /// The finished table from the parts: CSV joined into `instances.csv` (atomically),
+    /// Parquet parts published as `instances/` ([`Self::publish_parquet`]).
     fn publish(&self, batches: &ShardBatches) -> Result<TableSource> {
         match self.format {
             TableFormat::Csv => {
                 let table = self.dir.join(CSV_FILE);
+                publish_fault::step("instances.csv")?;
                 join_parts(self.dir, &table, batches, self.layout)?;
                 Ok(TableSource::Csv(table))
             }
-            TableFormat::Parquet => {
-                let folder = self.dir.join(PARQUET_DIR);
-                create_dir(&folder)?;
-                let mut files = Vec::with_capacity(batches.len());
-                for k in 0..batches.len() {
-                    let from = part_path(self.dir, k, self.format);
-                    let to = folder.join(part_name(k, self.format));
-                    std::fs::rename(&from, &to).map_err(|e| Error::io(&from, e))?;
-                    files.push(to);
-                }
-                Ok(TableSource::Parquet(files))
+            TableFormat::Parquet => self.publish_parquet(batches),
+        }
+    }
+
+    /// `instances/` made whole in one step: the parts are hard-linked (copied where links
+    /// fail) into [`STAGING_DIR`], which is then renamed to `instances/`. A crash at any
+    /// point leaves either no `instances/` (the next `--resume` publishes again from
+    /// `parts/`, which is untouched) or the whole table; never a part of it. An empty
+    /// shard's table is one part of no rows, so that it has its columns and is a dataset.
+    fn publish_parquet(&self, batches: &ShardBatches) -> Result<TableSource> {
+        let (folder, staging) = (self.dir.join(PARQUET_DIR), self.dir.join(STAGING_DIR));
+        // Links of an interrupted publish to parts/, which is whole until the table is.
+        if staging.exists() {
+            std::fs::remove_dir_all(&staging).map_err(|e| Error::io(&staging, e))?;
+        }
+        publish_fault::step("staging folder")?;
+        create_dir(&staging)?;
+        if batches.is_empty() {
+            publish_fault::step("the empty part")?;
+            let to = staging.join(part_name(0, self.format));
+            write_atomic_with(&to, |tmp| {
+                PartWriter::create(tmp, self.layout, &self.metadata, self.precision)?.finish()
+            })?;
+        }
+        for k in 0..batches.len() {
+            publish_fault::step("a part linked")?;
+            let from = part_path(self.dir, k, self.format);
+            let to = staging.join(part_name(k, self.format));
+            if std::fs::hard_link(&from, &to).is_err() {
+                std::fs::copy(&from, &to)
+                    .and_then(|_| std::fs::File::open(&to)?.sync_all())
+                    .map_err(|e| Error::io(&to, e))?;
             }
         }
+        publish_fault::step("staging synced")?;
+        sync_dir(&staging);
+        publish_fault::step("staging renamed to instances/")?;
+        std::fs::rename(&staging, &folder).map_err(|e| Error::io(&folder, e))?;
+        sync_dir(self.dir);
+        Ok(TableSource::Parquet(parquet_files(&folder)?))
+    }
+
+    /// A finished table found in the folder, re-derived: checked to be this run's (footers,
+    /// precision, each instance once: `table_check`), with its aggregates (else those of
+    /// its parts, else counted again from the table: a folder of an earlier version).
+    fn rederive(
+        &self,
+        plan: &Plan,
+        batches: &ShardBatches,
+        table: TableSource,
+    ) -> Result<(Work, TableSource, Aggregates)> {
+        let shards = folder_shards(self.dir, self.id);
+        let exp = super::table_check::Expected {
+            id: self.id,
+            shards: &shards,
+            precision: self.precision,
+        };
+        super::table_check::check_table(&table, &exp)?;
+        let aggs = match Aggregates::read(&self.dir.join(AGG_FILE), &self.agg.empty()) {
+            Ok(a) => a,
+            Err(_) => match self.merged(batches) {
+                Ok(a) => a,
+                Err(_) => aggregate_table(self.agg, plan, &table)?,
+            },
+        };
+        let here: u64 = shards.iter().map(|s| s.count(plan.len())).sum();
+        if aggs.rows() != here {
+            return Err(Error::Input {
+                file: self.dir.join(AGG_FILE),
+                line: None,
+                message: format!(
+                    "counts {} instances, the table {here}: not this table's; nothing was changed",
+                    aggs.rows()
+                ),
+            });
+        }
+        let work = Work {
+            resumed: batches.len(),
+            ..Work::default()
+        };
+        Ok((work, table, aggs))
+    }
+
+    /// An `instances/` that is not a whole table in a folder without a manifest: what a
+    /// publish of an earlier version left when it was killed between two of its renames
+    /// (it moved the parts in one by one), or a kill right after it made the folder. Its
+    /// parts are moved back into `parts/` (where they are checked like any other, and the
+    /// missing ones computed), so that the table is completed, never finished as it is.
+    fn take_back_unpublished(&self, batches: &ShardBatches) -> Result<()> {
+        let folder = self.dir.join(PARQUET_DIR);
+        if self.format != TableFormat::Parquet
+            || !folder.is_dir()
+            || self.dir.join("manifest.json").exists()
+        {
+            return Ok(());
+        }
+        let mut names = dir_names(&folder)?;
+        names.sort();
+        let whole: Vec<String> = (0..batches.len().max(1))
+            .map(|k| part_name(k, self.format))
+            .collect();
+        if names == whole {
+            return Ok(());
+        }
+        let refuse = |what: String| {
+            Err(Error::Other(format!(
+                "{}: {what}; nothing was changed",
+                folder.display()
+            )))
+        };
+        if let Some(odd) = names.iter().find(|n| !whole.contains(n)) {
+            return refuse(format!(
+                "an unfinished table holding `{odd}`, which is not a part of this run"
+            ));
+        }
+        let parts = self.dir.join("parts");
+        create_dir(&parts)?;
+        for name in &names {
+            let (from, to) = (folder.join(name), parts.join(name));
+            if !to.exists() {
+                std::fs::rename(&from, &to).map_err(|e| Error::io(&from, e))?;
+            } else if same_inode(&from, &to) {
+                std::fs::remove_file(&from).map_err(|e| Error::io(&from, e))?;
+            } else {
+                return refuse(format!(
+                    "`{name}` is there and in parts/ as two different files"
+                ));
+            }
+        }
+        std::fs::remove_dir(&folder).map_err(|e| Error::io(&folder, e))?;
+        eprintln!(
+            "{}: an interrupted publish left {} of the table's {} parts there; moved back \
+             into parts/, the run goes on from there",
+            folder.display(),
+            names.len(),
+            whole.len()
+        );
+        Ok(())
+    }
+}
+
+/// Where a Parquet table is assembled before it is renamed to `instances/` in one step.
+pub const STAGING_DIR: &str = "instances.publishing";
+
+/// The names in folder `dir`.
+fn dir_names(dir: &Path) -> Result<Vec<String>> {
+    std::fs::read_dir(dir)
+        .map_err(|e| Error::io(dir, e))?
+        .map(|e| {
+            e.map(|e| e.file_name().to_string_lossy().into_owned())
+                .map_err(|e| Error::io(dir, e))
+        })
+        .collect()
+}
+
+/// Whether two paths are one file (two hard links of it).
+fn same_inode(a: &Path, b: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(x), Ok(y)) => (x.dev(), x.ino()) == (y.dev(), y.ino()),
+        _ => false,
+    }
+}
+
+/// Makes a folder's entries durable (best effort: a folder that cannot be opened is left).
+fn sync_dir(dir: &Path) {
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+}
+
+/// The shards a finished folder holds: its manifest's (all of them after a merge), else
+/// its own.
+fn folder_shards(dir: &Path, id: &RunIdentity) -> Vec<Shard> {
+    #[derive(serde::Deserialize)]
+    struct M {
+        shards: Vec<Shard>,
+    }
+    std::fs::read_to_string(dir.join("manifest.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<M>(&t).ok())
+        .map(|m| m.shards)
+        .filter(|s| !s.is_empty())
+        .unwrap_or_else(|| vec![id.shard])
+}
+
+/// A test hook: an injected I/O error at step N of the publish (counted from 0 on this
+/// thread from when it is armed), so that the crash-consistency of the publish can be
+/// tested at every step without timing a kill. `RIDESWEEP_PUBLISH_ABORT_AT=N` aborts the
+/// process there instead (SIGABRT: nothing is cleaned up, as after a kill -9).
+#[doc(hidden)]
+pub mod publish_fault {
+    use std::cell::Cell;
+
+    thread_local! {
+        static ARMED: Cell<Option<usize>> = const { Cell::new(None) };
+        static STEP: Cell<usize> = const { Cell::new(0) };
+    }
+
+    /// Arms the fault at step `n` of this thread's publishes (None: disarmed).
+    pub fn arm(n: Option<usize>) {
+        ARMED.with(|a| a.set(n));
+        STEP.with(|s| s.set(0));
+    }
+
+    /// Step `what` of the publish: the injected error, or the abort, where armed there.
+    pub fn step(what: &str) -> crate::error::Result<()> {
+        let n = STEP.with(|s| {
+            let n = s.get();
+            s.set(n + 1);
+            n
+        });
+        let abort_at = std::env::var("RIDESWEEP_PUBLISH_ABORT_AT").ok();
+        if abort_at.and_then(|v| v.parse::<usize>().ok()) == Some(n) {
+            eprintln!("publish step {n} ({what}): aborting (RIDESWEEP_PUBLISH_ABORT_AT)");
+            std::process::abort();
+        }
+        if ARMED.with(|a| a.get()) == Some(n) {
+            return Err(crate::error::Error::Other(format!(
+                "injected fault at publish step {n} ({what})"
+            )));
+        }
+        Ok(())
     }
 }
 
@@ -864,11 +1089,23 @@ fn part_problem(path: &Path, idx: &[u64], layout: &std::sync::Arc<Layout>) -> Op
 /// Why a finished Parquet part cannot be used, if it cannot: it must open (a torn file
 /// has no footer), hold this run's columns and one row per instance of its batch, in
 /// order.
-fn parquet_part_problem(path: &Path, idx: &[u64], layout: &Layout) -> Option<String> {
+fn parquet_part_problem(path: &Path, idx: &[u64], parts: &Parts) -> Option<String> {
     match super::parquet_table::parquet_layout(path) {
         Err(e) => return Some(e.to_string()),
-        Ok(l) if l != *layout => return Some("keeps other metric columns than this run".into()),
+        Ok(l) if l != **parts.layout => {
+            return Some("keeps other metric columns than this run".into())
+        }
         Ok(_) => {}
+    }
+    // A part of another run (copied in by hand) or of other column types is not this
+    // run's, whatever its rows' indices.
+    let exp = super::table_check::Expected {
+        id: parts.id,
+        shards: &[parts.id.shard],
+        precision: parts.precision,
+    };
+    if let Err(e) = super::table_check::check_footer(path, &exp, parts.id.shard) {
+        return Some(e.to_string());
     }
     let mut k = 0usize;
     let none = std::sync::Arc::new(Layout::of_indices(Vec::new()));
@@ -921,7 +1158,7 @@ fn verify_parts(parts: &Parts, batches: &ShardBatches) -> Result<HashSet<usize>>
         let idx = batches.get(k);
         let problem = match parts.format {
             TableFormat::Csv => part_problem(&path, &idx, parts.layout),
-            TableFormat::Parquet => parquet_part_problem(&path, &idx, parts.layout),
+            TableFormat::Parquet => parquet_part_problem(&path, &idx, parts),
         };
         let problem =
             problem.or_else(

@@ -30,7 +30,9 @@ mod plan_results;
 mod bounded_pairs;
 mod columnar;
 mod columnar_f32;
+mod parquet_identity;
 mod parquet_table;
+mod publish_crash;
 mod streamed_join;
 
 // src/sweep/: configs, running, resuming, sharding, statistics
