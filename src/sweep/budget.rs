@@ -12,7 +12,7 @@ use crate::error::Error;
 /// else runs on the machine (a 24 GB workstation: 6 GB, enough for exact quantiles of
 /// ≈ 10⁸ values of one column).
 pub const DEFAULT_SHARE: f64 = 0.25;
-/// The default where the machine's memory cannot be read (bytes): 2 GiB.
+/// The default where neither the machine's memory nor a limit can be read (bytes): 2 GiB.
 pub const FALLBACK_BYTES: u64 = 2 << 30;
 /// Bytes a row read for the report or for exact statistics holds besides its metric
 /// values (index, point, scenario and class names, parameters, allocation overhead): the
@@ -22,19 +22,156 @@ pub const FALLBACK_BYTES: u64 = 2 << 30;
 /// (results/bench/growth.md, `sel6-parquet`).
 pub const ROW_OVERHEAD_BYTES: u64 = 320;
 
-/// The default budget: [`DEFAULT_SHARE`] of `MemTotal` in `/proc/meminfo` (Linux), else
-/// [`FALLBACK_BYTES`].
-pub fn default_bytes() -> u64 {
-    std::fs::read_to_string("/proc/meminfo")
-        .ok()
-        .and_then(|t| {
+/// What bounds the memory this process may use, bytes (None: no such limit, or not read).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Limits {
+    /// `MemTotal` of `/proc/meminfo`.
+    pub mem_total: Option<u64>,
+    /// The soft address-space limit (RLIMIT_AS, `ulimit -v`).
+    pub address_space: Option<u64>,
+    /// The soft data-segment limit (RLIMIT_DATA, `ulimit -d`): the heap counts against it.
+    pub data: Option<u64>,
+    /// The smallest memory limit of this process's cgroup and its ancestors (cgroup v2
+    /// `memory.max`, v1 `memory.limit_in_bytes`: a Slurm job's allocation, a container's),
+    /// with the file that set it.
+    pub cgroup: Option<(u64, String)>,
+}
+
+impl Limits {
+    /// This process's limits, read from `/proc` and `/sys/fs/cgroup`.
+    pub fn of_this_process() -> Self {
+        Self::under(std::path::Path::new("/"))
+    }
+
+    /// The limits as the files under `root` state them (`root/proc/meminfo`,
+    /// `root/proc/self/limits`, `root/proc/self/cgroup`, `root/sys/fs/cgroup/…`): a test
+    /// builds such a tree.
+    pub fn under(root: &std::path::Path) -> Self {
+        let read = |p: &str| std::fs::read_to_string(root.join(p)).ok();
+        let mem_total = read("proc/meminfo").and_then(|t| {
             t.lines()
                 .find_map(|l| l.strip_prefix("MemTotal:"))
                 .and_then(|v| v.trim().strip_suffix("kB"))
                 .and_then(|v| v.trim().parse::<u64>().ok())
-        })
-        .map(|kb| (kb as f64 * 1024.0 * DEFAULT_SHARE) as u64)
-        .unwrap_or(FALLBACK_BYTES)
+                .map(|kb| kb * 1024)
+        });
+        let limits = read("proc/self/limits").unwrap_or_default();
+        Limits {
+            mem_total,
+            address_space: rlimit(&limits, "Max address space"),
+            data: rlimit(&limits, "Max data size"),
+            cgroup: cgroup_limit(root, &read("proc/self/cgroup").unwrap_or_default()),
+        }
+    }
+
+    /// The budget these limits give ([`DEFAULT_SHARE`] of the smallest) and, where a limit
+    /// smaller than the machine's memory set it, what to tell the user.
+    pub fn default_budget(&self) -> (u64, Option<String>) {
+        let mut bound: Vec<(u64, String)> = Vec::new();
+        if let Some(b) = self.address_space {
+            bound.push((b, "the address-space limit (ulimit -v)".into()));
+        }
+        if let Some(b) = self.data {
+            bound.push((b, "the data-segment limit (ulimit -d)".into()));
+        }
+        if let Some((b, file)) = &self.cgroup {
+            bound.push((*b, format!("the cgroup memory limit ({file})")));
+        }
+        let Some(total) = self.mem_total else {
+            let smallest = bound.into_iter().min_by_key(|b| b.0);
+            return match smallest {
+                Some((b, what)) => share_of(b, what),
+                None => (FALLBACK_BYTES, None),
+            };
+        };
+        match bound
+            .into_iter()
+            .filter(|b| b.0 < total)
+            .min_by_key(|b| b.0)
+        {
+            Some((b, what)) => share_of(b, what),
+            None => ((total as f64 * DEFAULT_SHARE) as u64, None),
+        }
+    }
+}
+
+fn share_of(limit: u64, what: String) -> (u64, Option<String>) {
+    let b = (limit as f64 * DEFAULT_SHARE) as u64;
+    let say = format!(
+        "memory budget {}: a quarter of {what} of {}; pass --memory to set it",
+        human(b),
+        human(limit)
+    );
+    (b, Some(say))
+}
+
+/// Bytes for people: MiB below 1 GiB, else GiB, one decimal.
+fn human(b: u64) -> String {
+    let mib = b as f64 / (1u64 << 20) as f64;
+    if mib < 1024.0 {
+        format!("{mib:.1} MiB")
+    } else {
+        format!("{:.1} GiB", mib / 1024.0)
+    }
+}
+
+/// The soft limit on the line of `/proc/self/limits` named `name` (None: unlimited).
+fn rlimit(limits: &str, name: &str) -> Option<u64> {
+    let line = limits.lines().find(|l| l.starts_with(name))?;
+    line[name.len()..].split_whitespace().next()?.parse().ok()
+}
+
+/// Limits at or beyond this are "no limit" (cgroup v1 writes 2⁶³ rounded to a page).
+const NO_LIMIT: u64 = 1 << 60;
+
+/// The smallest memory limit on the path of this process's cgroups (`cgroup`: the text
+/// of `/proc/self/cgroup`) up to the hierarchy's root, v2 and v1, with its file.
+fn cgroup_limit(root: &std::path::Path, cgroup: &str) -> Option<(u64, String)> {
+    let mut found: Vec<(u64, String)> = Vec::new();
+    for line in cgroup.lines() {
+        let mut f = line.splitn(3, ':');
+        let (Some(_), Some(controllers), Some(path)) = (f.next(), f.next(), f.next()) else {
+            continue;
+        };
+        let (base, file) = if controllers.is_empty() {
+            ("sys/fs/cgroup", "memory.max")
+        } else if controllers.split(',').any(|c| c == "memory") {
+            ("sys/fs/cgroup/memory", "memory.limit_in_bytes")
+        } else {
+            continue;
+        };
+        // The cgroup and each ancestor: a job's step inside its allocation is bounded by
+        // both. (In a container the path may not exist under the mount: its root counts.)
+        let mut dir = std::path::PathBuf::from(path.trim_start_matches('/'));
+        loop {
+            let p = root.join(base).join(&dir).join(file);
+            if let Some(v) = std::fs::read_to_string(&p)
+                .ok()
+                .and_then(|t| t.trim().parse::<u64>().ok())
+                .filter(|&v| v < NO_LIMIT)
+            {
+                let shown = std::path::Path::new("/").join(base).join(&dir).join(file);
+                found.push((v, shown.display().to_string()));
+            }
+            if !dir.pop() {
+                break;
+            }
+        }
+    }
+    found.into_iter().min_by_key(|f| f.0)
+}
+
+/// The default budget: [`DEFAULT_SHARE`] of the smallest of the machine's memory
+/// (`MemTotal`), this process's address-space and data limits and its cgroup's memory
+/// limit ([`Limits`]), else [`FALLBACK_BYTES`]. A limit below the machine's memory is said
+/// once per command on stderr: on a cluster it is the job's, and `--memory` overrides it.
+pub fn default_bytes() -> u64 {
+    static SAID: std::sync::Once = std::sync::Once::new();
+    let (bytes, say) = Limits::of_this_process().default_budget();
+    if let Some(say) = say {
+        SAID.call_once(|| eprintln!("{say}"));
+    }
+    bytes
 }
 
 /// Parses `--memory`: bytes, with an optional K, M, G or T suffix (powers of 1024; `KiB`,

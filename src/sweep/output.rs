@@ -277,31 +277,9 @@ pub fn derive<'a>(
         methods.push(format!("The table's {}.", m.note));
     }
     let names = crate::sim::metric_names_cached();
-    // Exact summaries, a group of columns at a time.
     let per_row = |cols: usize| rows.max(1) * (OVH + 8 * cols as u64);
-    let fit = (budget / rows.max(1)).saturating_sub(OVH) / 8;
-    let mut by_col: std::collections::HashMap<(String, usize), MetricSummary> =
-        std::collections::HashMap::new();
     let kept = layout.kept().to_vec();
-    if fit >= 1 {
-        for group in kept.chunks(fit as usize) {
-            let l = std::sync::Arc::new(columns::Layout::of_indices(group.to_vec()));
-            let recs = table.read(&l)?;
-            check_count(table, recs.len(), rows)?;
-            for m in metric_summaries_of(plan, &recs, group) {
-                let k = names.iter().position(|n| *n == m.name).expect("a metric");
-                by_col.insert((m.scenario.clone(), k), m);
-            }
-        }
-    } else {
-        methods.push(format!(
-            "Quantiles from the mergeable sketches ({}): one column's values ({} bytes) do not \
-             fit the memory budget of {budget} bytes (`--memory`). Counts, means, extremes and \
-             exceedances are exact; standard deviations merged (to rounding).",
-            crate::stats::sketch::error_statement(),
-            per_row(1)
-        ));
-    }
+    let mut by_col = exact_summaries(plan, table, &kept, (rows, budget), &mut methods)?;
     let mut summaries = Vec::new();
     for (s, sa) in aggs.scenarios.iter().enumerate() {
         let _ = s;
@@ -314,9 +292,15 @@ pub fn derive<'a>(
     }
     // The rows the report, the paired differences and the sensitivities read.
     let needed = std::sync::Arc::new(columns::needed(cfg, sw, &layout));
-    let rows_loaded = per_row(needed.kept().len()) <= budget;
-    let records = if rows_loaded {
-        let r = table.read(&needed)?;
+    let mut records = None;
+    if per_row(needed.kept().len()) <= budget {
+        records = table.read_reserved(&needed, rows)?;
+        if records.is_none() {
+            methods.push(refused_note(rows));
+        }
+    }
+    let rows_loaded = records.is_some();
+    let records = if let Some(r) = records {
         check_count(table, r.len(), rows)?;
         r
     } else {
@@ -358,6 +342,54 @@ pub fn derive<'a>(
         sensitivity: sens,
         complete,
     })
+}
+
+/// The exact summaries of the columns `kept` (by scenario and metric index), a group of
+/// columns at a time as many as fit `budget` for `rows` rows; none where not one column
+/// fits or the memory is refused (the sketches answer, said in `methods`).
+fn exact_summaries(
+    plan: &Plan,
+    table: &TableSource,
+    kept: &[usize],
+    (rows, budget): (u64, u64),
+    methods: &mut Vec<String>,
+) -> Result<std::collections::HashMap<(String, usize), MetricSummary>> {
+    use super::budget::ROW_OVERHEAD_BYTES as OVH;
+    let names = crate::sim::metric_names_cached();
+    let fit = (budget / rows.max(1)).saturating_sub(OVH) / 8;
+    let mut by_col = std::collections::HashMap::new();
+    if fit < 1 {
+        methods.push(format!(
+            "Quantiles from the mergeable sketches ({}): one column's values ({} bytes) do not \
+             fit the memory budget of {budget} bytes (`--memory`). Counts, means, extremes and \
+             exceedances are exact; standard deviations merged (to rounding).",
+            crate::stats::sketch::error_statement(),
+            rows.max(1) * (OVH + 8)
+        ));
+        return Ok(by_col);
+    }
+    for group in kept.chunks(fit as usize) {
+        let l = std::sync::Arc::new(columns::Layout::of_indices(group.to_vec()));
+        // Memory refused: this group's quantiles (and the rest's) from the sketches.
+        let Some(recs) = table.read_reserved(&l, rows)? else {
+            methods.push(refused_note(rows));
+            break;
+        };
+        check_count(table, recs.len(), rows)?;
+        for m in metric_summaries_of(plan, &recs, group) {
+            let k = names.iter().position(|n| *n == m.name).expect("a metric");
+            by_col.insert((m.scenario.clone(), k), m);
+        }
+    }
+    Ok(by_col)
+}
+
+/// What the report says where the allocator refused the rows that the budget allowed.
+fn refused_note(rows: u64) -> String {
+    format!(
+        "The memory for {rows} rows was refused by the system (a limit below the budget: \
+         pass a smaller `--memory`); the statistics that needed them come from the sketches."
+    )
 }
 
 /// Bytes one row read for a sensitivity holds besides [`ROW_OVERHEAD_BYTES`]: its one

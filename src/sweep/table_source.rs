@@ -280,9 +280,23 @@ impl TableSource {
         merge_by_index(sources, |r| r.0, &|s| names[s].clone(), each)
     }
 
+    /// [`Self::read`] into room for `rows` records reserved first: None when the allocator
+    /// refuses that much (an address-space limit the budget did not know of), so that the
+    /// caller takes the path that holds no rows instead of the process aborting.
+    pub fn read_reserved(&self, keep: &Arc<Layout>, rows: u64) -> Result<Option<Vec<Record>>> {
+        let mut out: Vec<Record> = Vec::new();
+        if out.try_reserve_exact(rows as usize).is_err() {
+            return Ok(None);
+        }
+        self.read_into(keep, out).map(Some)
+    }
+
     /// Every row holding the metric columns of `keep`, in instance order.
     pub fn read(&self, keep: &Arc<Layout>) -> Result<Vec<Record>> {
-        let mut out = Vec::new();
+        self.read_into(keep, Vec::new())
+    }
+
+    fn read_into(&self, keep: &Arc<Layout>, mut out: Vec<Record>) -> Result<Vec<Record>> {
         self.for_each(keep, &mut |r| {
             out.push(r);
             Ok(())

@@ -29,7 +29,9 @@ mod force_hostile;
 mod files_hostile;
 mod fuzz_hostile;
 mod hostile_support;
+mod memory_limits;
 mod numeric_hostile;
+mod publish_abort;
 mod run_hostile;
 
 // `ridesweep iso2631 FILE.csv`

@@ -30,6 +30,7 @@ mod plan_results;
 mod bounded_pairs;
 mod columnar;
 mod columnar_f32;
+mod memory_limits;
 mod parquet_identity;
 mod parquet_table;
 mod publish_crash;
