@@ -14,7 +14,9 @@ pub struct MergeArgs {
     /// Memory the statistics may hold, bytes (K, M, G, T suffixes). Counts, means and
     /// exceedances come from the shards' aggregates without reading a row; within the
     /// budget the rows are read again for exact quantiles and the report, beyond it the
-    /// sketches answer. Default: a quarter of the machine's memory.
+    /// sketches answer. Default: a quarter of the machine's memory, or of this process's
+    /// limit where one is smaller (ulimit -v or -d, the cgroup's memory.max: a Slurm job's
+    /// allocation).
     #[arg(long, value_parser = crate::sweep::budget::parse_bytes)]
     pub memory: Option<u64>,
 }

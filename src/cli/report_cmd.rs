@@ -11,7 +11,8 @@ pub struct ReportArgs {
     pub dir: PathBuf,
     /// Memory the report may hold, bytes (K, M, G, T suffixes): within it the report reads
     /// the rows it tabulates; beyond it it is written from the aggregates alone and says
-    /// what it leaves out. Default: a quarter of the machine's memory.
+    /// what it leaves out. Default: a quarter of the machine's memory, or of this
+    /// process's limit where one is smaller (ulimit -v or -d, the cgroup's memory.max).
     #[arg(long, value_parser = crate::sweep::budget::parse_bytes)]
     pub memory: Option<u64>,
 }

@@ -40,7 +40,8 @@ pub struct RunArgs {
     /// rows; beyond it quantiles come from mergeable sketches (0.5 % relative error, said in
     /// summary.csv and report.md), paired differences from one pass over the report
     /// metrics' columns, and sensitivities are computed one output column at a time.
-    /// Default: a quarter of the machine's memory.
+    /// Default: a quarter of the machine's memory, or of this process's limit where one is
+    /// smaller (ulimit -v or -d, the cgroup's memory.max: a Slurm job's allocation).
     ///
     /// The table's format is the config's `[sweep.output] format`: csv (default) or
     /// parquet, which pays from about 10⁵ instances and for pandas, polars and DuckDB
