@@ -295,7 +295,7 @@ pub fn derive<'a>(
     let mut records = None;
     if per_row(needed.kept().len()) <= budget {
         records = table.read_reserved(&needed, rows)?;
-        if records.is_none() {
+        if records.is_none() && !methods.contains(&refused_note(rows)) {
             methods.push(refused_note(rows));
         }
     }
@@ -433,7 +433,17 @@ fn sensitivity_by_output(
     let mut out = Sensitivity::default();
     for o in &sw.sensitivity.outputs {
         let k = names.iter().position(|n| n == o).expect("validated metric");
-        let recs = table.read(&std::sync::Arc::new(columns::Layout::of_indices(vec![k])))?;
+        let keep = std::sync::Arc::new(columns::Layout::of_indices(vec![k]));
+        // Memory refused by the system: this output's sensitivities left out, said so.
+        let Some(recs) = table.read_reserved(&keep, rows)? else {
+            let why = format!(
+                "sensitivities of `{o}` not computed. {}",
+                refused_note(rows)
+            );
+            methods.push(why.clone());
+            out.notes.push(why);
+            continue;
+        };
         check_count(table, recs.len(), rows)?;
         let mut one = sw.clone();
         one.sensitivity.outputs = vec![o.clone()];
