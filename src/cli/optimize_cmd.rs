@@ -96,8 +96,23 @@ pub fn run_with_backend(args: &OptimizeArgs, backend: &dyn Backend) -> anyhow::R
     Ok(())
 }
 
+/// The synthetic backend is a rehearsal of the sweep pipeline: its closed-form rows are no
+/// simulation of the car, so a "best design" found on them would be a design of no car,
+/// and best.toml is made to be used as a config. Refused, naming the flag.
+fn refuse_rehearsal(backend: BackendArg) -> anyhow::Result<()> {
+    if backend == BackendArg::Synthetic {
+        anyhow::bail!(
+            "--backend synthetic: a rehearsal of the sweep pipeline, not physics (its \
+             closed-form rows simulate no car, so best.toml would hold a design of no car); \
+             optimize needs --backend auto, gpu or cpu"
+        );
+    }
+    Ok(())
+}
+
 /// Runs `ridesweep optimize` with the backend that `factory` makes.
 pub fn run_with_factory(args: &OptimizeArgs, factory: BackendFactory) -> anyhow::Result<()> {
+    refuse_rehearsal(args.backend)?;
     // The config is checked before a backend (possibly a GPU) is started.
     optimize::load(&args.config)?;
     let backend = factory(args.backend)?;

@@ -198,13 +198,38 @@ impl RiskSpec {
 
     /// "P95 seat.a_w", "mean seat.a_w", "CVaR95 seat.a_w".
     pub fn label(&self) -> String {
-        let pct = format!("{}", (self.q() * 100.0 * 1e6).round() / 1e6);
+        let pct = percent_label(self.q());
         match self.measure {
             Measure::Mean => format!("mean {}", self.metric),
             Measure::Quantile => format!("P{pct} {}", self.metric),
             Measure::Cvar => format!("CVaR{pct} {}", self.metric),
         }
     }
+}
+
+/// q as a percentage for a label: `95`, `99.9`, and for levels that six decimals would
+/// round to 0 or blur (q = 1e-300) the exponent form `1e-298`, never "P0".
+fn percent_label(q: f64) -> String {
+    let p = q * 100.0;
+    let rounded = (p * 1e6).round() / 1e6;
+    if rounded != 0.0 && ((rounded - p) / p).abs() < 1e-9 {
+        return format!("{rounded}");
+    }
+    // Six significant digits in exponent form, trailing zeros dropped: 1e-298, 2.5e-9.
+    let e = format!("{p:.5e}");
+    match e.split_once('e') {
+        Some((m, x)) if m.contains('.') => {
+            format!("{}e{x}", m.trim_end_matches('0').trim_end_matches('.'))
+        }
+        _ => e,
+    }
+}
+
+/// Whether `name` can name a constraint: letters, digits and `_` only, as the message says,
+/// since the name becomes history.csv's column names (`NAME.value`) and `--front NAME=…`;
+/// a comma, newline or tab would break the header the resume reads back.
+pub fn is_constraint_name(name: &str) -> bool {
+    !name.is_empty() && name.chars().all(|c| c.is_alphanumeric() || c == '_')
 }
 
 /// One constraint: a chance constraint P(metric > above) ≤ p (set `above` and `p`), or a
@@ -303,6 +328,93 @@ impl OptimizeConfig {
         let n = (self.roads as f64 * self.roads_growth.powi(g as i32)).round();
         (n as u64).clamp(self.roads, self.roads_max())
     }
+}
+
+/// The most roads of one road set (`roads`, `roads_max`, `out_of_sample_roads`, the fronts'):
+/// the road sets are drawn by the sweep's generator, whose counters index at most
+/// u32::MAX / 64 sample points (`sweep::validate::MAX_POINTS`; a test keeps them equal).
+pub const MAX_ROADS: u64 = u32::MAX as u64 / 64;
+
+/// The most instances of one backend batch (a generation's population × roads, a check's
+/// designs and passive car × fresh roads): what the other commands hold in memory at once
+/// (`cli::common::MAX_HELD_INSTANCES`, 2²⁰); a batch holds every instance's metric row.
+pub const MAX_BATCH_INSTANCES: u64 = 1 << 20;
+
+/// The most candidates of one search (population × generations): history.csv holds every
+/// one and is rewritten after each generation; 10⁶ rows are about 300 MB.
+pub const MAX_CANDIDATES: u64 = 1_000_000;
+
+/// Refuses a road count above [`MAX_ROADS`], naming `key`.
+fn road_count(key: &str, n: u64) -> Result<()> {
+    if n > MAX_ROADS {
+        return Err(Error::param(
+            key,
+            format!(
+                "{n} roads: more than the road generator's counters can index (at most \
+                 {MAX_ROADS})"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses a batch of `designs` × `roads` instances above [`MAX_BATCH_INSTANCES`]; `what`
+/// says which counts make it (the keys to change).
+pub fn batch_size(key: &str, what: &str, designs: u64, roads: u64) -> Result<()> {
+    let n = designs.saturating_mul(roads);
+    if n > MAX_BATCH_INSTANCES {
+        return Err(Error::param(
+            key,
+            format!(
+                "{what} = {designs} × {roads} = {n} instances in one batch, more than the \
+                 {MAX_BATCH_INSTANCES} one batch may hold"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Every count of the table against what the command can hold, before any road is drawn
+/// (a count of 10¹² must not abort an allocation, and one of 10¹⁵ fresh roads must not be
+/// found only after the whole search).
+pub fn check_counts(o: &OptimizeConfig) -> Result<()> {
+    let pop = o.population() as u64;
+    road_count("optimize.roads", o.roads)?;
+    if let Some(m) = o.roads_max {
+        road_count("optimize.roads_max", m)?;
+    }
+    road_count("optimize.out_of_sample_roads", o.out_of_sample_roads)?;
+    road_count(
+        "optimize.front.out_of_sample_roads",
+        o.front.out_of_sample_roads,
+    )?;
+    batch_size(
+        "optimize.population",
+        "a generation's candidates × roads (optimize.population × optimize.roads_max)",
+        pop,
+        o.roads_max(),
+    )?;
+    let gens = o.generations.max(o.front.generations) as u64;
+    if pop.saturating_mul(gens) > MAX_CANDIDATES {
+        return Err(Error::param(
+            if o.generations >= o.front.generations {
+                "optimize.generations"
+            } else {
+                "optimize.front.generations"
+            },
+            format!(
+                "{gens} generations × {pop} candidates: more than the {MAX_CANDIDATES} \
+                 candidates one search may record in its history"
+            ),
+        ));
+    }
+    // The main check: start, best and the passive car on the fresh roads.
+    batch_size(
+        "optimize.out_of_sample_roads",
+        "the check's designs × fresh roads (start, best, passive × optimize.out_of_sample_roads)",
+        3,
+        o.out_of_sample_roads,
+    )
 }
 
 fn prob(key: &str, v: f64) -> Result<()> {
@@ -427,17 +539,19 @@ pub fn validate_optimize(o: &OptimizeConfig) -> Result<()> {
         prob("optimize.objective.q", q)?;
     }
     let mut seen = Vec::new();
-    for c in &o.constraints {
+    for (i, c) in o.constraints.iter().enumerate() {
         let key = format!("optimize.constraint.{}", c.name);
-        if c.name.is_empty() || c.name.contains([',', '=', ' ']) {
+        // By position: a bad name cannot find its own block (`optimize_key_line`).
+        let name_key = format!("optimize.constraint[{i}].name");
+        if !is_constraint_name(&c.name) {
             return Err(Error::param(
-                "optimize.constraint.name",
-                format!("`{}`: a name needs letters, digits or _ only", c.name),
+                &name_key,
+                format!("{:?}: a name needs letters, digits or _ only", c.name),
             ));
         }
         if seen.contains(&&c.name) {
             return Err(Error::param(
-                "optimize.constraint.name",
+                &name_key,
                 format!("`{}` is named twice", c.name),
             ));
         }
@@ -520,7 +634,7 @@ pub fn validate_optimize(o: &OptimizeConfig) -> Result<()> {
             "needs at least 1 per front point",
         ));
     }
-    Ok(())
+    check_counts(o)
 }
 
 #[cfg(test)]

@@ -174,6 +174,10 @@ pub struct Results {
     /// when resumed; oldest first), so that a resumed folder still reports what the
     /// search cost.
     pub earlier: Vec<serde_json::Value>,
+    /// The folder's lock, held for as long as the results live: the caller writes
+    /// best.toml, front.csv, the manifest and the report from them under it, so that a
+    /// second `optimize --resume` cannot start in between.
+    pub lock: Option<std::sync::Arc<FolderLock>>,
 }
 
 /// The earlier sessions of a folder being resumed: its manifest's own `earlier_sessions`
@@ -216,10 +220,19 @@ fn identity_of(loaded: &Loaded, backend: &BackendInfo) -> Result<Identity> {
     })
 }
 
+/// The folder claim's refusal without its "or pass --force" hint: `optimize` has no
+/// `--force` (a design folder is continued with `--resume` or written anew elsewhere).
+fn without_force_hint(e: Error) -> Error {
+    match e {
+        Error::Other(m) => Error::Other(m.replace(", or pass --force to overwrite them", "")),
+        other => other,
+    }
+}
+
 /// Claims, locks and identifies `out`; returns the lock and whether a recorded search may
 /// be continued.
 fn open_folder(out: &Path, id: &Identity, resume: bool) -> Result<FolderLock> {
-    claim_output_dir(out, "optimize", false)?;
+    claim_output_dir(out, "optimize", false).map_err(without_force_hint)?;
     let lock = FolderLock::acquire(out)?;
     let path = out.join(IDENTITY_FILE);
     if path.exists() {
@@ -266,6 +279,140 @@ fn open_folder(out: &Path, id: &Identity, resume: bool) -> Result<FolderLock> {
     Ok(lock)
 }
 
+/// front_history.csv: where the fronts' rows go, its header, and the rows it held.
+struct FrontFiles<'a> {
+    path: &'a Path,
+    header: &'a str,
+    prior: &'a [Evaluated],
+}
+
+impl FrontFiles<'_> {
+    /// Writes `done` and the recorded rows of every label not in `done_labels` (points
+    /// still to come, or of another `--front` list): a recorded row is never dropped
+    /// before its point is searched again, so a resume refused at a later point (its
+    /// rows of another list) loses nothing.
+    fn write(&self, done: &[Evaluated], done_labels: &[String], n_cons: usize) -> Result<()> {
+        let mut all = done.to_vec();
+        all.extend(
+            self.prior
+                .iter()
+                .filter(|e| !done_labels.contains(&e.search))
+                .cloned(),
+        );
+        history::write(self.path, self.header, &all, n_cons)
+    }
+}
+
+/// The fronts' searches: each point's search warm-started from the previous point's
+/// chosen candidate (the first from `main_warm`), its recorded rows replayed (and checked:
+/// `search::check_replay`), front_history.csv written after every generation.
+fn search_fronts(
+    problem: &Problem,
+    backend: &dyn Backend,
+    o: &Options,
+    files: &FrontFiles,
+    main_warm: &[f64],
+    passive: &mut PassiveCache,
+    work: &mut Work,
+) -> Result<Vec<Front>> {
+    let opt = problem.opt;
+    let n_cons = opt.constraints.len();
+    let unit_of = |values: &[f64]| -> Vec<f64> {
+        values
+            .iter()
+            .enumerate()
+            .map(|(j, &v)| problem.space.unit(j, v))
+            .collect()
+    };
+    let mut fronts = Vec::new();
+    let mut all_front_rows: Vec<Evaluated> = Vec::new();
+    let mut done_labels: Vec<String> = Vec::new();
+    for (fi, f) in o.fronts.iter().enumerate() {
+        let mut points: Vec<FrontPoint> = Vec::new();
+        for (k, limit) in f.limits().into_iter().enumerate() {
+            let warm = points
+                .last()
+                .and_then(|p| p.chosen.as_ref())
+                .map_or(main_warm.to_vec(), |(e, _)| e.values.clone());
+            let cons = f.constraints_at(&opt.constraints, limit)?;
+            let spec = SearchSpec {
+                label: f.label(limit),
+                constraints: cons.clone(),
+                settings: Settings {
+                    mean: unit_of(&warm),
+                    sigma: opt.sigma0 / 2.0,
+                    population: opt.population(),
+                    seed: opt.seed as u64 + 1000 * (fi as u64 + 1) + k as u64,
+                },
+                generations: opt.front.generations,
+                roads: vec![opt.roads_max()],
+                hook: false,
+                history: "front_history.csv".into(),
+            };
+            let mine: Vec<Evaluated> = files
+                .prior
+                .iter()
+                .filter(|e| e.search == spec.label)
+                .cloned()
+                .collect();
+            done_labels.push(spec.label.clone());
+            let done_before = all_front_rows.clone();
+            let evaluated_before = work.candidates;
+            let (prows, _) = search(
+                problem,
+                backend,
+                &spec,
+                &mine,
+                passive,
+                work,
+                o.progress,
+                &mut |rows| {
+                    let mut all = done_before.clone();
+                    all.extend_from_slice(rows);
+                    files.write(&all, &done_labels, n_cons)
+                },
+            )?;
+            if o.progress && o.resume {
+                eprintln!(
+                    "{}: {} candidates, {} of them evaluated now",
+                    spec.label,
+                    prows.len(),
+                    work.candidates - evaluated_before
+                );
+            }
+            all_front_rows.extend(prows.iter().cloned());
+            files.write(&all_front_rows, &done_labels, n_cons)?;
+            points.push(front_point(&prows, limit, cons));
+        }
+        fronts.push(Front {
+            spec: f.clone(),
+            points,
+            passive: None,
+        });
+    }
+    Ok(fronts)
+}
+
+/// A front point from its search's rows (its check comes later, in one batch).
+fn front_point(prows: &[Evaluated], limit: f64, cons: Vec<ConstraintSpec>) -> FrontPoint {
+    let b = best(prows).cloned();
+    let bind = if b.is_none() {
+        binding(prows, &cons)
+    } else {
+        None
+    };
+    FrontPoint {
+        limit,
+        constraints: cons,
+        rows: prows.to_vec(),
+        best: b,
+        chosen: chosen(prows).map(|(e, c)| (e.clone(), c)),
+        binding: bind,
+        check: None,
+        passive: None,
+    }
+}
+
 /// Runs the whole command into `o.out`.
 pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<Results> {
     let t0 = Instant::now();
@@ -273,12 +420,10 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
     let scn = Scenario::new(loaded.cfg.clone()).map_err(in_cfg)?;
     let opt = &loaded.opt;
     let problem = Problem::new(&loaded.cfg, &loaded.sw, opt, &scn).map_err(in_cfg)?;
-    for f in &o.fronts {
-        f.constraints_at(&opt.constraints, f.lo)?;
-    }
+    super::front::check_fronts(&o.fronts, opt)?;
     let info = backend.info();
     let id = identity_of(loaded, &info)?;
-    let _lock = open_folder(&o.out, &id, o.resume)?;
+    let lock = std::sync::Arc::new(open_folder(&o.out, &id, o.resume)?);
 
     let space = &problem.space;
     let units: Vec<&str> = space
@@ -335,6 +480,7 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
         generations: opt.generations,
         roads: (0..opt.generations).map(|g| opt.roads_at(g)).collect(),
         hook: true,
+        history: "history.csv".into(),
     };
     let mut work = Work::default();
     let mut passive = PassiveCache::default();
@@ -386,84 +532,20 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
     // else its least infeasible), the first from the main search's (or the start).
     let main_warm = chosen(&rows).map_or(start.clone(), |(b, _)| b.values.clone());
     let front_n = opt.front.out_of_sample_roads;
-    let mut fronts = Vec::new();
-    let mut all_front_rows: Vec<Evaluated> = Vec::new();
-    for (fi, f) in o.fronts.iter().enumerate() {
-        let mut points: Vec<FrontPoint> = Vec::new();
-        for (k, limit) in f.limits().into_iter().enumerate() {
-            let warm = points
-                .last()
-                .and_then(|p| p.chosen.as_ref())
-                .map_or(main_warm.clone(), |(e, _)| e.values.clone());
-            let cons = f.constraints_at(&opt.constraints, limit)?;
-            let spec = SearchSpec {
-                label: f.label(limit),
-                constraints: cons.clone(),
-                settings: Settings {
-                    mean: unit_of(&warm),
-                    sigma: opt.sigma0 / 2.0,
-                    population: lambda,
-                    seed: opt.seed as u64 + 1000 * (fi as u64 + 1) + k as u64,
-                },
-                generations: opt.front.generations,
-                roads: vec![opt.roads_max()],
-                hook: false,
-            };
-            let mine: Vec<Evaluated> = prior_front
-                .iter()
-                .filter(|e| e.search == spec.label)
-                .cloned()
-                .collect();
-            let done_before = all_front_rows.clone();
-            let evaluated_before = work.candidates;
-            let (prows, _) = search(
-                &problem,
-                backend,
-                &spec,
-                &mine,
-                &mut passive,
-                &mut work,
-                o.progress,
-                &mut |rows| {
-                    let mut all = done_before.clone();
-                    all.extend_from_slice(rows);
-                    history::write(&front_path, &header, &all, n_cons)
-                },
-            )?;
-            if o.progress && o.resume {
-                eprintln!(
-                    "{}: {} candidates, {} of them evaluated now",
-                    spec.label,
-                    prows.len(),
-                    work.candidates - evaluated_before
-                );
-            }
-            all_front_rows.extend(prows.iter().cloned());
-            history::write(&front_path, &header, &all_front_rows, n_cons)?;
-            let b = best(&prows).cloned();
-            let bind = if b.is_none() {
-                binding(&prows, &cons)
-            } else {
-                None
-            };
-            let ch = chosen(&prows).map(|(e, c)| (e.clone(), c));
-            points.push(FrontPoint {
-                limit,
-                constraints: cons,
-                rows: prows,
-                best: b,
-                chosen: ch,
-                binding: bind,
-                check: None,
-                passive: None,
-            });
-        }
-        fronts.push(Front {
-            spec: f.clone(),
-            points,
-            passive: None,
-        });
-    }
+    let files = FrontFiles {
+        path: &front_path,
+        header: &header,
+        prior: &prior_front,
+    };
+    let mut fronts = search_fronts(
+        &problem,
+        backend,
+        o,
+        &files,
+        &main_warm,
+        &mut passive,
+        &mut work,
+    )?;
     if !fronts.is_empty() {
         // Every front point's chosen candidate (feasible or not) on the same fresh roads, in
         // one batch: an infeasible point still shows what it costs.
@@ -525,5 +607,6 @@ pub fn optimize(loaded: &Loaded, backend: &dyn Backend, o: &Options) -> Result<R
         wall_s: t0.elapsed().as_secs_f64(),
         backend: info,
         earlier,
+        lock: Some(lock),
     })
 }

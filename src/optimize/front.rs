@@ -5,7 +5,7 @@
 
 use std::str::FromStr;
 
-use crate::config::optimize::ConstraintSpec;
+use crate::config::optimize::{batch_size, ConstraintSpec, OptimizeConfig};
 use crate::error::{Error, Result};
 
 /// One `--front` option.
@@ -42,16 +42,102 @@ impl FromStr for FrontSpec {
         if n == 0 || name.trim().is_empty() {
             return Err(usage());
         }
-        Ok(FrontSpec {
+        let f = FrontSpec {
             name: name.trim().to_string(),
             lo,
             hi,
             n,
-        })
+        };
+        f.check_points().map_err(|why| format!("`{s}`: {why}"))?;
+        Ok(f)
     }
 }
 
+/// The most points of one front: each is a search of its own (`[optimize.front]
+/// generations` × population × roads_max instances); a thousand already is a long study.
+pub const MAX_FRONT_POINTS: usize = 1000;
+
+/// Checks the `--front` options together against the table, before any work: every NAME
+/// names a constraint, no constraint is stepped by two options (their points would share
+/// labels, so history rows and out-of-sample numbers), each stepped value is one the
+/// constraint can have (a factor of the passive car's value > 0), and the fronts' check
+/// (every point and the passive car on the fresh roads, one batch) fits one batch.
+pub fn check_fronts(fronts: &[FrontSpec], opt: &OptimizeConfig) -> Result<()> {
+    for (i, f) in fronts.iter().enumerate() {
+        let cons = f.constraints_at(&opt.constraints, f.lo)?;
+        if let Some(g) = fronts[..i].iter().find(|g| g.name == f.name) {
+            return Err(Error::param(
+                "--front",
+                format!(
+                    "`{}` is stepped twice ({} and {}): give one --front per constraint \
+                     (points of two fronts of one constraint would share their labels)",
+                    f.name,
+                    g.spec(),
+                    f.spec()
+                ),
+            ));
+        }
+        let c = cons.iter().find(|c| c.name == f.name).ok_or_else(|| {
+            Error::Other(format!("--front {}: its constraint vanished", f.spec()))
+        })?;
+        if !c.is_chance() && c.limit_vs_passive.is_some() && f.lo.min(f.hi) <= 0.0 {
+            return Err(Error::param(
+                "--front",
+                format!(
+                    "{}: `{}` is a multiple of the passive car's value (limit_vs_passive), \
+                     which must be > 0; LO and HI must both be > 0",
+                    f.spec(),
+                    f.name
+                ),
+            ));
+        }
+    }
+    let points: u64 = fronts.iter().map(|f| f.n as u64).sum();
+    if !fronts.is_empty() {
+        batch_size(
+            "--front",
+            "the fronts' check (every point and the passive car × [optimize.front] \
+             out_of_sample_roads)",
+            points + 1,
+            opt.front.out_of_sample_roads,
+        )?;
+    }
+    Ok(())
+}
+
 impl FrontSpec {
+    /// The option as given: `NAME=LO..HI:N`.
+    pub fn spec(&self) -> String {
+        format!("{}={}..{}:{}", self.name, self.lo, self.hi, self.n)
+    }
+
+    /// The points are few enough and distinct: N ≤ [`MAX_FRONT_POINTS`], HI − LO finite
+    /// (1.7e308..−1.7e308 overflows to inf and its limits to NaN), and N ≥ 2 limits that
+    /// differ (two points of one label would be given one point's rows and numbers).
+    fn check_points(&self) -> std::result::Result<(), String> {
+        if self.n > MAX_FRONT_POINTS {
+            return Err(format!(
+                "{} points: at most {MAX_FRONT_POINTS} per front (each point is a search)",
+                self.n
+            ));
+        }
+        if !(self.hi - self.lo).is_finite() {
+            return Err("HI − LO overflows: give limits whose difference is finite".into());
+        }
+        let limits = self.limits();
+        if limits.iter().any(|l| !l.is_finite()) {
+            return Err("a limit between LO and HI is not finite".into());
+        }
+        if let Some(w) = limits.windows(2).find(|w| w[0] == w[1]) {
+            return Err(format!(
+                "two of the {} points have the same limit {} (LO = HI, or a span too narrow \
+                 for N points): give N = 1 for one point, or LO < HI",
+                self.n, w[0]
+            ));
+        }
+        Ok(())
+    }
+
     /// The limits, LO to HI.
     pub fn limits(&self) -> Vec<f64> {
         if self.n == 1 {

@@ -149,7 +149,18 @@ pub fn read(path: &Path, header: &str, d: usize, n_cons: usize) -> Result<Vec<Ev
         line: Some(line),
         message,
     };
-    if lines.next() != Some(header) {
+    let first = lines.next();
+    if first.is_none_or(|l| l.trim().is_empty()) {
+        // Not "the header differs": there is no header (a file emptied by hand or by a
+        // full disk; ridesweep writes histories whole, atomically).
+        return Err(bad(
+            1,
+            "is empty: a history holds at least its header line; remove it to search again \
+             from the start, or choose another --out"
+                .into(),
+        ));
+    }
+    if first != Some(header) {
         return Err(bad(
             1,
             "the header differs from this configuration's (other variables or constraints)".into(),

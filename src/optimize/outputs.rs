@@ -453,6 +453,30 @@ pub fn manifest(loaded: &Loaded, problem: &Problem, r: &Results) -> Result<Strin
     serde_json::to_string_pretty(&v).map_err(|e| Error::Other(format!("manifest: {e}")))
 }
 
+/// Removes the front files of an earlier session that this one does not write again (a
+/// finished design resumed without `--front`, or with other fronts): front.csv and
+/// `front_NAME.svg` would otherwise stand beside a manifest and report that do not name
+/// them. They are derived files, written by `optimize` into its own folder; the rows they
+/// came from stay in front_history.csv, which a resume with the same `--front` replays.
+fn remove_stale_fronts(out: &Path, r: &Results) -> Result<()> {
+    let keep: Vec<String> = r
+        .fronts
+        .iter()
+        .map(|f| format!("front_{}.svg", f.spec.name))
+        .collect();
+    let entries = std::fs::read_dir(out).map_err(|e| Error::io(out, e))?;
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let stale_csv = name == "front.csv" && r.fronts.is_empty();
+        let stale_svg =
+            name.starts_with("front_") && name.ends_with(".svg") && !keep.contains(&name);
+        if stale_csv || stale_svg {
+            std::fs::remove_file(e.path()).map_err(|err| Error::io(&e.path(), err))?;
+        }
+    }
+    Ok(())
+}
+
 /// Writes best.toml (if any design is feasible), front.csv (if fronts) and manifest.json.
 pub fn write_all(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Result<()> {
     let best_path = out.join("best.toml");
@@ -468,6 +492,7 @@ pub fn write_all(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) ->
     if !r.fronts.is_empty() {
         write_atomic(&out.join("front.csv"), front_csv(problem, r)?.as_bytes())?;
     }
+    remove_stale_fronts(out, r)?;
     write_atomic(
         &out.join("manifest.json"),
         manifest(loaded, problem, r)?.as_bytes(),

@@ -175,8 +175,8 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
                 w(
                     &mut s,
                     format!(
-                        "Against the passive car: {:+.1} % on {obj}; the intervals {}.\n",
-                        100.0 * (pb.value / po.value - 1.0),
+                        "Against the passive car: {} on {obj}; the intervals {}.\n",
+                        percent_or_dash(100.0 * (pb.value / po.value - 1.0), " %"),
                         if sep {
                             "do not overlap"
                         } else {
@@ -677,7 +677,7 @@ fn front_section(s: &mut String, problem: &Problem, f: &Front, r: &Results) -> R
         let (pv, pp, ov) = match against_passive(p) {
             Some(a) => (
                 format!("{:+.4}", a.change),
-                format!("{:+.1}", a.percent),
+                percent_or_dash(a.percent, ""),
                 if a.overlap {
                     "overlap".to_string()
                 } else {
@@ -736,6 +736,16 @@ fn oos_cells(
             .collect::<Vec<_>>()
             .join(", "),
     ))
+}
+
+/// A signed percentage (`+3.2 %`), or a dash where the reference is 0 and no relative
+/// change exists (a smooth road, `c = 0`: every a_w is 0 and 0/0 would print "NaN %").
+fn percent_or_dash(p: f64, unit: &str) -> String {
+    if p.is_finite() {
+        format!("{p:+.1}{unit}")
+    } else {
+        "— (the reference is 0: no relative change)".into()
+    }
 }
 
 /// A front point's objective against the passive car's on the same fresh roads.
@@ -828,12 +838,12 @@ fn front_result(problem: &Problem, f: &Front, r: &Results) -> String {
     match against_passive(best) {
         Some(a) => t.push_str(&format!(
             "best feasible step {}: {obj} = {} {u} against the passive car's {} {u} on the same \
-             roads ({:+.4} {u}, {:+.1} %); the 95 % intervals {}.",
+             roads ({:+.4} {u}, {}); the 95 % intervals {}.",
             lim(best),
             est(Some(a.point)),
             est(Some(a.passive)),
             a.change,
-            a.percent,
+            percent_or_dash(a.percent, " %"),
             if a.overlap {
                 "overlap: the improvement over the passive car is not shown"
             } else if a.change < 0.0 {

@@ -34,6 +34,44 @@ pub struct SearchSpec {
     pub roads: Vec<u64>,
     /// Whether the kill hook applies.
     pub hook: bool,
+    /// The file its recorded rows come from (`history.csv`, `front_history.csv`), for
+    /// the message of a replay that does not match.
+    pub history: String,
+}
+
+/// The replay check: the points the optimiser asks for in recorded generation `g` must be
+/// the recorded ones, bit for bit. They differ when the rows were recorded by another
+/// search under the same label (a front point's seed and warm start follow from its place
+/// in the `--front` list): replaying them would give this point another point's design.
+fn check_replay(spec: &SearchSpec, g: usize, asked: Asked, gen: &[Evaluated]) -> Result<()> {
+    let same = match &asked {
+        Asked::Population(p) => {
+            p.len() == gen.len()
+                && p.iter().zip(gen).all(|(x, e)| {
+                    x.len() == e.x.len()
+                        && x.iter().zip(&e.x).all(|(a, b)| a.to_bits() == b.to_bits())
+                })
+        }
+        Asked::Terminated(_) => false,
+    };
+    if same {
+        return Ok(());
+    }
+    let cause = if spec.label == "main" {
+        "another search (other settings or another version of ridesweep)".to_string()
+    } else {
+        "another --front list (a point's seed and warm start follow from its place in the \
+         list)"
+            .to_string()
+    };
+    Err(Error::Other(format!(
+        "{}: the recorded candidates of `{}` in generation {} are not the ones this search \
+         asks for: they were recorded under {cause}; nothing was replayed from them: resume \
+         with the options of the run that recorded them, or choose another --out",
+        spec.history,
+        spec.label,
+        g + 1
+    )))
 }
 
 /// Counters of the work done.
@@ -178,6 +216,7 @@ pub fn search(
         if recorded.len() == lambda {
             let mut gen: Vec<Evaluated> = recorded.into_iter().cloned().collect();
             gen.sort_by_key(|e| e.candidate);
+            check_replay(spec, g, ask(&spec.settings, &told)?, &gen)?;
             told.push(
                 gen.iter()
                     .map(|e| Told {
@@ -198,7 +237,6 @@ pub fn search(
             Asked::Population(p) => p,
             Asked::Terminated(why) => return Ok((rows, Some(why))),
         };
-        // Replay check: an asked point of a recorded generation must be the recorded one.
         let n = spec.roads[g.min(spec.roads.len() - 1)];
         let roads = problem.roads(n, problem.sw.seed)?;
         let cands: Vec<(Vec<f64>, Vec<f64>, Stability)> = pop

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use crate::config::optimize::{validate_optimize, OptimizeConfig, DESIGN_NAMES};
 use crate::config::{key_line, Config, ControllerKind};
 use crate::error::{Error, Result};
+use crate::sweep::validate::check_value;
 use crate::sweep::SweepConfig;
 
 use super::columns::Column;
@@ -27,6 +28,12 @@ pub struct Loaded {
 /// (`optimize.constraint.NAME.field`) inside the block whose name is NAME; otherwise the key
 /// or its nearest parent that the file spells out.
 pub fn optimize_key_line(text: &str, key: &str) -> Option<usize> {
+    if let Some(rest) = key.strip_prefix("optimize.constraint[") {
+        // `optimize.constraint[i].field`: the i-th block's field (or the block).
+        let (i, field) = rest.split_once("].")?;
+        return constraint_block_line(text, i.parse().ok()?, field)
+            .or_else(|| key_line(text, "optimize.constraint"));
+    }
     if let Some(rest) = key.strip_prefix("optimize.constraint.") {
         let (name, field) = rest.split_once('.').unwrap_or((rest, "name"));
         let mut block_start = None;
@@ -64,8 +71,49 @@ pub fn optimize_key_line(text: &str, key: &str) -> Option<usize> {
     }
 }
 
+/// Each variable's bounds and start against the domain and range that `[sweep.params]`
+/// applies to the same parameter (`sweep::validate::check_value`): a force limit of −10 N
+/// or a τ of 0 s is no design, and must not reach the stability filter or a simulation.
+fn check_variable_ranges(opt: &OptimizeConfig) -> Result<()> {
+    for (name, v) in &opt.variables {
+        let key = format!("optimize.variables.{name}");
+        check_value(&format!("{key}.lo"), name, v.lo)?;
+        check_value(&format!("{key}.hi"), name, v.hi)?;
+        if let Some(s) = v.start {
+            check_value(&format!("{key}.start"), name, s)?;
+        }
+    }
+    Ok(())
+}
+
+/// Line of `field` in the `index`-th `[[optimize.constraint]]` block (0-based), else of
+/// the block's header.
+fn constraint_block_line(text: &str, index: usize, field: &str) -> Option<usize> {
+    let mut blocks = 0;
+    let mut header = None;
+    for (i, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if t.starts_with('[') {
+            if header.is_some() {
+                break;
+            }
+            if t == "[[optimize.constraint]]" {
+                if blocks == index {
+                    header = Some(i + 1);
+                }
+                blocks += 1;
+            }
+            continue;
+        }
+        let is_field = t.split_once('=').is_some_and(|(k, _)| k.trim() == field);
+        if header.is_some() && is_field {
+            return Some(i + 1);
+        }
+    }
+    header
+}
+
 fn checks(cfg: &Config, sw: &SweepConfig, opt: &OptimizeConfig) -> Result<()> {
-    validate_optimize(opt)?;
     // A design of the passive car alone (only `*_scale` variables) needs no controller.
     let controller_vars = opt
         .variables
@@ -112,10 +160,37 @@ fn checks(cfg: &Config, sw: &SweepConfig, opt: &OptimizeConfig) -> Result<()> {
     Ok(())
 }
 
+/// A key's error as the file's: its path and the key's line.
+fn in_file(path: &Path, text: &str, e: Error) -> Error {
+    match e {
+        Error::InvalidParameter { key, message } => {
+            let line = if key.starts_with("optimize") {
+                optimize_key_line(text, &key)
+            } else {
+                key_line(text, &key)
+            };
+            Error::Config {
+                file: path.to_path_buf(),
+                key,
+                line,
+                message,
+            }
+        }
+        other => other,
+    }
+}
+
 /// Loads and checks `path`.
 pub fn load(path: &Path) -> Result<Loaded> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     let mut cfg = crate::config::parse_config(&text, path)?;
+    // The table's own checks (its counts among them) come before the sweep's, which sees
+    // roads_max as `sweep.instances` and would name that key for a count of this table.
+    if let Some(o) = &cfg.optimize {
+        validate_optimize(o)
+            .and_then(|()| check_variable_ranges(o))
+            .map_err(|e| in_file(path, &text, e))?;
+    }
     let mut sw = cfg.sweep.clone().ok_or_else(|| Error::Config {
         file: path.to_path_buf(),
         key: "sweep".into(),
@@ -135,22 +210,7 @@ pub fn load(path: &Path) -> Result<Loaded> {
         message: "no [optimize] table: nothing to optimise (see configs/study_gain_design.toml)"
             .into(),
     })?;
-    checks(&cfg, &sw, &opt).map_err(|e| match e {
-        Error::InvalidParameter { key, message } => {
-            let line = if key.starts_with("optimize") {
-                optimize_key_line(&text, &key)
-            } else {
-                key_line(&text, &key)
-            };
-            Error::Config {
-                file: path.to_path_buf(),
-                key,
-                line,
-                message,
-            }
-        }
-        other => other,
-    })?;
+    checks(&cfg, &sw, &opt).map_err(|e| in_file(path, &text, e))?;
     Ok(Loaded {
         cfg,
         sw,

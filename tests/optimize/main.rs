@@ -14,6 +14,8 @@ mod common;
 mod config;
 mod fake;
 mod front;
+mod hostile;
+mod messages;
 mod passive;
 mod resume;
 mod search;
