@@ -2,7 +2,9 @@
 //! after every generation, and read back by `--resume` to replay the optimiser.
 //!
 //! Numbers are Rust's shortest round-trip form (`sweep::table::num`), so a replayed point
-//! equals the recorded one bit for bit.
+//! equals the recorded one bit for bit. A risk constraint's `upper` may be `inf`: the
+//! distribution-free interval of a quantile has no upper bound on so few roads (2 roads
+//! for a 95 % quantile); a bound, not a failed number.
 
 use std::path::Path;
 

@@ -97,7 +97,9 @@ pub struct Work {
 /// uses only the ranks, so the offsets only order the classes.
 pub fn fitness(st: &Stability, j: Option<&Judgement>, margin: f64) -> f64 {
     if !st.stable {
-        let excess = (st.max_re + margin).max(0.0);
+        // Capped at 10⁶ 1/s: beyond, the order among unstable candidates does not matter,
+        // and an unbounded excess (a failed eigen-solve's +inf) would write inf.
+        let excess = (st.max_re + margin).clamp(0.0, 1e6);
         return 1e12 * (1.0 + excess);
     }
     match j {

@@ -278,3 +278,24 @@ fn the_folder_stays_locked_while_the_outputs_are_written() {
     drop(r);
     ridesweep::sweep::lock::FolderLock::acquire(&out).expect("released with the results");
 }
+
+/// Found by the fuzz suite: a subnormal step size passed "> 0" and was refused by CMA-ES
+/// ("CMA-ES options refused: InitialStepSize", naming no key) when the search started.
+#[test]
+fn a_subnormal_step_size_is_refused_with_its_key() {
+    for v in ["5e-324", "1e-300", "0.0"] {
+        let e = load_error("", |t| t.replace("sigma0 = 0.3", &format!("sigma0 = {v}")));
+        assert!(
+            e.contains("bad.toml") && e.contains("optimize.sigma0") && e.contains("line "),
+            "{v}: {e}"
+        );
+    }
+    // Also found by it: a margin of 1e300 1/s made every fitness 1e312 = inf in history.csv.
+    let e = load_error("", |t| {
+        t.replace("sigma0 = 0.3", "sigma0 = 0.3\nstability_margin = 1e300")
+    });
+    assert!(
+        e.contains("optimize.stability_margin") && e.contains("1e300"),
+        "{e}"
+    );
+}
