@@ -37,6 +37,19 @@ fn auto_follows_the_bench_record() {
     // A hardware adapter, another adapter, another CPU: the shaders.
     assert!(prefer_cpu_path(DeviceType::DiscreteGpu, adapter).is_err());
     assert!(prefer_cpu_path(DeviceType::Cpu, "SwiftShader").is_err());
+    // Issue 31 item 19: a record of llvmpipe on GL read by a command on llvmpipe on Vulkan
+    // said only "another CPU, adapter or lane width"; it names both adapters.
+    let gl = "llvmpipe (LLVM 15.0.6, 256 bits) (Cpu, Gl, driver llvmpipe)";
+    let vk = "llvmpipe (LLVM 15.0.6, 256 bits) (Cpu, Vulkan, driver llvmpipe)";
+    r.adapter = gl.into();
+    write_record(&r).unwrap();
+    let why = prefer_cpu_path(DeviceType::Cpu, vk).unwrap_err();
+    assert!(
+        why.contains("another adapter") && why.contains(gl) && why.contains(vk),
+        "{why}"
+    );
+    r.adapter = adapter.into();
+    write_record(&r).unwrap();
     r.cpu = "another CPU".into();
     write_record(&r).unwrap();
     assert!(prefer_cpu_path(DeviceType::Cpu, adapter).is_err());

@@ -16,9 +16,9 @@ pub enum TableFormat {
     /// `instances.csv`: text, one line per instance (what `run` writes; every tool reads it).
     Csv,
     /// `instances.parquet`: typed columns (f64, u64, dictionary-encoded categories),
-    /// Snappy-compressed, the run's identity in its metadata. Pays from about 10⁴
-    /// instances (9 kB of CSV each) and for pandas/polars/DuckDB, which read one column
-    /// without parsing the rest.
+    /// zstd-compressed (level 3, the writer `run` uses), the run's identity in its
+    /// metadata. Pays from about 10⁴ instances (9 kB of CSV each) and for
+    /// pandas/polars/DuckDB, which read one column without parsing the rest.
     Parquet,
 }
 

@@ -133,7 +133,9 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
     let mut cfg = load_config(&args.config)?;
     if let Some(d) = args.duration {
         cfg.simulation.duration_s = d;
-        crate::config::validate(&cfg).map_err(|e| anyhow::anyhow!("--duration {d}: {e}"))?;
+        // As a person reads it: 1e300, not 300 digits.
+        let shown = crate::config::bounds::show(d);
+        crate::config::validate(&cfg).map_err(|e| anyhow::anyhow!("--duration {shown}: {e}"))?;
     }
     let duration_s = cfg.simulation.duration_s;
     let scn = Scenario::new(cfg).map_err(|e| crate::config::load::in_config(&args.config, e))?;
@@ -146,8 +148,11 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
         .fold(0.0, f64::max);
     if start >= duration_s {
         let what = match args.duration {
-            Some(d) => format!("--duration {d}"),
-            None => format!("simulation.duration_s = {duration_s}"),
+            Some(d) => format!("--duration {}", crate::config::bounds::show(d)),
+            None => format!(
+                "simulation.duration_s = {}",
+                crate::config::bounds::show(duration_s)
+            ),
         };
         anyhow::bail!(
             "{what}: ends before the metrics window starts ({start:.3} s for the slowest \

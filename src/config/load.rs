@@ -583,8 +583,8 @@ pub fn validate(cfg: &Config) -> Result<()> {
             "simulation.duration_s",
             format!(
                 "{} s at dt_s = {} s is {:.3e} steps, more than 1e9: refused",
-                s.duration_s,
-                s.dt_s,
+                super::bounds::show(s.duration_s),
+                super::bounds::show(s.dt_s),
                 s.duration_s / s.dt_s
             ),
         ));

@@ -84,6 +84,21 @@ pub const PARAM_NAMES: [&str; 17] = [
     "class",
 ];
 
+/// The sweepable names for a message, read from [`PARAM_NAMES`] so that the list cannot
+/// drift from it: `c (or class), speed, gamma, gamma[0..2], …, b_seat_scale`.
+fn sweepable_list() -> String {
+    PARAM_NAMES
+        .iter()
+        .filter(|n| **n != "class" && !n.ends_with(']'))
+        .map(|n| match *n {
+            "c" => "c (or class)".to_string(),
+            "gamma" | "alpha" => format!("{n}, {n}[0..2]"),
+            other => other.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Unit and meaning of each sweepable parameter (for messages and the report).
 pub fn param_unit(name: &str) -> &'static str {
     match name {
@@ -442,8 +457,8 @@ impl<'de> Deserialize<'de> for Params {
             let key = format!("sweep.params.{name}");
             if !PARAM_NAMES.contains(&name.as_str()) {
                 return Err(serde::de::Error::custom(format!(
-                    "{key}: unknown parameter `{name}` (sweepable: c (or class), speed, gamma, \
-                     gamma[0..2], alpha, alpha[0..2], tau, force_limit)"
+                    "{key}: unknown parameter `{name}` (sweepable: {})",
+                    sweepable_list()
                 )));
             }
             let spec = ParamSpec::from_toml(&key, &v).map_err(serde::de::Error::custom)?;

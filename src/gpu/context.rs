@@ -51,23 +51,37 @@ pub fn list_adapters() -> Vec<wgpu::Adapter> {
     if adapters.is_empty() {
         adapters = enumerate(wgpu::Backends::SECONDARY);
     }
-    adapters.sort_by_key(|a| {
-        let info = a.get_info();
-        let backend_rank = match info.backend {
-            wgpu::Backend::Vulkan => 0,
-            wgpu::Backend::Metal | wgpu::Backend::Dx12 => 1,
-            _ => 2,
-        };
-        let type_rank = match info.device_type {
-            wgpu::DeviceType::DiscreteGpu => 0,
-            wgpu::DeviceType::IntegratedGpu => 1,
-            wgpu::DeviceType::VirtualGpu => 2,
-            wgpu::DeviceType::Cpu => 3,
-            wgpu::DeviceType::Other => 4,
-        };
-        (backend_rank, type_rank)
-    });
+    adapters.sort_by_key(|a| adapter_rank(&a.get_info()));
     adapters
+}
+
+/// The preference order of adapters: Vulkan first, then Metal/DX12, then the others; within
+/// a backend discrete, integrated, virtual, software; then by name, driver and device id,
+/// so that the order is total and every command (`run`, `bench`, `validate`, `optimize`,
+/// `devices`) takes the same first adapter whatever order the drivers listed them in (a
+/// bench record of one adapter is read by `auto` for the adapter it measured).
+pub fn adapter_rank(info: &wgpu::AdapterInfo) -> (u8, u8, String, String, String, u32, u32) {
+    let backend_rank = match info.backend {
+        wgpu::Backend::Vulkan => 0,
+        wgpu::Backend::Metal | wgpu::Backend::Dx12 => 1,
+        _ => 2,
+    };
+    let type_rank = match info.device_type {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Cpu => 3,
+        wgpu::DeviceType::Other => 4,
+    };
+    (
+        backend_rank,
+        type_rank,
+        info.name.clone(),
+        info.driver.clone(),
+        info.driver_info.clone(),
+        info.vendor,
+        info.device,
+    )
 }
 
 impl GpuContext {

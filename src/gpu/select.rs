@@ -52,7 +52,11 @@ pub fn select_backend_with(kind: BackendChoice, options: GpuOptions) -> Result<B
                 &ctx.describe(),
             ) {
                 Ok(why) => {
-                    eprintln!("ridesweep: --backend auto: the f64 CPU path: {why}");
+                    // The adapter named, as on the shader path: the record is of one adapter.
+                    eprintln!(
+                        "ridesweep: --backend auto: the f64 CPU path, not the shaders on {}: {why}",
+                        ctx.describe()
+                    );
                     Ok(Box::new(CpuBackend::default()))
                 }
                 Err(why) => {

@@ -207,18 +207,113 @@ pub fn layout(cfg: &Config, sw: &SweepConfig) -> Result<Arc<Layout>> {
         kept.extend(hit);
     }
     let l = Layout::of_indices(kept);
-    for (key, m) in required(cfg, sw) {
-        let Some(k) = names.iter().position(|n| *n == m) else {
-            continue; // an unknown name is refused where it is set
-        };
-        if l.position(k).is_none() {
-            return Err(Error::param(
-                KEY,
-                format!("drops `{m}`, which {key} reads: keep it (add \"{m}\") or change {key}"),
-            ));
-        }
+    let dropped = dropped_required(cfg, sw, &l);
+    if !dropped.is_empty() {
+        return Err(Error::param(KEY, dropped_message(&dropped, &l)));
     }
     Ok(Arc::new(l))
+}
+
+/// The required columns ([`required`]) that layout `l` drops: (key that reads it, name),
+/// every one, so that one message can name them all.
+fn dropped_required(cfg: &Config, sw: &SweepConfig, l: &Layout) -> Vec<(String, String)> {
+    let names = metric_names();
+    let mut out: Vec<(String, String)> = Vec::new();
+    for (key, m) in required(cfg, sw) {
+        // An unknown name is refused where it is set.
+        let Some(k) = names.iter().position(|n| *n == m) else {
+            continue;
+        };
+        if l.position(k).is_none() && !out.iter().any(|(_, n)| *n == m) {
+            out.push((key, m));
+        }
+    }
+    out
+}
+
+/// Globs that could keep `name`: itself, `*.TAIL` (every segment's), `HEAD-with-digits-
+/// starred.TAIL` (every corner's), `*.TAIL-less-its-number*` (every band).
+fn candidate_globs(name: &str) -> Vec<String> {
+    let mut c = vec![name.to_string()];
+    if let Some((head, tail)) = name.split_once('.') {
+        c.push(format!("*.{tail}"));
+        let starred: String = head
+            .split(|ch: char| ch.is_ascii_digit())
+            .collect::<Vec<_>>()
+            .join("*");
+        if starred != head {
+            c.push(format!("{}.{tail}", starred.replace("**", "*")));
+        }
+        let stem = tail.trim_end_matches(|ch: char| ch.is_ascii_digit() || ch == '.');
+        if stem != tail && !stem.is_empty() {
+            c.push(format!("*.{stem}*"));
+        }
+    }
+    c
+}
+
+/// Few globs that keep every name of `missing` (greedy: for the first name left, its
+/// candidate covering the most).
+fn covering_globs(missing: &[&str], l: &Layout) -> Vec<String> {
+    let names = metric_names();
+    let harmless = |k: usize| missing.contains(&names[k].as_str()) || l.position(k).is_some();
+    let mut left: Vec<&str> = missing.to_vec();
+    let mut globs = Vec::new();
+    while let Some(first) = left.first().copied() {
+        // The first name's candidates all match it (its own name among them), so each
+        // round keeps at least that name: the loop ends.
+        // A glob may keep a few columns besides (`*.fdp_hours` also keeps the floor's and
+        // the body's): at most half as many as the dropped ones it keeps, so that `*.peak`
+        // is not offered for four travel peaks.
+        let covered = |g: &str| left.iter().filter(|n| matches(g, n)).count();
+        let extra = |g: &str| {
+            (0..names.len())
+                .filter(|&k| matches(g, &names[k]) && !harmless(k))
+                .count()
+        };
+        let best = candidate_globs(first)
+            .into_iter()
+            .filter(|g| 2 * extra(g) <= covered(g))
+            .max_by_key(|g| covered(g))
+            .unwrap_or_else(|| first.to_string());
+        left.retain(|n| *n != first && !matches(&best, n));
+        globs.push(best);
+    }
+    globs
+}
+
+/// One message naming every dropped column, the keys that read them, and the globs to add.
+fn dropped_message(dropped: &[(String, String)], l: &Layout) -> String {
+    let mut keys: Vec<&str> = Vec::new();
+    for (k, _) in dropped {
+        if !keys.contains(&k.as_str()) {
+            keys.push(k);
+        }
+    }
+    let per_key: Vec<String> = keys
+        .iter()
+        .map(|k| {
+            let cols: Vec<&str> = dropped
+                .iter()
+                .filter(|(key, _)| key == k)
+                .map(|(_, m)| m.as_str())
+                .collect();
+            let cols: Vec<String> = cols.iter().map(|c| format!("`{c}`")).collect();
+            format!("{} (read by {k})", cols.join(", "))
+        })
+        .collect();
+    let missing: Vec<&str> = dropped.iter().map(|(_, m)| m.as_str()).collect();
+    let globs: Vec<String> = covering_globs(&missing, l)
+        .iter()
+        .map(|g| format!("\"{g}\""))
+        .collect();
+    format!(
+        "drops {}: {} column{} that other keys read; keep them (add {}) or change those keys",
+        per_key.join("; "),
+        dropped.len(),
+        if dropped.len() == 1 { "" } else { "s" },
+        globs.join(", ")
+    )
 }
 
 /// The metric columns the statistics and the report read of a table with layout `table`:

@@ -43,7 +43,8 @@ pub fn check_value(key: &str, name: &str, v: f64) -> Result<()> {
             key,
             format!(
                 "value {} is outside the parameter's domain (must be finite and {rel} {lo})",
-                super::number::fmt(v)
+                // NaN as NaN (the tables' `fmt` writes it as a dash, which reads as no value).
+                crate::config::bounds::show(v)
             ),
         ));
     }

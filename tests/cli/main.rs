@@ -18,6 +18,7 @@ mod config_hostile;
 
 // Every command: errors, pipes and devices, locks, foreign folders, --force
 mod binary_hostile;
+mod design_hostile;
 mod errors_hostile;
 mod force_hostile;
 

@@ -74,6 +74,28 @@ pub fn read_record() -> Option<BenchRecord> {
     serde_json::from_str(&std::fs::read_to_string(record_path()?).ok()?).ok()
 }
 
+/// What differs between record `r` and this machine (CPU, adapter, lane width), naming
+/// both sides: an adapter of another wgpu backend (llvmpipe on GL against llvmpipe on
+/// Vulkan) reads as the same name otherwise.
+fn record_differs(r: &BenchRecord, adapter: &str, lanes: usize) -> Option<String> {
+    let cpu = cpu_model_name();
+    if r.cpu != cpu {
+        Some(format!("CPU (`{}`; this one is `{cpu}`)", r.cpu))
+    } else if r.adapter != adapter {
+        Some(format!(
+            "adapter (`{}`; this command's is `{adapter}`)",
+            r.adapter
+        ))
+    } else if r.lanes != lanes {
+        Some(format!(
+            "lane width ({} f64 lanes; this build's is {lanes})",
+            r.lanes
+        ))
+    } else {
+        None
+    }
+}
+
 /// For the adapter `auto` would take (type and description): `Ok(reason)` to run the CPU
 /// path instead, `Err(reason)` to keep the adapter; each reason one sentence for stderr.
 pub fn prefer_cpu_path(
@@ -91,12 +113,11 @@ pub fn prefer_cpu_path(
              choose by measure)"
         ));
     };
-    if r.cpu != cpu_model_name() || r.adapter != adapter || r.lanes != lanes {
-        return Err(
-            "a software adapter; the bench record is of another CPU, adapter or lane \
-                    width (run `ridesweep bench` again)"
-                .into(),
-        );
+    if let Some(what) = record_differs(&r, adapter, lanes) {
+        return Err(format!(
+            "a software adapter; the bench record is of another {what} (run `ridesweep bench` \
+             again)"
+        ));
     }
     let ratio = r.cpu_instance_steps_per_s / r.gpu_instance_steps_per_s;
     let measured = format!(
