@@ -330,9 +330,6 @@ impl OptimizeConfig {
     }
 }
 
-/// The smallest initial step size (`sigma0`), in the unit cube of the variables.
-pub const MIN_SIGMA0: f64 = 1e-12;
-
 /// The most roads of one road set (`roads`, `roads_max`, `out_of_sample_roads`, the fronts'):
 /// the road sets are drawn by the sweep's generator, whose counters index at most
 /// u32::MAX / 64 sample points (`sweep::validate::MAX_POINTS`; a test keeps them equal).
@@ -523,34 +520,9 @@ pub fn validate_optimize(o: &OptimizeConfig) -> Result<()> {
             "needs at least 2 roads",
         ));
     }
-    // From 1e-12: the fronts start at sigma0 / 2, and CMA-ES refuses a subnormal step
-    // (5e-324 would pass "> 0" and fail after the main search); a step of 1e-12 of a
-    // range is far below any resolution a design needs.
-    if !(o.sigma0.is_finite() && o.sigma0 >= MIN_SIGMA0 && o.sigma0 <= 1.0) {
-        return Err(Error::param(
-            "optimize.sigma0",
-            format!(
-                "{} must lie in [{MIN_SIGMA0:e}, 1] (unit cube of the variables)",
-                super::bounds::show(o.sigma0)
-            ),
-        ));
-    }
-    // At most the fastest gain a controller may have (`bounds::GAIN_PER_S`, 10⁶ 1/s): a
-    // larger margin rejects every design of a road car.
-    let max_margin = super::bounds::GAIN_PER_S.1;
-    if !(o.stability_margin.is_finite()
-        && o.stability_margin >= 0.0
-        && o.stability_margin <= max_margin)
-    {
-        return Err(Error::param(
-            "optimize.stability_margin",
-            format!(
-                "{} 1/s must lie in [0, {}] 1/s",
-                super::bounds::show(o.stability_margin),
-                super::bounds::show(max_margin)
-            ),
-        ));
-    }
+    // sigma0's and stability_margin's ranges: `optimize::validate::check_steps`, beside
+    // the variables' (they use `config::bounds`, which imports the schema that imports
+    // this file: an import loop).
     if let Some(q) = o.objective.q {
         prob("optimize.objective.q", q)?;
     }

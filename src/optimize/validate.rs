@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::config::bounds::show;
 use crate::config::optimize::{validate_optimize, OptimizeConfig, DESIGN_NAMES};
 use crate::config::{key_line, Config, ControllerKind};
 use crate::error::{Error, Result};
@@ -71,10 +72,41 @@ pub fn optimize_key_line(text: &str, key: &str) -> Option<usize> {
     }
 }
 
+/// The smallest initial step size (`sigma0`), in the unit cube of the variables.
+pub const MIN_SIGMA0: f64 = 1e-12;
+
+/// The step size and the stability margin within their ranges. sigma0 from 1e-12: the
+/// fronts start at sigma0 / 2, and CMA-ES refuses a subnormal step (5e-324 passed "> 0"
+/// and failed after the main search); a step of 1e-12 of a range is far below any
+/// resolution a design needs. The margin at most the fastest gain a controller may have
+/// (`bounds::GAIN_PER_S`, 10⁶ 1/s): a larger one rejects every design of a road car, and
+/// 1e300 made every fitness inf.
+fn check_steps(o: &OptimizeConfig) -> Result<()> {
+    if !(o.sigma0.is_finite() && o.sigma0 >= MIN_SIGMA0 && o.sigma0 <= 1.0) {
+        return Err(Error::param(
+            "optimize.sigma0",
+            format!(
+                "{} must lie in [{MIN_SIGMA0:e}, 1] (unit cube of the variables)",
+                show(o.sigma0)
+            ),
+        ));
+    }
+    let max_margin = crate::config::bounds::GAIN_PER_S.1;
+    let m = o.stability_margin;
+    if !(m.is_finite() && (0.0..=max_margin).contains(&m)) {
+        return Err(Error::param(
+            "optimize.stability_margin",
+            format!("{} 1/s must lie in [0, {}] 1/s", show(m), show(max_margin)),
+        ));
+    }
+    Ok(())
+}
+
 /// Each variable's bounds and start against the domain and range that `[sweep.params]`
 /// applies to the same parameter (`sweep::validate::check_value`): a force limit of −10 N
 /// or a τ of 0 s is no design, and must not reach the stability filter or a simulation.
 fn check_variable_ranges(opt: &OptimizeConfig) -> Result<()> {
+    check_steps(opt)?;
     for (name, v) in &opt.variables {
         let key = format!("optimize.variables.{name}");
         check_value(&format!("{key}.lo"), name, v.lo)?;
