@@ -12,6 +12,12 @@
 //! - every count and size flag: `freq --points/--fmin/--fmax`, `simulate --every/--seed`,
 //!   `validate --instances/--duration`, `bench --instances/--scan`, `iso2631
 //!   --exposure/--start`, `run --instances/--shard`;
+//! - the `[optimize]` table (counts, growth, step size, margin, the objective's q, the
+//!   variables' bounds and start, `[optimize.front]`) with a hostile `--front NAME=LO..HI:N`
+//!   through `optimize --backend cpu` on 2 candidates × 2 roads (issue 31);
+//! - `--memory` values on `report`, `merge` and `run --resume` of a finished run, and
+//!   `export --to csv|parquet --out` at hostile targets (missing folders, the run's own
+//!   files and table folder, devices, the run folder itself) (issue 31);
 //! - malformed CSV files for `iso2631` and for `[road] profile`: cells replaced by NaN, inf,
 //!   1e400, words or nothing, rows dropped, doubled or swapped, headers with a BOM, other
 //!   separators, doubled or unnamed columns, files cut at a random byte, bytes that are not
@@ -173,13 +179,26 @@ fn non_finite_in(dir: &Path) -> Option<String> {
             continue;
         };
         if name.ends_with(".csv") {
-            let mut lines = text.lines();
-            let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-            for (row, line) in lines.enumerate() {
-                for (k, cell) in line.split(',').enumerate() {
-                    let col = header.get(k).copied().unwrap_or("?");
+            // A CSV reader, not a split at commas: front.csv quotes statuses that hold
+            // commas ("infeasible (binds: travel, holding)").
+            let mut r = csv::ReaderBuilder::new()
+                .flexible(true)
+                .from_reader(text.as_bytes());
+            let header: Vec<String> = r
+                .headers()
+                .map(|h| h.iter().map(String::from).collect())
+                .unwrap_or_default();
+            for (row, rec) in r.records().enumerate() {
+                let Ok(rec) = rec else { continue };
+                for (k, cell) in rec.iter().enumerate() {
+                    let col = header.get(k).map_or("?", String::as_str);
                     let c = cell.trim().to_ascii_lowercase();
-                    let bad = c == "nan" || ((c == "inf" || c == "-inf") && col != "force_limit");
+                    // ±inf is documented for `force_limit` (none) and for interval bounds
+                    // (`*.upper`, `oos_lower`, …: a distribution-free interval has no such
+                    // bound on so few roads; optimize/history.rs).
+                    let documented =
+                        col == "force_limit" || col.ends_with("upper") || col.ends_with("lower");
+                    let bad = c == "nan" || ((c == "inf" || c == "-inf") && !documented);
                     if bad {
                         return Some(format!("{name}: row {}: column `{col}` is {cell}", row + 1));
                     }
@@ -761,4 +780,290 @@ fn fuzz_malformed_road_profile() {
             &[],
         )
     });
+}
+
+// ------------------------------------------------------------------------------------------
+// Issue 31: the `[optimize]` table, `--front`, `--memory` and `export`.
+
+/// A design config on paper.toml: a 1 s drive, two variables, one chance and one relative
+/// constraint, the smallest counts (2 candidates × 2 roads, 2 fresh roads), then `line`
+/// in `[optimize]` (a later key of the same name replaces the default: the defaults are
+/// written only where `line` does not set them).
+fn design_config(dir: &Path, line: &str) -> PathBuf {
+    let base = repo().join("configs/paper.toml");
+    let (head, tables) = match line.split_once('\n') {
+        Some((h, rest)) => (h.to_string(), rest.to_string()),
+        None => (line.to_string(), String::new()),
+    };
+    let set = |k: &str| head.starts_with(&format!("{k} ="));
+    let mut opt = String::new();
+    for (k, v) in [
+        ("seed", "1"),
+        ("population", "2"),
+        ("generations", "1"),
+        ("roads", "2"),
+        ("out_of_sample_roads", "2"),
+    ] {
+        if !set(k) {
+            opt.push_str(&format!("{k} = {v}\n"));
+        }
+    }
+    if !head.starts_with("objective") {
+        opt.push_str("objective = { metric = \"seat.a_w\", measure = \"quantile\", q = 0.9 }\n");
+    }
+    if !head.is_empty() && !head.starts_with('[') {
+        opt.push_str(&head);
+        opt.push('\n');
+    }
+    let vars = if tables.contains("[optimize.variables]")
+        || head.starts_with("[optimize.variables]")
+    {
+        String::new()
+    } else {
+        "[optimize.variables]\ngamma = { lo = 50.0, hi = 1000.0, scale = \"log\", start = 500.0 }\n\
+         tau = { lo = 0.05, hi = 1.0, scale = \"log\", start = 0.1 }\n"
+            .to_string()
+    };
+    let tables = if head.starts_with('[') {
+        format!("{head}\n{tables}")
+    } else {
+        tables
+    };
+    let front = if tables.contains("[optimize.front]") {
+        String::new()
+    } else {
+        "[optimize.front]\ngenerations = 1\nout_of_sample_roads = 2\n".to_string()
+    };
+    let text = format!(
+        "base = \"{}\"\n[controller]\nkind = \"sliding_mode\"\ntau = 0.1\n\
+         [simulation]\nduration_s = 1.0\n[sweep]\nseed = 3\n[sweep.params]\n\
+         speed = {{ dist = \"uniform\", lo = 15.0, hi = 25.0 }}\n\
+         [optimize]\n{opt}{vars}{tables}\n{front}\
+         [[optimize.constraint]]\nname = \"travel\"\nmetric = \"max_travel.peak\"\nabove = 0.1\np = 0.5\n\n\
+         [[optimize.constraint]]\nname = \"holding\"\nmetric = \"max_tyre_force.rms\"\nmeasure = \"quantile\"\nlimit_vs_passive = 2.0\n",
+        base.display()
+    );
+    let p = dir.join("design.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// The `[optimize]` table's keys and variables, and a `--front` with hostile LO, HI and
+/// N, through `optimize --backend cpu`. The counts are integers in the schema: the
+/// integers generated are tiny (a run of a few instances) or past every bound (refused when
+/// the config is read), so no long design run is started.
+#[test]
+fn fuzz_optimize_table_and_front() {
+    let templates: &[&str] = &[
+        "population = {v}",
+        "generations = {v}",
+        "roads = {v}",
+        "roads_max = {v}",
+        "roads_growth = {v}",
+        "out_of_sample_roads = {v}",
+        "sigma0 = {v}",
+        "stability_margin = {v}",
+        "seed = {v}",
+        "objective = {{ metric = \"seat.a_w\", measure = \"quantile\", q = {v} }}",
+        "objective = {{ metric = \"seat.a_w\", measure = \"cvar\", q = {v} }}",
+        "[optimize.variables]\ngamma = {{ lo = {v}, hi = 1000.0 }}",
+        "[optimize.variables]\ngamma = {{ lo = 50.0, hi = {v}, scale = \"log\" }}",
+        "[optimize.variables]\ntau = {{ lo = 0.05, hi = 1.0, start = {v} }}",
+        "[optimize.variables]\nforce_limit = {{ lo = {v}, hi = 2000.0 }}",
+        "[optimize.variables]\nb_susp_scale = {{ lo = 0.5, hi = {v} }}",
+        "[optimize.front]\ngenerations = {v}\nout_of_sample_roads = 2",
+        "[optimize.front]\ngenerations = 1\nout_of_sample_roads = {v}",
+    ];
+    let names = ["travel", "holding", "nothing"];
+    let strategy = (
+        0..templates.len(),
+        hostile_num(),
+        prop::option::of((0usize..3, hostile_num(), hostile_num(), hostile_num())),
+    );
+    fuzz(
+        "optimize table and --front",
+        60,
+        strategy,
+        |(k, v, front)| {
+            let t = tempfile::tempdir().unwrap();
+            let line = templates[k]
+                .replace("{v}", &v.toml())
+                .replace("{{", "{")
+                .replace("}}", "}");
+            let cfg = design_config(t.path(), &line);
+            let out = t.path().join("out");
+            let mut args = vec![
+                "optimize".to_string(),
+                s(&cfg),
+                format!("--out={}", s(&out)),
+                "--backend=cpu".to_string(),
+            ];
+            if let Some((c, lo, hi, n)) = &front {
+                // N as the integers generate it: 0, 1, 2 or past every bound.
+                let n = match n {
+                    Num::I(i) => i.to_string(),
+                    Num::F(x) => format!("{}", (x.abs() % 3.0).floor()),
+                };
+                args.push(format!(
+                    "--front={}={}..{}:{n}",
+                    names[*c],
+                    lo.cli(),
+                    hi.cli()
+                ));
+            }
+            let o = run_case(&args);
+            judge(
+                &o,
+                &format!("ridesweep {}\n[optimize] {line}", args.join(" ")),
+                &["design.toml", "--front", "--backend"],
+                &[&out],
+            )
+        },
+    );
+}
+
+/// A finished 2-instance CSV run (made once per test binary), for `report`, `merge` and
+/// `export` to read.
+fn finished_run() -> PathBuf {
+    static RUN: std::sync::OnceLock<tempfile::TempDir> = std::sync::OnceLock::new();
+    let base = RUN.get_or_init(|| {
+        let t = tempfile::tempdir().unwrap();
+        let base = repo().join("configs/paper.toml");
+        let cfg = t.path().join("study.toml");
+        std::fs::write(
+            &cfg,
+            format!(
+                "base = \"{}\"\n[simulation]\nduration_s = 1.0\n[sweep]\ninstances = 2\nbatch = 1\n\
+                 [[sweep.scenario]]\nname = \"p\"\ncontroller = \"passive\"\n",
+                base.display()
+            ),
+        )
+        .unwrap();
+        let out = t.path().join("run");
+        let o = run_case(&[
+            "run".into(),
+            s(&cfg),
+            "--out".into(),
+            s(&out),
+            "--backend".into(),
+            "cpu".into(),
+        ]);
+        assert_eq!(o.code, Some(0), "the run the fuzz reads: {}", o.stderr);
+        t
+    });
+    base.path().join("run")
+}
+
+/// A `--memory` value as a person might type it.
+fn hostile_memory() -> impl Strategy<Value = String> {
+    prop_oneof![
+        2 => prop::sample::select(vec![
+            "0", "-1", "1", "1K", "1M", "64M", "1G", "1T", "1e300", "nan", "inf", "1.5G",
+            "18446744073709551615", "18446744073709551616", "1EiB", "16E", "abc", "", " ",
+            "1 G", "0x10", "-1G", "1g", "512MiB", "9999999999999999999999G",
+        ])
+        .prop_map(String::from),
+        1 => hostile_num().prop_map(|n| n.cli()),
+        1 => (hostile_num(), prop::sample::select(vec!["K", "M", "G", "T", "KiB", "MB"]))
+            .prop_map(|(n, u)| format!("{}{u}", n.cli())),
+    ]
+}
+
+/// `--memory` on `report`, `merge` and `run --resume` of a finished run; `export` with
+/// hostile `--to`/`--out` targets (the run's own table folder, missing folders, the run's
+/// own files, devices, the folder itself).
+#[test]
+fn fuzz_memory_and_export_flags() {
+    let run_dir = finished_run();
+    let run = run_dir.as_path();
+    let targets = |t: &Path| -> Vec<String> {
+        vec![
+            s(&t.join("x.parquet")),
+            s(&t.join("nonexistent/sub/x.parquet")),
+            s(&run.join("instances.csv")),
+            s(&run.join("instances").join("zz.parquet")),
+            s(run),
+            "/dev/null".into(),
+            "/dev/full".into(),
+            String::new(),
+            s(&t.join("x.csv")),
+        ]
+    };
+    let strategy = (0usize..5, hostile_memory(), 0usize..9, any::<bool>());
+    fuzz(
+        "--memory and export flags",
+        40,
+        strategy,
+        |(which, mem, target, parquet)| {
+            let t = tempfile::tempdir().unwrap();
+            // Commands that write into the finished run work on a copy of it.
+            let copy = t.path().join("run");
+            copy_dir(run, &copy);
+            let out = t.path().join("merged");
+            let args: Vec<String> = match which {
+                0 => vec!["report".into(), s(&copy), format!("--memory={mem}")],
+                1 => vec![
+                    "merge".into(),
+                    s(&copy),
+                    "--out".into(),
+                    s(&out),
+                    format!("--memory={mem}"),
+                ],
+                2 => vec![
+                    "run".into(),
+                    s(&run.parent().unwrap().join("study.toml")),
+                    "--out".into(),
+                    s(&copy),
+                    "--resume".into(),
+                    "--backend=cpu".into(),
+                    format!("--memory={mem}"),
+                ],
+                _ => {
+                    let mut a = vec![
+                        "export".into(),
+                        s(&copy),
+                        "--to".into(),
+                        if parquet { "parquet" } else { "csv" }.into(),
+                    ];
+                    let tgt = targets(t.path())[target].replace(&s(run), &s(&copy));
+                    a.push(format!("--out={tgt}"));
+                    a
+                }
+            };
+            let o = run_case(&args);
+            let outs: Vec<&Path> = vec![&copy, &out];
+            let copy_name = s(&copy);
+            judge(
+                &o,
+                &format!("ridesweep {}", args.join(" ")),
+                &[
+                    "--memory",
+                    "--out",
+                    "--to",
+                    "x.parquet",
+                    "x.csv",
+                    "zz.parquet",
+                    "instances.csv",
+                    "/dev/null",
+                    "/dev/full",
+                    "nonexistent",
+                    &copy_name,
+                ],
+                &outs,
+            )
+        },
+    );
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap().flatten() {
+        let p = e.path();
+        let dest = to.join(e.file_name());
+        if p.is_dir() {
+            copy_dir(&p, &dest);
+        } else {
+            std::fs::copy(&p, &dest).unwrap();
+        }
+    }
 }
