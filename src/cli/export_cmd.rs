@@ -64,6 +64,7 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         TableFormat::Csv => (dir.join(PARQUET_FILE), dir.join("instances.csv")),
     };
     let to = args.out.clone().unwrap_or(default_to);
+    check_target(args, &from, &folder, &to)?;
     if to.exists() {
         return Err(Error::Input {
             file: to,
@@ -92,6 +93,38 @@ pub fn run(args: &ExportArgs) -> anyhow::Result<()> {
         bytes(&from),
         100.0 * bytes(&to) as f64 / bytes(&from).max(1) as f64
     );
+    Ok(())
+}
+
+/// Refusals that name what the user gave rather than a file the export would have read or
+/// written: `--to parquet` of a run whose table is Parquet already (its missing
+/// instances.csv is no news), and an `--out` in a folder that does not exist (not the
+/// temporary file beside it that could not be created).
+fn check_target(
+    args: &ExportArgs,
+    from: &std::path::Path,
+    folder: &std::path::Path,
+    to: &std::path::Path,
+) -> anyhow::Result<()> {
+    if args.to == TableFormat::Parquet && !from.exists() && folder.is_dir() {
+        anyhow::bail!(
+            "{}: holds its table as Parquet already ({}/): nothing to export with --to \
+             parquet; --to csv writes instances.csv from it",
+            args.dir.display(),
+            folder.display()
+        );
+    }
+    let parent = to
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    if !parent.is_dir() {
+        anyhow::bail!(
+            "--out {}: its folder {} does not exist (export creates no folders)",
+            to.display(),
+            parent.display()
+        );
+    }
     Ok(())
 }
 

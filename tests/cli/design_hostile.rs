@@ -153,3 +153,50 @@ fn the_readme_main_job_is_the_command_the_committed_study_was_made_with() {
         "README: {main}\nscripts/regenerate-studies.sh: {regen}"
     );
 }
+
+/// Item 17, `export`: `--to parquet` of a Parquet run named a missing instances.csv, and
+/// `--out /nonexistent/sub/x.parquet` the temporary file it could not create.
+#[test]
+fn export_names_the_flags_it_was_given() {
+    let t = tempfile::tempdir().unwrap();
+    let cfg = write_config(
+        t.path(),
+        "p.toml",
+        &passive_and_smc(4, 7, 2, &[], "[sweep.output]\nformat = \"parquet\"\n"),
+    );
+    let run = t.path().join("run");
+    ridesweep(
+        &["run", s(&cfg), "--out", s(&run), "--backend", "synthetic"],
+        120.0,
+    )
+    .ok("a Parquet run");
+    let o = ridesweep(&["export", s(&run), "--to", "parquet"], 60.0);
+    o.refused_with(
+        "export --to parquet of a Parquet run",
+        &["holds its table as Parquet already", "--to csv"],
+    );
+    assert!(
+        !o.stderr.contains("instances.csv: No such file"),
+        "{}",
+        o.stderr
+    );
+    let o = ridesweep(
+        &[
+            "export",
+            s(&run),
+            "--to",
+            "csv",
+            "--out",
+            "/nonexistent/sub/x.csv",
+        ],
+        60.0,
+    );
+    o.refused_with(
+        "export --out in a missing folder",
+        &[
+            "--out /nonexistent/sub/x.csv",
+            "/nonexistent/sub does not exist",
+        ],
+    );
+    assert!(!o.stderr.contains(".tmp"), "{}", o.stderr);
+}
