@@ -82,8 +82,13 @@ fn record_differs(r: &BenchRecord, adapter: &str, lanes: usize) -> Option<String
     if r.cpu != cpu {
         Some(format!("CPU (`{}`; this one is `{cpu}`)", r.cpu))
     } else if r.adapter != adapter {
+        // wgpu reads WGPU_BACKEND (e.g. `gl`): set for one command and not another, the two
+        // take different adapters of the same driver; say so where it is set.
+        let env = std::env::var("WGPU_BACKEND")
+            .map(|v| format!("; WGPU_BACKEND={v} is set here and narrows the adapters wgpu lists"))
+            .unwrap_or_default();
         Some(format!(
-            "adapter (`{}`; this command's is `{adapter}`)",
+            "adapter (`{}`; this command's is `{adapter}`{env})",
             r.adapter
         ))
     } else if r.lanes != lanes {
