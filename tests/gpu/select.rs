@@ -30,3 +30,24 @@ fn select_backend_follows_the_choice() {
         );
     }
 }
+
+/// Issue 31 item 19: every command (`run`, `bench`, `validate`, `optimize`, `devices`) opens
+/// the first adapter of [`list_adapters`], whose order is total (`context::adapter_rank`:
+/// backend, type, then name, driver and ids), so two listings agree on it whatever order
+/// the drivers gave.
+#[test]
+fn every_listing_ranks_the_adapters_alike() {
+    use ridesweep::gpu::context::{adapter_rank, describe_adapter};
+    let names = || -> Vec<String> {
+        list_adapters()
+            .iter()
+            .map(|a| describe_adapter(&a.get_info()))
+            .collect()
+    };
+    assert_eq!(names(), names());
+    let ranks: Vec<_> = list_adapters()
+        .iter()
+        .map(|a| adapter_rank(&a.get_info()))
+        .collect();
+    assert!(ranks.windows(2).all(|w| w[0] <= w[1]), "{ranks:?}");
+}
