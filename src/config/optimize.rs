@@ -337,7 +337,8 @@ pub const MAX_ROADS: u64 = u32::MAX as u64 / 64;
 
 /// The most instances of one backend batch (a generation's population × roads, a check's
 /// designs and passive car × fresh roads): what the other commands hold in memory at once
-/// (`cli::common::MAX_HELD_INSTANCES`, 2²⁰); a batch holds every instance's metric row.
+/// (`cli::common::MAX_HELD_INSTANCES`, 2²⁰; a test keeps them equal); a batch holds
+/// every instance's metric row.
 pub const MAX_BATCH_INSTANCES: u64 = 1 << 20;
 
 /// The most candidates of one search (population × generations): history.csv holds every

@@ -299,3 +299,15 @@ fn a_subnormal_step_size_is_refused_with_its_key() {
         "{e}"
     );
 }
+
+/// The optimiser's count bounds are the other commands' (config/optimize.rs may not import
+/// them: they live in layers above it), kept equal here.
+#[test]
+fn the_count_bounds_are_the_sweeps_and_the_commands() {
+    use ridesweep::config::optimize::{MAX_BATCH_INSTANCES, MAX_ROADS};
+    assert_eq!(MAX_ROADS, ridesweep::sweep::validate::MAX_POINTS);
+    assert_eq!(
+        MAX_BATCH_INSTANCES,
+        ridesweep::cli::common::MAX_HELD_INSTANCES as u64
+    );
+}
