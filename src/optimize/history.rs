@@ -2,7 +2,9 @@
 //! after every generation, and read back by `--resume` to replay the optimiser.
 //!
 //! Numbers are Rust's shortest round-trip form (`sweep::table::num`), so a replayed point
-//! equals the recorded one bit for bit.
+//! equals the recorded one bit for bit. A risk constraint's `upper` may be `inf`: the
+//! distribution-free interval of a quantile has no upper bound on so few roads (2 roads
+//! for a 95 % quantile); a bound, not a failed number.
 
 use std::path::Path;
 
@@ -149,7 +151,18 @@ pub fn read(path: &Path, header: &str, d: usize, n_cons: usize) -> Result<Vec<Ev
         line: Some(line),
         message,
     };
-    if lines.next() != Some(header) {
+    let first = lines.next();
+    if first.is_none_or(|l| l.trim().is_empty()) {
+        // Not "the header differs": there is no header (a file emptied by hand or by a
+        // full disk; ridesweep writes histories whole, atomically).
+        return Err(bad(
+            1,
+            "is empty: a history holds at least its header line; remove it to search again \
+             from the start, or choose another --out"
+                .into(),
+        ));
+    }
+    if first != Some(header) {
         return Err(bad(
             1,
             "the header differs from this configuration's (other variables or constraints)".into(),
