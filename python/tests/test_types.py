@@ -1,0 +1,14 @@
+"""The type stubs and annotations hold: `mypy --strict` on the example that uses the API."""
+
+from __future__ import annotations
+
+from conftest import REPO
+
+
+def test_mypy_strict_on_the_example() -> None:
+    from mypy import api
+
+    example = REPO / "python/examples/quickstart.py"
+    out, err, status = api.run(["--strict", "--no-incremental", str(example)])
+    assert status == 0, out + err
+    assert "Success" in out
