@@ -114,3 +114,28 @@ def test_to_polars_when_installed(tmp_path: Path, small_study: Path) -> None:
             r.to_polars()
     else:
         assert r.to_polars().height == 12
+
+
+def test_the_gil_is_released_while_it_integrates(tmp_path: Path) -> None:
+    import threading
+    import time
+
+    cfg = rs.Config.from_dict(
+        {"simulation": {"duration_s": 2.0}, "sweep": {"instances": 30, "batch": 30}},
+        base=REPO / "configs/study_paper.toml",
+    )
+    done: list[rs.Run] = []
+    worker = threading.Thread(target=lambda: done.append(rs.run(cfg, out=tmp_path / "r", backend="cpu", progress=False)))
+    ticks = [time.perf_counter()]
+    worker.start()
+    while worker.is_alive():
+        x = 0
+        for i in range(20000):  # pure Python: runs only while this thread holds the GIL
+            x += i
+        ticks.append(time.perf_counter())
+    worker.join()
+    assert done and done[0].table.num_rows == 90
+    gaps = [b - a for a, b in zip(ticks, ticks[1:])]
+    # The run took most of a second or more; Python ran beside it all along.
+    assert ticks[-1] - ticks[0] > 0.5 and len(gaps) > 50
+    assert max(gaps) < min(1.0, 0.5 * (ticks[-1] - ticks[0])), max(gaps)
