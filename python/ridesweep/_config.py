@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Literal, Union
 
@@ -108,7 +109,8 @@ class Config:
         """Checks the config as a command would load it: ``"model"`` (modes, simulate),
         ``"sweep"`` (run: the ``[sweep]`` table too) or ``"optimize"`` (the
         ``[optimize]`` table too). Returns ``self``; raises :class:`RidesweepError`."""
-        _native.check_config(self.text, os.fspath(self.path), kind)
+        with errors_of(self):
+            _native.check_config(self.text, os.fspath(self.path), kind)
         return self
 
     def to_toml(self) -> str:
@@ -151,6 +153,20 @@ def load_config(source: ConfigLike, **values: Any) -> Config:
     over it."""
     c = as_config(source)
     return c.with_values(values) if values else c
+
+
+@contextmanager
+def errors_of(config: Config) -> Iterator[None]:
+    """Errors about ``config`` as they are raised, except that a line of a dict's config is
+    dropped: it is a line of the TOML written from the dict, which its user never saw."""
+    try:
+        yield
+    except RidesweepError as e:
+        if config.origin == "dict" and getattr(e, "file", None) == os.fspath(config.path) and e.line:
+            err = RidesweepError(str(e).replace(f"line {e.line}: ", "", 1))
+            err.key, err.line, err.file = e.key, None, e.file
+            raise err from None
+        raise
 
 
 def _arg_error(key: str, message: str) -> RidesweepError:

@@ -12,7 +12,7 @@ import numpy.typing as npt
 import pandas as pd
 
 from . import _native
-from ._config import ConfigLike, as_config
+from ._config import ConfigLike, as_config, errors_of
 
 Controller = Literal["config", "passive", "sliding-mode"]
 
@@ -25,7 +25,8 @@ def modes_report(config: ConfigLike, controller: Controller = "config") -> dict[
     ``unstable``, ``sanity`` (the parameter sanity report: static displacements in m,
     link forces in N, …), and every key the CLI's report gains later (static loads)."""
     c = as_config(config)
-    report: dict[str, Any] = json.loads(_native.modes_json(c.text, os.fspath(c.path), controller))
+    with errors_of(c):
+        report: dict[str, Any] = json.loads(_native.modes_json(c.text, os.fspath(c.path), controller))
     return report
 
 
@@ -96,7 +97,8 @@ def simulate(
     --seed S --every N``), integrated by the f64 reference path with the GIL released.
     ``every``: keep every N-th step in the history (the rms uses every step)."""
     c = as_config(config)
-    names, data, info_json = _native.simulate(c.text, os.fspath(c.path), seed, every, controller)
+    with errors_of(c):
+        names, data, info_json = _native.simulate(c.text, os.fspath(c.path), seed, every, controller)
     info: dict[str, Any] = json.loads(info_json)
     history = pd.DataFrame(data, columns=names)
     rms = pd.Series(info.pop("rms"), name="rms", dtype=np.float64)

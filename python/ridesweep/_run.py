@@ -12,12 +12,12 @@ from pathlib import Path
 from typing import Any, Literal, Union
 
 import pandas as pd
-import pyarrow as pa
-import pyarrow.csv as pacsv
-import pyarrow.parquet as pq
+import pyarrow as pa  # type: ignore[import-untyped]
+import pyarrow.csv as pacsv  # type: ignore[import-untyped]
+import pyarrow.parquet as pq  # type: ignore[import-untyped]
 
 from . import _native
-from ._config import ConfigLike, _arg_error, as_config
+from ._config import ConfigLike, _arg_error, as_config, errors_of
 from ._native import RidesweepError
 
 Backend = Literal["auto", "gpu", "cpu", "synthetic"]
@@ -37,7 +37,7 @@ class _Bar:
 
     def __call__(self, done: int, total: int | None) -> None:
         if self.bar is None:
-            from tqdm.auto import tqdm
+            from tqdm.auto import tqdm  # type: ignore[import-untyped]
 
             self.bar = tqdm(total=total, desc=self.desc, unit="inst")
         self.bar.n = done
@@ -124,13 +124,23 @@ class Run:
     def to_polars(self) -> Any:
         """The instance table as a polars DataFrame (polars must be installed)."""
         try:
-            import polars as pl
+            import polars as pl  # type: ignore[import-not-found, unused-ignore]
         except ImportError:
             raise RidesweepError("to_polars needs polars: pip install polars") from None
         return pl.from_arrow(self.table)
 
+    def dataset(self) -> Any:
+        """The instance table as a lazy ``pyarrow.dataset.Dataset`` (scanned, filtered
+        and projected without loading it whole: for tables of 10⁶ rows and more)."""
+        import pyarrow.dataset as ds  # type: ignore[import-untyped]
+
+        if self.format == "parquet":
+            return ds.dataset(self.path / "instances", format="parquet")
+        return ds.dataset(self.path / "instances.csv", format="csv")
+
     def __repr__(self) -> str:
-        return f"Run({self.path}, {self.table.num_rows} instances, {self.format})"
+        n = self.manifest.get("counts", {}).get("here", "?")
+        return f"Run({self.path}, {n} instances, {self.format})"
 
 
 def run(
@@ -162,9 +172,10 @@ def run(
     c = as_config(config)
     cb, bar = _callback(progress, "ridesweep run")
     try:
-        info: dict[str, Any] = json.loads(
-            _native.run(c.text, os.fspath(c.path), os.fspath(out), backend, resume, memory, shard, cb)
-        )
+        with errors_of(c):
+            info: dict[str, Any] = json.loads(
+                _native.run(c.text, os.fspath(c.path), os.fspath(out), backend, resume, memory, shard, cb)
+            )
     except BaseException:
         if bar is not None:
             bar.close()
@@ -260,7 +271,8 @@ def optimize(
     c = as_config(config)
     cb, bar = _callback(progress, "ridesweep optimize")
     try:
-        _native.optimize(c.text, os.fspath(c.path), os.fspath(out), backend, resume, list(fronts), cb)
+        with errors_of(c):
+            _native.optimize(c.text, os.fspath(c.path), os.fspath(out), backend, resume, list(fronts), cb)
     finally:
         if bar is not None:
             bar.close()

@@ -53,6 +53,9 @@ def test_dict_over_a_base_names_the_key() -> None:
     with pytest.raises(rs.RidesweepError) as e:
         rs.Config.from_dict({"simulation": {"speed_mps": -3.0}}, base=PAPER)
     assert e.value.key == "simulation.speed_mps"
+    # No line: the TOML written from a dict is nothing its user saw.
+    assert e.value.line is None and "line" not in str(e.value)
+    assert str(e.value).startswith(str(REPO / "configs/<dict>"))
     with pytest.raises(rs.RidesweepError) as e:
         rs.Config.from_dict({"simulation": {"no_such_key": 1.0}}, base=PAPER)
     assert e.value.key is not None and "simulation" in e.value.key

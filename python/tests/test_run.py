@@ -54,6 +54,8 @@ def test_open_run_reads_a_parquet_folder(tmp_path: Path, small_study: Path) -> N
     a, b = rs.open_run(tmp_path / "csv"), rs.open_run(tmp_path / "pq")
     assert (a.format, b.format) == ("csv", "parquet")
     assert b.table.num_rows == 12
+    assert b.dataset().to_table().num_rows == 12 and a.dataset().count_rows() == 12
+    assert repr(b).endswith("12 instances, parquet)")
     for col in ["index", "seat.a_w", "seat.vdv", "pelvis.fdp_hours"]:
         x = a.table.column(col).to_pylist()
         y = b.table.column(col).to_pylist()
