@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import os
+
 from conftest import REPO
 
 
@@ -11,6 +13,6 @@ def test_mypy_strict_on_the_example() -> None:
 
     example = REPO / "python/examples/quickstart.py"
     package = REPO / "python/ridesweep"
-    out, err, status = api.run(["--strict", "--no-incremental", str(example), str(package)])
+    out, err, status = api.run(["--strict", "--no-incremental", "--cache-dir", os.devnull, str(example), str(package)])
     assert status == 0, out + err
     assert "Success" in out
