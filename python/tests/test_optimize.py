@@ -35,7 +35,11 @@ def test_optimize_equals_the_cli(tmp_path: Path) -> None:
     cli("optimize", cfg, "--out", tmp_path / "cli", "--backend", "cpu", "--quiet")
     o = rs.optimize(cfg, out=tmp_path / "py", backend="cpu", progress=False)
     assert (tmp_path / "py/history.csv").read_bytes() == (tmp_path / "cli/history.csv").read_bytes()
-    assert o.best_toml == (tmp_path / "cli/best.toml").read_text()
+    # An infeasible search writes no best.toml on either side (the calibrated car is
+    # judged with unilateral tyres since issue 28, where this tiny search finds none).
+    cli_best = tmp_path / "cli/best.toml"
+    assert o.best_toml == (cli_best.read_text() if cli_best.is_file() else "")
+    assert (tmp_path / "py/best.toml").is_file() == cli_best.is_file()
     assert len(o.history) == 8  # 2 generations of 4
     assert o.report_path.is_file()
     if o.best_toml:

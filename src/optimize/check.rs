@@ -33,7 +33,7 @@ pub struct Checked {
 }
 
 /// The metrics of the start-vs-best table: (metric, measure label, measure, q).
-pub const TABLE: [(&str, &str); 8] = [
+pub const TABLE: [(&str, &str); 11] = [
     ("seat.a_w", "comfort: seat a_w"),
     ("seat.vdv", "seat VDV"),
     ("max_travel.peak", "largest corner's peak travel"),
@@ -48,6 +48,17 @@ pub const TABLE: [(&str, &str); 8] = [
     ("seat.seat_pct", "SEAT (a_w form)"),
     ("seat.a8", "A(8) at the daily exposure time"),
     ("seat.hours_to_eav", "hours to the EU action value"),
+    // Which regime the answer comes from (issue 28, `sim::regime`): a design whose wheels
+    // leave the road or whose suspension sits on its stops is judged on another vehicle.
+    (
+        "regime.airborne_share_max",
+        "largest share of the window a wheel is off the road",
+    ),
+    ("regime.dlc_max", "largest dynamic load coefficient"),
+    (
+        "regime.stop_share_max",
+        "largest share of the window a suspension is on a stop",
+    ),
 ];
 
 /// The risk measure a table row shows: the 95 % quantile, and for hours (where fewer is
