@@ -19,6 +19,7 @@ use crate::model::description::{
     dof_wheel, ModelDescription, Point, DOF_BOUNCE, DOF_PELVIS, DOF_PITCH, DOF_ROLL, DOF_SEAT,
     N_DOF, SEGMENT_PARENT,
 };
+use crate::model::LinkLaw;
 
 /// Where one end of a link sits, without the numbers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,6 +75,9 @@ pub struct StraightLinks<S: Simd> {
     r: [V<S>; N_BODY],
     /// Each link's contact law (`model::contact`).
     law: [LaneLaw<S>; N_LINKS],
+    /// Whether any link has a law: without, the walk is compiled without the laws' branches
+    /// (the linear model's code as it was before them).
+    any_law: bool,
 }
 
 /// One body point's motion and lever-arm products at the current state.
@@ -159,7 +163,10 @@ impl<S: Simd> StraightLinks<S> {
     /// topology (and each actuator the lever arms of its corner's suspension, so the two
     /// share their products bit for bit); `None` otherwise.
     pub fn new(simd: S, desc: &ModelDescription) -> Option<Self> {
-        if !has_topology(desc) {
+        // Laws beyond the suspensions and tyres go to the generic walk (the straight one
+        // matches on the first eight links' laws only).
+        let laws_beyond = desc.links[8..].iter().any(|l| l.law != LinkLaw::Linear);
+        if !has_topology(desc) || laws_beyond {
             return None;
         }
         let zero = V::splat(simd, 0.0);
@@ -178,12 +185,23 @@ impl<S: Simd> StraightLinks<S> {
             p,
             r,
             law: std::array::from_fn(|l| LaneLaw::new(simd, &desc.links[l].law)),
+            any_law: desc.has_contact_laws(),
         })
     }
 
     /// The links' and the actuators' (`corner`) generalised forces, in `model::rhs`'s order.
     #[inline(always)]
     pub fn walk(&self, inp: &WalkInput<S>, corner: &[V<S>; 4]) -> WalkOutput<S> {
+        if self.any_law {
+            self.walk_with::<true>(inp, corner)
+        } else {
+            self.walk_with::<false>(inp, corner)
+        }
+    }
+
+    /// [`StraightLinks::walk`], with the links' laws where `LAWS`.
+    #[inline(always)]
+    fn walk_with<const LAWS: bool>(&self, inp: &WalkInput<S>, corner: &[V<S>; 4]) -> WalkOutput<S> {
         let simd = inp.q[0].simd;
         let zero = V::splat(simd, 0.0);
         let (q, v) = (inp.q, inp.v);
@@ -211,7 +229,7 @@ impl<S: Simd> StraightLinks<S> {
             tyre_force: [zero; 4],
         };
         macro_rules! links {
-            ($($l:literal)*) => { $( self.link::<$l>(inp, &body, &mut out); )* };
+            ($($l:literal)*) => { $( self.link::<$l, LAWS>(inp, &body, &mut out); )* };
         }
         links!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20);
         // The actuators: +u on the corner's body point, −u on its wheel (`model::rhs`).
@@ -228,7 +246,7 @@ impl<S: Simd> StraightLinks<S> {
 
     /// Link `L`: its force from the ends' motions, applied to upper (−f) then lower (+f).
     #[inline(always)]
-    fn link<const L: usize>(
+    fn link<const L: usize, const LAWS: bool>(
         &self,
         inp: &WalkInput<S>,
         body: &[BodyPoint<S>; N_BODY],
@@ -238,7 +256,14 @@ impl<S: Simd> StraightLinks<S> {
         let (zl, vl) = motion(lo, inp, body);
         let (zu, vu) = motion(up, inp, body);
         let (x, xd) = (zu - zl, vu - vl);
-        let f = self.law[L].apply(self.k[L] * x + self.c[L] * xd, x, xd);
+        let f = self.k[L] * x + self.c[L] * xd;
+        // Only the suspensions (stops) and the tyres (unilateral) carry laws in this topology
+        // (`ModelDescription::set_contact_laws`): the others are never matched on.
+        let f = if LAWS && L < 8 {
+            self.law[L].apply(f, x, xd)
+        } else {
+            f
+        };
         apply(up, -f, body, &mut out.gen);
         apply(lo, f, body, &mut out.gen);
         if L < 4 {
