@@ -123,21 +123,12 @@ fn evaluate(
     }
     let mut channels = Vec::new();
     for (name, m) in names.iter().zip(metrics) {
-        for (what, v) in [
-            ("rms", m.rms),
-            ("a_w", m.a_w),
-            ("VDV", m.vdv),
-            ("MTVV", m.mtvv),
-            ("MSDV", m.msdv),
-            ("peak", m.peak),
-        ] {
-            if !v.is_finite() {
-                return Err(arg_error(
-                    py,
-                    "signal",
-                    format!("column `{name}`: {what} is {v}: the values are too large (m/s²?)"),
-                ));
-            }
+        if let Some((what, v)) = m.first_non_finite() {
+            return Err(arg_error(
+                py,
+                "signal",
+                format!("column `{name}`: {what} is {v}: the values are too large (m/s²?)"),
+            ));
         }
         channels.push(CsvChannel {
             name: name.clone(),
@@ -195,19 +186,7 @@ pub fn iso2631(
         };
         let report = assess(Path::new("<array>"), &eval, exposure_s, &limits);
         // As `ridesweep iso2631 --json`: the report and the EU Directive's figures.
-        let eu = ridesweep::iso2631::exposure::eu_channels(
-            report.channels.iter().map(|c| {
-                use ridesweep::iso2631::exposure::{K_XY, K_Z};
-                let k = if c.weighting == Weighting::Wd {
-                    K_XY
-                } else {
-                    K_Z
-                };
-                (c.name.clone(), c.a_w, c.vdv, k)
-            }),
-            report.duration_s,
-            report.exposure_h,
-        );
+        let eu = report.eu_directive();
         let mut v = serde_json::to_value(&report).or_py(py)?;
         v["eu_directive_2002_44"] = serde_json::to_value(&eu).or_py(py)?;
         serde_json::to_string(&v).or_py(py)

@@ -168,6 +168,22 @@ pub struct Iso2631Report {
     pub skipped_columns: Vec<String>,
 }
 
+impl Iso2631Report {
+    /// The EU Directive 2002/44/EC figures of every channel (`--json`'s
+    /// `eu_directive_2002_44`): k = 1.4 on the horizontal (Wd) channels, 1.0 on the others.
+    pub fn eu_directive(&self) -> Vec<crate::iso2631::exposure::EuChannel> {
+        use crate::iso2631::exposure::{eu_channels, K_XY, K_Z};
+        let k = |w: Weighting| if w == Weighting::Wd { K_XY } else { K_Z };
+        eu_channels(
+            self.channels
+                .iter()
+                .map(|c| (c.name.clone(), c.a_w, c.vdv, k(c.weighting))),
+            self.duration_s,
+            self.exposure_h,
+        )
+    }
+}
+
 /// Runs the command: evaluates, then prints the tables or the JSON to stdout.
 pub fn run(args: &Iso2631Args) -> anyhow::Result<()> {
     let report = evaluate(args)?;
@@ -181,19 +197,7 @@ pub fn run(args: &Iso2631Args) -> anyhow::Result<()> {
             report.duration_s
         );
     }
-    let eu = crate::iso2631::exposure::eu_channels(
-        report.channels.iter().map(|c| {
-            use crate::iso2631::exposure::{K_XY, K_Z};
-            let k = if c.weighting == Weighting::Wd {
-                K_XY
-            } else {
-                K_Z
-            };
-            (c.name.clone(), c.a_w, c.vdv, k)
-        }),
-        report.duration_s,
-        report.exposure_h,
-    );
+    let eu = report.eu_directive();
     let text = if args.json {
         let mut v = serde_json::to_value(&report)?;
         v["eu_directive_2002_44"] = serde_json::to_value(&eu)?;

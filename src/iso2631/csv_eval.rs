@@ -446,24 +446,14 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
     let mut channels = Vec::with_capacity(names.len());
     for (name, e) in names.into_iter().zip(&evaluators) {
         let metrics = e.finish();
-        let m = &metrics;
-        for (what, v) in [
-            ("rms", m.rms),
-            ("a_w", m.a_w),
-            ("VDV", m.vdv),
-            ("MTVV", m.mtvv),
-            ("MSDV", m.msdv),
-            ("peak", m.peak),
-        ] {
-            if !v.is_finite() {
-                return Err(err(
-                    None,
-                    format!(
-                        "column `{name}`: {what} is {v}: the values are too large to evaluate \
-                         (are they in m/s²?)"
-                    ),
-                ));
-            }
+        if let Some((what, v)) = metrics.first_non_finite() {
+            return Err(err(
+                None,
+                format!(
+                    "column `{name}`: {what} is {v}: the values are too large to evaluate \
+                     (are they in m/s²?)"
+                ),
+            ));
         }
         channels.push(CsvChannel { name, metrics });
     }

@@ -548,6 +548,21 @@ pub struct ChannelMetrics {
 }
 
 impl ChannelMetrics {
+    /// The first of rms, a_w, VDV, MTVV, MSDV and peak that is not finite (its name and
+    /// value): what a measured record's evaluation refuses (values too large to square).
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        [
+            ("rms", self.rms),
+            ("a_w", self.a_w),
+            ("VDV", self.vdv),
+            ("MTVV", self.mtvv),
+            ("MSDV", self.msdv),
+            ("peak", self.peak),
+        ]
+        .into_iter()
+        .find(|(_, v)| !v.is_finite())
+    }
+
     /// The host finishing step, shared by the CPU and GPU paths.
     pub fn from_accumulators(acc: &ChannelAccumulators, design: &EvaluatorDesign) -> Self {
         let mean = |sum: f64, n: u64| if n == 0 { 0.0 } else { sum / n as f64 };
