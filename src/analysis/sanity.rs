@@ -190,6 +190,22 @@ pub fn suspected_swaps(desc: &ModelDescription) -> Vec<(usize, usize)> {
     out
 }
 
+/// The tyres' static wheel loads (N) from the static solve, with a flag for each corner
+/// that carries none (NaN without a static equilibrium, flagged too).
+fn static_wheel_loads(desc: &ModelDescription, flags: &mut Vec<String>) -> [f64; 4] {
+    let loads = crate::model::static_loads(desc).map_or([f64::NAN; 4], |l| l.tyre);
+    for (c, &f) in loads.iter().enumerate() {
+        if !(f > 0.0) {
+            flags.push(format!(
+                "tyre_{}: static wheel load {f:.1} N ≤ 0: the car does not stand on four wheels \
+                 (check the lever arms a, b, c, d and the seat position)",
+                c + 1
+            ));
+        }
+    }
+    loads
+}
+
 /// Builds the sanity report.
 pub fn sanity_report(desc: &ModelDescription) -> SanityReport {
     let mech = mechanical_matrices(desc);
@@ -248,16 +264,7 @@ pub fn sanity_report(desc: &ModelDescription) -> SanityReport {
         ));
     }
 
-    let wheel_loads = crate::model::static_loads(desc).map_or([f64::NAN; 4], |l| l.tyre);
-    for (c, &f) in wheel_loads.iter().enumerate() {
-        if !(f > 0.0) {
-            flags.push(format!(
-                "tyre_{}: static wheel load {f:.1} N ≤ 0: the car does not stand on four wheels \
-                 (check the lever arms a, b, c, d and the seat position)",
-                c + 1
-            ));
-        }
-    }
+    let wheel_loads = static_wheel_loads(desc, &mut flags);
 
     let swaps = suspected_swaps(desc);
     for &(i, j) in &swaps {
