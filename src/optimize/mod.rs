@@ -18,6 +18,7 @@ pub mod risk;
 pub mod search;
 pub mod space;
 pub mod validate;
+pub mod validity;
 
 pub use driver::{optimize, Options, Results};
 pub use front::FrontSpec;

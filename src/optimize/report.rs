@@ -361,6 +361,8 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
     }
     w(&mut s, String::new());
 
+    super::validity::validity_section(&mut s, r);
+
     // Fronts.
     for f in &r.fronts {
         front_section(&mut s, problem, f, r)?;

@@ -23,47 +23,117 @@ macro_rules! w {
 type CellFn<'a> = Box<dyn Fn(&[&Record]) -> f64 + 'a>;
 type Quantity<'a> = (String, &'static str, String, CellFn<'a>);
 
+/// The cells of a grid of one or two swept parameters: their layout and labels (points
+/// are cell-major: point p is cell p / replicates, road p % replicates).
+pub(super) struct GridCells {
+    /// Number of cells.
+    pub cells: usize,
+    /// Columns (the last dimension's levels).
+    pub nx: usize,
+    /// Rows (the first dimension's levels of a 2-D grid, else 1).
+    pub ny: usize,
+    /// Roads per cell.
+    pub reps: usize,
+    /// Column labels (level values, class letters for a class list).
+    pub xl: Vec<String>,
+    /// Row labels.
+    pub yl: Vec<String>,
+    /// The columns' axis label with its unit.
+    pub xname: String,
+    /// The rows' axis label (empty for a 1-D grid).
+    pub yname: String,
+}
+
+impl GridCells {
+    /// The grid of the sweep (None unless it is a grid of 1 or 2 parameters).
+    pub fn of(d: &Derived) -> Option<GridCells> {
+        let levels = d.plan.grid.as_ref()?;
+        if levels.is_empty() || levels.len() > 2 {
+            return None;
+        }
+        let cells: usize = levels.iter().product();
+        let reps = (d.plan.n_points() / cells).max(1);
+        let (ny, nx) = if levels.len() == 2 {
+            (levels[0], levels[1])
+        } else {
+            (1, levels[0])
+        };
+        let mut g = GridCells {
+            cells,
+            nx,
+            ny,
+            reps,
+            xl: vec![String::new(); nx],
+            yl: vec![String::new(); ny],
+            xname: dim_label(&d.plan.dims[levels.len() - 1]),
+            yname: if levels.len() == 2 {
+                dim_label(&d.plan.dims[0])
+            } else {
+                String::new()
+            },
+        };
+        // Level labels from the records (class letters for a class list).
+        let label = |dim: usize, r: &Record| -> String {
+            let name = &d.plan.dims[dim];
+            match &d.sw.params.0[name] {
+                ParamSpec::Classes(_) => r.class.clone(),
+                _ => fmt(r.param(name)),
+            }
+        };
+        for r in &d.records {
+            let c = g.cell_of(r);
+            let (iy, ix) = (c / nx, c % nx);
+            if levels.len() == 2 {
+                g.yl[iy] = label(0, r);
+                g.xl[ix] = label(1, r);
+            } else {
+                g.xl[ix] = label(0, r);
+            }
+        }
+        Some(g)
+    }
+
+    /// The cell of an instance.
+    pub fn cell_of(&self, r: &Record) -> usize {
+        (r.point / self.reps).min(self.cells - 1)
+    }
+
+    /// The records of each cell, of scenario `scenario`.
+    pub fn split<'r>(&self, records: &'r [Record], scenario: &str) -> Vec<Vec<&'r Record>> {
+        let mut by_cell: Vec<Vec<&Record>> = vec![Vec::new(); self.cells];
+        for r in records.iter().filter(|r| r.scenario == scenario) {
+            by_cell[self.cell_of(r)].push(r);
+        }
+        by_cell
+    }
+
+    /// The cell's level labels as table cells: "row | column" (a 1-D grid: "column").
+    pub fn label_cells(&self, cell: usize) -> String {
+        let (iy, ix) = (cell / self.nx, cell % self.nx);
+        if self.yname.is_empty() {
+            self.xl[ix].clone()
+        } else {
+            format!("{} | {}", self.yl[iy], self.xl[ix])
+        }
+    }
+
+    /// The axes as table header cells: "row axis | column axis" (a 1-D grid: "column axis").
+    pub fn header_cells(&self) -> String {
+        if self.yname.is_empty() {
+            self.xname.clone()
+        } else {
+            format!("{} | {}", self.yname, self.xname)
+        }
+    }
+}
+
 /// Writes the grid section (nothing unless the sweep is a grid of 1 or 2 parameters).
 pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
-    let Some(levels) = &d.plan.grid else {
+    let Some(g) = GridCells::of(d) else {
         return Ok(());
     };
-    if levels.is_empty() || levels.len() > 2 {
-        return Ok(());
-    }
-    let cells: usize = levels.iter().product();
-    let reps = (d.plan.n_points() / cells).max(1);
-    let cell_of = |r: &Record| r.point / reps;
-    // Level labels from the records (class letters for a class list).
-    let label = |dim: usize, r: &Record| -> String {
-        let name = &d.plan.dims[dim];
-        match &d.sw.params.0[name] {
-            ParamSpec::Classes(_) => r.class.clone(),
-            _ => fmt(r.param(name)),
-        }
-    };
-    let (ny, nx) = if levels.len() == 2 {
-        (levels[0], levels[1])
-    } else {
-        (1, levels[0])
-    };
-    let mut xl = vec![String::new(); nx];
-    let mut yl = vec![String::new(); ny];
-    for r in &d.records {
-        let c = cell_of(r);
-        let (iy, ix) = (c / nx, c % nx);
-        if levels.len() == 2 {
-            yl[iy] = label(0, r);
-            xl[ix] = label(1, r);
-        } else {
-            xl[ix] = label(0, r);
-        }
-    }
-    let (xname, yname) = if levels.len() == 2 {
-        (dim_label(&d.plan.dims[1]), dim_label(&d.plan.dims[0]))
-    } else {
-        (dim_label(&d.plan.dims[0]), String::new())
-    };
+    let (nx, ny, reps) = (g.nx, g.ny, g.reps);
+    let (xl, yl, xname, yname) = (&g.xl, &g.yl, &g.xname, &g.yname);
     let names = metric_names();
     let col = |m: &str| names.iter().position(|n| n == m).expect("known metric");
     let mut qs: Vec<Quantity> = Vec::new();
@@ -144,11 +214,7 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
     );
     w!(s, "{reps} road(s) per cell; replicate r of every cell runs on road r (common roads across cells and scenarios). Probabilities are shares of the cell's non-diverged instances.\n");
     for sc in &d.plan.scenarios {
-        let rs: Vec<&Record> = d.records.iter().filter(|r| r.scenario == sc.name).collect();
-        let mut by_cell: Vec<Vec<&Record>> = vec![Vec::new(); cells];
-        for r in &rs {
-            by_cell[cell_of(r).min(cells - 1)].push(r);
-        }
+        let by_cell = g.split(&d.records, &sc.name);
         for (title, unit, stem, f) in &qs {
             let values: Vec<Vec<f64>> = (0..ny)
                 .map(|iy| (0..nx).map(|ix| f(&by_cell[iy * nx + ix])).collect())

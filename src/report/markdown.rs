@@ -241,6 +241,9 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
 
     super::stability::stability_section(&mut s, d)?;
     super::validity::validity_section(&mut s, d);
+    if let Some(dir) = super::companion::companion_dir(d) {
+        super::companion::companion_section(&mut s, d, &dir);
+    }
     sensitivity_section(&mut s, d, plots_dir)?;
     super::grid_report::grid_section(&mut s, d, plots_dir)?;
     super::iri_report::iri_section(&mut s, d, plots_dir)?;

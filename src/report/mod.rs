@@ -2,11 +2,12 @@
 //! and writes `report.md` with its SVG figures. Nothing in `src/sweep/` imports it.
 //!
 //! - [`markdown`]: `report.md`, its tables and the number format for people.
-//! - [`stability`], [`validity`], [`grid_report`], [`iri_report`], [`paper`]: report sections; [`plots`]: the SVG charts.
+//! - [`stability`], [`validity`], [`grid_report`], [`iri_report`], [`paper`], [`companion`] (this run beside a companion run of other settings): report sections; [`plots`]: the SVG charts.
 //! - [`aggregate_report`]: the report of a run whose rows do not fit the memory budget.
 //! - [`write`]: the report of a finished run folder ([`write_report`]).
 
 pub mod aggregate_report;
+pub mod companion;
 pub mod grid_report;
 pub mod iri_report;
 pub mod markdown;

@@ -188,15 +188,7 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
     })?;
     w!(s, "\n![allowed hours](plots/fdp_hours.svg)\n");
     w!(s, "The paper states one number per segment from one road realisation; the sweep's spread shows how much of that statement is the particular road.");
-    // Resolved by `sweep::load` when the run started; a report regenerated from the run
-    // folder alone (`ridesweep report DIR`) reads the resolved path from run.json.
-    let dir = (d.sw.report.compare_with_dir.clone()).or_else(|| {
-        d.sw.report
-            .compare_with
-            .as_ref()
-            .map(std::path::PathBuf::from)
-    });
-    if let Some(dir) = dir {
+    if let Some(dir) = super::companion::companion_dir(d) {
         super::paper_hours::hours_table(s, d, &dir);
     }
     Ok(())

@@ -6,10 +6,11 @@
 
 use std::fmt::Write as _;
 
+use super::grid_report::GridCells;
 use crate::config::Config;
 use crate::model::TyreContact;
 use crate::sim::metric_names;
-use crate::sim::regime::{REGIME_LABELS, VALIDITY_COLUMNS};
+use crate::sim::regime::{RegimeTally, REGIME_LABELS, VALIDITY_COLUMNS};
 use crate::sweep::number::fmt;
 use crate::sweep::output::Derived;
 use crate::sweep::summary::of_scenario;
@@ -24,32 +25,38 @@ macro_rules! w {
 /// pull it onto the road.
 pub const LINEAR_LIFT_WARNING_SHARE: f64 = 0.01;
 
-/// One scenario's regimes.
-struct Counts {
-    n: usize,
-    by_code: [usize; 4],
-    airborne_max: f64,
-    dlc_max: f64,
+/// The regimes of a set of records (`k`: the [`VALIDITY_COLUMNS`]' positions).
+fn tally<'r>(records: impl IntoIterator<Item = &'r Record>, k: [usize; 3]) -> RegimeTally {
+    let mut t = RegimeTally::default();
+    for m in records.into_iter().filter_map(|r| r.metrics.as_ref()) {
+        t.add(k.map(|i| m[i]));
+    }
+    t
 }
 
-fn counts(records: &[&Record], k: [usize; 3]) -> Counts {
-    let mut c = Counts {
-        n: 0,
-        by_code: [0; 4],
-        airborne_max: 0.0,
-        dlc_max: 0.0,
-    };
-    for m in records.iter().filter_map(|r| r.metrics.as_ref()) {
-        let code = m[k[0]];
-        if !code.is_finite() {
-            continue;
-        }
-        c.n += 1;
-        c.by_code[(code as usize).min(3)] += 1;
-        c.airborne_max = c.airborne_max.max(m[k[1]]);
-        c.dlc_max = c.dlc_max.max(m[k[2]]);
-    }
-    c
+/// A table row's regime cells: n, the share in each regime, the largest airborne share
+/// and DLC.
+pub(super) fn regime_cells(c: &RegimeTally) -> String {
+    let share = |i: usize| format!("{} %", fmt(100.0 * c.share(i)));
+    format!(
+        "{} | {} | {} | {} | {} | {} | {}",
+        c.n,
+        share(0),
+        share(1),
+        share(2),
+        share(3),
+        fmt(c.airborne_max),
+        fmt(c.dlc_max)
+    )
+}
+
+/// The header of [`regime_cells`]' columns and its rule (after `lead` leading columns).
+fn regime_header(lead: &str, leading: usize) -> String {
+    format!(
+        "| {lead} | n | {} | largest airborne share (-) | largest DLC (-) |\n|{}",
+        REGIME_LABELS.join(" | "),
+        "---|".repeat(leading + 7)
+    )
 }
 
 /// The contact model in words.
@@ -83,47 +90,59 @@ pub fn validity_section(s: &mut String, d: &Derived) {
         return;
     };
     let k = [a, b, c];
-    let rows: Vec<(String, Counts)> = d
+    let rows: Vec<(String, RegimeTally)> = d
         .plan
         .scenarios
         .iter()
-        .map(|sc| {
-            (
-                sc.name.clone(),
-                counts(&of_scenario(&d.records, &sc.name), k),
-            )
-        })
+        .map(|sc| (sc.name.clone(), tally(of_scenario(&d.records, &sc.name), k)))
         .collect();
     if rows.iter().all(|(_, c)| c.n == 0) {
         w!(s, "\nNot judged: the table keeps no `regime.*` columns (`[sweep.output] columns`), or no instance finished.");
         return;
     }
     w!(s, "\nPer instance, the regime it ran in over the metrics window: `linear` (no wheel left the road, no stop was touched), `airborne` (a wheel's total load F_s + f reached 0: with the linear tyre, the tyre would have pulled), `stops`, or both. Airborne share: the largest share of the window one wheel spent off the road; DLC: the largest dynamic load coefficient rms(f)/F_s (1/3 puts lift-off at 3σ).\n");
-    w!(s, "| scenario | n | {} | largest airborne share (-) | largest DLC (-) |\n|---|---|---|---|---|---|---|---|", REGIME_LABELS.join(" | "));
+    w!(s, "{}", regime_header("scenario", 1));
     for (name, c) in &rows {
-        let share =
-            |i: usize| format!("{} %", fmt(100.0 * c.by_code[i] as f64 / c.n.max(1) as f64));
-        w!(
-            s,
-            "| {name} | {} | {} | {} | {} | {} | {} | {} |",
-            c.n,
-            share(0),
-            share(1),
-            share(2),
-            share(3),
-            fmt(c.airborne_max),
-            fmt(c.dlc_max)
-        );
+        w!(s, "| {name} | {} |", regime_cells(c));
     }
     if d.cfg.model.tyre_contact == TyreContact::Linear {
         linear_warnings(s, &rows);
     }
+    grid_cells_table(s, d, k);
+}
+
+/// The regimes per grid cell and scenario, where the sweep is a grid.
+fn grid_cells_table(s: &mut String, d: &Derived, k: [usize; 3]) {
+    let Some(g) = GridCells::of(d) else {
+        return;
+    };
+    w!(s, "\nPer grid cell ({} road(s) each):\n", g.reps);
+    w!(
+        s,
+        "{}",
+        regime_header(
+            &format!("scenario | {}", g.header_cells()),
+            if g.yname.is_empty() { 2 } else { 3 }
+        )
+    );
+    for sc in &d.plan.scenarios {
+        for (cell, rs) in g.split(&d.records, &sc.name).iter().enumerate() {
+            let c = tally(rs.iter().copied(), k);
+            w!(
+                s,
+                "| {} | {} | {} |",
+                sc.name,
+                g.label_cells(cell),
+                regime_cells(&c)
+            );
+        }
+    }
 }
 
 /// The warning of a linear-tyre run whose instances would have lifted a wheel.
-fn linear_warnings(s: &mut String, rows: &[(String, Counts)]) {
+fn linear_warnings(s: &mut String, rows: &[(String, RegimeTally)]) {
     for (name, c) in rows {
-        let lifted = c.by_code[1] + c.by_code[3];
+        let lifted = c.lifted();
         let share = lifted as f64 / c.n.max(1) as f64;
         if c.n > 0 && share >= LINEAR_LIFT_WARNING_SHARE {
             w!(s, "\n**Warning ({name}):** with the linear tyre, {} % of the instances ({lifted} of {}) would have lifted a wheel off the road (threshold {} % of instances; a wheel off the road for up to {} % of the window). Their numbers are about a vehicle whose tyres pull it onto the road; run them with `[model] tyre_contact = \"unilateral\"` (and `[model.bump_stops]`).", fmt(100.0 * share), c.n, fmt(100.0 * LINEAR_LIFT_WARNING_SHARE), fmt(100.0 * c.airborne_max));

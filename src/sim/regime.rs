@@ -42,6 +42,44 @@ pub const VALIDITY_COLUMNS: [&str; 3] =
 /// Names of the `regime.code` categories.
 pub const REGIME_LABELS: [&str; 4] = ["linear", "airborne", "stops", "airborne+stops"];
 
+/// The regimes of a set of instances (a scenario, a grid cell, a design's fresh roads):
+/// how many ran in each `regime.code` category, and the largest airborne share and dynamic
+/// load coefficient among them. Instances with a non-finite code (diverged) are left out.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RegimeTally {
+    /// Instances counted.
+    pub n: usize,
+    /// Of those, per category of [`REGIME_LABELS`].
+    pub by_code: [usize; 4],
+    /// Largest `regime.airborne_share_max`, -.
+    pub airborne_max: f64,
+    /// Largest `regime.dlc_max`, -.
+    pub dlc_max: f64,
+}
+
+impl RegimeTally {
+    /// Counts one instance from its [`VALIDITY_COLUMNS`] values (code, airborne share, DLC).
+    pub fn add(&mut self, [code, airborne, dlc]: [f64; 3]) {
+        if !code.is_finite() {
+            return;
+        }
+        self.n += 1;
+        self.by_code[(code.max(0.0) as usize).min(3)] += 1;
+        self.airborne_max = self.airborne_max.max(airborne);
+        self.dlc_max = self.dlc_max.max(dlc);
+    }
+
+    /// Share of the counted instances in category `i`, - (0 when none was counted).
+    pub fn share(&self, i: usize) -> f64 {
+        self.by_code[i] as f64 / self.n.max(1) as f64
+    }
+
+    /// Instances that lifted a wheel (`airborne` or `airborne+stops`).
+    pub fn lifted(&self) -> usize {
+        self.by_code[1] + self.by_code[3]
+    }
+}
+
 /// The regime columns' names, corner columns first.
 pub fn regime_column_names() -> Vec<String> {
     let mut out = Vec::new();

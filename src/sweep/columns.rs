@@ -316,17 +316,31 @@ fn dropped_message(dropped: &[(String, String)], l: &Layout) -> String {
     )
 }
 
+/// The metric columns beyond the validity columns that the report's comparison with a
+/// companion run (`[sweep.report] compare_with`) tabulates, where the table keeps them.
+pub const COMPANION_COLUMNS: [&str; 2] = ["seat.a_w", "seat.hours_to_eav"];
+
 /// The metric columns the statistics and the report read of a table with layout `table`:
 /// the required columns of [`required`] that it keeps.
+
 pub fn needed(cfg: &Config, sw: &SweepConfig, table: &Layout) -> Layout {
     let names = metric_names();
     // The report's validity section reads the regime columns where the table keeps them
     // (never required: a table of `seat.*` alone is still a valid run).
     let validity = crate::sim::regime::VALIDITY_COLUMNS.map(String::from);
+    // The comparison with a companion run reads its columns likewise.
+    let companion = sw
+        .report
+        .compare_with
+        .as_ref()
+        .map(|_| COMPANION_COLUMNS.map(String::from))
+        .into_iter()
+        .flatten();
     let want: Vec<usize> = required(cfg, sw)
         .into_iter()
         .map(|(_, m)| m)
         .chain(validity)
+        .chain(companion)
         .filter_map(|m| names.iter().position(|n| *n == m))
         .collect();
     table.intersect(&Layout::of_indices(want))
