@@ -8,7 +8,8 @@
 //! Variants: the table's own settings (`parquet_table::writer_properties`: zstd 3,
 //! BYTE_STREAM_SPLIT floats, 8192-row groups, 1 MiB pages); zstd 9 and 19; 8 MiB pages;
 //! 65 536-row groups; dictionaries on the float columns; PLAIN floats (no byte split);
-//! and the metric columns cast to f32 (`metric_precision = "f32"`, lossy).
+//! and the metric columns cast to f32 (`metric_precision = "f32"`, lossy). The sizes it
+//! measured are in `results/bench/growth.md`.
 
 use std::fs::File;
 use std::path::{Path, PathBuf};

@@ -2,6 +2,15 @@
 //! evaluator (a_w, VDV, MTVV, MSDV, crest factor, band rms) that the GPU kernel mirrors, and the
 //! assessments (older ISO 2631 fatigue-decreased proficiency, ISO 2631-1 health, comfort,
 //! motion sickness, validity of the basic method).
+//!
+//! - [`weighting`], [`biquad`]: the weighting filters and the sections they run as;
+//!   [`bands`]: the one-third-octave bands; [`octaves`]: the band bank's multirate octave
+//!   pyramid (each octave at half the rate of the one above, after a decimating low-pass;
+//!   the GPU's `iso_eval.wgsl` runs the same structure in phases).
+//! - [`evaluator`]: the streaming evaluators (rms, a_w, VDV, MTVV, MSDV, crest, band rms);
+//!   [`csv_eval`]: a CSV file of accelerations through them, streaming.
+//! - [`assess`]: the assessments; [`exposure`]: the EU Directive 2002/44/EC figures and the
+//!   SEAT value.
 
 pub mod assess;
 pub mod bands;

@@ -1,8 +1,9 @@
-//! Statistics and sampling: proportion intervals, summaries, designs of experiments in
-//! the unit hypercube with parameter transforms, Sobol' sensitivity indices, rank
-//! correlation and standardised regression coefficients; statistics that parts and shards
-//! compute apart and merge (`mergeable`: moments, event counts; `sketch`: quantiles in
-//! bounded memory).
+//! Statistics and sampling: proportion intervals (Wilson, Clopper–Pearson, rule of three),
+//! summaries, designs of experiments in the unit hypercube (random, LHS, Sobol', grid,
+//! Saltelli) with parameter transforms, Sobol' sensitivity indices, rank correlation and
+//! standardised regression coefficients; statistics that parts and shards compute apart and
+//! merge (`mergeable`: moments, event counts; `sketch`: quantiles in bounded memory,
+//! DDSketch with a stated relative error).
 //!
 //! Every random draw comes from [`crate::road::rng`] (streams `Sampling` and
 //! `Bootstrap`), so all results are reproducible from their seeds.

@@ -7,15 +7,19 @@
 //!   read it; [`validate`]: its checks; [`config_file`]: a sweep config file read and
 //!   checked ([`load`]).
 //! - [`plan`]: the instance list, a pure function of the config (common random roads).
-//! - [`runner`]: batches, part files, `--resume`, `--shard`; [`merge`]: shards → one run.
+//! - [`runner`]: batches, part files, `--resume`, `--shard`; [`merge`]: shards → one run;
+//!   [`fsio`]: atomic file writes.
 //! - [`table`]: `instances.csv`; [`summary`], [`sensitivity`]: statistics;
-//!   [`output`]: what is written; [`finished`]: a finished folder read back;
-//!   [`number`]: numbers for people; [`parquet_table`]: the table as Apache Parquet;
-//!   [`columns`]: which metric columns a table keeps; [`table_source`]: a table read
-//!   column group by column group, whatever its format; [`table_check`]: whether a
-//!   finished table is its run's; [`aggregate`]: the mergeable
+//!   [`output`]: what is written ([`output::derive`]: summaries, exceedances,
+//!   sensitivities); [`finished`]: a finished folder read back;
+//!   [`number`]: numbers for people; [`parquet_table`]: the table as Apache Parquet (typed
+//!   columns, the run's identity in its metadata);
+//!   [`columns`]: which metric columns a table keeps (`[sweep.output]`); [`table_source`]: a
+//!   table read column group by column group, whatever its format; [`table_check`]: whether
+//!   a finished table is its run's; [`aggregate`]: the mergeable
 //!   statistics each part carries; [`budget`]: the memory the statistics may hold;
-//!   [`index_order`]: several shards' rows as one stream in index order;
+//!   [`index_order`]: several shards' rows as one stream in index order (a k-way merge for
+//!   merge's CSV join, the CSV export and the paired pass);
 //!   [`paired_stream`]: paired differences beyond the budget. The report itself is
 //!   `crate::report`.
 
