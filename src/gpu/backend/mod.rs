@@ -13,12 +13,30 @@
 //! stopped early (llvmpipe cuts loops off silently at 65 535 iterations) is an
 //! [`crate::Error::Gpu`], never a result.
 //!
-//! The parts, by role: `options` (knobs, timing), `limits` (loop and workgroup limits,
-//! the host's loop check), `records` (the host-built Pod records), `buffer_plan`
-//! (buffer sizes, sub-batch size), `buffers` (the buffer set and its bindings),
-//! `batch_run` (what the stages of a batch share), `dispatch` (road passes, chunk
-//! loop), `readback` (buffers back to outcomes), `counters` (cut-short detection),
-//! `metrics` (accumulators to metric rows), `gpu_backend` (the `sim::Backend`).
+//! The parts, one role per file (this file only re-exports, so `gpu::backend::X` paths
+//! stay as they were):
+//!
+//! - `gpu_backend`: [`GpuBackend`], the `sim::Backend`: the kernel cache, the batch cut into
+//!   sub-batches, one sub-batch's steps in order.
+//! - `options`: [`GpuOptions`] (knobs, test caps) and [`GpuTiming`] (what the bench reads).
+//! - `limits`: llvmpipe's loop cut-off, workgroup grids and the per-instance stages'
+//!   workgroup size (8 on a software adapter, 64 on a GPU: [`stage_workgroup`]), the host's
+//!   check that no stage would loop past it.
+//! - `records`: the host-built Pod records of a sub-batch (`GpuInstance`, distinct
+//!   `GpuRoad`s, harmonics, `GpuGlobals`).
+//! - `buffer_plan`: every buffer's size, the ISO record layout, how many instances fit a
+//!   sub-batch.
+//! - `buffers`: the per-batch buffer set (`BatchBuffers`, one field per buffer) and each
+//!   stage's bindings (`BindGroups`).
+//! - `batch_run`: what the stages share: `BatchRun` (device, pipelines, scenario, options,
+//!   progress) and `SubBatch`.
+//! - `dispatch`: the road passes, the chunk loop (integrate then ISO per chunk), step and
+//!   progress counting.
+//! - `readback`: states, ISO records and the road grid mapped back, outcomes in parallel.
+//! - `counters`: cut-short detection: every step, sample and pyramid-level count checked
+//!   against the scenario.
+//! - `metrics`: accumulators to metric rows with the CPU path's finishing code; the IRI from
+//!   the device's grid.
 
 mod batch_run;
 mod buffer_plan;

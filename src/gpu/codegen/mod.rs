@@ -3,10 +3,13 @@
 //!
 //! - `rhs.rs`: the model's right-hand side `model_rhs` and the unrolled state helpers, from
 //!   the [`crate::model::ModelDescription`] (`chains.rs`: the occupant chain's relative
-//!   coordinates; `points.rs`: point expressions and force terms);
-//! - `accumulate.rs`: the integrate stage's corner accumulators and channel accelerations;
-//! - `iso_eval.rs`: the ISO stage's phases — the front `iso_run` and the band pyramid's
-//!   levels (`iso_writer.rs`: the straight-line filter sections they are made of);
+//!   coordinates; `points.rs`: point expressions and force terms), for `integrate.wgsl` and
+//!   `probe_rhs.wgsl`;
+//! - `accumulate.rs`: the integrate stage's corner accumulators and channel accelerations
+//!   (`integrate.wgsl`);
+//! - `iso_eval.rs`: the ISO stage's phases — `IsoChannel`, the front `iso_run` and the band
+//!   pyramid's levels 1 … 6 (`iso_writer.rs`: the straight-line filter sections they are
+//!   made of), for `iso_eval.wgsl`;
 //! - `emit.rs`: literals and other text helpers every generator shares; `flops.rs`: flop
 //!   counts; `generate.rs`: all of them together ([`generate`]).
 
