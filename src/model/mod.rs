@@ -3,7 +3,7 @@
 //!
 //! - [`description`]: the model **defined once, as data** (degrees of freedom, points,
 //!   links), which the CPU right-hand side, the linearisation and the WGSL generator walk.
-//! - [`rhs`]: the CPU (f64) right-hand side; [`controller`]: the sliding-mode controller and
+//! - [`mod@rhs`]: the CPU (f64) right-hand side; [`controller`]: the sliding-mode controller and
 //!   the distribution of its forces to the corners; [`passive_scales`]: the per-instance
 //!   factors on the passive suspension and seat that the description's links are marked for.
 //! - [`contact`]: the links' contact laws (unilateral tyres, bump stops); [`static_load`]:
@@ -11,7 +11,7 @@
 //!   [`plausibility`]: the bounds of plausibility.
 //! - [`small_angle`]: the body angles' sin and cos, one kernel for the scalar and the lane
 //!   path; [`quotient`]: the lane path's division-free g / m, equal to the scalar `/`.
-//! - [`linearise`]: the linearisation about rest; [`eigen`]: its eigenvalues.
+//! - [`mod@linearise`]: the linearisation about rest; [`eigen`]: its eigenvalues.
 
 pub mod contact;
 pub mod controller;

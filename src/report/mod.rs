@@ -4,7 +4,7 @@
 //! - [`markdown`]: `report.md`, its tables and the number format for people.
 //! - [`stability`], [`validity`], [`grid_report`], [`iri_report`], [`paper`]: report sections; [`plots`]: the SVG charts.
 //! - [`aggregate_report`]: the report of a run whose rows do not fit the memory budget.
-//! - [`write`]: the report of a finished run folder ([`write_report`]), by `run`, `merge`
+//! - [`mod@write`]: the report of a finished run folder ([`write_report`]), by `run`, `merge`
 //!   and `ridesweep report DIR`.
 
 pub mod aggregate_report;
