@@ -1,16 +1,16 @@
 #!/usr/bin/env bash
-# Runs the six committed studies again into a scratch folder and compares each one's
+# Runs the seven committed sweep studies again into a scratch folder and compares each one's
 # summary.csv and report.md with the committed copy under results/ byte for byte
 # (manifests, journals, and the report's three lines that name the commit, this machine's
 # CPU and this run's backend time, aside: the f64 CPU path gives the same bits on every
 # CPU, so every other byte must match on any machine). Exit 0 when all match, 1 otherwise.
 # A refactor that claims "behaviour unchanged" (issue 19) is checked with this.
-# Usage: scripts/check-studies-unchanged.sh [SCRATCH_DIR] [study …]   (default: all six)
+# Usage: scripts/check-studies-unchanged.sh [SCRATCH_DIR] [study …]   (default: all seven)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scratch="${1:-$(mktemp -d)}"; shift || true
 studies=("$@")
-[ ${#studies[@]} -gt 0 ] || studies=(paper gains road_classes paper_calibrated gains_calibrated road_classes_calibrated)
+[ ${#studies[@]} -gt 0 ] || studies=(paper gains road_classes paper_calibrated gains_calibrated road_classes_calibrated_linear_tyres road_classes_calibrated)
 cargo build --release --locked
 mkdir -p "$scratch"
 status=0

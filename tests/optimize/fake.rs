@@ -50,7 +50,8 @@ pub fn fake_a_w(p: &InstanceParams) -> f64 {
 }
 
 /// The fake backend: records every instance; seat a_w as [`fake_a_w`], the largest corner's
-/// travel peak 0.05 m · Γ/200, everything else 0.
+/// travel peak 0.05 m · Γ/200, a controlled car airborne on odd roads (`regime.code` 1, airborne
+/// share 0.1 · Γ/200), everything else 0.
 #[derive(Default)]
 pub struct FakeOpt {
     pub calls: AtomicUsize,
@@ -78,6 +79,7 @@ impl Backend for FakeOpt {
         let names = metric_names();
         let at = |n: &str| names.iter().position(|m| m == n).unwrap();
         let (aw, tr) = (at("seat.a_w"), at("travel_2.peak"));
+        let (code, air) = (at("regime.code"), at("regime.airborne_share_max"));
         Ok(batch
             .iter()
             .map(|p| {
@@ -88,6 +90,11 @@ impl Backend for FakeOpt {
                 } else {
                     0.03
                 };
+                // A controlled car lifts a wheel on odd roads, for 0.1 · Γ/200 of the window.
+                if p.control.active && p.road_seed % 2 == 1 {
+                    m[code] = 1.0;
+                    m[air] = 0.1 * p.control.gamma[0] / GAMMA_OPT;
+                }
                 InstanceOutcome {
                     params: *p,
                     steps_taken: scn.steps,

@@ -229,3 +229,62 @@ fn the_passive_car_is_judged_against_each_point_s_own_limits() {
         "{result}"
     );
 }
+
+#[test]
+fn the_design_report_says_which_regime_each_checked_design_ran_in() {
+    // The fake lifts a controlled car's wheel on odd roads for 0.1 · Γ/200 of the window;
+    // the passive car never.
+    let dir = tempfile::tempdir().unwrap();
+    let cons = "[[optimize.constraint]]\nname = \"travel\"\nmetric = \"max_travel.peak\"\nabove = 0.04\np = 0.01\n\n\
+                [optimize.front]\ngenerations = 1\nout_of_sample_roads = 30\n";
+    let cfg = write_config(dir.path(), "a.toml", "", cons);
+    let text = std::fs::read_to_string(&cfg)
+        .unwrap()
+        .replace("generations = 12", "generations = 2");
+    std::fs::write(&cfg, text).unwrap();
+    let out = dir.path().join("out");
+    let front: ridesweep::optimize::FrontSpec = "travel=0.03..0.06:2".parse().unwrap();
+    run_with_backend(&args(&cfg, &out, false, vec![front]), &FakeOpt::default()).unwrap();
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let rows: Vec<Vec<String>> = report
+        .split("## Model validity")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no validity section:\n{report}"))
+        .lines()
+        .skip_while(|l| !l.starts_with("| design |"))
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| l.split('|').map(|c| c.trim().to_string()).collect())
+        .collect();
+    let names: Vec<&str> = rows.iter().map(|r| r[1].as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "start",
+            "passive",
+            "front `travel` at 0.03",
+            "front `travel` at 0.06",
+            "front `travel`: passive"
+        ],
+        "{rows:?}"
+    );
+    let pct = |r: &Vec<String>, i: usize| -> f64 { r[i].trim_end_matches(" %").parse().unwrap() };
+    // The start (Γ = 800 1/s) on 40 fresh roads: linear on even roads, airborne on odd ones,
+    // 0.1 · 800/200 = 0.4 of the window at most.
+    let start = &rows[0];
+    assert_eq!(start[2], "40", "{start:?}");
+    assert!(
+        (pct(start, 3) + pct(start, 4) - 100.0).abs() < 0.11,
+        "{start:?}"
+    );
+    assert!(pct(start, 4) > 20.0 && pct(start, 4) < 80.0, "{start:?}");
+    assert_eq!(start[7], "0.4000", "{start:?}");
+    for passive in [&rows[1], &rows[4]] {
+        assert_eq!(
+            &passive[3..8],
+            ["100.0 %", "0.0 %", "0.0 %", "0.0 %", "0.0000"],
+            "{passive:?}"
+        );
+    }
+    assert_eq!(rows[4][2], "30", "the fronts' fresh roads");
+}

@@ -48,6 +48,7 @@ mod sweep_ten_million;
 mod synthetic_backend;
 
 // src/report/
+mod report_companion;
 mod report_hostile;
 mod report_paper_hours;
 mod report_regenerate;

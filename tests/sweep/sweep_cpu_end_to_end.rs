@@ -69,3 +69,55 @@ fn tiny_cpu_sweep_is_reproducible_and_complete() {
         "part files are removed once joined"
     );
 }
+
+/// The paper's gains with τ = 0.01 s (linearly unstable, Re λ ≈ +0.61 1/s) over a 400 s
+/// drive (issue 28): before the bounds of plausibility this instance finished `ok` with
+/// 5·10³ m of travel and the report said "0 diverged".
+const UNSTABLE_400_S: &str = r#"
+[sweep]
+instances = 1
+seed = 3
+sampling = "random"
+[sweep.params]
+speed = 20.0
+[[sweep.scenario]]
+name = "smc_tau_0_01"
+controller = "sliding_mode"
+tau = 0.01
+"#;
+
+#[test]
+fn an_instance_beyond_a_bound_of_plausibility_is_counted_diverged_by_the_report() {
+    let t = tempfile::tempdir().unwrap();
+    let cfg = t.path().join("unstable.toml");
+    let text = config_text(UNSTABLE_400_S).replace("duration_s = 1.5", "duration_s = 400.0");
+    assert!(text.contains("duration_s = 400.0"));
+    std::fs::write(&cfg, text).unwrap();
+    let out = t.path().join("run");
+    let mut args = run_args(&cfg, &out);
+    args.backend = run_cmd::BackendArg::Cpu;
+    run_cmd::run(&args).unwrap();
+    let diverged = read(&out.join("diverged.csv"));
+    assert!(
+        diverged.contains("bound of plausibility"),
+        "the message names the bound: {diverged}"
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_str(&read(&out.join("manifest.json"))).unwrap();
+    assert_eq!(manifest["counts"]["diverged"], 1, "{}", manifest["counts"]);
+    assert_eq!(manifest["counts"]["ok"], 0);
+    // The report's stability table: one unstable setting, one instance, one diverged.
+    let report = read(&out.join("report.md"));
+    let head = "| τ (s) | settings | unstable (max Re λ > 0) |";
+    let row = report
+        .lines()
+        .skip_while(|l| !l.starts_with(head))
+        .nth(2)
+        .unwrap_or_else(|| panic!("no stability table:\n{report}"));
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    assert_eq!(
+        (cells[2], cells[3], cells[5], cells[6]),
+        ("1", "1", "1", "1"),
+        "settings, unstable, instances, diverged: {row}"
+    );
+}
