@@ -21,7 +21,7 @@ for s in "${studies[@]}"; do
   echo "== study_$s"
   start=$(date +%s)
   if [ "$s" = gain_design ]; then
-    target/release/ridesweep optimize configs/study_gain_design.toml --out "$out" --backend cpu --front airborne=0.02..0.2:4
+    target/release/ridesweep optimize configs/study_gain_design.toml --out "$out" --backend cpu --front airborne=0.02..0.35:4
   else
     target/release/ridesweep run "configs/study_$s.toml" --out "$out" --backend cpu
   fi

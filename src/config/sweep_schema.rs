@@ -604,10 +604,14 @@ pub struct ReportConfig {
     /// Exposure times (h) of the FDP boundary curves drawn in Fig. 4. Default
     /// [1, 2.5, 4, 8, 16, 24].
     pub fdp_curves_h: Vec<f64>,
-    /// A finished run of the same study on another parameter set, as a folder relative to
-    /// this config file (e.g. `"../results/study_paper"`, the printed occupant): with
-    /// `paper = true` the report then tabulates the paper's hour statements, that run's
-    /// allowed hours and this run's, per segment (`sweep/paper_hours.rs`). Default none.
+    /// A finished run to set beside this one, as a folder relative to this config file.
+    /// A run of the same sweep (plan, seed, roads) under other settings (e.g.
+    /// `"../results/study_road_classes_calibrated_linear_tyres"`, the same roads with linear
+    /// tyres): the report's "Against" section tabulates both per scenario and grid cell
+    /// (`report/companion.rs`). With `paper = true`, a run of the same study on another
+    /// parameter set (e.g. `"../results/study_paper"`, the printed occupant): the report
+    /// tabulates the paper's hour statements, that run's allowed hours and this run's, per
+    /// segment (`report/paper_hours.rs`). Default none.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub compare_with: Option<String>,
     /// `compare_with` resolved against the config file's folder (set by `sweep::load`).

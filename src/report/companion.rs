@@ -6,7 +6,9 @@
 //! airborne share in both, and the diverged instances of each.
 //!
 //! A companion that is missing, unreadable or of another plan does not stop the report:
-//! the section says so and how to re-derive it.
+//! the section says so and how to re-derive it. In a paper report (`paper = true`), where
+//! `compare_with` names a run of another parameter set for the hour table (`paper_hours`),
+//! the section is written only for a run of the same plan.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -103,6 +105,15 @@ fn not_comparable(d: &Derived, other: &FinishedRun) -> Option<String> {
     None
 }
 
+/// The values of the keys a config file leaves out of its serialised form when they hold
+/// their defaults (`skip_serializing_if`), so that a difference names the default.
+fn unserialised_defaults() -> serde_json::Value {
+    serde_json::json!({
+        "model": { "tyre_contact": crate::model::TyreContact::default() },
+        "sweep": { "output": crate::config::sweep_schema::OutputConfig::default() },
+    })
+}
+
 /// The config keys whose values differ (`sweep.report` left out), with both values.
 fn differences(a: &crate::config::Config, b: &crate::config::Config) -> Vec<String> {
     fn walk(path: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
@@ -137,10 +148,14 @@ fn differences(a: &crate::config::Config, b: &crate::config::Config) -> Vec<Stri
                 );
             }
         } else {
-            let show = |v: &serde_json::Value| match v {
-                serde_json::Value::Null => "the default".to_string(),
-                serde_json::Value::String(s) => s.clone(),
-                v => v.to_string(),
+            let default = unserialised_defaults()
+                .pointer(&format!("/{}", path.replace('.', "/")))
+                .cloned();
+            let show = |v: &serde_json::Value| match (v, &default) {
+                (serde_json::Value::Null, Some(serde_json::Value::String(d))) => d.clone(),
+                (serde_json::Value::Null, _) => "the default".to_string(),
+                (serde_json::Value::String(s), _) => s.clone(),
+                (v, _) => v.to_string(),
             };
             out.push(format!("`{path}` ({} here, {} there)", show(a), show(b)));
         }
@@ -205,9 +220,15 @@ fn row_cells(here: &([f64; 4], usize), there: &([f64; 4], usize)) -> String {
 
 /// Appends the section for the companion in `dir`.
 pub fn companion_section(s: &mut String, d: &Derived, dir: &Path) {
+    let start = s.len();
     w!(s, "\n## Against `{}`\n", tidy(dir).display());
     let (other, theirs) = match load(dir) {
         Ok(x) => x,
+        Err(_) if d.sw.report.paper => {
+            // The paper's hour table says what is missing (`paper_hours`).
+            s.truncate(start);
+            return;
+        }
         Err(e) => {
             eprintln!("WARNING: compare_with: {e}");
             w!(s, "Not available: {e}. Run that sweep first, then re-derive this report with `ridesweep report <this folder>`.");
@@ -215,6 +236,12 @@ pub fn companion_section(s: &mut String, d: &Derived, dir: &Path) {
         }
     };
     if let Some(why) = not_comparable(d, &other) {
+        if d.sw.report.paper {
+            // `compare_with` of a paper report names a run of another parameter set for the
+            // hour table (`paper_hours`), not necessarily the same sweep.
+            s.truncate(start);
+            return;
+        }
         w!(
             s,
             "Not compared: that run is not this sweep under other settings ({why})."
@@ -233,6 +260,11 @@ pub fn companion_section(s: &mut String, d: &Derived, dir: &Path) {
         if named.is_empty() { "none".to_string() } else { named.join(", ") },
         if more > 0 { format!(", and {more} more") } else { String::new() });
     w!(s, "Medians across a group's roads (seat a_w, hours to the EU exposure action value); DLC and airborne share: the largest among them. Change: this run's median seat a_w against that run's. Diverged instances are left out and counted.\n");
+    comparison_table(s, d, &theirs);
+}
+
+/// The table: per scenario and grid cell (or per scenario), both runs' figures.
+fn comparison_table(s: &mut String, d: &Derived, theirs: &[Record]) {
     let names = metric_names();
     let pos = |m: &str| names.iter().position(|n| n == m);
     let cols = [
@@ -252,7 +284,7 @@ pub fn companion_section(s: &mut String, d: &Derived, dir: &Path) {
     for sc in &d.plan.scenarios {
         match &grid {
             Some(g) => {
-                let (mine, other) = (g.split(&d.records, &sc.name), g.split(&theirs, &sc.name));
+                let (mine, other) = (g.split(&d.records, &sc.name), g.split(theirs, &sc.name));
                 for cell in 0..g.cells {
                     let (h, t) = (figures(&mine[cell], &cols), figures(&other[cell], &cols));
                     w!(
@@ -267,7 +299,7 @@ pub fn companion_section(s: &mut String, d: &Derived, dir: &Path) {
             None => {
                 let (h, t) = (
                     figures(&of_scenario(&d.records, &sc.name), &cols),
-                    figures(&of_scenario(&theirs, &sc.name), &cols),
+                    figures(&of_scenario(theirs, &sc.name), &cols),
                 );
                 w!(s, "| {} | {} |", sc.name, row_cells(&h, &t));
             }

@@ -18,7 +18,7 @@ fn load_study(name: &str) -> (ridesweep::config::Config, ridesweep::sweep::Sweep
 #[test]
 fn calibrated_studies_use_the_calibrated_occupant_60_s_and_a_stable_tau() {
     let occupant = ridesweep::config::load_config(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/occupant_calibrated.toml"),
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/car_calibrated.toml"),
     )
     .unwrap();
     for (name, size) in [("paper", 600), ("gains", 128 * 6), ("road_classes", 600)] {

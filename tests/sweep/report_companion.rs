@@ -67,7 +67,7 @@ fn the_report_tabulates_a_companion_run_of_other_tyres_per_grid_cell() {
         .nth(1)
         .unwrap_or_else(|| panic!("no companion section:\n{report}"));
     assert!(
-        intro.contains("`model.tyre_contact` (unilateral here, the default there)"),
+        intro.contains("`model.tyre_contact` (unilateral here, linear there)"),
         "{intro}"
     );
     let rows = table_after(&report, "## Against `");
