@@ -27,7 +27,9 @@ fn designs(r: &Results) -> Vec<(String, &Checked)> {
     for f in &r.fronts {
         for p in &f.points {
             if let Some(c) = &p.check {
-                out.push((format!("front `{}` at {}", f.spec.name, p.limit), c));
+                // A stepped limit carries the step's rounding (0.12999999999999998).
+                let limit = (p.limit * 1e9).round() / 1e9;
+                out.push((format!("front `{}` at {limit}", f.spec.name), c));
             }
         }
         if let Some(c) = &f.passive {

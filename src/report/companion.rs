@@ -118,6 +118,15 @@ fn unserialised_defaults() -> serde_json::Value {
 fn differences(a: &crate::config::Config, b: &crate::config::Config) -> Vec<String> {
     fn walk(path: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
         use serde_json::Value::Object;
+        // A key one config leaves out holds its default (`unserialised_defaults`).
+        let default = unserialised_defaults()
+            .pointer(&format!("/{}", path.replace('.', "/")))
+            .cloned();
+        let filled = |v: &serde_json::Value| match (v, &default) {
+            (serde_json::Value::Null, Some(d)) => d.clone(),
+            (v, _) => v.clone(),
+        };
+        let (a, b) = (&filled(a), &filled(b));
         if path == "sweep.report" || a == b {
             return;
         }
@@ -148,14 +157,10 @@ fn differences(a: &crate::config::Config, b: &crate::config::Config) -> Vec<Stri
                 );
             }
         } else {
-            let default = unserialised_defaults()
-                .pointer(&format!("/{}", path.replace('.', "/")))
-                .cloned();
-            let show = |v: &serde_json::Value| match (v, &default) {
-                (serde_json::Value::Null, Some(serde_json::Value::String(d))) => d.clone(),
-                (serde_json::Value::Null, _) => "the default".to_string(),
-                (serde_json::Value::String(s), _) => s.clone(),
-                (v, _) => v.to_string(),
+            let show = |v: &serde_json::Value| match v {
+                serde_json::Value::Null => "the default".to_string(),
+                serde_json::Value::String(s) => s.clone(),
+                v => v.to_string(),
             };
             out.push(format!("`{path}` ({} here, {} there)", show(a), show(b)));
         }
