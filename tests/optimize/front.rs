@@ -173,22 +173,36 @@ fn front_points_run_their_generations_and_default_to_320_fresh_roads() {
     );
 }
 
+/// A search of `generations` under one chance constraint, P(travel peak > 0.04 m) ≤ `p`,
+/// with the front `front` (1 generation a point, 30 fresh roads), on the fake; its folder.
+fn travel_front_run(
+    dir: &std::path::Path,
+    p: f64,
+    generations: usize,
+    front: &str,
+) -> std::path::PathBuf {
+    let cons = format!(
+        "[[optimize.constraint]]\nname = \"travel\"\nmetric = \"max_travel.peak\"\nabove = 0.04\np = {p}\n\n\
+         [optimize.front]\ngenerations = 1\nout_of_sample_roads = 30\n"
+    );
+    let cfg = write_config(dir, "a.toml", "", &cons);
+    let text = std::fs::read_to_string(&cfg)
+        .unwrap()
+        .replace("generations = 12", &format!("generations = {generations}"));
+    std::fs::write(&cfg, text).unwrap();
+    let out = dir.join("out");
+    let front: ridesweep::optimize::FrontSpec = front.parse().unwrap();
+    run_with_backend(&args(&cfg, &out, false, vec![front]), &FakeOpt::default()).unwrap();
+    out
+}
+
 #[test]
 fn the_passive_car_is_judged_against_each_point_s_own_limits() {
     // The fake's passive travel peak is 0.03 m on every road: beyond the 0.02 m of the
     // first point (P = 1), within the 0.04 m of the second (P = 0; p = 0.2 so that 30 roads
     // can show it: the Wilson upper bound of 0 in 30 is 11 %).
     let dir = tempfile::tempdir().unwrap();
-    let cons = "[[optimize.constraint]]\nname = \"travel\"\nmetric = \"max_travel.peak\"\nabove = 0.04\np = 0.2\n\n\
-                [optimize.front]\ngenerations = 1\nout_of_sample_roads = 30\n";
-    let cfg = write_config(dir.path(), "a.toml", "", cons);
-    let text = std::fs::read_to_string(&cfg)
-        .unwrap()
-        .replace("generations = 12", "generations = 1");
-    std::fs::write(&cfg, text).unwrap();
-    let out = dir.path().join("out");
-    let front: ridesweep::optimize::FrontSpec = "travel=0.02..0.04:2".parse().unwrap();
-    run_with_backend(&args(&cfg, &out, false, vec![front]), &FakeOpt::default()).unwrap();
+    let out = travel_front_run(dir.path(), 0.2, 1, "travel=0.02..0.04:2");
     let (head, rows) = records(&out.join("front.csv"));
     let col = |n: &str| head.iter().position(|h| h == n).unwrap();
     let passive: Vec<&Vec<String>> = rows
@@ -235,16 +249,7 @@ fn the_design_report_says_which_regime_each_checked_design_ran_in() {
     // The fake lifts a controlled car's wheel on odd roads for 0.1 · Γ/200 of the window;
     // the passive car never.
     let dir = tempfile::tempdir().unwrap();
-    let cons = "[[optimize.constraint]]\nname = \"travel\"\nmetric = \"max_travel.peak\"\nabove = 0.04\np = 0.01\n\n\
-                [optimize.front]\ngenerations = 1\nout_of_sample_roads = 30\n";
-    let cfg = write_config(dir.path(), "a.toml", "", cons);
-    let text = std::fs::read_to_string(&cfg)
-        .unwrap()
-        .replace("generations = 12", "generations = 2");
-    std::fs::write(&cfg, text).unwrap();
-    let out = dir.path().join("out");
-    let front: ridesweep::optimize::FrontSpec = "travel=0.03..0.06:2".parse().unwrap();
-    run_with_backend(&args(&cfg, &out, false, vec![front]), &FakeOpt::default()).unwrap();
+    let out = travel_front_run(dir.path(), 0.01, 2, "travel=0.03..0.06:2");
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     let rows: Vec<Vec<String>> = report
         .split("## Model validity")
