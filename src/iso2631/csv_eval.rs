@@ -163,6 +163,46 @@ impl RateFit {
     }
 }
 
+/// Builds the input errors of one file: each names the file and, where known, the line.
+#[derive(Clone, Copy)]
+struct InputErrors<'a> {
+    path: &'a Path,
+}
+
+impl InputErrors<'_> {
+    /// An [`Error::Input`] at `line` (1-based) of the file.
+    fn at(self, line: Option<u64>, message: String) -> Error {
+        Error::Input {
+            file: PathBuf::from(self.path),
+            line: line.map(|l| l as usize),
+            message,
+        }
+    }
+
+    /// A CSV reader's error as an input error, a ragged row said in words.
+    fn csv(self, e: csv::Error) -> Error {
+        let line = e.position().map(|p| p.line());
+        if let csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } = e.kind()
+        {
+            self.at(
+                line,
+                format!("{len} cells where the header has {expected_len}"),
+            )
+        } else {
+            self.at(line, e.to_string())
+        }
+    }
+}
+
+/// A CSV reader with every cell trimmed.
+fn csv_builder() -> csv::ReaderBuilder {
+    let mut b = csv::ReaderBuilder::new();
+    b.trim(csv::Trim::All);
+    b
+}
+
 /// [`evaluate_csv_columns`] on any seekable reader (read twice: once for the sampling
 /// rate, once for the evaluation); `path` only names the input in errors.
 pub fn evaluate_csv_reader<R: Read + Seek>(
@@ -172,40 +212,84 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
     start_s: f64,
     columns: &[String],
 ) -> Result<CsvEvaluation> {
-    let err = |line: Option<u64>, message: String| Error::Input {
-        file: PathBuf::from(path),
-        line: line.map(|l| l as usize),
-        message,
-    };
-    let csv_err = |e: csv::Error| {
-        let line = e.position().map(|p| p.line());
-        if let csv::ErrorKind::UnequalLengths {
-            expected_len, len, ..
-        } = e.kind()
-        {
-            err(
-                line,
-                format!("{len} cells where the header has {expected_len}"),
-            )
-        } else {
-            err(line, e.to_string())
-        }
-    };
+    let err = InputErrors { path };
     if !start_s.is_finite() {
-        return Err(err(None, format!("start time {start_s} s is not finite")));
+        return Err(err.at(None, format!("start time {start_s} s is not finite")));
     }
-    let builder = || {
-        let mut b = csv::ReaderBuilder::new();
-        b.trim(csv::Trim::All);
-        b
+    let mut rdr = csv_builder().from_reader(&mut reader);
+    let headers = rdr.headers().map_err(|e| err.csv(e))?.clone();
+    let t_col = check_header(&headers, columns, err)?;
+    let (picked, skipped) = pick_columns(&headers, t_col, columns, err)?;
+    let names: Vec<String> = picked.iter().map(|&i| headers[i].to_string()).collect();
+
+    let mut record = csv::StringRecord::new();
+    // Pass 1: the sampling interval from the whole `t` column (the filters need it first).
+    let fit = fit_sampling(&mut rdr, &mut record, &headers, t_col, err)?;
+    drop(rdr);
+    let (t0, dt) = check_sampling(&fit, err)?;
+    let t_first = fit.t_first;
+    let design = EvaluatorDesign::new(EvaluatorConfig {
+        fs_hz: 1.0 / dt,
+        weighting,
+        start_s: (start_s - t_first).max(0.0),
+    })
+    .map_err(|e| err.at(None, e.to_string()))?;
+    let mut evaluators: Vec<Evaluator<f64>> =
+        names.iter().map(|_| Evaluator::new(&design)).collect();
+
+    // Pass 2: every cell checked, the steps checked against the interval, the channels fed.
+    reader
+        .seek(SeekFrom::Start(0))
+        .map_err(|e| Error::io(path, e))?;
+    let mut rdr = csv_builder().from_reader(&mut reader);
+    rdr.headers().map_err(|e| err.csv(e))?;
+    let columns_fed = ColumnsFed {
+        headers: &headers,
+        t_col,
+        picked: &picked,
     };
-    let mut rdr = builder().from_reader(&mut reader);
-    let headers = rdr.headers().map_err(csv_err)?.clone();
+    let (rows, t_prev) = feed_channels(
+        &mut rdr,
+        &mut record,
+        columns_fed,
+        (t0, dt),
+        &mut evaluators,
+        err,
+    )?;
+
+    let channels = finish_channels(names, &evaluators, err)?;
+    if design.accumulated_counts(rows).weighted == 0 {
+        return Err(no_samples_error(
+            &design,
+            (start_s, t_first, t_prev),
+            rows,
+            dt,
+            err,
+        ));
+    }
+    Ok(CsvEvaluation {
+        sample_rate_hz: 1.0 / dt,
+        t0_s: t_first,
+        rows,
+        weighting,
+        design,
+        channels,
+        skipped,
+    })
+}
+
+/// Checks the header row: not empty, not semicolon-separated, names unique and non-empty,
+/// a `t` column in s, and every column asked for present. Returns the `t` column's index.
+fn check_header(
+    headers: &csv::StringRecord,
+    columns: &[String],
+    err: InputErrors<'_>,
+) -> Result<usize> {
     if headers.iter().all(|h| h.is_empty()) {
-        return Err(err(Some(1), "empty file: no header row".into()));
+        return Err(err.at(Some(1), "empty file: no header row".into()));
     }
     if headers.len() == 1 && headers[0].contains(';') {
-        return Err(err(
+        return Err(err.at(
             Some(1),
             format!(
                 "one column `{}`: the file seems to be separated by semicolons; ridesweep \
@@ -214,10 +298,43 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
             ),
         ));
     }
-    // Names must be unique and non-empty, or the results could not be told apart.
+    check_unique_names(headers, err)?;
+    let t_col = headers
+        .iter()
+        .position(|h| split_header(h).0 == "t")
+        .ok_or_else(|| {
+            err.at(
+                Some(1),
+                format!(
+                    "no `t` column (header: {})",
+                    headers.iter().collect::<Vec<_>>().join(",")
+                ),
+            )
+        })?;
+    if let Some(u) = split_header(&headers[t_col]).1 {
+        if u != "s" {
+            return Err(err.at(Some(1), format!("column `t` is in `{u}`: give it in s")));
+        }
+    }
+    for c in columns {
+        if !headers.iter().any(|h| h == c || split_header(h).0 == c) {
+            return Err(err.at(
+                Some(1),
+                format!(
+                    "no column `{c}` (header: {})",
+                    headers.iter().collect::<Vec<_>>().join(",")
+                ),
+            ));
+        }
+    }
+    Ok(t_col)
+}
+
+/// Names must be unique and non-empty, or the results could not be told apart.
+fn check_unique_names(headers: &csv::StringRecord, err: InputErrors<'_>) -> Result<()> {
     for (i, h) in headers.iter().enumerate() {
         if split_header(h).0.is_empty() {
-            return Err(err(Some(1), format!("column {} has no name", i + 1)));
+            return Err(err.at(Some(1), format!("column {} has no name", i + 1)));
         }
         // By name, whatever the units: `t [s],t` has two time columns.
         let name = split_header(h).0;
@@ -226,7 +343,7 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
             .take(i)
             .position(|g| split_header(g).0 == name)
         {
-            return Err(err(
+            return Err(err.at(
                 Some(1),
                 format!(
                     "column `{name}` appears twice (columns {} `{}` and {} `{h}`)",
@@ -237,39 +354,17 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
             ));
         }
     }
-    let t_col = headers
-        .iter()
-        .position(|h| split_header(h).0 == "t")
-        .ok_or_else(|| {
-            err(
-                Some(1),
-                format!(
-                    "no `t` column (header: {})",
-                    headers.iter().collect::<Vec<_>>().join(",")
-                ),
-            )
-        })?;
-    if let Some(u) = split_header(&headers[t_col]).1 {
-        if u != "s" {
-            return Err(err(
-                Some(1),
-                format!("column `t` is in `{u}`: give it in s"),
-            ));
-        }
-    }
-    for c in columns {
-        if !headers.iter().any(|h| h == c || split_header(h).0 == c) {
-            return Err(err(
-                Some(1),
-                format!(
-                    "no column `{c}` (header: {})",
-                    headers.iter().collect::<Vec<_>>().join(",")
-                ),
-            ));
-        }
-    }
-    // The evaluated columns: accelerations in m/s² (a header without a unit is taken to
-    // be one, as the format says), optionally only those named.
+    Ok(())
+}
+
+/// The evaluated columns: accelerations in m/s² (a header without a unit is taken to
+/// be one, as the format says), optionally only those named; and the columns skipped.
+fn pick_columns(
+    headers: &csv::StringRecord,
+    t_col: usize,
+    columns: &[String],
+    err: InputErrors<'_>,
+) -> Result<(Vec<usize>, Vec<SkippedColumn>)> {
     let mut picked: Vec<usize> = Vec::new();
     let mut skipped = Vec::new();
     for (i, h) in headers.iter().enumerate() {
@@ -282,7 +377,7 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
         match (asked, is_acc) {
             (true, true) => picked.push(i),
             (true, false) if !columns.is_empty() => {
-                return Err(err(
+                return Err(err.at(
                     Some(1),
                     format!(
                         "column `{h}` is in `{}`, not an acceleration in m/s²",
@@ -300,9 +395,8 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
             }),
         }
     }
-    let names: Vec<String> = picked.iter().map(|&i| headers[i].to_string()).collect();
-    if names.is_empty() {
-        return Err(err(
+    if picked.is_empty() {
+        return Err(err.at(
             Some(1),
             format!(
                 "no acceleration column (m/s²) besides `t`{}",
@@ -321,32 +415,46 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
             ),
         ));
     }
+    Ok((picked, skipped))
+}
 
-    let mut record = csv::StringRecord::new();
-    // Parses one record's time; errors name the line.
-    let cell = |record: &csv::StringRecord, i: usize| -> Result<f64> {
-        let line = record.position().map(|p| p.line());
-        let name = &headers[i];
-        let text = record.get(i).unwrap_or("");
-        if text.is_empty() {
-            return Err(err(line, format!("missing value in column `{name}`")));
-        }
-        match text.parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(err(
-                line,
-                format!("column `{name}`: `{text}` is not a finite number"),
-            )),
-        }
-    };
+/// Parses one record's cell in column `i` as a finite number; errors name the line.
+fn parse_cell(
+    record: &csv::StringRecord,
+    headers: &csv::StringRecord,
+    i: usize,
+    err: InputErrors<'_>,
+) -> Result<f64> {
+    let line = record.position().map(|p| p.line());
+    let name = &headers[i];
+    let text = record.get(i).unwrap_or("");
+    if text.is_empty() {
+        return Err(err.at(line, format!("missing value in column `{name}`")));
+    }
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(err.at(
+            line,
+            format!("column `{name}`: `{text}` is not a finite number"),
+        )),
+    }
+}
 
-    // Pass 1: the sampling interval from the whole `t` column (the filters need it first).
+/// Pass 1: fits the sampling line to the whole `t` column, which must increase, and
+/// checks that there are at least two data rows.
+fn fit_sampling<R: Read>(
+    rdr: &mut csv::Reader<R>,
+    record: &mut csv::StringRecord,
+    headers: &csv::StringRecord,
+    t_col: usize,
+    err: InputErrors<'_>,
+) -> Result<RateFit> {
     let mut fit = RateFit::default();
     let mut t_prev = f64::NEG_INFINITY;
-    while rdr.read_record(&mut record).map_err(csv_err)? {
-        let t = cell(&record, t_col)?;
+    while rdr.read_record(record).map_err(|e| err.csv(e))? {
+        let t = parse_cell(record, headers, t_col, err)?;
         if t <= t_prev {
-            return Err(err(
+            return Err(err.at(
                 record.position().map(|p| p.line()),
                 format!(
                     "time does not increase: t = {} s after {} s",
@@ -358,20 +466,24 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
         fit.push(t, record.position().map(|p| p.line()));
         t_prev = t;
     }
-    drop(rdr);
     if fit.n == 0.0 {
-        return Err(err(Some(2), "empty file: no data rows".into()));
+        return Err(err.at(Some(2), "empty file: no data rows".into()));
     }
     if fit.n < 2.0 {
-        return Err(err(
+        return Err(err.at(
             Some(2),
             "fewer than 2 rows: the sampling rate is unknown".into(),
         ));
     }
+    Ok(fit)
+}
+
+/// The fitted (t0, Δt), checked: the rate high enough for the 80 Hz band, and no step
+/// (a dropped sample, a rate change) further from Δt than the tolerance.
+fn check_sampling(fit: &RateFit, err: InputErrors<'_>) -> Result<(f64, f64)> {
     let (t0, dt) = fit.line();
-    let t_first = fit.t_first;
     if 1.0 / dt < MIN_SAMPLE_RATE_HZ {
-        return Err(err(
+        return Err(err.at(
             Some(3),
             format!(
                 "sampling rate {} Hz (step {} s over the whole file): need at least \
@@ -388,7 +500,7 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
         .max_by(|a, b| (a.0 - dt).abs().total_cmp(&(b.0 - dt).abs()));
     if let Some((step, line)) = worst {
         if (step - dt).abs() > SAMPLING_TOLERANCE * dt {
-            return Err(err(
+            return Err(err.at(
                 line,
                 format!(
                     "non-uniform sampling: a step of {} s where the file's interval is {} s \
@@ -401,29 +513,35 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
             ));
         }
     }
-    let design = EvaluatorDesign::new(EvaluatorConfig {
-        fs_hz: 1.0 / dt,
-        weighting,
-        start_s: (start_s - t_first).max(0.0),
-    })
-    .map_err(|e| err(None, e.to_string()))?;
-    let mut evaluators: Vec<Evaluator<f64>> =
-        names.iter().map(|_| Evaluator::new(&design)).collect();
+    Ok((t0, dt))
+}
 
-    // Pass 2: every cell checked, the steps checked against the interval, the channels fed.
-    reader
-        .seek(SeekFrom::Start(0))
-        .map_err(|e| Error::io(path, e))?;
-    let mut rdr = builder().from_reader(&mut reader);
-    rdr.headers().map_err(csv_err)?;
+/// Which columns pass 2 reads: the header, the `t` column, the evaluated columns.
+#[derive(Clone, Copy)]
+struct ColumnsFed<'a> {
+    headers: &'a csv::StringRecord,
+    t_col: usize,
+    picked: &'a [usize],
+}
+
+/// Pass 2: checks every cell and every time against the fitted line `(t0, dt)` and feeds
+/// the evaluated columns to their evaluators. Returns (rows, time of the last row).
+fn feed_channels<R: Read>(
+    rdr: &mut csv::Reader<R>,
+    record: &mut csv::StringRecord,
+    cols: ColumnsFed<'_>,
+    (t0, dt): (f64, f64),
+    evaluators: &mut [Evaluator<f64>],
+    err: InputErrors<'_>,
+) -> Result<(u64, f64)> {
     let (mut rows, mut t_prev) = (0u64, f64::NAN);
-    while rdr.read_record(&mut record).map_err(csv_err)? {
+    while rdr.read_record(record).map_err(|e| err.csv(e))? {
         let line = record.position().map(|p| p.line());
-        let t = cell(&record, t_col)?;
+        let t = parse_cell(record, cols.headers, cols.t_col, err)?;
         let expected = t0 + rows as f64 * dt;
         let step_bad = rows > 0 && ((t - t_prev) - dt).abs() > SAMPLING_TOLERANCE * dt;
         if step_bad || (t - expected).abs() > 0.5 * dt {
-            return Err(err(
+            return Err(err.at(
                 line,
                 format!(
                     "non-uniform sampling: t = {} s where {} s was expected (step {} s, \
@@ -436,18 +554,26 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
                 ),
             ));
         }
-        for (e, &i) in evaluators.iter_mut().zip(&picked) {
-            e.push(cell(&record, i)?);
+        for (e, &i) in evaluators.iter_mut().zip(cols.picked) {
+            e.push(parse_cell(record, cols.headers, i, err)?);
         }
         rows += 1;
         t_prev = t;
     }
+    Ok((rows, t_prev))
+}
 
+/// Each channel's metrics, refused where one is not finite (values far too large).
+fn finish_channels(
+    names: Vec<String>,
+    evaluators: &[Evaluator<f64>],
+    err: InputErrors<'_>,
+) -> Result<Vec<CsvChannel>> {
     let mut channels = Vec::with_capacity(names.len());
-    for (name, e) in names.into_iter().zip(&evaluators) {
+    for (name, e) in names.into_iter().zip(evaluators) {
         let metrics = e.finish();
         if let Some((what, v)) = metrics.first_non_finite() {
-            return Err(err(
+            return Err(err.at(
                 None,
                 format!(
                     "column `{name}`: {what} is {v}: the values are too large to evaluate \
@@ -457,34 +583,34 @@ pub fn evaluate_csv_reader<R: Read + Seek>(
         }
         channels.push(CsvChannel { name, metrics });
     }
-    if design.accumulated_counts(rows).weighted == 0 {
-        // Either the start time is past the record, or the record is shorter than one
-        // sample of the decimated weighting stage (a 1 GHz file of a few thousand rows).
-        let why = if start_s > t_first {
-            format!("start time {} s leaves no samples", short(start_s))
-        } else {
-            format!(
-                "{rows} rows at {} Hz span {} s, shorter than one sample of the weighting \
-                 stage ({} Hz): too short to evaluate",
-                short(1.0 / dt),
-                short(t_prev - t_first),
-                short(design.weighting_rate_hz())
-            )
-        };
-        return Err(err(
-            None,
-            format!("{why} (record {} s to {} s)", short(t_first), short(t_prev)),
-        ));
-    }
-    Ok(CsvEvaluation {
-        sample_rate_hz: 1.0 / dt,
-        t0_s: t_first,
-        rows,
-        weighting,
-        design,
-        channels,
-        skipped,
-    })
+    Ok(channels)
+}
+
+/// The error for a record that left no weighted sample: `(start_s, t_first, t_last)`.
+fn no_samples_error(
+    design: &EvaluatorDesign,
+    (start_s, t_first, t_prev): (f64, f64, f64),
+    rows: u64,
+    dt: f64,
+    err: InputErrors<'_>,
+) -> Error {
+    // Either the start time is past the record, or the record is shorter than one
+    // sample of the decimated weighting stage (a 1 GHz file of a few thousand rows).
+    let why = if start_s > t_first {
+        format!("start time {} s leaves no samples", short(start_s))
+    } else {
+        format!(
+            "{rows} rows at {} Hz span {} s, shorter than one sample of the weighting \
+             stage ({} Hz): too short to evaluate",
+            short(1.0 / dt),
+            short(t_prev - t_first),
+            short(design.weighting_rate_hz())
+        )
+    };
+    err.at(
+        None,
+        format!("{why} (record {} s to {} s)", short(t_first), short(t_prev)),
+    )
 }
 
 /// A number for a message: at most 10 significant digits, so that float noise
