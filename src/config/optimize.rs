@@ -432,6 +432,36 @@ fn prob(key: &str, v: f64) -> Result<()> {
 /// Checks of the table on its own (keys `optimize.…`): variable names and bounds, counts,
 /// probabilities, and that each constraint is one kind or the other.
 pub fn validate_optimize(o: &OptimizeConfig) -> Result<()> {
+    check_variables(o)?;
+    check_search_sizes(o)?;
+    // sigma0's and stability_margin's ranges: `optimize::validate::check_steps`, beside
+    // the variables' (they use `config::bounds`, which imports the schema that imports
+    // this file: an import loop).
+    if let Some(q) = o.objective.q {
+        prob("optimize.objective.q", q)?;
+    }
+    let mut seen = Vec::new();
+    for (i, c) in o.constraints.iter().enumerate() {
+        check_constraint(i, c, &mut seen)?;
+    }
+    if o.front.out_of_sample_roads < 2 {
+        return Err(Error::param(
+            "optimize.front.out_of_sample_roads",
+            "needs at least 2 roads",
+        ));
+    }
+    if o.front.generations == 0 {
+        return Err(Error::param(
+            "optimize.front.generations",
+            "needs at least 1 per front point",
+        ));
+    }
+    check_counts(o)
+}
+
+/// The design variables: at least one, each a design parameter with finite bounds (lo > 0
+/// on a log scale) and its start inside them, no two setting the same gains.
+fn check_variables(o: &OptimizeConfig) -> Result<()> {
     if o.variables.is_empty() {
         return Err(Error::param(
             "optimize.variables",
@@ -440,36 +470,7 @@ pub fn validate_optimize(o: &OptimizeConfig) -> Result<()> {
         ));
     }
     for (name, v) in &o.variables {
-        let key = format!("optimize.variables.{name}");
-        if !DESIGN_NAMES.contains(&name.as_str()) {
-            return Err(Error::param(
-                &key,
-                format!(
-                    "`{name}` is not a design parameter (expected one of {})",
-                    DESIGN_NAMES.join(", ")
-                ),
-            ));
-        }
-        if !(v.lo.is_finite() && v.hi.is_finite() && v.lo < v.hi) {
-            return Err(Error::param(
-                &key,
-                format!("needs finite lo < hi, got lo = {}, hi = {}", v.lo, v.hi),
-            ));
-        }
-        if v.scale == Scale::Log && v.lo <= 0.0 {
-            return Err(Error::param(
-                format!("{key}.lo"),
-                format!("a log scale needs lo > 0, got {}", v.lo),
-            ));
-        }
-        if let Some(s) = v.start {
-            if !(s >= v.lo && s <= v.hi) {
-                return Err(Error::param(
-                    format!("{key}.start"),
-                    format!("{s} lies outside [{}, {}]", v.lo, v.hi),
-                ));
-            }
-        }
+        check_variable(name, v)?;
     }
     let whole = |a: &str, b: &str| -> bool {
         // gamma and gamma[i] set the same thing.
@@ -486,6 +487,47 @@ pub fn validate_optimize(o: &OptimizeConfig) -> Result<()> {
             }
         }
     }
+    Ok(())
+}
+
+/// One design variable: a design parameter's name, finite lo < hi, lo > 0 on a log scale,
+/// the start (if any) within the bounds.
+fn check_variable(name: &str, v: &Variable) -> Result<()> {
+    let key = format!("optimize.variables.{name}");
+    if !DESIGN_NAMES.contains(&name) {
+        return Err(Error::param(
+            &key,
+            format!(
+                "`{name}` is not a design parameter (expected one of {})",
+                DESIGN_NAMES.join(", ")
+            ),
+        ));
+    }
+    if !(v.lo.is_finite() && v.hi.is_finite() && v.lo < v.hi) {
+        return Err(Error::param(
+            &key,
+            format!("needs finite lo < hi, got lo = {}, hi = {}", v.lo, v.hi),
+        ));
+    }
+    if v.scale == Scale::Log && v.lo <= 0.0 {
+        return Err(Error::param(
+            format!("{key}.lo"),
+            format!("a log scale needs lo > 0, got {}", v.lo),
+        ));
+    }
+    if let Some(s) = v.start {
+        if !(s >= v.lo && s <= v.hi) {
+            return Err(Error::param(
+                format!("{key}.start"),
+                format!("{s} lies outside [{}, {}]", v.lo, v.hi),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The search's sizes: population, generations, roads (and their growth), fresh roads.
+fn check_search_sizes(o: &OptimizeConfig) -> Result<()> {
     if o.population() < 2 {
         return Err(Error::param(
             "optimize.population",
@@ -521,109 +563,96 @@ pub fn validate_optimize(o: &OptimizeConfig) -> Result<()> {
             "needs at least 2 roads",
         ));
     }
-    // sigma0's and stability_margin's ranges: `optimize::validate::check_steps`, beside
-    // the variables' (they use `config::bounds`, which imports the schema that imports
-    // this file: an import loop).
-    if let Some(q) = o.objective.q {
-        prob("optimize.objective.q", q)?;
-    }
-    let mut seen = Vec::new();
-    for (i, c) in o.constraints.iter().enumerate() {
-        let key = format!("optimize.constraint.{}", c.name);
-        // By position: a bad name cannot find its own block (`optimize_key_line`).
-        let name_key = format!("optimize.constraint[{i}].name");
-        if !is_constraint_name(&c.name) {
-            return Err(Error::param(
-                &name_key,
-                format!("{:?}: a name needs letters, digits or _ only", c.name),
-            ));
-        }
-        if seen.contains(&&c.name) {
-            return Err(Error::param(
-                &name_key,
-                format!("`{}` is named twice", c.name),
-            ));
-        }
-        seen.push(&c.name);
-        let risk = c.measure.is_some() || c.limit.is_some() || c.limit_vs_passive.is_some();
-        match (c.is_chance(), risk) {
-            (true, true) => {
-                return Err(Error::param(
-                    &key,
-                    "is both a chance constraint (above, p) and a risk constraint (measure, \
-                     limit): give one",
-                ))
-            }
-            (false, false) => {
-                return Err(Error::param(
-                    &key,
-                    "needs `above` and `p` (P(metric > above) ≤ p) or `measure` with `limit` \
-                     or `limit_vs_passive`",
-                ))
-            }
-            (true, false) => {
-                let a = c.above.unwrap_or(f64::NAN);
-                if !a.is_finite() {
-                    return Err(Error::param(format!("{key}.above"), "must be finite"));
-                }
-                match c.p {
-                    Some(p) => prob(&format!("{key}.p"), p)?,
-                    None => return Err(Error::param(format!("{key}.p"), "missing")),
-                }
-                if c.q.is_some() {
-                    return Err(Error::param(
-                        format!("{key}.q"),
-                        "belongs to risk constraints",
-                    ));
-                }
-            }
-            (false, true) => {
-                if c.p.is_some() {
-                    return Err(Error::param(
-                        format!("{key}.p"),
-                        "belongs to chance constraints (with `above`)",
-                    ));
-                }
-                match (c.limit, c.limit_vs_passive) {
-                    (Some(_), Some(_)) => {
-                        return Err(Error::param(
-                            &key,
-                            "give `limit` or `limit_vs_passive`, not both",
-                        ))
-                    }
-                    (None, None) => {
-                        return Err(Error::param(&key, "needs `limit` or `limit_vs_passive`"))
-                    }
-                    (Some(l), None) if !l.is_finite() => {
-                        return Err(Error::param(format!("{key}.limit"), "must be finite"))
-                    }
-                    (None, Some(f)) if !(f.is_finite() && f > 0.0) => {
-                        return Err(Error::param(
-                            format!("{key}.limit_vs_passive"),
-                            "must be finite and > 0",
-                        ))
-                    }
-                    _ => {}
-                }
-                if let Some(q) = c.q {
-                    prob(&format!("{key}.q"), q)?;
-                }
-            }
-        }
-    }
-    if o.front.out_of_sample_roads < 2 {
+    Ok(())
+}
+
+/// The `i`-th constraint: a valid name not in `seen` (where it is then added), and one
+/// kind, chance or risk, with that kind's keys only.
+fn check_constraint<'a>(i: usize, c: &'a ConstraintSpec, seen: &mut Vec<&'a String>) -> Result<()> {
+    let key = format!("optimize.constraint.{}", c.name);
+    // By position: a bad name cannot find its own block (`optimize_key_line`).
+    let name_key = format!("optimize.constraint[{i}].name");
+    if !is_constraint_name(&c.name) {
         return Err(Error::param(
-            "optimize.front.out_of_sample_roads",
-            "needs at least 2 roads",
+            &name_key,
+            format!("{:?}: a name needs letters, digits or _ only", c.name),
         ));
     }
-    if o.front.generations == 0 {
+    if seen.contains(&&c.name) {
         return Err(Error::param(
-            "optimize.front.generations",
-            "needs at least 1 per front point",
+            &name_key,
+            format!("`{}` is named twice", c.name),
         ));
     }
-    check_counts(o)
+    seen.push(&c.name);
+    let risk = c.measure.is_some() || c.limit.is_some() || c.limit_vs_passive.is_some();
+    match (c.is_chance(), risk) {
+        (true, true) => Err(Error::param(
+            &key,
+            "is both a chance constraint (above, p) and a risk constraint (measure, \
+             limit): give one",
+        )),
+        (false, false) => Err(Error::param(
+            &key,
+            "needs `above` and `p` (P(metric > above) ≤ p) or `measure` with `limit` \
+             or `limit_vs_passive`",
+        )),
+        (true, false) => check_chance_constraint(&key, c),
+        (false, true) => check_risk_constraint(&key, c),
+    }
+}
+
+/// A chance constraint's keys: a finite `above`, a probability `p`, no `q`.
+fn check_chance_constraint(key: &str, c: &ConstraintSpec) -> Result<()> {
+    let a = c.above.unwrap_or(f64::NAN);
+    if !a.is_finite() {
+        return Err(Error::param(format!("{key}.above"), "must be finite"));
+    }
+    match c.p {
+        Some(p) => prob(&format!("{key}.p"), p)?,
+        None => return Err(Error::param(format!("{key}.p"), "missing")),
+    }
+    if c.q.is_some() {
+        return Err(Error::param(
+            format!("{key}.q"),
+            "belongs to risk constraints",
+        ));
+    }
+    Ok(())
+}
+
+/// A risk constraint's keys: no `p`, one finite `limit` or positive `limit_vs_passive`,
+/// `q` (if any) a probability.
+fn check_risk_constraint(key: &str, c: &ConstraintSpec) -> Result<()> {
+    if c.p.is_some() {
+        return Err(Error::param(
+            format!("{key}.p"),
+            "belongs to chance constraints (with `above`)",
+        ));
+    }
+    match (c.limit, c.limit_vs_passive) {
+        (Some(_), Some(_)) => {
+            return Err(Error::param(
+                key,
+                "give `limit` or `limit_vs_passive`, not both",
+            ))
+        }
+        (None, None) => return Err(Error::param(key, "needs `limit` or `limit_vs_passive`")),
+        (Some(l), None) if !l.is_finite() => {
+            return Err(Error::param(format!("{key}.limit"), "must be finite"))
+        }
+        (None, Some(f)) if !(f.is_finite() && f > 0.0) => {
+            return Err(Error::param(
+                format!("{key}.limit_vs_passive"),
+                "must be finite and > 0",
+            ))
+        }
+        _ => {}
+    }
+    if let Some(q) = c.q {
+        prob(&format!("{key}.q"), q)?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
