@@ -40,37 +40,73 @@ fn write_csv(path: &Path, header: &[&str], rows: Vec<Vec<String>>) -> Result<()>
 
 /// Writes every file into `dir` (prepared by [`prepare_out`]); returns the paths.
 pub fn write_all(b: &Biodynamics, dir: &Path) -> Result<Vec<PathBuf>> {
-    let g = |v: f64| format!("{v:.6e}");
-    let deg = |v: f64| format!("{v:.3}");
-    let m0 = b.summary.apparent_mass_at_0_5hz_kg;
+    // One writer per file, in [`FILES`] order.
+    let writers: [fn(&Biodynamics, &Path) -> Result<()>; 9] = [
+        write_responses,
+        write_static_deflections,
+        write_deviations,
+        write_summary_json,
+        write_stht_chart,
+        write_apparent_mass_chart,
+        write_phase_chart,
+        write_impedance_chart,
+        write_floor_to_seat_chart,
+    ];
     let mut written = Vec::new();
+    for (name, write) in FILES.iter().zip(writers) {
+        let path = dir.join(name);
+        write(b, &path)?;
+        written.push(path);
+    }
+    Ok(written)
+}
 
-    let path = dir.join(FILES[0]);
+/// A number in the CSV files: 7 significant digits, exponent form.
+fn sci(v: f64) -> String {
+    format!("{v:.6e}")
+}
+
+/// A phase in the CSV files, degrees to 3 decimals.
+fn deg(v: f64) -> String {
+    format!("{v:.3}")
+}
+
+/// One response against frequency, a chart's curve.
+fn series(
+    b: &Biodynamics,
+    f: &dyn Fn(&super::biodynamics::PointResponse) -> f64,
+) -> Vec<(f64, f64)> {
+    b.points.iter().map(|p| (p.f_hz, f(p))).collect::<Vec<_>>()
+}
+
+/// The responses and the reference curves at every frequency, one row each.
+fn write_responses(b: &Biodynamics, path: &Path) -> Result<()> {
+    let m0 = b.summary.apparent_mass_at_0_5hz_kg;
     let rows = b
         .points
         .iter()
         .map(|p| {
             let (h, fg) = (iso5982_stht(p.f_hz), fairley_griffin_am(p.f_hz));
             vec![
-                g(p.f_hz),
-                g(p.apparent_mass.norm()),
+                sci(p.f_hz),
+                sci(p.apparent_mass.norm()),
                 deg(p.apparent_mass.arg().to_degrees()),
-                g(p.apparent_mass.norm() / m0),
-                g(p.impedance.norm()),
+                sci(p.apparent_mass.norm() / m0),
+                sci(p.impedance.norm()),
                 deg(p.impedance.arg().to_degrees()),
-                g(p.stht.norm()),
+                sci(p.stht.norm()),
                 deg(p.stht.arg().to_degrees()),
-                g(p.floor_to_seat.norm()),
+                sci(p.floor_to_seat.norm()),
                 deg(p.floor_to_seat.arg().to_degrees()),
-                g(h.norm()),
+                sci(h.norm()),
                 deg(h.arg().to_degrees()),
-                g(fg.norm()),
+                sci(fg.norm()),
                 deg(fg.arg().to_degrees()),
             ]
         })
         .collect();
     write_csv(
-        &path,
+        path,
         &[
             "freq_hz",
             "apparent_mass_kg",
@@ -89,9 +125,11 @@ pub fn write_all(b: &Biodynamics, dir: &Path) -> Result<Vec<PathBuf>> {
         ],
         rows,
     )?;
-    written.push(path);
+    Ok(())
+}
 
-    let path = dir.join(FILES[1]);
+/// Each link's stiffness, carried mass and static deflection.
+fn write_static_deflections(b: &Biodynamics, path: &Path) -> Result<()> {
     let rows = b
         .summary
         .links
@@ -99,15 +137,15 @@ pub fn write_all(b: &Biodynamics, dir: &Path) -> Result<Vec<PathBuf>> {
         .map(|l| {
             vec![
                 l.name.clone(),
-                g(l.k),
-                g(l.carried_mass_kg),
-                g(l.static_deflection_m),
+                sci(l.k),
+                sci(l.carried_mass_kg),
+                sci(l.static_deflection_m),
                 l.occupant_or_seat.to_string(),
             ]
         })
         .collect();
     write_csv(
-        &path,
+        path,
         &[
             "link",
             "k_N_per_m",
@@ -117,9 +155,11 @@ pub fn write_all(b: &Biodynamics, dir: &Path) -> Result<Vec<PathBuf>> {
         ],
         rows,
     )?;
-    written.push(path);
+    Ok(())
+}
 
-    let path = dir.join(FILES[2]);
+/// The deviations from the references at the 1/3-octave frequencies.
+fn write_deviations(b: &Biodynamics, path: &Path) -> Result<()> {
     let rows = b
         .summary
         .deviations
@@ -129,10 +169,10 @@ pub fn write_all(b: &Biodynamics, dir: &Path) -> Result<Vec<PathBuf>> {
                 vec![
                     d.response.clone(),
                     d.reference.clone(),
-                    g(p.freq_hz),
-                    g(p.model),
-                    g(p.reference),
-                    g(p.model - p.reference),
+                    sci(p.freq_hz),
+                    sci(p.model),
+                    sci(p.reference),
+                    sci(p.model - p.reference),
                     deg(p.model_phase_deg),
                     deg(p.reference_phase_deg),
                 ]
@@ -140,7 +180,7 @@ pub fn write_all(b: &Biodynamics, dir: &Path) -> Result<Vec<PathBuf>> {
         })
         .collect();
     write_csv(
-        &path,
+        path,
         &[
             "response",
             "reference",
@@ -153,120 +193,130 @@ pub fn write_all(b: &Biodynamics, dir: &Path) -> Result<Vec<PathBuf>> {
         ],
         rows,
     )?;
-    written.push(path);
+    Ok(())
+}
 
-    let path = dir.join(FILES[3]);
+/// The JSON summary.
+fn write_summary_json(b: &Biodynamics, path: &Path) -> Result<()> {
     let json = serde_json::to_string_pretty(&b.summary)
         .map_err(|e| Error::Other(format!("serialising the summary: {e}")))?;
-    std::fs::write(&path, json + "\n").map_err(|e| Error::io(&path, e))?;
-    written.push(path);
+    std::fs::write(path, json + "\n").map_err(|e| Error::io(path, e))?;
+    Ok(())
+}
 
-    let series = |f: &dyn Fn(&super::biodynamics::PointResponse) -> f64| {
-        b.points.iter().map(|p| (p.f_hz, f(p))).collect::<Vec<_>>()
-    };
-    let path = dir.join(FILES[4]);
+/// The seat-to-head transmissibility chart, ISO 5982 drawn in.
+fn write_stht_chart(b: &Biodynamics, path: &Path) -> Result<()> {
     semilog_chart(
-        &path,
+        path,
         "Seat-to-head transmissibility, rigid seat",
         "|a_head / a_seat| (-)",
         &[
             Curve {
                 name: "model",
-                points: series(&|p| p.stht.norm()),
+                points: series(b, &|p| p.stht.norm()),
                 reference: false,
             },
             Curve {
                 name: ISO5982_NAME,
-                points: series(&|p| iso5982_stht(p.f_hz).norm()),
+                points: series(b, &|p| iso5982_stht(p.f_hz).norm()),
                 reference: true,
             },
         ],
     )?;
-    written.push(path);
+    Ok(())
+}
 
-    let path = dir.join(FILES[5]);
+/// The normalised apparent mass chart, Fairley & Griffin drawn in.
+fn write_apparent_mass_chart(b: &Biodynamics, path: &Path) -> Result<()> {
+    let m0 = b.summary.apparent_mass_at_0_5hz_kg;
     semilog_chart(
-        &path,
+        path,
         "Normalised apparent mass, rigid seat (÷ its 0.5 Hz modulus)",
         "|M(f)| / |M(0.5 Hz)| (-)",
         &[
             Curve {
                 name: "model",
-                points: series(&|p| p.apparent_mass.norm() / m0),
+                points: series(b, &|p| p.apparent_mass.norm() / m0),
                 reference: false,
             },
             Curve {
                 name: FG_NAME,
-                points: series(&|p| fairley_griffin_am(p.f_hz).norm()),
+                points: series(b, &|p| fairley_griffin_am(p.f_hz).norm()),
                 reference: true,
             },
         ],
     )?;
-    written.push(path);
+    Ok(())
+}
 
-    let path = dir.join(FILES[6]);
+/// The phases chart: the model's and the references'.
+fn write_phase_chart(b: &Biodynamics, path: &Path) -> Result<()> {
     semilog_chart(
-        &path,
+        path,
         "Phases, rigid seat",
         "phase (degrees)",
         &[
             Curve {
                 name: "model STHT",
-                points: series(&|p| p.stht.arg().to_degrees()),
+                points: series(b, &|p| p.stht.arg().to_degrees()),
                 reference: false,
             },
             Curve {
                 name: "model apparent mass",
-                points: series(&|p| p.apparent_mass.arg().to_degrees()),
+                points: series(b, &|p| p.apparent_mass.arg().to_degrees()),
                 reference: false,
             },
             Curve {
                 name: "ISO 5982 STHT",
-                points: series(&|p| iso5982_stht(p.f_hz).arg().to_degrees()),
+                points: series(b, &|p| iso5982_stht(p.f_hz).arg().to_degrees()),
                 reference: true,
             },
             Curve {
                 name: "Fairley & Griffin apparent mass",
-                points: series(&|p| fairley_griffin_am(p.f_hz).arg().to_degrees()),
+                points: series(b, &|p| fairley_griffin_am(p.f_hz).arg().to_degrees()),
                 reference: true,
             },
         ],
     )?;
-    written.push(path);
+    Ok(())
+}
 
-    let path = dir.join(FILES[7]);
+/// The driving-point impedance chart, Fairley & Griffin scaled by the model's mass.
+fn write_impedance_chart(b: &Biodynamics, path: &Path) -> Result<()> {
+    let m0 = b.summary.apparent_mass_at_0_5hz_kg;
     semilog_chart(
-        &path,
+        path,
         "Driving-point impedance, rigid seat",
         "|F / v| (N·s/m)",
         &[
             Curve {
                 name: "model",
-                points: series(&|p| p.impedance.norm()),
+                points: series(b, &|p| p.impedance.norm()),
                 reference: false,
             },
             Curve {
                 name: "Fairley & Griffin × model's 0.5 Hz mass",
-                points: series(&|p| {
+                points: series(b, &|p| {
                     (fairley_griffin_am(p.f_hz) * m0 * std::f64::consts::TAU * p.f_hz).norm()
                 }),
                 reference: true,
             },
         ],
     )?;
-    written.push(path);
+    Ok(())
+}
 
-    let path = dir.join(FILES[8]);
+/// The floor-to-seat-surface transmissibility chart (with the cushion).
+fn write_floor_to_seat_chart(b: &Biodynamics, path: &Path) -> Result<()> {
     semilog_chart(
-        &path,
+        path,
         "Floor-to-seat-surface transmissibility, with the cushion",
         "|a_seat / a_floor| (-)",
         &[Curve {
             name: "model",
-            points: series(&|p| p.floor_to_seat.norm()),
+            points: series(b, &|p| p.floor_to_seat.norm()),
             reference: false,
         }],
     )?;
-    written.push(path);
-    Ok(written)
+    Ok(())
 }
