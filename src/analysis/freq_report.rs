@@ -151,40 +151,77 @@ fn write_csv(
 pub fn write_all(res: &FreqResults, fm: &FreqModel, dir: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let mut written = Vec::new();
-    let g = |v: f64| format!("{v:.6e}");
-
     let path = dir.join("response_psd.csv");
+    write_response_psd_csv(res, &path)?;
+    written.push(path);
+    let path = dir.join("transmissibility.csv");
+    write_transmissibility_csv(res, &path)?;
+    written.push(path);
+    let path = dir.join("rms.csv");
+    write_rms_csv(res, &path)?;
+    written.push(path);
+    let path = dir.join("response_psd.svg");
+    write_response_psd_chart(res, fm, &path)?;
+    written.push(path);
+    let path = dir.join("transmissibility.svg");
+    write_transmissibility_chart(res, &path)?;
+    written.push(path);
+    let path = dir.join("third_octave_rms.svg");
+    write_third_octave_chart(res, fm, &path)?;
+    written.push(path);
+    Ok(written)
+}
+
+/// A number in the CSV files: 7 significant digits, exponent form.
+fn sci(v: f64) -> String {
+    format!("{v:.6e}")
+}
+
+/// A chart's curve: `ys` against the results' frequencies.
+fn freq_curve<'a>(res: &FreqResults, name: &'a str, ys: Vec<f64>) -> Series<'a> {
+    Series {
+        name,
+        points: res.freq_hz.iter().copied().zip(ys).collect(),
+    }
+}
+
+/// The road's and every output's PSD at each frequency.
+fn write_response_psd_csv(res: &FreqResults, path: &Path) -> Result<()> {
     let mut header = vec![
         "freq_hz".to_string(),
         "road_height_one_track[m^2/Hz]".to_string(),
     ];
     header.extend((0..N_OUT).map(|i| format!("{}[({})^2/Hz]", output_name(i), output_unit(i))));
     write_csv(
-        &path,
+        path,
         &header,
         (0..res.freq_hz.len()).map(|j| {
-            let mut r = vec![g(res.freq_hz[j]), g(res.road_psd[j])];
-            r.extend(res.psd[j].iter().map(|&v| g(v)));
+            let mut r = vec![sci(res.freq_hz[j]), sci(res.road_psd[j])];
+            r.extend(res.psd[j].iter().map(|&v| sci(v)));
             r
         }),
     )?;
-    written.push(path);
+    Ok(())
+}
 
-    let path = dir.join("transmissibility.csv");
+/// Each transmissibility at each frequency.
+fn write_transmissibility_csv(res: &FreqResults, path: &Path) -> Result<()> {
     let mut header = vec!["freq_hz".to_string()];
     header.extend(res.transmissibility.iter().map(|(n, _)| n.clone()));
     write_csv(
-        &path,
+        path,
         &header,
         (0..res.freq_hz.len()).map(|j| {
-            let mut r = vec![g(res.freq_hz[j])];
-            r.extend(res.transmissibility.iter().map(|(_, v)| g(v[j])));
+            let mut r = vec![sci(res.freq_hz[j])];
+            r.extend(res.transmissibility.iter().map(|(_, v)| sci(v[j])));
             r
         }),
     )?;
-    written.push(path);
+    Ok(())
+}
 
-    let path = dir.join("rms.csv");
+/// Each output's rms values, whole and per 1/3-octave band.
+fn write_rms_csv(res: &FreqResults, path: &Path) -> Result<()> {
     let mut header: Vec<String> = [
         "output",
         "unit",
@@ -198,32 +235,30 @@ pub fn write_all(res: &FreqResults, fm: &FreqModel, dir: &Path) -> Result<Vec<Pa
     .collect();
     header.extend(BAND_LABELS.iter().map(|b| format!("band_{b}")));
     write_csv(
-        &path,
+        path,
         &header,
         res.rms.iter().map(|r| {
             let mut v = vec![
                 r.output.clone(),
                 r.unit.clone(),
-                g(r.rms_continuous),
-                g(r.rms_discrete),
-                g(r.rms_random),
-                g(r.rms_line),
+                sci(r.rms_continuous),
+                sci(r.rms_discrete),
+                sci(r.rms_random),
+                sci(r.rms_line),
             ];
-            v.extend(r.bands.iter().map(|&b| g(b)));
+            v.extend(r.bands.iter().map(|&b| sci(b)));
             v
         }),
     )?;
-    written.push(path);
+    Ok(())
+}
 
+/// The acceleration PSD chart of the body, seat and occupant.
+fn write_response_psd_chart(res: &FreqResults, fm: &FreqModel, path: &Path) -> Result<()> {
     let speed = fm.road.speed;
-    let curve = |name: &'static str, ys: Vec<f64>| Series {
-        name,
-        points: res.freq_hz.iter().copied().zip(ys).collect(),
-    };
     let psd_of = |i: usize| res.psd.iter().map(|p| p[i]).collect::<Vec<_>>();
     let head = DOF_PELVIS + 4;
-    let path = dir.join("response_psd.svg");
-    crate::sweep::fsio::write_atomic_with(&path, |tmp| {
+    crate::sweep::fsio::write_atomic_with(path, |tmp| {
         loglog_chart(
             tmp,
             &format!(
@@ -233,17 +268,20 @@ pub fn write_all(res: &FreqResults, fm: &FreqModel, dir: &Path) -> Result<Vec<Pa
             "frequency (Hz)",
             "PSD ((m/s²)²/Hz)",
             &[
-                curve("body bounce", psd_of(DOF_BOUNCE)),
-                curve("seat attachment", psd_of(OUT_SEAT_ATTACHMENT)),
-                curve("seat", psd_of(DOF_SEAT)),
-                curve("pelvis", psd_of(DOF_PELVIS)),
-                curve("head", psd_of(head)),
-                curve("torso", psd_of(DOF_PELVIS + 8)),
+                freq_curve(res, "body bounce", psd_of(DOF_BOUNCE)),
+                freq_curve(res, "seat attachment", psd_of(OUT_SEAT_ATTACHMENT)),
+                freq_curve(res, "seat", psd_of(DOF_SEAT)),
+                freq_curve(res, "pelvis", psd_of(DOF_PELVIS)),
+                freq_curve(res, "head", psd_of(head)),
+                freq_curve(res, "torso", psd_of(DOF_PELVIS + 8)),
             ],
         )
     })?;
-    written.push(path);
+    Ok(())
+}
 
+/// The transmissibility chart, seat to occupant and body to seat.
+fn write_transmissibility_chart(res: &FreqResults, path: &Path) -> Result<()> {
     let tr = |name: &str| {
         res.transmissibility
             .iter()
@@ -251,25 +289,29 @@ pub fn write_all(res: &FreqResults, fm: &FreqModel, dir: &Path) -> Result<Vec<Pa
             .map(|(_, v)| v.clone())
             .unwrap_or_default()
     };
-    let path = dir.join("transmissibility.svg");
-    crate::sweep::fsio::write_atomic_with(&path, |tmp| {
+    crate::sweep::fsio::write_atomic_with(path, |tmp| {
         loglog_chart(
             tmp,
             "Acceleration transmissibility",
             "frequency (Hz)",
             "|a_out / a_in| (-)",
             &[
-                curve("seat → head", tr("seat_to_head")),
-                curve("seat → pelvis", tr("seat_to_pelvis")),
-                curve("seat → torso", tr("seat_to_torso")),
-                curve("seat → lower arm", tr("seat_to_lower_arm")),
-                curve("seat attachment → seat", tr("seat_attachment_to_seat")),
-                curve("body bounce → seat", tr("body_bounce_to_seat")),
+                freq_curve(res, "seat → head", tr("seat_to_head")),
+                freq_curve(res, "seat → pelvis", tr("seat_to_pelvis")),
+                freq_curve(res, "seat → torso", tr("seat_to_torso")),
+                freq_curve(res, "seat → lower arm", tr("seat_to_lower_arm")),
+                freq_curve(res, "seat attachment → seat", tr("seat_attachment_to_seat")),
+                freq_curve(res, "body bounce → seat", tr("body_bounce_to_seat")),
             ],
         )
     })?;
-    written.push(path);
+    Ok(())
+}
 
+/// The 1/3-octave band rms chart.
+fn write_third_octave_chart(res: &FreqResults, fm: &FreqModel, path: &Path) -> Result<()> {
+    let speed = fm.road.speed;
+    let head = DOF_PELVIS + 4;
     let centres: Vec<f64> = (0..BAND_LABELS.len()).map(|n| band_edges(n).0).collect();
     let band_curve = |name: &'static str, i: usize| Series {
         name,
@@ -279,8 +321,7 @@ pub fn write_all(res: &FreqResults, fm: &FreqModel, dir: &Path) -> Result<Vec<Pa
             .zip(res.rms[i].bands.iter().copied())
             .collect(),
     };
-    let path = dir.join("third_octave_rms.svg");
-    crate::sweep::fsio::write_atomic_with(&path, |tmp| {
+    crate::sweep::fsio::write_atomic_with(path, |tmp| {
         loglog_chart(
             tmp,
             &format!("1/3-octave band rms acceleration at {speed} m/s (frequency domain)"),
@@ -294,6 +335,5 @@ pub fn write_all(res: &FreqResults, fm: &FreqModel, dir: &Path) -> Result<Vec<Pa
             ],
         )
     })?;
-    written.push(path);
-    Ok(written)
+    Ok(())
 }
