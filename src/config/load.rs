@@ -3,7 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use super::schema::{Config, ControllerKind, HarmonicPhase};
+use super::schema::{
+    Config, ControllerConfig, ControllerKind, HarmonicPhase, ModelConfig, RoadConfig,
+};
 use crate::error::{Error, Result};
 
 /// 1-based line of byte offset `pos` in `text`.
@@ -475,7 +477,15 @@ fn validate_bump_stops(b: &super::contact_schema::BumpStopsConfig) -> Result<()>
 
 /// Checks every value for range and finiteness. Errors carry the dotted key.
 pub fn validate(cfg: &Config) -> Result<()> {
-    let m = &cfg.model;
+    validate_model(&cfg.model)?;
+    validate_road(&cfg.road)?;
+    validate_controller(&cfg.controller)?;
+    validate_assessment(cfg)?;
+    validate_simulation(cfg)
+}
+
+/// The `[model]` table: masses, stiffnesses and lengths positive, dampings non-negative.
+fn validate_model(m: &ModelConfig) -> Result<()> {
     for (k, v) in [
         ("model.m5", m.m5),
         ("model.i_theta", m.i_theta),
@@ -506,8 +516,11 @@ pub fn validate(cfg: &Config) -> Result<()> {
     if let Some(stops) = &m.bump_stops {
         validate_bump_stops(stops)?;
     }
+    Ok(())
+}
 
-    let r = &cfg.road;
+/// The `[road]` table: one of `c` and `class`, the spectrum's and the synthesis's parameters.
+fn validate_road(r: &RoadConfig) -> Result<()> {
     match (r.c, &r.class) {
         (Some(_), Some(_)) => {
             return Err(Error::param(
@@ -565,8 +578,11 @@ pub fn validate(cfg: &Config) -> Result<()> {
     if let HarmonicPhase::Fixed(p) = r.harmonic_phase {
         finite("road.harmonic_phase", p)?;
     }
+    Ok(())
+}
 
-    let c = &cfg.controller;
+/// The `[controller]` table: gains, references, the time constant, the force limit.
+fn validate_controller(c: &ControllerConfig) -> Result<()> {
     each("controller.gamma", &c.gamma, non_negative)?;
     each("controller.alpha", &c.alpha, non_negative)?;
     each("controller.x_ref", &c.x_ref, finite)?;
@@ -577,7 +593,11 @@ pub fn validate(cfg: &Config) -> Result<()> {
     if let Some(f) = c.force_limit {
         positive("controller.force_limit", f)?;
     }
+    Ok(())
+}
 
+/// The `[assessment]` table: the daily exposure and the limits (keys `assessment.limits.…`).
+fn validate_assessment(cfg: &Config) -> Result<()> {
     positive(
         "assessment.daily_exposure_h",
         cfg.assessment.daily_exposure_h,
@@ -589,7 +609,11 @@ pub fn validate(cfg: &Config) -> Result<()> {
         },
         other => other,
     })?;
+    Ok(())
+}
 
+/// The `[simulation]` table, then the ranges of a road vehicle (`bounds`) and the step count.
+fn validate_simulation(cfg: &Config) -> Result<()> {
     let s = &cfg.simulation;
     positive("simulation.duration_s", s.duration_s)?;
     positive("simulation.dt_s", s.dt_s)?;
