@@ -10,6 +10,7 @@ use std::path::{Component, Path, PathBuf};
 use super::fit::Calibration;
 use super::groups::{Group, OCCUPANT_GROUPS};
 use crate::analysis::biodynamics::BiodynamicsSummary;
+use crate::config::ModelConfig;
 
 /// Names of k7..k17 / b7..b17 as the comments print them.
 const SEGMENT_LINKS: [&str; 11] = [
@@ -148,6 +149,45 @@ fn num(v: f64) -> String {
 pub fn overlay_text(cal: &Calibration, ctx: &OverlayContext) -> String {
     let mut t = String::new();
     let w = &mut t;
+    overlay_header(w, cal, ctx);
+    let _ = writeln!(w, "\nbase = \"{}\"\n\n[model]", ctx.base);
+    let start = if cal.swapped {
+        super::groups::swap_k15_k159(&cal.start)
+    } else {
+        cal.start.clone()
+    };
+    let m = &cal.fitted;
+    link_array(
+        w,
+        cal,
+        ("k_body", 'k', "N/m"),
+        (&m.k_body, &start.k_body),
+        false,
+    );
+    link_array(
+        w,
+        cal,
+        ("b_body", 'b', "N·s/m"),
+        (&m.b_body, &start.b_body),
+        true,
+    );
+    torso_lines(w, cal, &start);
+    cushion_lines(w, cal, ctx, &start);
+    if let Some(dt) = ctx.new_dt_s {
+        let _ = writeln!(w, "\n[simulation]");
+        let _ = writeln!(
+            w,
+            "dt_s = {dt:e}                # s, RK4 step: the start's {} s is too close to this set's limit {:.4e} s (stiffer links)",
+            ctx.start_dt_s,
+            ctx.rk4_limits_s.0.min(ctx.rk4_limits_s.1)
+        );
+    }
+    t
+}
+
+/// The overlay's comment block: what was fitted to what, by which command, the k15 ↔ k159
+/// question, the residuals, the RK4 step limits and the optimiser's terminations.
+fn overlay_header(w: &mut String, cal: &Calibration, ctx: &OverlayContext) {
     let _ = writeln!(
         w,
         "# Calibrated occupant (issue 8): the start config's model with one stiffness scale and one"
@@ -182,46 +222,45 @@ pub fn overlay_text(cal: &Calibration, ctx: &OverlayContext) -> String {
     for l in &cal.terminations {
         let _ = writeln!(w, "#   {l}");
     }
-    let _ = writeln!(w, "\nbase = \"{}\"\n\n[model]", ctx.base);
-    let start = if cal.swapped {
-        super::groups::swap_k15_k159(&cal.start)
-    } else {
-        cal.start.clone()
-    };
+}
+
+/// One segment-link array (`k_body` or `b_body`, by `damping`): each fitted value
+/// commented with its start value `from`, its group's scale and the stage-1 residual.
+fn link_array(
+    w: &mut String,
+    cal: &Calibration,
+    (key, letter, unit): (&str, char, &str),
+    (vals, from): (&[f64], &[f64]),
+    damping: bool,
+) {
+    let _ = writeln!(w, "{key} = [");
+    for i in 0..vals.len() {
+        let g = group_of(i);
+        let (ks, cs) = cal.scales.of(g);
+        let s = if damping { cs } else { ks };
+        let exchanged = if cal.swapped && i == 8 && !damping {
+            " (printed k159, exchanged)"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            w,
+            "  {:<14} # {letter}{}: {} {unit}{exchanged} × {:.4} (group {}) = {:.1} {unit}; stage-1 residual ½‖r‖² = {:.5}",
+            format!("{},", num(vals[i])),
+            SEGMENT_LINKS[i],
+            from[i],
+            s,
+            g.name(),
+            vals[i],
+            cal.costs.0
+        );
+    }
+    let _ = writeln!(w, "]");
+}
+
+/// The torso–thoracic spine link's `k159` and `b159`, commented like the arrays.
+fn torso_lines(w: &mut String, cal: &Calibration, start: &ModelConfig) {
     let m = &cal.fitted;
-    let array = |w: &mut String,
-                 key: &str,
-                 letter: char,
-                 vals: &[f64],
-                 from: &[f64],
-                 unit: &str,
-                 damping: bool| {
-        let _ = writeln!(w, "{key} = [");
-        for i in 0..vals.len() {
-            let g = group_of(i);
-            let (ks, cs) = cal.scales.of(g);
-            let s = if damping { cs } else { ks };
-            let exchanged = if cal.swapped && i == 8 && !damping {
-                " (printed k159, exchanged)"
-            } else {
-                ""
-            };
-            let _ = writeln!(
-                w,
-                "  {:<14} # {letter}{}: {} {unit}{exchanged} × {:.4} (group {}) = {:.1} {unit}; stage-1 residual ½‖r‖² = {:.5}",
-                format!("{},", num(vals[i])),
-                SEGMENT_LINKS[i],
-                from[i],
-                s,
-                g.name(),
-                vals[i],
-                cal.costs.0
-            );
-        }
-        let _ = writeln!(w, "]");
-    };
-    array(w, "k_body", 'k', &m.k_body, &start.k_body, "N/m", false);
-    array(w, "b_body", 'b', &m.b_body, &start.b_body, "N·s/m", true);
     let (ks, cs) = cal.scales.of(Group::Torso);
     let _ = writeln!(
         w,
@@ -246,6 +285,12 @@ pub fn overlay_text(cal: &Calibration, ctx: &OverlayContext) -> String {
         m.b159,
         cal.costs.0
     );
+}
+
+/// The seat cushion's `k_seat` and `b_seat`, with the stage-2 residual and the
+/// floor-to-seat peak.
+fn cushion_lines(w: &mut String, cal: &Calibration, ctx: &OverlayContext, start: &ModelConfig) {
+    let m = &cal.fitted;
     let (ks, cs) = cal.scales.of(Group::Cushion);
     let _ = writeln!(
         w,
@@ -271,16 +316,6 @@ pub fn overlay_text(cal: &Calibration, ctx: &OverlayContext) -> String {
         m.b_seat,
         cal.costs.1
     );
-    if let Some(dt) = ctx.new_dt_s {
-        let _ = writeln!(w, "\n[simulation]");
-        let _ = writeln!(
-            w,
-            "dt_s = {dt:e}                # s, RK4 step: the start's {} s is too close to this set's limit {:.4e} s (stiffer links)",
-            ctx.start_dt_s,
-            ctx.rk4_limits_s.0.min(ctx.rk4_limits_s.1)
-        );
-    }
-    t
 }
 
 /// How the k15 ↔ k159 question was settled, in words.
