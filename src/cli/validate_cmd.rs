@@ -16,7 +16,7 @@ use crate::config::load_config;
 use crate::gpu::backend::GpuOptions;
 use crate::gpu::validation::{compare, run_both_overlapped, sample_instances};
 use crate::gpu::validation_report::{junit_xml, summary_markdown, ValidationRun};
-use crate::sim::Scenario;
+use crate::sim::{InstanceParams, Scenario};
 use crate::sweep::fsio::write_named_file;
 
 /// Compare the GPU with the CPU reference on random instances around a config.
@@ -114,51 +114,10 @@ fn check_replaceable(path: &Path, mark: &str, force: bool) -> anyhow::Result<()>
 /// Runs the command; [`CheckFailed`] (exit 1) when a difference exceeds the tolerance.
 pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
     super::common::check_instance_count("--instances", args.instances)?;
-    if let (Some(j), Some(m)) = (&args.junit, &args.summary) {
-        if crate::sweep::fsio::same_file(j, m) {
-            anyhow::bail!(
-                "--junit {} and --summary {} name the same file: one would overwrite the \
-                 other; give two files",
-                j.display(),
-                m.display()
-            );
-        }
-    }
-    if let Some(p) = &args.junit {
-        check_replaceable(p, JUNIT_MARK, args.force)?;
-    }
-    if let Some(p) = &args.summary {
-        check_replaceable(p, SUMMARY_MARK, args.force)?;
-    }
-    let mut cfg = load_config(&args.config)?;
-    if let Some(d) = args.duration {
-        cfg.simulation.duration_s = d;
-        // As a person reads it: 1e300, not 300 digits.
-        let shown = crate::config::bounds::show(d);
-        crate::config::validate(&cfg).map_err(|e| anyhow::anyhow!("--duration {shown}: {e}"))?;
-    }
-    let duration_s = cfg.simulation.duration_s;
-    let scn = Scenario::new(cfg).map_err(|e| crate::config::load::in_config(&args.config, e))?;
+    check_output_files(args)?;
+    let (scn, duration_s) = checked_scenario(args)?;
     let batch = sample_instances(&scn, args.instances, args.seed)?;
-    // The metrics window starts after the road's ramp and the axle delay, later for the
-    // slower sampled speeds: a run that ends before it would judge nothing.
-    let start = batch
-        .iter()
-        .map(|p| scn.metrics_start(p.speed))
-        .fold(0.0, f64::max);
-    if start >= duration_s {
-        let what = match args.duration {
-            Some(d) => format!("--duration {}", crate::config::bounds::show(d)),
-            None => format!(
-                "simulation.duration_s = {}",
-                crate::config::bounds::show(duration_s)
-            ),
-        };
-        anyhow::bail!(
-            "{what}: ends before the metrics window starts ({start:.3} s for the slowest \
-             sampled speed); give a longer duration"
-        );
-    }
+    check_window_fits(args, &scn, &batch, duration_s)?;
     // Both paths at once: the CPU path runs while the GPU's pipelines compile.
     let both = run_both_overlapped(&scn, &batch, GpuOptions::default())?;
     let cmp = compare(&both.gpu, &both.cpu)?;
@@ -183,56 +142,9 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
         write_named_file(p, summary_markdown(&report).as_bytes())?;
     }
     if args.json {
-        let max: serde_json::Map<String, serde_json::Value> = cmp
-            .names
-            .iter()
-            .zip(&cmp.max_rel_diff)
-            .map(|(n, &v)| {
-                (
-                    n.clone(),
-                    if v.is_finite() {
-                        v.into()
-                    } else {
-                        serde_json::Value::Null
-                    },
-                )
-            })
-            .collect();
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&serde_json::json!({
-                "passed": passed,
-                "instances": batch.len(),
-                "steps": scn.steps,
-                "tolerance": args.tolerance,
-                "worst_metric": worst_name,
-                "worst_rel_diff": worst,
-                "divergence_mismatches": cmp.divergence_mismatches,
-                "both_diverged": cmp.both_diverged,
-                "max_rel_diff": max,
-                "adapter": adapter,
-                "gpu_s": both.gpu_s,
-                "cpu_s": both.cpu_s,
-            }))?
-        );
+        print_json(&report, passed)?;
     } else {
-        println!("adapter: {adapter}");
-        println!(
-            "{} instances × {} steps: GPU {:.2} s, CPU {:.2} s (side by side, pipeline builds included)",
-            batch.len(),
-            scn.steps,
-            both.gpu_s,
-            both.cpu_s
-        );
-        println!("largest relative difference per metric:");
-        for (n, v) in cmp.names.iter().zip(&cmp.max_rel_diff) {
-            println!("  {n:32} {v:.3e}");
-        }
-        println!(
-            "worst: {worst:.3e} ({worst_name}); tolerance {:e}; divergence mismatches {}",
-            args.tolerance, cmp.divergence_mismatches
-        );
-        println!("{}", if passed { "PASSED" } else { "FAILED" });
+        print_text(&report, passed);
     }
     if !passed {
         return Err(CheckFailed(format!(
@@ -242,4 +154,130 @@ pub fn run(args: &ValidateArgs) -> anyhow::Result<()> {
         .into());
     }
     Ok(())
+}
+
+/// The `--junit` and `--summary` files: two different files, each new or ours (or
+/// `--force`).
+fn check_output_files(args: &ValidateArgs) -> anyhow::Result<()> {
+    if let (Some(j), Some(m)) = (&args.junit, &args.summary) {
+        if crate::sweep::fsio::same_file(j, m) {
+            anyhow::bail!(
+                "--junit {} and --summary {} name the same file: one would overwrite the \
+                 other; give two files",
+                j.display(),
+                m.display()
+            );
+        }
+    }
+    if let Some(p) = &args.junit {
+        check_replaceable(p, JUNIT_MARK, args.force)?;
+    }
+    if let Some(p) = &args.summary {
+        check_replaceable(p, SUMMARY_MARK, args.force)?;
+    }
+    Ok(())
+}
+
+/// The config's scenario, `--duration` applied and checked; with its duration, s.
+fn checked_scenario(args: &ValidateArgs) -> anyhow::Result<(Scenario, f64)> {
+    let mut cfg = load_config(&args.config)?;
+    if let Some(d) = args.duration {
+        cfg.simulation.duration_s = d;
+        // As a person reads it: 1e300, not 300 digits.
+        let shown = crate::config::bounds::show(d);
+        crate::config::validate(&cfg).map_err(|e| anyhow::anyhow!("--duration {shown}: {e}"))?;
+    }
+    let duration_s = cfg.simulation.duration_s;
+    let scn = Scenario::new(cfg).map_err(|e| crate::config::load::in_config(&args.config, e))?;
+    Ok((scn, duration_s))
+}
+
+/// The metrics window starts after the road's ramp and the axle delay, later for the
+/// slower sampled speeds: a run that ends before it would judge nothing.
+fn check_window_fits(
+    args: &ValidateArgs,
+    scn: &Scenario,
+    batch: &[InstanceParams],
+    duration_s: f64,
+) -> anyhow::Result<()> {
+    let start = batch
+        .iter()
+        .map(|p| scn.metrics_start(p.speed))
+        .fold(0.0, f64::max);
+    if start >= duration_s {
+        let what = match args.duration {
+            Some(d) => format!("--duration {}", crate::config::bounds::show(d)),
+            None => format!(
+                "simulation.duration_s = {}",
+                crate::config::bounds::show(duration_s)
+            ),
+        };
+        anyhow::bail!(
+            "{what}: ends before the metrics window starts ({start:.3} s for the slowest \
+             sampled speed); give a longer duration"
+        );
+    }
+    Ok(())
+}
+
+/// The result as JSON on stdout (`--json`).
+fn print_json(report: &ValidationRun, passed: bool) -> anyhow::Result<()> {
+    let cmp = report.cmp;
+    let (worst, worst_name) = cmp.worst();
+    let max: serde_json::Map<String, serde_json::Value> = cmp
+        .names
+        .iter()
+        .zip(&cmp.max_rel_diff)
+        .map(|(n, &v)| {
+            (
+                n.clone(),
+                if v.is_finite() {
+                    v.into()
+                } else {
+                    serde_json::Value::Null
+                },
+            )
+        })
+        .collect();
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&serde_json::json!({
+            "passed": passed,
+            "instances": report.batch.len(),
+            "steps": report.steps,
+            "tolerance": report.tolerance,
+            "worst_metric": worst_name,
+            "worst_rel_diff": worst,
+            "divergence_mismatches": cmp.divergence_mismatches,
+            "both_diverged": cmp.both_diverged,
+            "max_rel_diff": max,
+            "adapter": report.adapter,
+            "gpu_s": report.gpu_s,
+            "cpu_s": report.cpu_s,
+        }))?
+    );
+    Ok(())
+}
+
+/// The result in words on stdout.
+fn print_text(report: &ValidationRun, passed: bool) {
+    let cmp = report.cmp;
+    let (worst, worst_name) = cmp.worst();
+    println!("adapter: {}", report.adapter);
+    println!(
+        "{} instances × {} steps: GPU {:.2} s, CPU {:.2} s (side by side, pipeline builds included)",
+        report.batch.len(),
+        report.steps,
+        report.gpu_s,
+        report.cpu_s
+    );
+    println!("largest relative difference per metric:");
+    for (n, v) in cmp.names.iter().zip(&cmp.max_rel_diff) {
+        println!("  {n:32} {v:.3e}");
+    }
+    println!(
+        "worst: {worst:.3e} ({worst_name}); tolerance {:e}; divergence mismatches {}",
+        report.tolerance, cmp.divergence_mismatches
+    );
+    println!("{}", if passed { "PASSED" } else { "FAILED" });
 }
