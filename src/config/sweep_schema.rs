@@ -249,130 +249,142 @@ impl ParamSpec {
     /// Parses the file's form; errors name `key` (e.g. `sweep.params.speed`).
     pub fn from_toml(key: &str, v: &toml::Value) -> Result<Self, String> {
         use toml::Value as V;
-        let num = |field: &str, v: &V| -> Result<f64, String> {
-            match v {
-                V::Float(f) => Ok(*f),
-                V::Integer(i) => Ok(*i as f64),
-                other => Err(format!(
-                    "{key}.{field}: expected a number, got {}",
-                    other.type_str()
-                )),
-            }
-        };
-        let nums = |field: &str, v: &V| -> Result<Vec<f64>, String> {
-            match v {
-                V::Array(a) => a.iter().map(|x| num(field, x)).collect(),
-                other => Err(format!(
-                    "{key}.{field}: expected a list of numbers, got {}",
-                    other.type_str()
-                )),
-            }
-        };
-        let strs = |field: &str, v: &V| -> Result<Vec<String>, String> {
-            match v {
-                V::Array(a) => a
-                    .iter()
-                    .map(|x| match x {
-                        V::String(s) => Ok(s.clone()),
-                        o => Err(format!(
-                            "{key}.{field}: expected class letters, got {}",
-                            o.type_str()
-                        )),
-                    })
-                    .collect(),
-                other => Err(format!(
-                    "{key}.{field}: expected a list of class letters, got {}",
-                    other.type_str()
-                )),
-            }
-        };
         match v {
-            V::Float(_) | V::Integer(_) => Ok(ParamSpec::Fixed(num("value", v)?)),
+            V::Float(_) | V::Integer(_) => Ok(ParamSpec::Fixed(toml_num(key, "value", v)?)),
             V::String(s) => Ok(ParamSpec::Classes(vec![s.clone()])),
             V::Array(a) if a.iter().all(|x| x.is_str()) && !a.is_empty() => {
-                Ok(ParamSpec::Classes(strs("classes", v)?))
+                Ok(ParamSpec::Classes(toml_classes(key, "classes", v)?))
             }
-            V::Array(_) => Ok(ParamSpec::List(nums("list", v)?)),
-            V::Table(t) => {
-                let allowed = [
-                    "dist", "lo", "hi", "mean", "std", "list", "values", "classes", "levels",
-                    "value",
-                ];
-                if let Some(bad) = t.keys().find(|k| !allowed.contains(&k.as_str())) {
-                    return Err(format!(
-                        "{key}: unknown key `{bad}` (expected dist, lo, hi, mean, std, levels, \
-                         list, classes)"
-                    ));
-                }
-                let dist = match t.get("dist") {
-                    Some(V::String(s)) => s.clone(),
-                    Some(o) => {
-                        return Err(format!(
-                            "{key}.dist: expected a name ({DIST_NAMES}), got {}",
-                            o.type_str()
-                        ))
-                    }
-                    None if t.contains_key("list") || t.contains_key("values") => "list".into(),
-                    None if t.contains_key("classes") => "classes".into(),
-                    None if t.contains_key("value") => "fixed".into(),
-                    None => {
-                        return Err(format!(
-                            "{key}: a table needs `dist` (one of {DIST_NAMES}), `list` or \
-                             `classes`"
-                        ))
-                    }
-                };
-                let need = |f: &str| -> Result<f64, String> {
-                    t.get(f)
-                        .ok_or_else(|| format!("{key}: `dist = \"{dist}\"` needs `{f}`"))
-                        .and_then(|v| num(f, v))
-                };
-                let levels = match t.get("levels") {
-                    None => None,
-                    Some(V::Integer(l)) if *l >= 1 => Some(*l as usize),
-                    Some(o) => {
-                        return Err(format!("{key}.levels: expected an integer ≥ 1, got {o}"))
-                    }
-                };
-                match dist.as_str() {
-                    "fixed" => Ok(ParamSpec::Fixed(need("value")?)),
-                    "uniform" => Ok(ParamSpec::Uniform {
-                        lo: need("lo")?,
-                        hi: need("hi")?,
-                        levels,
-                    }),
-                    "log_uniform" => Ok(ParamSpec::LogUniform {
-                        lo: need("lo")?,
-                        hi: need("hi")?,
-                        levels,
-                    }),
-                    "normal" => Ok(ParamSpec::Normal {
-                        mean: need("mean")?,
-                        std: need("std")?,
-                    }),
-                    "list" => {
-                        let v = t.get("list").or_else(|| t.get("values")).ok_or_else(|| {
-                            format!("{key}: `dist = \"list\"` needs `list = [..]`")
-                        })?;
-                        Ok(ParamSpec::List(nums("list", v)?))
-                    }
-                    "classes" => {
-                        let v = t.get("classes").ok_or_else(|| {
-                            format!("{key}: `dist = \"classes\"` needs `classes = [..]`")
-                        })?;
-                        Ok(ParamSpec::Classes(strs("classes", v)?))
-                    }
-                    other => Err(format!(
-                        "{key}.dist: unknown distribution `{other}` (expected one of \
-                         {DIST_NAMES})"
-                    )),
-                }
-            }
+            V::Array(_) => Ok(ParamSpec::List(toml_nums(key, "list", v)?)),
+            V::Table(t) => ParamSpec::from_table(key, t),
             other => Err(format!(
                 "{key}: expected a number or a distribution table, got {}",
                 other.type_str()
             )),
         }
+    }
+
+    /// Parses a distribution table (`{ dist = "uniform", lo = …, hi = … }`, `{ list = […] }`).
+    fn from_table(key: &str, t: &toml::Table) -> Result<Self, String> {
+        let allowed = [
+            "dist", "lo", "hi", "mean", "std", "list", "values", "classes", "levels", "value",
+        ];
+        if let Some(bad) = t.keys().find(|k| !allowed.contains(&k.as_str())) {
+            return Err(format!(
+                "{key}: unknown key `{bad}` (expected dist, lo, hi, mean, std, levels, \
+                 list, classes)"
+            ));
+        }
+        let dist = table_dist(key, t)?;
+        let need = |f: &str| -> Result<f64, String> {
+            t.get(f)
+                .ok_or_else(|| format!("{key}: `dist = \"{dist}\"` needs `{f}`"))
+                .and_then(|v| toml_num(key, f, v))
+        };
+        let levels = match t.get("levels") {
+            None => None,
+            Some(toml::Value::Integer(l)) if *l >= 1 => Some(*l as usize),
+            Some(o) => return Err(format!("{key}.levels: expected an integer ≥ 1, got {o}")),
+        };
+        match dist.as_str() {
+            "fixed" => Ok(ParamSpec::Fixed(need("value")?)),
+            "uniform" => Ok(ParamSpec::Uniform {
+                lo: need("lo")?,
+                hi: need("hi")?,
+                levels,
+            }),
+            "log_uniform" => Ok(ParamSpec::LogUniform {
+                lo: need("lo")?,
+                hi: need("hi")?,
+                levels,
+            }),
+            "normal" => Ok(ParamSpec::Normal {
+                mean: need("mean")?,
+                std: need("std")?,
+            }),
+            "list" => {
+                let v = t
+                    .get("list")
+                    .or_else(|| t.get("values"))
+                    .ok_or_else(|| format!("{key}: `dist = \"list\"` needs `list = [..]`"))?;
+                Ok(ParamSpec::List(toml_nums(key, "list", v)?))
+            }
+            "classes" => {
+                let v = t
+                    .get("classes")
+                    .ok_or_else(|| format!("{key}: `dist = \"classes\"` needs `classes = [..]`"))?;
+                Ok(ParamSpec::Classes(toml_classes(key, "classes", v)?))
+            }
+            other => Err(format!(
+                "{key}.dist: unknown distribution `{other}` (expected one of \
+                 {DIST_NAMES})"
+            )),
+        }
+    }
+}
+
+/// A table's distribution: its `dist`, or implied by `list`/`values`, `classes` or `value`.
+fn table_dist(key: &str, t: &toml::Table) -> Result<String, String> {
+    Ok(match t.get("dist") {
+        Some(toml::Value::String(s)) => s.clone(),
+        Some(o) => {
+            return Err(format!(
+                "{key}.dist: expected a name ({DIST_NAMES}), got {}",
+                o.type_str()
+            ))
+        }
+        None if t.contains_key("list") || t.contains_key("values") => "list".into(),
+        None if t.contains_key("classes") => "classes".into(),
+        None if t.contains_key("value") => "fixed".into(),
+        None => {
+            return Err(format!(
+                "{key}: a table needs `dist` (one of {DIST_NAMES}), `list` or \
+                 `classes`"
+            ))
+        }
+    })
+}
+
+/// A number (float or integer) at `key.field`.
+fn toml_num(key: &str, field: &str, v: &toml::Value) -> Result<f64, String> {
+    match v {
+        toml::Value::Float(f) => Ok(*f),
+        toml::Value::Integer(i) => Ok(*i as f64),
+        other => Err(format!(
+            "{key}.{field}: expected a number, got {}",
+            other.type_str()
+        )),
+    }
+}
+
+/// A list of numbers at `key.field`.
+fn toml_nums(key: &str, field: &str, v: &toml::Value) -> Result<Vec<f64>, String> {
+    match v {
+        toml::Value::Array(a) => a.iter().map(|x| toml_num(key, field, x)).collect(),
+        other => Err(format!(
+            "{key}.{field}: expected a list of numbers, got {}",
+            other.type_str()
+        )),
+    }
+}
+
+/// A list of ISO 8608 class letters at `key.field`.
+fn toml_classes(key: &str, field: &str, v: &toml::Value) -> Result<Vec<String>, String> {
+    match v {
+        toml::Value::Array(a) => a
+            .iter()
+            .map(|x| match x {
+                toml::Value::String(s) => Ok(s.clone()),
+                o => Err(format!(
+                    "{key}.{field}: expected class letters, got {}",
+                    o.type_str()
+                )),
+            })
+            .collect(),
+        other => Err(format!(
+            "{key}.{field}: expected a list of class letters, got {}",
+            other.type_str()
+        )),
     }
 }
 
