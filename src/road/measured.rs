@@ -58,6 +58,82 @@ fn bad(file: &Path, line: Option<usize>, message: String) -> Error {
     }
 }
 
+/// A row without commas but with another separator (`;`, a tab, spaces) is refused,
+/// naming it.
+fn check_separator(l: &str, file: &Path, line: usize) -> Result<()> {
+    if !l.contains(',') {
+        if let Some(found) = other_separator(l) {
+            return Err(bad(
+                file,
+                Some(line),
+                format!(
+                    "the rows are separated by {found}, not commas: a profile's rows are \
+                     comma-separated, distance_m,left_m[,right_m] (`.` as the decimal point)"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A data row's values (distance, left, right; right 0 where absent), each finite and
+/// within ±[`MAX_ABS_M`].
+fn row_values(
+    cells: &[&str],
+    parsed: &[Option<f64>],
+    file: &Path,
+    line: usize,
+) -> Result<[f64; 3]> {
+    let mut v = [0.0; 3];
+    for (k, (cell, p)) in cells.iter().zip(parsed).enumerate() {
+        match p {
+            // Beyond 1e8 m no road is that long, nor any elevation that high: such
+            // values make the model's results overflow.
+            Some(x) if x.is_finite() && x.abs() > MAX_ABS_M => {
+                return Err(bad(
+                    file,
+                    Some(line),
+                    format!(
+                        "column {}: {cell} m is beyond ±{MAX_ABS_M:e} m (are the values \
+                         in m?)",
+                        k + 1
+                    ),
+                ))
+            }
+            Some(x) if x.is_finite() => v[k] = *x,
+            _ => {
+                return Err(bad(
+                    file,
+                    Some(line),
+                    format!("column {}: `{cell}` is not a finite number", k + 1),
+                ))
+            }
+        }
+    }
+    Ok(v)
+}
+
+/// Refuses a gap: a step more than [`GAP_FACTOR`] times the median spacing (`lines`: each
+/// row's line).
+fn check_gaps(distance: &[f64], lines: &[usize], file: &Path) -> Result<()> {
+    let mut steps: Vec<f64> = distance.windows(2).map(|w| w[1] - w[0]).collect();
+    let all_steps = steps.clone();
+    steps.sort_by(f64::total_cmp);
+    let median = steps[steps.len() / 2];
+    if let Some(j) = all_steps.iter().position(|&s| s > GAP_FACTOR * median) {
+        return Err(bad(
+            file,
+            Some(lines[j + 1]),
+            format!(
+                "gap: {:.4} m since the previous row, more than {GAP_FACTOR}× the median \
+                 spacing {median:.4} m (a missing stretch of measurement)",
+                all_steps[j]
+            ),
+        ));
+    }
+    Ok(())
+}
+
 impl MeasuredProfile {
     /// Reads a profile file.
     pub fn load(path: &Path) -> Result<Self> {
@@ -82,18 +158,7 @@ impl MeasuredProfile {
             if l.is_empty() || l.starts_with('#') {
                 continue;
             }
-            if !l.contains(',') {
-                if let Some(found) = other_separator(l) {
-                    return Err(bad(
-                        file,
-                        Some(line),
-                        format!(
-                            "the rows are separated by {found}, not commas: a profile's rows are \
-                             comma-separated, distance_m,left_m[,right_m] (`.` as the decimal point)"
-                        ),
-                    ));
-                }
-            }
+            check_separator(l, file, line)?;
             let cells: Vec<&str> = l.split(',').map(str::trim).collect();
             let parsed: Vec<Option<f64>> = cells.iter().map(|c| c.parse::<f64>().ok()).collect();
             // Only the first row may be a header; a later row of words is an error below.
@@ -114,32 +179,7 @@ impl MeasuredProfile {
                     ),
                 ));
             }
-            let mut v = [0.0; 3];
-            for (k, (cell, p)) in cells.iter().zip(&parsed).enumerate() {
-                match p {
-                    // Beyond 1e8 m no road is that long, nor any elevation that high: such
-                    // values make the model's results overflow.
-                    Some(x) if x.is_finite() && x.abs() > MAX_ABS_M => {
-                        return Err(bad(
-                            file,
-                            Some(line),
-                            format!(
-                                "column {}: {cell} m is beyond ±{MAX_ABS_M:e} m (are the values \
-                                 in m?)",
-                                k + 1
-                            ),
-                        ))
-                    }
-                    Some(x) if x.is_finite() => v[k] = *x,
-                    _ => {
-                        return Err(bad(
-                            file,
-                            Some(line),
-                            format!("column {}: `{cell}` is not a finite number", k + 1),
-                        ))
-                    }
-                }
-            }
+            let v = row_values(&cells, &parsed, file, line)?;
             if let Some(&last) = distance.last() {
                 if v[0] <= last {
                     return Err(bad(
@@ -164,21 +204,7 @@ impl MeasuredProfile {
                 format!("{} data rows: a profile needs at least 2", distance.len()),
             ));
         }
-        let mut steps: Vec<f64> = distance.windows(2).map(|w| w[1] - w[0]).collect();
-        let all_steps = steps.clone();
-        steps.sort_by(f64::total_cmp);
-        let median = steps[steps.len() / 2];
-        if let Some(j) = all_steps.iter().position(|&s| s > GAP_FACTOR * median) {
-            return Err(bad(
-                file,
-                Some(lines[j + 1]),
-                format!(
-                    "gap: {:.4} m since the previous row, more than {GAP_FACTOR}× the median \
-                     spacing {median:.4} m (a missing stretch of measurement)",
-                    all_steps[j]
-                ),
-            ));
-        }
+        check_gaps(&distance, &lines, file)?;
         Ok(MeasuredProfile {
             source: file.to_path_buf(),
             distance,
