@@ -119,97 +119,13 @@ impl Backend for CpuBackend {
         let done = AtomicU64::new(0);
         // Lanes integrate one model description per group: the scenario of each distinct
         // set of passive factors (`[sweep.params]` `*_scale`), made once per batch.
-        let mut scaled: HashMap<[u64; 4], std::borrow::Cow<'_, Scenario>> = HashMap::new();
+        let mut scaled: ScaledScenarios<'_> = HashMap::new();
         for p in batch {
             scaled
                 .entry(p.passive.key())
                 .or_insert_with(|| scn.scaled_for(&p.passive));
         }
-        let work = || {
-            // Distinct roads in order of first appearance, synthesised ROAD_GROUP at a time:
-            // the host holds at most that many grids whatever the batch size.
-            let mut order: Vec<u32> = Vec::new();
-            let mut users: HashMap<u32, Vec<usize>> = HashMap::new();
-            for (i, p) in batch.iter().enumerate() {
-                users
-                    .entry(p.road_seed)
-                    .or_insert_with(|| {
-                        order.push(p.road_seed);
-                        Vec::new()
-                    })
-                    .push(i);
-            }
-            let mut out: Vec<Option<InstanceOutcome>> = vec![None; batch.len()];
-            for seeds in order.chunks(ROAD_GROUP) {
-                let members: Vec<usize> = seeds.iter().flat_map(|s| users[s].clone()).collect();
-                let group: Vec<InstanceParams> = members.iter().map(|&i| batch[i]).collect();
-                let t0 = std::time::Instant::now();
-                let roads = unit_roads(scn, &group);
-                // The roads' IRI from these same grids, once per (road, speed): the metric
-                // columns then find it cached and no road is synthesised twice.
-                crate::sim::road_columns::cache_iri_from_unit_roads(scn, &group, &roads);
-                if let Some(st) = &self.stages {
-                    st.add_road(t0.elapsed().as_nanos() as u64);
-                }
-                // Lane groups of consecutive members (one road's instances side by side) of
-                // one description (members split by their passive factors, in order of first
-                // appearance), rayon over the groups: each lane equals `run_instance_on` bit
-                // for bit.
-                let width = crate::sim::lanes::lane_width();
-                let mut keys: Vec<[u64; 4]> = Vec::new();
-                let mut by_key: HashMap<[u64; 4], Vec<usize>> = HashMap::new();
-                for &i in &members {
-                    by_key
-                        .entry(batch[i].passive.key())
-                        .or_insert_with_key(|k| {
-                            keys.push(*k);
-                            Vec::new()
-                        })
-                        .push(i);
-                }
-                let lane_groups: Vec<(&Scenario, &[usize])> = keys
-                    .iter()
-                    .flat_map(|k| {
-                        let s: &Scenario = scaled[k].as_ref();
-                        by_key[k].chunks(width).map(move |c| (s, c))
-                    })
-                    .collect();
-                let results: Vec<(usize, InstanceOutcome)> = lane_groups
-                    .par_iter()
-                    .flat_map_iter(|&(scn, chunk)| {
-                        // A measured profile: each instance's own stretch.
-                        let own: Vec<Option<RoadGrid>> = chunk
-                            .iter()
-                            .map(|&i| {
-                                let p = &batch[i];
-                                (!roads.contains_key(&p.road_seed)).then(|| road_grid(scn, p))
-                            })
-                            .collect();
-                        let group: Vec<crate::sim::lanes::Member> = chunk
-                            .iter()
-                            .zip(&own)
-                            .map(|(&i, own)| crate::sim::lanes::Member {
-                                params: batch[i],
-                                grid: own.as_ref().unwrap_or_else(|| &roads[&batch[i].road_seed]),
-                                index: i as u64,
-                            })
-                            .collect();
-                        let outcomes =
-                            crate::sim::lanes::run_group(scn, &group, self.stages.as_deref());
-                        let d = done.fetch_add(scn.steps * chunk.len() as u64, Ordering::Relaxed)
-                            + scn.steps * chunk.len() as u64;
-                        progress(d);
-                        chunk.iter().copied().zip(outcomes).collect::<Vec<_>>()
-                    })
-                    .collect();
-                for (i, o) in results {
-                    out[i] = Some(o);
-                }
-            }
-            out.into_iter()
-                .map(|o| o.expect("every instance belongs to one road group"))
-                .collect()
-        };
+        let work = || self.run_road_groups(scn, batch, &scaled, &done, progress);
         if self.threads == 0 {
             Ok(work())
         } else {
@@ -220,6 +136,136 @@ impl Backend for CpuBackend {
             Ok(pool.install(work))
         }
     }
+}
+
+/// Passive-factor keys of a batch's instances (`[sweep.params]` `*_scale`), each with the
+/// scenario scaled for it.
+type ScaledScenarios<'a> = HashMap<[u64; 4], std::borrow::Cow<'a, Scenario>>;
+
+impl CpuBackend {
+    /// The batch's work on the current thread pool: distinct roads in order of first
+    /// appearance, synthesised ROAD_GROUP at a time (the host holds at most that many
+    /// grids whatever the batch size), each group's instances in lane groups.
+    fn run_road_groups(
+        &self,
+        scn: &Scenario,
+        batch: &[InstanceParams],
+        scaled: &ScaledScenarios<'_>,
+        done: &AtomicU64,
+        progress: &(dyn Fn(u64) + Sync),
+    ) -> Vec<InstanceOutcome> {
+        let (order, users) = roads_in_order(batch);
+        let mut out: Vec<Option<InstanceOutcome>> = vec![None; batch.len()];
+        for seeds in order.chunks(ROAD_GROUP) {
+            let members: Vec<usize> = seeds.iter().flat_map(|s| users[s].clone()).collect();
+            let group: Vec<InstanceParams> = members.iter().map(|&i| batch[i]).collect();
+            let t0 = std::time::Instant::now();
+            let roads = unit_roads(scn, &group);
+            // The roads' IRI from these same grids, once per (road, speed): the metric
+            // columns then find it cached and no road is synthesised twice.
+            crate::sim::road_columns::cache_iri_from_unit_roads(scn, &group, &roads);
+            if let Some(st) = &self.stages {
+                st.add_road(t0.elapsed().as_nanos() as u64);
+            }
+            // Lane groups of consecutive members (one road's instances side by side) of
+            // one description (members split by their passive factors, in order of first
+            // appearance), rayon over the groups: each lane equals `run_instance_on` bit
+            // for bit.
+            let width = crate::sim::lanes::lane_width();
+            let (keys, by_key) = by_passive_factors(batch, &members);
+            let lane_groups: Vec<(&Scenario, &[usize])> = keys
+                .iter()
+                .flat_map(|k| {
+                    let s: &Scenario = scaled[k].as_ref();
+                    by_key[k].chunks(width).map(move |c| (s, c))
+                })
+                .collect();
+            let results: Vec<(usize, InstanceOutcome)> = lane_groups
+                .par_iter()
+                .flat_map_iter(|&(scn, chunk)| {
+                    let outcomes = self.run_lane_group(scn, batch, chunk, &roads);
+                    let d = done.fetch_add(scn.steps * chunk.len() as u64, Ordering::Relaxed)
+                        + scn.steps * chunk.len() as u64;
+                    progress(d);
+                    chunk.iter().copied().zip(outcomes).collect::<Vec<_>>()
+                })
+                .collect();
+            for (i, o) in results {
+                out[i] = Some(o);
+            }
+        }
+        out.into_iter()
+            .map(|o| o.expect("every instance belongs to one road group"))
+            .collect()
+    }
+
+    /// One lane group, the instances `chunk` of `batch`, on their shared `roads` (or, on a
+    /// measured profile, each instance's own stretch).
+    fn run_lane_group(
+        &self,
+        scn: &Scenario,
+        batch: &[InstanceParams],
+        chunk: &[usize],
+        roads: &HashMap<u32, RoadGrid>,
+    ) -> Vec<InstanceOutcome> {
+        // A measured profile: each instance's own stretch.
+        let own: Vec<Option<RoadGrid>> = chunk
+            .iter()
+            .map(|&i| {
+                let p = &batch[i];
+                (!roads.contains_key(&p.road_seed)).then(|| road_grid(scn, p))
+            })
+            .collect();
+        let group: Vec<crate::sim::lanes::Member> = chunk
+            .iter()
+            .zip(&own)
+            .map(|(&i, own)| crate::sim::lanes::Member {
+                params: batch[i],
+                grid: own.as_ref().unwrap_or_else(|| &roads[&batch[i].road_seed]),
+                index: i as u64,
+            })
+            .collect();
+        crate::sim::lanes::run_group(scn, &group, self.stages.as_deref())
+    }
+}
+
+/// The batch's distinct road seeds in order of first appearance, with each one's instances.
+fn roads_in_order(batch: &[InstanceParams]) -> (Vec<u32>, HashMap<u32, Vec<usize>>) {
+    let mut order: Vec<u32> = Vec::new();
+    let mut users: HashMap<u32, Vec<usize>> = HashMap::new();
+    for (i, p) in batch.iter().enumerate() {
+        users
+            .entry(p.road_seed)
+            .or_insert_with(|| {
+                order.push(p.road_seed);
+                Vec::new()
+            })
+            .push(i);
+    }
+    (order, users)
+}
+
+/// Instances by their passive-factor key.
+type PassiveGroups = HashMap<[u64; 4], Vec<usize>>;
+
+/// The `members`' passive-factor keys in order of first appearance, with each key's
+/// members (in order).
+fn by_passive_factors(
+    batch: &[InstanceParams],
+    members: &[usize],
+) -> (Vec<[u64; 4]>, PassiveGroups) {
+    let mut keys: Vec<[u64; 4]> = Vec::new();
+    let mut by_key: PassiveGroups = HashMap::new();
+    for &i in members {
+        by_key
+            .entry(batch[i].passive.key())
+            .or_insert_with_key(|k| {
+                keys.push(*k);
+                Vec::new()
+            })
+            .push(i);
+    }
+    (keys, by_key)
 }
 
 /// Each distinct road of `batch` synthesised once (in parallel), at unit roughness and as
