@@ -413,8 +413,17 @@ impl BiodynamicsSummary {
 
     /// The readable text form.
     pub fn to_text(&self) -> String {
-        use std::fmt::Write;
         let mut s = String::new();
+        self.peaks_text(&mut s);
+        self.deviations_text(&mut s);
+        self.static_sag_text(&mut s);
+        self.modes_text(&mut s);
+        s
+    }
+
+    /// The occupant's mass and the responses' peaks, rigid seat and with the cushion.
+    fn peaks_text(&self, s: &mut String) {
+        use std::fmt::Write;
         let pk = |p: &Option<Peak>, unit: &str| match p {
             Some(p) => format!("{:.3} {unit} at {:.2} Hz", p.value, p.freq_hz),
             None => "no peak inside 0.5–20 Hz (largest value at an end of the range)".into(),
@@ -451,6 +460,11 @@ impl BiodynamicsSummary {
             "  floor-to-seat transmissibility {}",
             pk(&self.floor_to_seat_peak, "(-)")
         );
+    }
+
+    /// The worst deviations from each reference.
+    fn deviations_text(&self, s: &mut String) {
+        use std::fmt::Write;
         for d in &self.deviations {
             let _ = writeln!(
                 s,
@@ -463,6 +477,11 @@ impl BiodynamicsSummary {
                 d.worst_phase_at_hz
             );
         }
+    }
+
+    /// The static sag on a rigid seat and each link's load and deflection.
+    fn static_sag_text(&self, s: &mut String) {
+        use std::fmt::Write;
         let _ = writeln!(
             s,
             "Static sag on a rigid seat: {:.4} m at most ({}), {:.4} m of the centre of mass; \
@@ -488,6 +507,11 @@ impl BiodynamicsSummary {
                 if l.occupant_or_seat { "" } else { "  (car)" }
             );
         }
+    }
+
+    /// The occupant modes on a rigid seat.
+    fn modes_text(&self, s: &mut String) {
+        use std::fmt::Write;
         let _ = writeln!(
             s,
             "Occupant modes on a rigid seat (Hz, effective-mass share):"
@@ -499,7 +523,6 @@ impl BiodynamicsSummary {
                 m.freq_hz, m.effective_mass_fraction
             );
         }
-        s
     }
 }
 

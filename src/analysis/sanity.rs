@@ -15,7 +15,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use super::mechanics::{mechanical_matrices, MechanicalMatrices};
-use crate::model::description::{Point, DOF_BOUNCE, DOF_PELVIS, DOF_PITCH, DOF_ROLL};
+use crate::model::description::{Link, Point, DOF_BOUNCE, DOF_PELVIS, DOF_PITCH, DOF_ROLL};
 use crate::model::{ModelDescription, DOF_NAMES, N_DOF};
 
 /// Standard gravity, m/s².
@@ -206,6 +206,78 @@ fn static_wheel_loads(desc: &ModelDescription, flags: &mut Vec<String>) -> [f64;
     loads
 }
 
+/// One link's static load, carried mass, deflection, resonance and damping ratio at the
+/// static displacement `q`, with its flags (a large deflection, k = c, overdamping).
+fn link_sanity(l: &Link, q: &DVector<f64>) -> LinkSanity {
+    let delta = point_z(l.lower, q) - point_z(l.upper, q);
+    let load = l.k * delta;
+    let carried = load / G;
+    let compressed = carried > 0.0;
+    let mut lf = Vec::new();
+    if delta.abs() > MAX_DEFLECTION_M {
+        lf.push(format!(
+            "static deflection {:.3} m > {MAX_DEFLECTION_M} m (carries {:.1} kg on {} N/m)",
+            delta, carried, l.k
+        ));
+    }
+    if l.k == l.c {
+        lf.push(format!(
+            "k = c = {} (same number in N/m and N·s/m): likely a transcription or unit error",
+            l.k
+        ));
+    }
+    let zeta = compressed.then(|| l.c / (2.0 * (l.k * carried).sqrt()));
+    if let Some(z) = zeta.filter(|&z| z > 1.0) {
+        lf.push(format!("overdamped on its carried mass (ζ = {z:.2})"));
+    }
+    LinkSanity {
+        name: l.name.clone(),
+        k: l.k,
+        c: l.c,
+        load_n: load,
+        carried_mass_kg: carried,
+        static_deflection_m: delta,
+        resonance_hz: compressed.then(|| (l.k / carried).sqrt() / std::f64::consts::TAU),
+        damping_ratio: zeta,
+        flags: lf,
+    }
+}
+
+/// The occupant's rigid-seat resonance with the torso and torso–thoracic spine stiffnesses
+/// exchanged (the suspected k15 ↔ k159 swap), where the model has both links.
+fn occupant_with_k15_k159_swapped(desc: &ModelDescription) -> Option<OccupantResonance> {
+    match (
+        desc.link_index("torso"),
+        desc.link_index("torso_thoracic_k159"),
+    ) {
+        (Some(i), Some(j)) => {
+            let mut d = desc.clone();
+            let ki = d.links[i].k;
+            d.links[i].k = d.links[j].k;
+            d.links[j].k = ki;
+            Some(occupant_resonance(&mechanical_matrices(&d)))
+        }
+        _ => None,
+    }
+}
+
+/// Groups of links that share one (k, c) pair (two or more links each).
+fn shared_pairs(desc: &ModelDescription) -> Vec<PairGroup> {
+    let mut shared_pairs: Vec<PairGroup> = Vec::new();
+    for l in &desc.links {
+        match shared_pairs.iter_mut().find(|g| g.k == l.k && g.c == l.c) {
+            Some(g) => g.links.push(l.name.clone()),
+            None => shared_pairs.push(PairGroup {
+                k: l.k,
+                c: l.c,
+                links: vec![l.name.clone()],
+            }),
+        }
+    }
+    shared_pairs.retain(|g| g.links.len() > 1);
+    shared_pairs
+}
+
 /// Builds the sanity report.
 pub fn sanity_report(desc: &ModelDescription) -> SanityReport {
     let mech = mechanical_matrices(desc);
@@ -215,39 +287,9 @@ pub fn sanity_report(desc: &ModelDescription) -> SanityReport {
         .links
         .iter()
         .map(|l| {
-            let delta = point_z(l.lower, &q) - point_z(l.upper, &q);
-            let load = l.k * delta;
-            let carried = load / G;
-            let compressed = carried > 0.0;
-            let mut lf = Vec::new();
-            if delta.abs() > MAX_DEFLECTION_M {
-                lf.push(format!(
-                    "static deflection {:.3} m > {MAX_DEFLECTION_M} m (carries {:.1} kg on {} N/m)",
-                    delta, carried, l.k
-                ));
-            }
-            if l.k == l.c {
-                lf.push(format!(
-                    "k = c = {} (same number in N/m and N·s/m): likely a transcription or unit error",
-                    l.k
-                ));
-            }
-            let zeta = compressed.then(|| l.c / (2.0 * (l.k * carried).sqrt()));
-            if let Some(z) = zeta.filter(|&z| z > 1.0) {
-                lf.push(format!("overdamped on its carried mass (ζ = {z:.2})"));
-            }
-            flags.extend(lf.iter().map(|f| format!("{}: {f}", l.name)));
-            LinkSanity {
-                name: l.name.clone(),
-                k: l.k,
-                c: l.c,
-                load_n: load,
-                carried_mass_kg: carried,
-                static_deflection_m: delta,
-                resonance_hz: compressed.then(|| (l.k / carried).sqrt() / std::f64::consts::TAU),
-                damping_ratio: zeta,
-                flags: lf,
-            }
+            let link = link_sanity(l, &q);
+            flags.extend(link.flags.iter().map(|f| format!("{}: {f}", l.name)));
+            link
         })
         .collect();
 
@@ -275,32 +317,9 @@ pub fn sanity_report(desc: &ModelDescription) -> SanityReport {
             a.name, a.k, a.c, b.name, b.k, b.c
         ));
     }
-    let occupant_with_k15_k159_swapped = match (
-        desc.link_index("torso"),
-        desc.link_index("torso_thoracic_k159"),
-    ) {
-        (Some(i), Some(j)) => {
-            let mut d = desc.clone();
-            let ki = d.links[i].k;
-            d.links[i].k = d.links[j].k;
-            d.links[j].k = ki;
-            Some(occupant_resonance(&mechanical_matrices(&d)))
-        }
-        _ => None,
-    };
+    let occupant_with_k15_k159_swapped = occupant_with_k15_k159_swapped(desc);
 
-    let mut shared_pairs: Vec<PairGroup> = Vec::new();
-    for l in &desc.links {
-        match shared_pairs.iter_mut().find(|g| g.k == l.k && g.c == l.c) {
-            Some(g) => g.links.push(l.name.clone()),
-            None => shared_pairs.push(PairGroup {
-                k: l.k,
-                c: l.c,
-                links: vec![l.name.clone()],
-            }),
-        }
-    }
-    shared_pairs.retain(|g| g.links.len() > 1);
+    let shared_pairs = shared_pairs(desc);
 
     SanityReport {
         gravity: G,
