@@ -5,12 +5,12 @@
 
 use std::path::PathBuf;
 
-use crate::analysis::biodynamics::biodynamics;
+use crate::analysis::biodynamics::{biodynamics, BiodynamicsSummary};
 use crate::calibrate::overlay::{
     overlay_text, relative_path, residual_lines, round_step_below, swap_text, OverlayContext,
 };
-use crate::calibrate::{calibrate, Start, SwapChoice};
-use crate::config::{load_config, parse_config};
+use crate::calibrate::{calibrate, Calibration, Start, SwapChoice};
+use crate::config::{load_config, parse_config, Config};
 use crate::model::ModelDescription;
 use crate::sim::Scenario;
 
@@ -53,36 +53,14 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
     let secs = t0.elapsed().as_secs_f64();
     let desc = ModelDescription::from_config(&cal.fitted);
     let bio = biodynamics(&desc);
-    let mut fitted_cfg = cfg.clone();
-    fitted_cfg.model = cal.fitted.clone();
-    let fitted = Scenario::new(fitted_cfg)?;
-    let mut smc = fitted.base_control();
-    smc.active = true;
-    let mut passive = smc;
-    passive.active = false;
-    let limits = (fitted.step_limit(&passive)?, fitted.step_limit(&smc)?);
+    let limits = fitted_step_limits(&cfg, &cal)?;
     let limit = limits.0.min(limits.1);
     let new_dt = (scn.dt > 0.8 * limit).then(|| round_step_below(limit));
-    let out_dir = args
-        .out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("."));
-    let base = relative_path(&out_dir, &args.config);
-    let command = format!(
-        "ridesweep calibrate {} --out {} --start {:?} --k15-k159 {:?}",
-        args.config.display(),
-        args.out.display(),
-        args.start,
-        args.k15_k159
-    )
-    .to_lowercase();
     let text = overlay_text(
         &cal,
         &OverlayContext {
-            base: base.display().to_string().replace('\\', "/"),
-            command,
+            base: overlay_base(args),
+            command: overlay_command(args),
             summary: &bio.summary,
             rk4_limits_s: limits,
             start_dt_s: scn.dt,
@@ -93,11 +71,61 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
     parse_config(&text, &args.out)
         .map_err(|e| anyhow::anyhow!("the overlay does not load ({e}); nothing written"))?;
     std::fs::write(&args.out, &text).map_err(|e| anyhow::anyhow!("{}: {e}", args.out.display()))?;
+    print_calibration(&cal, &bio.summary, secs);
+    println!(
+        "RK4 step limit: {:.4e} s passive, {:.4e} s sliding-mode{}",
+        limits.0,
+        limits.1,
+        new_dt.map_or(String::new(), |d| format!("; overlay sets dt_s = {d:e} s"))
+    );
+    println!("wrote {}", args.out.display());
+    Ok(())
+}
+
+/// The fitted set's RK4 step limits, s: (passive, sliding-mode controller).
+fn fitted_step_limits(cfg: &Config, cal: &Calibration) -> anyhow::Result<(f64, f64)> {
+    let mut fitted_cfg = cfg.clone();
+    fitted_cfg.model = cal.fitted.clone();
+    let fitted = Scenario::new(fitted_cfg)?;
+    let mut smc = fitted.base_control();
+    smc.active = true;
+    let mut passive = smc;
+    passive.active = false;
+    Ok((fitted.step_limit(&passive)?, fitted.step_limit(&smc)?))
+}
+
+/// The overlay's `base`: the config's path relative to the overlay's folder, with `/`.
+fn overlay_base(args: &CalibrateArgs) -> String {
+    let out_dir = args
+        .out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("."));
+    let base = relative_path(&out_dir, &args.config);
+    base.display().to_string().replace('\\', "/")
+}
+
+/// The command line that wrote the overlay, as its header names it.
+fn overlay_command(args: &CalibrateArgs) -> String {
+    format!(
+        "ridesweep calibrate {} --out {} --start {:?} --k15-k159 {:?}",
+        args.config.display(),
+        args.out.display(),
+        args.start,
+        args.k15_k159
+    )
+    .to_lowercase()
+}
+
+/// Prints the run: time and evaluations, the k15 ↔ k159 choice, the optimiser's runs, the
+/// fitted scales per group and the residuals per reference.
+fn print_calibration(cal: &Calibration, summary: &BiodynamicsSummary, secs: f64) {
     println!(
         "calibrated in {secs:.1} s ({} residual evaluations)",
         cal.evaluations
     );
-    println!("k15 ↔ k159: {}", swap_text(&cal));
+    println!("k15 ↔ k159: {}", swap_text(cal));
     for l in &cal.terminations {
         println!("  {l}");
     }
@@ -110,15 +138,7 @@ pub fn run(args: &CalibrateArgs) -> anyhow::Result<()> {
         println!("  {:<12} k × {k:>10.4}   c × {c:>10.4}", g.name());
     }
     println!("residuals per reference:");
-    for l in residual_lines(&bio.summary) {
+    for l in residual_lines(summary) {
         println!("  {l}");
     }
-    println!(
-        "RK4 step limit: {:.4e} s passive, {:.4e} s sliding-mode{}",
-        limits.0,
-        limits.1,
-        new_dt.map_or(String::new(), |d| format!("; overlay sets dt_s = {d:e} s"))
-    );
-    println!("wrote {}", args.out.display());
-    Ok(())
 }

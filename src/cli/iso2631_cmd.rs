@@ -329,6 +329,14 @@ pub fn render_text(r: &Iso2631Report) -> String {
     if !r.skipped_columns.is_empty() {
         let _ = writeln!(s, "not evaluated: {}", r.skipped_columns.join(", "));
     }
+    metrics_table(&mut s, r);
+    basic_method_notes(&mut s, r);
+    band_table(&mut s, r);
+    s
+}
+
+/// The metrics per channel, one row each, and a line on the units.
+fn metrics_table(s: &mut String, r: &Iso2631Report) {
     let _ = writeln!(
         s,
         "{:<16} {:>3} {:>9} {:>9} {:>9} {:>9} {:>9} {:>6} {:>9} {:>7} {:>7} {:>8}  comfort",
@@ -375,6 +383,10 @@ pub fn render_text(r: &Iso2631Report) -> String {
          ratio); FDP h = allowed exposure, h, by the older ISO 2631 fatigue-decreased \
          proficiency boundary"
     );
+}
+
+/// Where the basic rms method is not enough for a channel (and why), and which band limits its FDP.
+fn basic_method_notes(s: &mut String, r: &Iso2631Report) {
     for c in &r.channels {
         let b = &c.basic_method;
         let mut why = Vec::new();
@@ -399,6 +411,10 @@ pub fn render_text(r: &Iso2631Report) -> String {
             let _ = writeln!(s, "{}: FDP limited by the {f} Hz band", c.name);
         }
     }
+}
+
+/// The unweighted one-third-octave band rms of every channel, one row per band.
+fn band_table(s: &mut String, r: &Iso2631Report) {
     let _ = writeln!(s, "\none-third-octave band rms, unweighted, m/s²:");
     let _ = write!(s, "{:>8}", "band Hz");
     for c in &r.channels {
@@ -412,5 +428,4 @@ pub fn render_text(r: &Iso2631Report) -> String {
         }
         s.push('\n');
     }
-    s
 }
