@@ -205,16 +205,62 @@ fn best_of_grid(
     scored.into_iter().take(keep).map(|(_, x)| x).collect()
 }
 
+/// The optimiser's bookkeeping across both stages: residual evaluations, and how each run
+/// stopped.
+#[derive(Default)]
+struct FitLog {
+    evaluations: usize,
+    terminations: Vec<String>,
+}
+
+/// Stage 1's result: the best cost, whether k15 ↔ k159 were exchanged for it, its ln(scales),
+/// and the best cost of each assignment tried.
+struct OccupantFit {
+    cost: f64,
+    swapped: bool,
+    x: Vec<f64>,
+    tried: Vec<(bool, f64)>,
+}
+
 /// Runs the calibration of `start`.
 pub fn calibrate(start: &ModelConfig, swap: SwapChoice, from: Start) -> Calibration {
+    let mut log = FitLog::default();
+    let occ = fit_occupant(start, swap, from, &mut log);
+    let swapped = occ.swapped;
+    let base = if swapped {
+        swap_k15_k159(start)
+    } else {
+        start.clone()
+    };
+    let seat_run = fit_cushion(&base, &occ.x, from, &mut log);
+    let (cost2, x_seat) = (seat_run.cost, seat_run.x);
+    let scales = scales_of(&occ.x, &x_seat);
+    Calibration {
+        start: start.clone(),
+        swapped,
+        assignments_tried: occ.tried,
+        costs: (occ.cost, cost2),
+        fitted: apply(&base, &scales),
+        scales,
+        evaluations: log.evaluations,
+        terminations: log.terminations,
+    }
+}
+
+/// Stage 1: the occupant's link groups fitted to the references, for each k15 ↔ k159
+/// assignment `swap` allows, from the config's values or the best points of a grid.
+fn fit_occupant(
+    start: &ModelConfig,
+    swap: SwapChoice,
+    from: Start,
+    log: &mut FitLog,
+) -> OccupantFit {
     let n_occ = 2 * OCCUPANT_GROUPS.len();
     let assignments: Vec<bool> = match swap {
         SwapChoice::Auto => vec![false, true],
         SwapChoice::AsGiven => vec![false],
         SwapChoice::Swapped => vec![true],
     };
-    let mut evaluations = 0;
-    let mut terminations = Vec::new();
     let mut tried = Vec::new();
     let mut best: Option<(f64, bool, Vec<f64>)> = None;
     for &swapped in &assignments {
@@ -227,7 +273,7 @@ pub fn calibrate(start: &ModelConfig, swap: SwapChoice, from: Start) -> Calibrat
         let starts = match from {
             Start::Config => vec![vec![0.0; n_occ]],
             Start::Grid => {
-                evaluations += occupant_grid().len();
+                log.evaluations += occupant_grid().len();
                 best_of_grid(
                     &occupant_grid(),
                     |k, c| (0..n_occ).map(|i| if i % 2 == 0 { k } else { c }).collect(),
@@ -238,8 +284,8 @@ pub fn calibrate(start: &ModelConfig, swap: SwapChoice, from: Start) -> Calibrat
         };
         for x0 in starts {
             let run = minimise(f, &x0);
-            evaluations += run.evaluations;
-            terminations.push(format!(
+            log.evaluations += run.evaluations;
+            log.terminations.push(format!(
                 "stage 1 ({}): cost {:.5}, {} evaluations, {}",
                 if swapped {
                     "k15↔k159 swapped"
@@ -259,28 +305,34 @@ pub fn calibrate(start: &ModelConfig, swap: SwapChoice, from: Start) -> Calibrat
             }
         }
     }
-    let (cost1, swapped, x_occ) = best.expect("at least one assignment");
-    let base = if swapped {
-        swap_k15_k159(start)
-    } else {
-        start.clone()
-    };
+    let (cost, swapped, x) = best.expect("at least one assignment");
+    OccupantFit {
+        cost,
+        swapped,
+        x,
+        tried,
+    }
+}
+
+/// Stage 2: the seat cushion fitted to the floor-to-seat peak on `base` with the occupant's
+/// ln(scales) `x_occ`; the best run.
+fn fit_cushion(base: &ModelConfig, x_occ: &[f64], from: Start, log: &mut FitLog) -> RunResult {
     let g = |x: &[f64]| {
-        let m = apply(&base, &scales_of(&x_occ, x));
+        let m = apply(base, &scales_of(x_occ, x));
         seat_residuals(&m, x)
     };
     let seat_starts = match from {
         Start::Config => vec![vec![0.0, 0.0]],
         Start::Grid => {
-            evaluations += seat_grid().len();
+            log.evaluations += seat_grid().len();
             best_of_grid(&seat_grid(), |k, c| vec![k, c], &g, 2)
         }
     };
     let mut best_seat: Option<RunResult> = None;
     for x0 in seat_starts {
         let run = minimise(g, &x0);
-        evaluations += run.evaluations;
-        terminations.push(format!(
+        log.evaluations += run.evaluations;
+        log.terminations.push(format!(
             "stage 2 (cushion): cost {:.5}, {} evaluations, {}",
             run.cost, run.evaluations, run.termination
         ));
@@ -288,17 +340,5 @@ pub fn calibrate(start: &ModelConfig, swap: SwapChoice, from: Start) -> Calibrat
             best_seat = Some(run);
         }
     }
-    let seat_run = best_seat.expect("one seat run");
-    let (cost2, x_seat) = (seat_run.cost, seat_run.x);
-    let scales = scales_of(&x_occ, &x_seat);
-    Calibration {
-        start: start.clone(),
-        swapped,
-        assignments_tried: tried,
-        costs: (cost1, cost2),
-        fitted: apply(&base, &scales),
-        scales,
-        evaluations,
-        terminations,
-    }
+    best_seat.expect("one seat run")
 }

@@ -157,72 +157,7 @@ impl ModelDescription {
     /// in `static_load.rs` sets the laws they imply from the static solve).
     pub(super) fn from_config_linear(m: &ModelConfig) -> Self {
         let arms = corner_arms(m.a, m.b, m.c, m.d);
-        let mut inertia = [0.0; N_DOF];
-        inertia[DOF_BOUNCE] = m.m5;
-        inertia[DOF_PITCH] = m.i_theta;
-        inertia[DOF_ROLL] = m.i_alpha;
-        for i in 0..4 {
-            inertia[dof_wheel(i)] = m.m_wheel[i];
-        }
-        inertia[DOF_SEAT] = m.m_seat;
-        inertia[DOF_PELVIS..].copy_from_slice(&m.m_body);
-
-        let mut links = Vec::with_capacity(21);
-        for (i, &(p, r)) in arms.iter().enumerate() {
-            links.push(Link {
-                name: format!("suspension_{}", i + 1),
-                lower: Point::Dof(dof_wheel(i)),
-                upper: Point::Body { p, r },
-                k: m.k_susp[i],
-                c: m.b_susp[i],
-                scale: LinkScale::Suspension,
-                law: LinkLaw::Linear,
-            });
-        }
-        for i in 0..4 {
-            links.push(Link {
-                name: format!("tyre_{}", i + 1),
-                lower: Point::Road { corner: i },
-                upper: Point::Dof(dof_wheel(i)),
-                k: m.k_tyre[i],
-                c: m.b_tyre[i],
-                scale: LinkScale::None,
-                law: LinkLaw::Linear,
-            });
-        }
         let seat_arm = (m.s_y, -m.s_a);
-        links.push(Link {
-            name: "seat".into(),
-            lower: Point::Body {
-                p: seat_arm.0,
-                r: seat_arm.1,
-            },
-            upper: Point::Dof(DOF_SEAT),
-            k: m.k_seat,
-            c: m.b_seat,
-            scale: LinkScale::Seat,
-            law: LinkLaw::Linear,
-        });
-        for (j, &parent) in SEGMENT_PARENT.iter().enumerate() {
-            links.push(Link {
-                name: DOF_NAMES[DOF_PELVIS + j].to_string(),
-                lower: Point::Dof(parent),
-                upper: Point::Dof(DOF_PELVIS + j),
-                k: m.k_body[j],
-                c: m.b_body[j],
-                scale: LinkScale::None,
-                law: LinkLaw::Linear,
-            });
-        }
-        links.push(Link {
-            name: "torso_thoracic_k159".into(),
-            lower: Point::Dof(DOF_PELVIS + 2),
-            upper: Point::Dof(DOF_PELVIS + 8),
-            k: m.k159,
-            c: m.b159,
-            scale: LinkScale::None,
-            law: LinkLaw::Linear,
-        });
         let actuators = std::array::from_fn(|i| Actuator {
             body: Point::Body {
                 p: arms[i].0,
@@ -231,30 +166,110 @@ impl ModelDescription {
             wheel: dof_wheel(i),
         });
         ModelDescription {
-            inertia,
-            links,
+            inertia: inertia_of(m),
+            links: linear_links(m, &arms, seat_arm),
             actuators,
             arms,
             seat_arm,
             wheelbase: m.a + m.b,
-            contact: Contact {
-                tyres: m.tyre_contact,
-                stops: m.bump_stops.as_ref().map(|b| {
-                    std::array::from_fn(|i| Stops {
-                        jounce: b.jounce_clearance_m[i],
-                        rebound: b.rebound_clearance_m[i],
-                        k1: b.k1_n_per_m,
-                        k3: b.k3_n_per_m3,
-                        c: b.c_n_s_per_m,
-                    })
-                }),
-            },
+            contact: contact_of(m),
         }
     }
 
     /// Index of the link named `name`, if any.
     pub fn link_index(&self, name: &str) -> Option<usize> {
         self.links.iter().position(|l| l.name == name)
+    }
+}
+
+/// The diagonal mass matrix: body, pitch and roll inertia, wheels, seat, occupant segments.
+fn inertia_of(m: &ModelConfig) -> [f64; N_DOF] {
+    let mut inertia = [0.0; N_DOF];
+    inertia[DOF_BOUNCE] = m.m5;
+    inertia[DOF_PITCH] = m.i_theta;
+    inertia[DOF_ROLL] = m.i_alpha;
+    for i in 0..4 {
+        inertia[dof_wheel(i)] = m.m_wheel[i];
+    }
+    inertia[DOF_SEAT] = m.m_seat;
+    inertia[DOF_PELVIS..].copy_from_slice(&m.m_body);
+    inertia
+}
+
+/// Every link, linear, in the model's order: suspensions, tyres, seat, the occupant's
+/// segments, the torso–thoracic spine link.
+fn linear_links(m: &ModelConfig, arms: &[(f64, f64); 4], seat_arm: (f64, f64)) -> Vec<Link> {
+    let mut links = Vec::with_capacity(21);
+    for (i, &(p, r)) in arms.iter().enumerate() {
+        links.push(Link {
+            name: format!("suspension_{}", i + 1),
+            lower: Point::Dof(dof_wheel(i)),
+            upper: Point::Body { p, r },
+            k: m.k_susp[i],
+            c: m.b_susp[i],
+            scale: LinkScale::Suspension,
+            law: LinkLaw::Linear,
+        });
+    }
+    for i in 0..4 {
+        links.push(Link {
+            name: format!("tyre_{}", i + 1),
+            lower: Point::Road { corner: i },
+            upper: Point::Dof(dof_wheel(i)),
+            k: m.k_tyre[i],
+            c: m.b_tyre[i],
+            scale: LinkScale::None,
+            law: LinkLaw::Linear,
+        });
+    }
+    links.push(Link {
+        name: "seat".into(),
+        lower: Point::Body {
+            p: seat_arm.0,
+            r: seat_arm.1,
+        },
+        upper: Point::Dof(DOF_SEAT),
+        k: m.k_seat,
+        c: m.b_seat,
+        scale: LinkScale::Seat,
+        law: LinkLaw::Linear,
+    });
+    for (j, &parent) in SEGMENT_PARENT.iter().enumerate() {
+        links.push(Link {
+            name: DOF_NAMES[DOF_PELVIS + j].to_string(),
+            lower: Point::Dof(parent),
+            upper: Point::Dof(DOF_PELVIS + j),
+            k: m.k_body[j],
+            c: m.b_body[j],
+            scale: LinkScale::None,
+            law: LinkLaw::Linear,
+        });
+    }
+    links.push(Link {
+        name: "torso_thoracic_k159".into(),
+        lower: Point::Dof(DOF_PELVIS + 2),
+        upper: Point::Dof(DOF_PELVIS + 8),
+        k: m.k159,
+        c: m.b159,
+        scale: LinkScale::None,
+        law: LinkLaw::Linear,
+    });
+    links
+}
+
+/// The contact choices: the tyres' law and the bump stops, per corner.
+fn contact_of(m: &ModelConfig) -> Contact {
+    Contact {
+        tyres: m.tyre_contact,
+        stops: m.bump_stops.as_ref().map(|b| {
+            std::array::from_fn(|i| Stops {
+                jounce: b.jounce_clearance_m[i],
+                rebound: b.rebound_clearance_m[i],
+                k1: b.k1_n_per_m,
+                k3: b.k3_n_per_m3,
+                c: b.c_n_s_per_m,
+            })
+        }),
     }
 }
 
