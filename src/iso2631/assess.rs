@@ -116,32 +116,44 @@ impl AssessmentLimits {
     /// Checks the FDP table (same lengths, ≥ 2 rows, durations ascending, boundaries
     /// positive and falling) and that the other thresholds are positive.
     pub fn validate(&self) -> Result<()> {
-        let bad = |key: &str, msg: &str| Err(Error::param(format!("iso2631.limits.{key}"), msg));
+        self.validate_fdp_table()?;
+        self.validate_thresholds()?;
+        self.validate_comfort_ranges()
+    }
+
+    /// The FDP table: as many durations as boundaries (≥ 2), finite, durations positive and
+    /// ascending, boundaries positive and falling.
+    fn validate_fdp_table(&self) -> Result<()> {
         let (d, a) = (&self.fdp_durations_h, &self.fdp_flat_ms2);
         if d.len() != a.len() || d.len() < 2 {
-            return bad(
+            return limit_error(
                 "fdp_durations_h",
                 "needs ≥ 2 entries, as many as fdp_flat_ms2",
             );
         }
         if d.iter().any(|v| !v.is_finite()) || a.iter().any(|v| !v.is_finite()) {
-            return bad(
+            return limit_error(
                 "fdp_durations_h",
                 "the FDP table's durations (h) and boundaries (m/s²) must be finite numbers",
             );
         }
         if d.windows(2).any(|w| !(w[0] > 0.0 && w[1] > w[0])) {
-            return bad(
+            return limit_error(
                 "fdp_durations_h",
                 "durations must be positive and ascending",
             );
         }
         if a.windows(2).any(|w| !(w[1] > 0.0 && w[1] < w[0])) {
-            return bad(
+            return limit_error(
                 "fdp_flat_ms2",
                 "boundaries must be positive and fall with duration",
             );
         }
+        Ok(())
+    }
+
+    /// The other thresholds positive, each upper health bound at or above its lower one.
+    fn validate_thresholds(&self) -> Result<()> {
         let positive = [
             ("fdp_exposure_limit_factor", self.fdp_exposure_limit_factor),
             (
@@ -162,14 +174,19 @@ impl AssessmentLimits {
         ];
         for (key, v) in positive {
             if !(v.is_finite() && v > 0.0) {
-                return bad(key, "must be a positive number");
+                return limit_error(key, "must be a positive number");
             }
         }
         if self.health_upper_8h_ms2 < self.health_lower_8h_ms2
             || self.health_vdv_upper < self.health_vdv_lower
         {
-            return bad("health_upper_8h_ms2", "upper bound below lower bound");
+            return limit_error("health_upper_8h_ms2", "upper bound below lower bound");
         }
+        Ok(())
+    }
+
+    /// The comfort ranges: each well formed, and ascending.
+    fn validate_comfort_ranges(&self) -> Result<()> {
         // Each comfort range [lo, hi] m/s²: lo finite and ≥ 0, hi above it (the last may be
         // open, inf), and the ranges ascending, or a_w would fall in none or in two.
         let r = &self.comfort_ranges_ms2;
@@ -206,6 +223,11 @@ impl AssessmentLimits {
         }
         Ok(())
     }
+}
+
+/// The error of a bad `iso2631.limits.{key}`.
+fn limit_error(key: &str, msg: &str) -> Result<()> {
+    Err(Error::param(format!("iso2631.limits.{key}"), msg))
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -11,8 +11,9 @@ use super::vehicle_ode::Sample;
 use crate::error::Result;
 use crate::iso2631::exposure::{eu_exposure_of, seat_value_pct};
 use crate::iso2631::{
-    fdp_allowed_exposure, fdp_boundary_ratio, health_zone, motion_sickness_percent, ChannelMetrics,
-    Evaluator, EvaluatorConfig, EvaluatorDesign, FdpCriterion, HealthZone, Weighting,
+    fdp_allowed_exposure, fdp_boundary_ratio, health_zone, motion_sickness_percent,
+    AssessmentLimits, ChannelMetrics, Evaluator, EvaluatorConfig, EvaluatorDesign, FdpCriterion,
+    HealthZone, Weighting,
 };
 
 /// The ISO 2631 evaluator design of an instance: Wk (seated, vertical) at the simulation's
@@ -121,37 +122,71 @@ pub fn finish_metrics_fdp_of(
     let limits = &scn.config.assessment.limits;
     let mut out = Vec::with_capacity(super::metrics::metric_count());
     for (c, m) in channels.iter().enumerate() {
-        let (hours, ratio) = if fdp(c) {
-            (
-                fdp_allowed_exposure(
-                    &m.band_rms,
-                    FdpCriterion::FatigueDecreasedProficiency,
-                    limits,
-                )
-                .allowed_hours,
-                fdp_boundary_ratio(
-                    &m.band_rms,
-                    limits.fdp_durations_h.len() - 1,
-                    FdpCriterion::FatigueDecreasedProficiency,
-                    limits,
-                ),
-            )
-        } else {
-            (f64::NAN, f64::NAN)
-        };
-        out.extend([
-            m.rms,
-            m.a_w,
-            m.vdv,
-            m.mtvv,
-            m.msdv,
-            m.peak,
-            m.crest_factor,
-            hours,
-            ratio,
-        ]);
-        out.extend(m.band_rms);
+        channel_columns(&mut out, m, limits, fdp(c));
     }
+    seat_columns(&mut out, scn, channels);
+    for q in 0..3 {
+        for c in 0..4 {
+            out.push(corners.rms(q, c));
+            out.push(corners.peak[q][c]);
+        }
+    }
+    let tyre_rms = std::array::from_fn(|c| corners.rms(1, c));
+    out.extend(regime_columns(
+        &corners.regime,
+        corners.count,
+        scn.dt,
+        tyre_rms,
+    ));
+    out.extend(iri);
+    debug_assert_eq!(out.len(), super::metrics::metric_count());
+    out
+}
+
+/// One channel's metric columns, its band rms last; the two FDP columns (allowed hours,
+/// boundary ratio) NaN unless `with_fdp`.
+fn channel_columns(
+    out: &mut Vec<f64>,
+    m: &ChannelMetrics,
+    limits: &AssessmentLimits,
+    with_fdp: bool,
+) {
+    let (hours, ratio) = if with_fdp {
+        (
+            fdp_allowed_exposure(
+                &m.band_rms,
+                FdpCriterion::FatigueDecreasedProficiency,
+                limits,
+            )
+            .allowed_hours,
+            fdp_boundary_ratio(
+                &m.band_rms,
+                limits.fdp_durations_h.len() - 1,
+                FdpCriterion::FatigueDecreasedProficiency,
+                limits,
+            ),
+        )
+    } else {
+        (f64::NAN, f64::NAN)
+    };
+    out.extend([
+        m.rms,
+        m.a_w,
+        m.vdv,
+        m.mtvv,
+        m.msdv,
+        m.peak,
+        m.crest_factor,
+        hours,
+        ratio,
+    ]);
+    out.extend(m.band_rms);
+}
+
+/// The seat's assessment columns: health zone, comfort, motion sickness, SEAT values
+/// against the floor, and the EU directive's exposure.
+fn seat_columns(out: &mut Vec<f64>, scn: &Scenario, channels: &[ChannelMetrics]) {
+    let limits = &scn.config.assessment.limits;
     let seat = &channels[SEAT_CHANNEL];
     let zone = match health_zone(
         seat.a_w * limits.health_k_z,
@@ -177,20 +212,4 @@ pub fn finish_metrics_fdp_of(
         eu.eav_form.code(),
         eu.elv_form.code(),
     ]);
-    for q in 0..3 {
-        for c in 0..4 {
-            out.push(corners.rms(q, c));
-            out.push(corners.peak[q][c]);
-        }
-    }
-    let tyre_rms = std::array::from_fn(|c| corners.rms(1, c));
-    out.extend(regime_columns(
-        &corners.regime,
-        corners.count,
-        scn.dt,
-        tyre_rms,
-    ));
-    out.extend(iri);
-    debug_assert_eq!(out.len(), super::metrics::metric_count());
-    out
 }
