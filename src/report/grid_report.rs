@@ -127,20 +127,14 @@ impl GridCells {
     }
 }
 
-/// Writes the grid section (nothing unless the sweep is a grid of 1 or 2 parameters).
-pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
-    let Some(g) = GridCells::of(d) else {
-        return Ok(());
-    };
-    let (nx, ny, reps) = (g.nx, g.ny, g.reps);
-    let (xl, yl, xname, yname) = (&g.xl, &g.yl, &g.xname, &g.yname);
+/// The medians of the report's metrics per cell (a category's lower median, a category
+/// itself: an interpolated 1.5 between "uncomfortable" and "very uncomfortable" names none).
+fn median_quantities(d: &Derived) -> Vec<Quantity<'static>> {
     let names = metric_names();
     let col = |m: &str| names.iter().position(|n| n == m).expect("known metric");
     let mut qs: Vec<Quantity> = Vec::new();
     for m in &d.sw.report.metrics {
         let k = col(m);
-        // A category's median is the lower median, a category itself (an interpolated
-        // 1.5 between "uncomfortable" and "very uncomfortable" names none).
         let categorical = crate::sweep::units::categories(m).is_some();
         qs.push((
             format!("median {m}"),
@@ -160,16 +154,26 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
             }),
         ));
     }
-    let prob = move |k: usize, test: Box<dyn Fn(f64) -> bool>| -> CellFn<'static> {
-        Box::new(move |rs: &[&Record]| {
-            let v = cell_values(rs, k);
-            if v.is_empty() {
-                f64::NAN
-            } else {
-                v.iter().filter(|x| test(**x)).count() as f64 / v.len() as f64
-            }
-        })
-    };
+    qs
+}
+
+/// The share of a cell's instances whose metric `k` passes `test`.
+fn share_of(k: usize, test: Box<dyn Fn(f64) -> bool>) -> CellFn<'static> {
+    Box::new(move |rs: &[&Record]| {
+        let v = cell_values(rs, k);
+        if v.is_empty() {
+            f64::NAN
+        } else {
+            v.iter().filter(|x| test(**x)).count() as f64 / v.len() as f64
+        }
+    })
+}
+
+/// The exceedance probabilities of comfort, health and exposure per cell.
+fn probability_quantities(d: &Derived) -> Vec<Quantity<'static>> {
+    let names = metric_names();
+    let col = |m: &str| names.iter().position(|n| n == m).expect("known metric");
+    let mut qs: Vec<Quantity> = Vec::new();
     if let Some(t) = d.sw.exceedance.comfort_a_w {
         qs.push((
             format!(
@@ -178,7 +182,7 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
             ),
             "-",
             "p_comfort".into(),
-            prob(col("seat.a_w"), Box::new(move |x| x > t)),
+            share_of(col("seat.a_w"), Box::new(move |x| x > t)),
         ));
     }
     if d.sw.exceedance.health_zone {
@@ -186,7 +190,7 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
             "P(health caution zone reached)".into(),
             "-",
             "p_health".into(),
-            prob(col("seat.health_zone"), Box::new(|x| x >= 1.0)),
+            share_of(col("seat.health_zone"), Box::new(|x| x >= 1.0)),
         ));
     }
     for &t in &d.sw.exceedance.fdp_hours {
@@ -198,79 +202,102 @@ pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()>
                 ),
                 "-",
                 format!("p_fdp_{seg}_{t}"),
-                prob(col(&format!("{seg}.fdp_hours")), Box::new(move |x| x < t)),
+                share_of(col(&format!("{seg}.fdp_hours")), Box::new(move |x| x < t)),
             ));
         }
     }
+    qs
+}
 
+/// Writes the grid section (nothing unless the sweep is a grid of 1 or 2 parameters).
+pub fn grid_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
+    let Some(g) = GridCells::of(d) else {
+        return Ok(());
+    };
+    let mut qs = median_quantities(d);
+    qs.extend(probability_quantities(d));
     w!(
         s,
         "\n## Grid: {}\n",
-        if yname.is_empty() {
-            xname.clone()
+        if g.yname.is_empty() {
+            g.xname.clone()
         } else {
-            format!("{yname} × {xname}")
+            format!("{} × {}", g.yname, g.xname)
         }
     );
-    w!(s, "{reps} road(s) per cell; replicate r of every cell runs on road r (common roads across cells and scenarios). Probabilities are shares of the cell's non-diverged instances.\n");
+    w!(s, "{} road(s) per cell; replicate r of every cell runs on road r (common roads across cells and scenarios). Probabilities are shares of the cell's non-diverged instances.\n", g.reps);
     for sc in &d.plan.scenarios {
         let by_cell = g.split(&d.records, &sc.name);
-        for (title, unit, stem, f) in &qs {
-            let values: Vec<Vec<f64>> = (0..ny)
-                .map(|iy| (0..nx).map(|ix| f(&by_cell[iy * nx + ix])).collect())
-                .collect();
-            // The corner names what the cells hold, with its unit, then the axes.
-            let quantity = crate::sweep::units::with_unit(title, unit);
-            w!(s, "\n**{} — {quantity}**\n", sc.name);
-            let corner = if yname.is_empty() {
-                format!("{quantity}: \\ {xname}")
-            } else {
-                format!("{quantity}: {yname} \\ {xname}")
-            };
-            w!(
-                s,
-                "| {corner} | {} |\n|---|{}",
-                xl.join(" | "),
-                "---|".repeat(nx)
-            );
-            // A median allowance at the FDP table's end means "at least that long".
-            let top = crate::sweep::units::FDP_TABLE_TOP_H;
-            let capped = title.starts_with("median ") && crate::sweep::units::is_fdp_hours(title);
-            // A category is shown by its index and name.
-            let labels = title
-                .strip_prefix("median ")
-                .and_then(crate::sweep::units::categories);
-            let cell = |v: f64| match labels {
-                Some(l) if v.is_finite() && v >= 0.0 && (v.round() as usize) < l.len() => {
-                    let i = v.round() as usize;
-                    format!("{i} ({})", l[i])
-                }
-                _ if capped && v >= top => format!("> {top}"),
-                _ => fmt(v),
-            };
-            for (iy, row) in values.iter().enumerate() {
-                w!(
-                    s,
-                    "| {} | {} |",
-                    yl[iy],
-                    row.iter().map(|v| cell(*v)).collect::<Vec<_>>().join(" | ")
-                );
-            }
-            let file = format!("grid_{}_{stem}.svg", sc.name);
-            crate::sweep::fsio::write_atomic_with(&plots_dir.join(&file), |tmp| {
-                plots::heatmap(
-                    tmp,
-                    &format!("{}: {quantity}", sc.name),
-                    &xname,
-                    &yname,
-                    &xl,
-                    &yl,
-                    &values,
-                )
-            })?;
-            w!(s, "\n![{title}](plots/{file})");
+        for q in &qs {
+            quantity_table(s, &g, &sc.name, q, &by_cell, plots_dir)?;
         }
     }
+    Ok(())
+}
+
+/// How a grid cell's value reads: a category by its index and name, a median allowance at
+/// the FDP table's end as "at least that long", else the number.
+fn cell_text(title: &str, v: f64) -> String {
+    let top = crate::sweep::units::FDP_TABLE_TOP_H;
+    let capped = title.starts_with("median ") && crate::sweep::units::is_fdp_hours(title);
+    let labels = title
+        .strip_prefix("median ")
+        .and_then(crate::sweep::units::categories);
+    match labels {
+        Some(l) if v.is_finite() && v >= 0.0 && (v.round() as usize) < l.len() => {
+            let i = v.round() as usize;
+            format!("{i} ({})", l[i])
+        }
+        _ if capped && v >= top => format!("> {top}"),
+        _ => fmt(v),
+    }
+}
+
+/// One quantity of one scenario over the grid: its table and its heat map.
+fn quantity_table(
+    s: &mut String,
+    g: &GridCells,
+    scenario: &str,
+    (title, unit, stem, f): &Quantity,
+    by_cell: &[Vec<&Record>],
+    plots_dir: &Path,
+) -> Result<()> {
+    let (nx, ny) = (g.nx, g.ny);
+    let (xl, yl, xname, yname) = (&g.xl, &g.yl, &g.xname, &g.yname);
+    let values: Vec<Vec<f64>> = (0..ny)
+        .map(|iy| (0..nx).map(|ix| f(&by_cell[iy * nx + ix])).collect())
+        .collect();
+    // The corner names what the cells hold, with its unit, then the axes.
+    let quantity = crate::sweep::units::with_unit(title, unit);
+    w!(s, "\n**{scenario} — {quantity}**\n");
+    let corner = if yname.is_empty() {
+        format!("{quantity}: \\ {xname}")
+    } else {
+        format!("{quantity}: {yname} \\ {xname}")
+    };
+    w!(
+        s,
+        "| {corner} | {} |\n|---|{}",
+        xl.join(" | "),
+        "---|".repeat(nx)
+    );
+    for (iy, row) in values.iter().enumerate() {
+        let cells: Vec<String> = row.iter().map(|v| cell_text(title, *v)).collect();
+        w!(s, "| {} | {} |", yl[iy], cells.join(" | "));
+    }
+    let file = format!("grid_{scenario}_{stem}.svg");
+    crate::sweep::fsio::write_atomic_with(&plots_dir.join(&file), |tmp| {
+        plots::heatmap(
+            tmp,
+            &format!("{scenario}: {quantity}"),
+            xname,
+            yname,
+            xl,
+            yl,
+            &values,
+        )
+    })?;
+    w!(s, "\n![{title}](plots/{file})");
     Ok(())
 }
 

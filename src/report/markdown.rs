@@ -45,8 +45,32 @@ pub(super) fn head_rows(s: &mut String, d: &Derived, info: &FinishInfo, commit: 
 pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) -> Result<String> {
     let mut s = String::new();
     let sw = d.sw;
-    let n_div = d.diverged;
     head_rows(&mut s, d, info, commit);
+    run_rows(&mut s, d, info);
+    parameters_section(&mut s, d);
+    summary_section(&mut s, d);
+    exceedance_section(&mut s, d);
+    super::stability::stability_section(&mut s, d)?;
+    super::validity::validity_section(&mut s, d);
+    if let Some(dir) = super::companion::companion_dir(d) {
+        super::companion::companion_section(&mut s, d, &dir);
+    }
+    sensitivity_section(&mut s, d, plots_dir)?;
+    super::grid_report::grid_section(&mut s, d, plots_dir)?;
+    super::iri_report::iri_section(&mut s, d, plots_dir)?;
+    if sw.report.paper {
+        super::paper::paper_section(&mut s, d, plots_dir)?;
+    }
+
+    distributions_section(&mut s, d, plots_dir)?;
+    diverged_section(&mut s, d);
+    Ok(s)
+}
+
+/// The run table's rows after the identity rows: sizes, shards, divergence, backends,
+/// simulated and backend time, and the warnings of a short window or a single shard.
+fn run_rows(s: &mut String, d: &Derived, info: &FinishInfo) {
+    let n_div = d.diverged;
     w!(
         s,
         "| sample points | {} (× {} = {}) |",
@@ -108,7 +132,11 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
     if !d.complete {
         w!(s, "\n**This folder holds one shard.** Statistics below are of this shard only; `ridesweep merge` the shards for the sweep's.");
     }
+}
 
+/// The swept parameters and the scenarios' controllers.
+fn parameters_section(s: &mut String, d: &Derived) {
+    let sw = d.sw;
     w!(s, "\n## Parameters\n");
     w!(s, "Every scenario runs on the same sample points: the same road seeds (road index i has seed hash32(master seed, RoadSeed, i)) and the same sampled parameters, so differences between scenarios are not road noise.\n");
     w!(s, "| parameter | value | unit |\n|---|---|---|");
@@ -136,7 +164,11 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
         s,
         "\n(Values set in `[sweep.params]` replace the scenario's.)"
     );
+}
 
+/// The summaries of the report's metrics, their categories and the paired differences.
+fn summary_section(s: &mut String, d: &Derived) {
+    let sw = d.sw;
     w!(s, "\n## Summary across instances\n");
     for m in &d.methods {
         w!(s, "**Method.** {m}\n");
@@ -148,7 +180,7 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
             continue;
         }
         for x in d.summaries.iter().filter(|x| !x.paired && &x.name == m) {
-            row_summary(&mut s, m, &x.scenario, x);
+            row_summary(s, m, &x.scenario, x);
         }
     }
     let categorical: Vec<&String> = sw
@@ -186,10 +218,14 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
         w!(s, "Per sample point, the later scenario minus the first, on the same road and parameters.\n");
         w!(s, "| difference | unit | scenario | n | excl. | mean | std | 5 % | 50 % | 95 % |\n|---|---|---|---|---|---|---|---|---|---|");
         for x in d.summaries.iter().filter(|x| x.paired) {
-            row_summary(&mut s, &x.name, &x.scenario, x);
+            row_summary(s, &x.name, &x.scenario, x);
         }
     }
+}
 
+/// The exceedance probabilities per scenario with their intervals.
+fn exceedance_section(s: &mut String, d: &Derived) {
+    let sw = d.sw;
     w!(s, "\n## Exceedance probabilities\n");
     w!(s, "Share of non-diverged instances, with {} % intervals ({}; the rule of three where the count is 0 or all).\n", sw.exceedance.level * 100.0, crate::sweep::units::config_name(&sw.exceedance.method));
     let scen: Vec<&str> = d.plan.scenarios.iter().map(|x| x.name.as_str()).collect();
@@ -238,19 +274,11 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
             cells.join(" | ")
         );
     }
+}
 
-    super::stability::stability_section(&mut s, d)?;
-    super::validity::validity_section(&mut s, d);
-    if let Some(dir) = super::companion::companion_dir(d) {
-        super::companion::companion_section(&mut s, d, &dir);
-    }
-    sensitivity_section(&mut s, d, plots_dir)?;
-    super::grid_report::grid_section(&mut s, d, plots_dir)?;
-    super::iri_report::iri_section(&mut s, d, plots_dir)?;
-    if sw.report.paper {
-        super::paper::paper_section(&mut s, d, plots_dir)?;
-    }
-
+/// The histograms of the report's metrics per scenario.
+fn distributions_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
+    let sw = d.sw;
     w!(s, "\n## Distributions\n");
     let names_all = metric_names();
     for m in &sw.report.metrics {
@@ -280,6 +308,12 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
         w!(s, "![{m}](plots/{file})\n");
     }
 
+    Ok(())
+}
+
+/// The diverged instances (the first 100).
+fn diverged_section(s: &mut String, d: &Derived) {
+    let n_div = d.diverged;
     w!(s, "\n## Diverged instances\n");
     if n_div == 0 {
         w!(s, "None.");
@@ -306,7 +340,6 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str, plots_dir: &Path) ->
             w!(s, "\n… and {} more in `diverged.csv`.", n_div - 100);
         }
     }
-    Ok(s)
 }
 
 pub(crate) fn row_summary(
