@@ -580,28 +580,31 @@ fn the_reader_sees_the_edges_it_must() {
     let s = src();
     let has = |a: &str, b: &str| g[&s.join(a)].contains_key(&s.join(b));
     assert!(
-        has("sweep/runner.rs", "sweep/plan.rs"),
-        "use super::plan::Plan"
+        has("sweep/run/runner.rs", "sweep/planning/plan.rs"),
+        "use crate::sweep::planning::plan::Plan"
     );
     assert!(
-        has("report/markdown.rs", "sweep/output.rs"),
-        "use crate::sweep::output::…"
+        has("report/markdown.rs", "sweep/results/output.rs"),
+        "use crate::sweep::output::…, through sweep's `pub use results::{{…, output, …}}`"
     );
     assert!(
         has("report/markdown.rs", "report/stability.rs"),
         "inline super::stability::…"
     );
-    assert!(has("sweep/mod.rs", "sweep/runner.rs"), "pub use runner::…");
     assert!(
-        has("cli/run_cmd.rs", "sweep/runner.rs"),
+        has("sweep/mod.rs", "sweep/run/runner.rs"),
+        "pub use run::runner::…"
+    );
+    assert!(
+        has("cli/run_cmd.rs", "sweep/run/runner.rs"),
         "sweep::RunOptions is runner's, through the re-export"
     );
     assert!(
-        has("sweep/plan.rs", "config/sweep_schema.rs"),
-        "super::config::ParamSpec, through sweep's `pub use crate::config::sweep_schema as config`"
+        has("sweep/planning/plan.rs", "config/sweep_schema.rs"),
+        "crate::sweep::config::ParamSpec, through sweep's `pub use crate::config::sweep_schema as config`"
     );
     assert!(
-        has("sweep/plan.rs", "config/road_class.rs"),
+        has("sweep/planning/plan.rs", "config/road_class.rs"),
         "crate::road::spectrum::c_of_class, re-exported by road::spectrum from config"
     );
 }

@@ -1,5 +1,5 @@
 //! Issue 18's paired differences and sensitivities beyond the memory budget
-//! (`src/sweep/paired_stream.rs`, `output::sensitivity_by_output`): the paired rows of
+//! (`src/sweep/results/paired_stream.rs`, `output::sensitivity_by_output`): the paired rows of
 //! summary.csv are still there, with the exact counts and exclusions, exact means and
 //! sketch quantiles within the stated error of the differences' order statistics; shards
 //! that hold no pair at all (4 shards of 2 scenarios) merge to the same rows; the

@@ -1,5 +1,5 @@
 //! Issue 18's opt-in f32 metric storage (`[sweep.output] metric_precision = "f32"`,
-//! `src/sweep/parquet_table.rs`): the metric columns are Float32 and every other column
+//! `src/sweep/tables/parquet_table.rs`): the metric columns are Float32 and every other column
 //! keeps its type; each stored value is the computed f64 rounded to f32; the CSV export
 //! writes those values; quantiles read back lie within 2⁻²⁴ of the f64 run's; counts and
 //! exceedances (from the f64 outcomes) are unchanged; the manifest and report state it; a

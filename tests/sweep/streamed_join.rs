@@ -1,4 +1,4 @@
-//! Issue 18's streamed joins (`src/sweep/index_order.rs`): `ridesweep merge` of CSV shards
+//! Issue 18's streamed joins (`src/sweep/tables/index_order.rs`): `ridesweep merge` of CSV shards
 //! and `ridesweep export DIR --to csv` of a merged Parquet run write the unsharded run's
 //! `instances.csv` byte for byte, by a k-way merge by index that holds a chunk of rows
 //! per shard, run as the binary under an address-space limit below what holding the

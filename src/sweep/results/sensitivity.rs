@@ -2,12 +2,12 @@
 //! standardised regression coefficients for any design, first-order and total Sobol'
 //! indices with bootstrap intervals for a Saltelli design (all from `crate::stats`).
 
-use super::config::SweepConfig;
-use super::plan::Plan;
 use super::summary::of_scenario;
-use super::table::Record;
 use crate::sim::metric_names;
 use crate::stats::{self, SobolIndices, SobolOptions};
+use crate::sweep::config::SweepConfig;
+use crate::sweep::planning::plan::Plan;
+use crate::sweep::tables::table::Record;
 
 /// The sensitivity of one output of one scenario to one parameter.
 #[derive(Clone, Debug, PartialEq, Default)]

@@ -15,12 +15,12 @@
 //! per shard, whatever the number of instances.
 
 use super::aggregate::{sketched_summary, ColumnAggregate};
-use super::config::SweepConfig;
-use super::plan::Plan;
 use super::summary::MetricSummary;
-use super::table_source::TableSource;
 use crate::error::{Error, Result};
 use crate::sim::metric_names_cached;
+use crate::sweep::config::SweepConfig;
+use crate::sweep::planning::plan::Plan;
+use crate::sweep::tables::table_source::TableSource;
 
 /// The paired-difference summaries of `table` (a run of `plan`), in the order
 /// `summary::paired_summaries` gives them, with sketch quantiles (`sketched`). A later

@@ -14,17 +14,17 @@
 
 use std::path::{Path, PathBuf};
 
-use super::aggregate::{Aggregates, Aggregator, AGG_FILE};
-use super::fsio::{create_dir, write_atomic};
-use super::identity::{read_identity, write_identity, RunIdentity, Timings};
-use super::index_order::{merge_by_index, Source};
 use super::lock::FolderLock;
-use super::output::{finish, FinishInfo};
-use super::plan::Plan;
-use super::shard::Shard;
-use super::table::header_of;
-use super::table_source::{TableSource, PARQUET_DIR};
 use crate::error::{Error, Result};
+use crate::sweep::fsio::{create_dir, write_atomic};
+use crate::sweep::identity::{read_identity, write_identity, RunIdentity, Timings};
+use crate::sweep::planning::plan::Plan;
+use crate::sweep::results::aggregate::{Aggregates, Aggregator, AGG_FILE};
+use crate::sweep::results::output::{finish, FinishInfo};
+use crate::sweep::shard::Shard;
+use crate::sweep::tables::index_order::{merge_by_index, Source};
+use crate::sweep::tables::table::header_of;
+use crate::sweep::tables::table_source::{TableSource, PARQUET_DIR};
 
 /// What a merge needs of a shard's manifest (its config is read from run.json, which
 /// keeps ±∞ that the manifest's JSON cannot).
@@ -123,7 +123,7 @@ pub fn merge_runs_with(dirs: &[PathBuf], out: &Path, memory: Option<u64>) -> Res
     };
     write_atomic(&out.join(AGG_FILE), aggs.to_json().as_bytes())?;
     let info = merged_info(&shards, plan.len());
-    let budget = super::budget::resolve(memory);
+    let budget = crate::sweep::results::budget::resolve(memory);
     finish(out, &cfg, &sw, &plan, &table, &aggs, &info, budget)?;
     Ok(aggs.rows())
 }
@@ -134,8 +134,8 @@ pub fn merge_runs_with(dirs: &[PathBuf], out: &Path, memory: Option<u64>) -> Res
 fn check_tables(
     shards: &[ShardFolder],
     tables: &[TableSource],
-    precision: super::config::MetricPrecision,
-) -> Result<std::sync::Arc<super::columns::Layout>> {
+    precision: crate::sweep::config::MetricPrecision,
+) -> Result<std::sync::Arc<crate::sweep::planning::columns::Layout>> {
     let layout = tables[0].layout()?;
     for (t, (d, id, _)) in tables.iter().zip(shards) {
         if t.layout()? != layout {
@@ -144,12 +144,12 @@ fn check_tables(
                 "keeps other metric columns than the first shard",
             ));
         }
-        let exp = super::table_check::Expected {
+        let exp = crate::sweep::tables::table_check::Expected {
             id,
             shards: &[id.shard],
             precision,
         };
-        super::table_check::check_table(t, &exp)?;
+        crate::sweep::tables::table_check::check_table(t, &exp)?;
     }
     Ok(layout)
 }
@@ -261,7 +261,7 @@ fn join_rows(
         .iter()
         .zip(shards)
         .map(|(t, (_, id, _))| {
-            let rows = t.line_source(super::table_source::MERGE_BATCH_ROWS);
+            let rows = t.line_source(crate::sweep::tables::table_source::MERGE_BATCH_ROWS);
             let (shard, file) = (id.shard, t.path());
             let s: Source<'static, (u64, String)> = Box::new(move |each| {
                 rows(&mut |r| {
@@ -279,7 +279,7 @@ fn join_rows(
         .collect();
     let name = |s: usize| tables[s].path().display().to_string();
     let total = shards[0].1.total_instances;
-    super::fsio::write_atomic_with(path, |tmp| {
+    crate::sweep::fsio::write_atomic_with(path, |tmp| {
         let file = std::fs::File::create(tmp).map_err(|e| Error::io(tmp, e))?;
         let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
         let io = |e| Error::io(tmp, e);

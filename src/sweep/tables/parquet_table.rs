@@ -56,16 +56,16 @@ use parquet::basic::{Encoding, ZstdLevel};
 use parquet::file::properties::EnabledStatistics;
 use parquet::schema::types::ColumnPath;
 
-use super::columns::Layout;
-use super::config::{MetricPrecision, SweepConfig};
-use super::fsio::write_atomic_with;
-use super::identity::RunIdentity;
-use super::plan::Plan;
 use super::table::{
     header_of, num, parse_row, Metrics, Record, CONTROL_START, LEAD_COLUMNS, PASSIVE_START, STATUS,
 };
 use crate::error::{Error, Result};
 use crate::sim::InstanceOutcome;
+use crate::sweep::config::{MetricPrecision, SweepConfig};
+use crate::sweep::fsio::write_atomic_with;
+use crate::sweep::identity::RunIdentity;
+use crate::sweep::planning::columns::Layout;
+use crate::sweep::planning::plan::Plan;
 
 /// The table's file name in a run folder.
 pub const PARQUET_FILE: &str = "instances.parquet";

@@ -10,11 +10,11 @@
 use std::fmt::Write as _;
 use std::sync::Arc;
 
-use super::columns::Layout;
-use super::config::SweepConfig;
-use super::plan::Plan;
 use crate::error::{Error, Result};
 use crate::sim::{metric_names_cached, InstanceOutcome};
+use crate::sweep::config::SweepConfig;
+use crate::sweep::planning::columns::Layout;
+use crate::sweep::planning::plan::Plan;
 
 /// Columns before the metrics.
 pub const LEAD_COLUMNS: [&str; 26] = [

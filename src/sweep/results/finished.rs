@@ -7,16 +7,16 @@
 use std::path::{Path, PathBuf};
 
 use super::aggregate::{Aggregates, Aggregator, AGG_FILE};
-use super::config::SweepConfig;
-use super::identity::{read_identity, Counts, Timings};
 use super::output::FinishInfo;
-use super::plan::Plan;
-use super::shard::Shard;
-use super::table::Record;
-use super::table_source::TableSource;
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::sim::BackendInfo;
+use crate::sweep::config::SweepConfig;
+use crate::sweep::identity::{read_identity, Counts, Timings};
+use crate::sweep::planning::plan::Plan;
+use crate::sweep::shard::Shard;
+use crate::sweep::tables::table::Record;
+use crate::sweep::tables::table_source::TableSource;
 
 /// What is read of `manifest.json`: everything but its config, which JSON cannot hold
 /// exactly (±∞ are written as null; the config is read from `run.json`).
@@ -153,9 +153,9 @@ impl FinishedRun {
             .ok_or_else(|| input_err(&dir.join("run.json"), "its config has no [sweep] section"))?;
         let plan = Plan::new(&cfg, &sw)?;
         // Another run's part, a part twice, a row over another: refused, not summarised.
-        super::table_check::check_table(
+        crate::sweep::tables::table_check::check_table(
             &table,
-            &super::table_check::Expected {
+            &crate::sweep::tables::table_check::Expected {
                 id: &id,
                 shards: &manifest.shards,
                 precision: sw.output.metric_precision,

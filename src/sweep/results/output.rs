@@ -10,21 +10,21 @@ use std::path::Path;
 
 use super::aggregate::Aggregates;
 use super::aggregate::{exceedances_of, sketched_summary};
-use super::columns;
-use super::config::SweepConfig;
-use super::fsio::write_atomic;
-use super::identity::{config_hash, git_commit, Counts, Manifest, Timings};
 use super::paired_stream::paired_sketched;
-use super::plan::Plan;
 use super::sensitivity::{sensitivity, Sensitivity};
-use super::shard::Shard;
 use super::summary::{metric_summaries_of, paired_summaries, Exceedance, MetricSummary};
-use super::table::{num, Record, LEAD_COLUMNS};
-use super::table_source::TableSource;
-use super::units;
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::sim::BackendInfo;
+use crate::sweep::config::SweepConfig;
+use crate::sweep::fsio::write_atomic;
+use crate::sweep::identity::{config_hash, git_commit, Counts, Manifest, Timings};
+use crate::sweep::planning::columns;
+use crate::sweep::planning::plan::Plan;
+use crate::sweep::shard::Shard;
+use crate::sweep::tables::table::{num, Record, LEAD_COLUMNS};
+use crate::sweep::tables::table_source::TableSource;
+use crate::sweep::units;
 
 /// What the caller knows about how the table came to be.
 #[derive(Clone, Debug)]
@@ -273,7 +273,7 @@ pub fn derive<'a>(
     let complete = rows == plan.len();
     let layout = table.layout()?;
     let mut methods = Vec::new();
-    if let Some(m) = super::identity::MetricStorage::of(sw.output.metric_precision) {
+    if let Some(m) = crate::sweep::identity::MetricStorage::of(sw.output.metric_precision) {
         methods.push(format!("The table's {}.", m.note));
     }
     let names = crate::sim::metric_names_cached();
@@ -535,7 +535,7 @@ pub fn finish(
             .duration_since(std::time::UNIX_EPOCH)
             .map(|d| d.as_secs())
             .unwrap_or(0),
-        metric_storage: super::identity::MetricStorage::of(sw.output.metric_precision),
+        metric_storage: crate::sweep::identity::MetricStorage::of(sw.output.metric_precision),
         config: cfg.clone(),
     };
     let text = serde_json::to_string_pretty(&manifest).map_err(|e| Error::Other(e.to_string()))?;

@@ -1,14 +1,14 @@
 //! Checks of a `[sweep]` section against the rest of the file, before anything runs.
-//! Every error names its dotted key, so that [`super::load`] can add the file and line.
+//! Every error names its dotted key, so that [`crate::sweep::load`] can add the file and line.
 
 use std::collections::BTreeSet;
 
-use super::config::{ParamSpec, Sampling, SweepConfig};
 use crate::config::{Config, ControllerKind};
 use crate::error::{Error, Result};
 use crate::road::spectrum::c_of_class;
 use crate::sim::metric_names;
 use crate::stats::{MAX_RANDOM_DIM, MAX_SALTELLI_DIM, MAX_SOBOL_DIM};
+use crate::sweep::config::{ParamSpec, Sampling, SweepConfig};
 
 /// The domain of a parameter: (lowest allowed, whether the lowest is excluded).
 fn domain(name: &str) -> (f64, bool) {
@@ -56,7 +56,7 @@ pub fn check_value(key: &str, name: &str, v: f64) -> Result<()> {
 
 /// The canonical dimension order of the swept parameters (see `PARAM_NAMES`).
 pub fn swept_names(sw: &SweepConfig) -> Vec<String> {
-    super::config::PARAM_NAMES
+    crate::sweep::config::PARAM_NAMES
         .iter()
         .filter(|n| sw.params.0.get(**n).is_some_and(ParamSpec::is_swept))
         .map(|n| n.to_string())
@@ -157,8 +157,8 @@ pub fn validate_sweep(cfg: &Config, sw: &SweepConfig) -> Result<()> {
     check_dimensions(sw)?;
     check_scenarios(cfg, sw)?;
     check_outputs(sw)?;
-    if sw.output.metric_precision == super::config::MetricPrecision::F32
-        && sw.output.format == super::config::TableFormat::Csv
+    if sw.output.metric_precision == crate::sweep::config::MetricPrecision::F32
+        && sw.output.format == crate::sweep::config::TableFormat::Csv
     {
         return Err(Error::param(
             "sweep.output.metric_precision",

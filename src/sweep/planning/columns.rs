@@ -4,14 +4,14 @@
 //!
 //! A [`Layout`] is the resolved selection: the kept metric columns by their index in
 //! [`crate::sim::metric_names`] order (the table always writes them in that order, after
-//! the identity and parameter columns of [`super::table::LEAD_COLUMNS`]).
+//! the identity and parameter columns of [`crate::sweep::tables::table::LEAD_COLUMNS`]).
 
 use std::sync::Arc;
 
-use super::config::{ColumnSelection, SweepConfig};
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::sim::metric_names;
+use crate::sweep::config::{ColumnSelection, SweepConfig};
 
 /// The metric columns of a table, in `metric_names` order.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -11,14 +11,14 @@
 use std::io::BufRead;
 use std::path::Path;
 
-use super::config::MetricPrecision;
-use super::identity::RunIdentity;
 use super::parquet_table::{
     for_each_value_row, metric_precision_of, read_metadata, META_PREFIX, ROWS_PER_GROUP,
 };
-use super::shard::Shard;
 use super::table_source::{line_index, TableSource};
 use crate::error::{Error, Result};
+use crate::sweep::config::MetricPrecision;
+use crate::sweep::identity::RunIdentity;
+use crate::sweep::shard::Shard;
 
 /// What a folder's table must be.
 pub struct Expected<'a> {

@@ -11,7 +11,6 @@
 //! microseconds and a few hundred bytes; the runner asks for the instances of one batch
 //! at a time.
 
-use super::config::{ParamSpec, Sampling, SweepConfig};
 use super::validate::{check_value, grid_levels, swept_names};
 use crate::config::{Config, ControllerKind};
 use crate::error::{Error, Result};
@@ -20,6 +19,7 @@ use crate::road::rng::{hash32, Stream};
 use crate::road::spectrum::{c_of_class, class_of_gd, gd_from_c};
 use crate::sim::InstanceParams;
 use crate::stats::{self, LatinHypercube, SaltelliLayout, SaltelliSampler, SobolSequence};
+use crate::sweep::config::{ParamSpec, Sampling, SweepConfig};
 
 /// The parameter values of one sample point (common to all scenarios).
 #[derive(Clone, Debug, PartialEq)]

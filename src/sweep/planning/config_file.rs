@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
-use super::config::SweepConfig;
 use crate::config::{key_line, parse_config, Config};
 use crate::error::{Error, Result};
+use crate::sweep::config::SweepConfig;
 
 /// Reads a config file with a `[sweep]` section, validates both, and returns them.
 /// `instances` overrides `sweep.instances` (the `--instances` option). Errors name the

@@ -8,16 +8,16 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::columns::Layout;
-use super::config::SweepConfig;
-use super::plan::Plan;
 use super::summary::{events, Event, Exceedance, MetricRow, MetricSummary};
-use super::units;
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::sim::metric_names_cached;
 use crate::stats::mergeable::{EventCount, ExactSum, Moments};
 use crate::stats::sketch::{bits_to_floats, floats_to_bits, QuantileSketch};
+use crate::sweep::config::SweepConfig;
+use crate::sweep::planning::columns::Layout;
+use crate::sweep::planning::plan::Plan;
+use crate::sweep::units;
 
 /// A folder's aggregates file.
 pub const AGG_FILE: &str = "aggregates.json";

@@ -7,14 +7,14 @@
 //! of ∞ on a channel below every boundary) is excluded from that metric's mean and
 //! quantiles and counted, never averaged in.
 
-use super::config::{IntervalChoice, SweepConfig};
-use super::plan::Plan;
-use super::table::Record;
 use crate::config::Config;
 use crate::error::Result;
 use crate::sim::metric_names;
 use crate::sim::metrics::segment_channels;
 use crate::stats::{self, IntervalMethod, Proportion, Summary};
+use crate::sweep::config::{IntervalChoice, SweepConfig};
+use crate::sweep::planning::plan::Plan;
+use crate::sweep::tables::table::Record;
 
 /// Summary of one metric of one scenario.
 #[derive(Clone, Debug, PartialEq)]
@@ -143,7 +143,7 @@ pub fn paired_summaries(plan: &Plan, sw: &SweepConfig, records: &[Record]) -> Ve
 }
 
 /// One instance's metric values, indexed in `metric_names()` order: a backend's outcome
-/// (`[f64]`) or a row read back ([`super::table::Metrics`]).
+/// (`[f64]`) or a row read back ([`crate::sweep::tables::table::Metrics`]).
 pub type MetricRow = dyn std::ops::Index<usize, Output = f64>;
 
 /// A counted event: name, threshold and the test on one instance's metrics

@@ -8,7 +8,6 @@ use std::io::BufRead;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use super::columns::Layout;
 use super::index_order::{merge_by_index, Source};
 use super::parquet_table::{
     for_each_line_by, for_each_record, for_each_value_row, parquet_layout, parquet_rows, ValueRow,
@@ -16,6 +15,7 @@ use super::parquet_table::{
 };
 use super::table::{layout_of_header, parse_row_of, Record};
 use crate::error::{Error, Result};
+use crate::sweep::planning::columns::Layout;
 
 /// The folder of a parquet run's table (one file per part, or per shard part after a merge).
 pub const PARQUET_DIR: &str = "instances";

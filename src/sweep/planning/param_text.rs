@@ -1,6 +1,6 @@
 //! How a sweep parameter's spec reads for people (reports, validation messages, the run's
 //! description): the `Display` of the config layer's [`ParamSpec`], written here because
-//! its numbers are the sweep's numbers for people ([`super::number::fmt`], 4 significant
+//! its numbers are the sweep's numbers for people ([`crate::sweep::number::fmt`], 4 significant
 //! digits) and the config layer imports nothing from the sweep.
 
 use std::fmt;
@@ -9,7 +9,7 @@ use crate::config::sweep_schema::ParamSpec;
 
 impl fmt::Display for ParamSpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let n = super::number::fmt;
+        let n = crate::sweep::number::fmt;
         match self {
             ParamSpec::Fixed(v) => write!(f, "{}", n(*v)),
             ParamSpec::Uniform { lo, hi, levels } => match levels {

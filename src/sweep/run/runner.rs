@@ -22,24 +22,24 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
-use super::aggregate::{Aggregates, Aggregator, AGG_FILE};
-use super::columns::Layout;
-use super::config::{SweepConfig, TableFormat};
-use super::fsio::{create_dir, write_atomic, write_atomic_with};
-use super::identity::{
-    differing_keys, identity_key, read_identity, write_identity, RunIdentity, RUN_FILE,
-};
 use super::lock::{FolderLock, LOCK_FILE};
-use super::output::{finish, FinishInfo};
-use super::parquet_table::{identity_metadata, PartWriter};
-use super::plan::Plan;
-use super::shard::{Shard, ShardBatches};
-use super::table::{header_of, row_of};
-use super::table_source::{parquet_files, TableSource, CSV_FILE, PARQUET_DIR};
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::model::{ControlParams, PassiveScales};
 use crate::sim::{metric_names, Backend, BackendInfo, InstanceOutcome, InstanceParams, Scenario};
+use crate::sweep::config::{SweepConfig, TableFormat};
+use crate::sweep::fsio::{create_dir, write_atomic, write_atomic_with};
+use crate::sweep::identity::{
+    differing_keys, identity_key, read_identity, write_identity, RunIdentity, RUN_FILE,
+};
+use crate::sweep::planning::columns::Layout;
+use crate::sweep::planning::plan::Plan;
+use crate::sweep::results::aggregate::{Aggregates, Aggregator, AGG_FILE};
+use crate::sweep::results::output::{finish, FinishInfo};
+use crate::sweep::shard::{Shard, ShardBatches};
+use crate::sweep::tables::parquet_table::{identity_metadata, PartWriter};
+use crate::sweep::tables::table::{header_of, row_of};
+use crate::sweep::tables::table_source::{parquet_files, TableSource, CSV_FILE, PARQUET_DIR};
 
 /// How to run.
 #[derive(Clone, Debug)]
@@ -464,7 +464,7 @@ pub fn run_sweep(
     let id = RunIdentity::new(cfg, sw, opts.shard, plan.len())?;
     let dir = &opts.out;
     let (_lock, id) = claim(dir, &id, opts.resume, &backend.info())?;
-    let layout = super::columns::layout(cfg, sw)?;
+    let layout = crate::sweep::planning::columns::layout(cfg, sw)?;
     let format = sw.output.format;
     let agg = Aggregator::new(cfg, sw, &plan, layout.clone());
     // One batch's indices at a time, made when needed (a shard of 10⁷ instances is never
@@ -507,7 +507,7 @@ pub fn run_sweep(
         batches_resumed: work.resumed,
         total_instances: plan.len(),
     };
-    let budget = super::budget::resolve(opts.memory);
+    let budget = crate::sweep::results::budget::resolve(opts.memory);
     publish_fault::step("summary and manifest")?;
     finish(dir, cfg, sw, &plan, &table, &aggs, &info, budget)?;
     // The table holds everything the parts did; they would only double the folder.
@@ -531,7 +531,9 @@ pub fn aggregate_table(agg: &Aggregator, plan: &Plan, table: &TableSource) -> Re
         agg.add(
             &mut a,
             s,
-            r.metrics.as_ref().map(|m| m as &super::summary::MetricRow),
+            r.metrics
+                .as_ref()
+                .map(|m| m as &crate::sweep::results::summary::MetricRow),
         );
         Ok(())
     })?;
@@ -544,7 +546,7 @@ struct Parts<'a> {
     /// The run's identity (each Parquet part's footer must carry its hash and shard).
     id: &'a RunIdentity,
     /// How the metric columns are stored.
-    precision: super::config::MetricPrecision,
+    precision: crate::sweep::config::MetricPrecision,
     format: TableFormat,
     layout: &'a std::sync::Arc<Layout>,
     agg: &'a Aggregator,
@@ -629,12 +631,12 @@ impl Parts<'_> {
         table: TableSource,
     ) -> Result<(Work, TableSource, Aggregates)> {
         let shards = folder_shards(self.dir, self.id);
-        let exp = super::table_check::Expected {
+        let exp = crate::sweep::tables::table_check::Expected {
             id: self.id,
             shards: &shards,
             precision: self.precision,
         };
-        super::table_check::check_table(&table, &exp)?;
+        crate::sweep::tables::table_check::check_table(&table, &exp)?;
         let aggs = match Aggregates::read(&self.dir.join(AGG_FILE), &self.agg.empty()) {
             Ok(a) => a,
             Err(_) => match self.merged(batches) {
@@ -946,7 +948,7 @@ impl Batches<'_> {
                     parts.agg.add(
                         &mut aggs,
                         plan.split(i).1,
-                        m.map(|v| v as &super::summary::MetricRow),
+                        m.map(|v| v as &crate::sweep::results::summary::MetricRow),
                     );
                     if let Some(w) = csv.as_mut() {
                         let line = row_of(plan, sw, i, o, parts.layout)?;
@@ -978,7 +980,7 @@ impl Batches<'_> {
 /// The fastest speed the sweep can sample, m/s, where its parameter has an upper end (a
 /// normal distribution has none: its instances are checked batch by batch).
 fn fastest_speed(scn: &Scenario, sw: &SweepConfig) -> Option<f64> {
-    use super::config::ParamSpec;
+    use crate::sweep::config::ParamSpec;
     let base = scn.config.simulation.speed_mps;
     match sw.params.0.get("speed") {
         None => Some(base),
@@ -1071,7 +1073,7 @@ fn part_problem(path: &Path, idx: &[u64], layout: &std::sync::Arc<Layout>) -> Op
         let Ok(line) = line else {
             return Some("is not UTF-8 text".into());
         };
-        match super::table::parse_row_of(path, k + 1, &line, layout, layout) {
+        match crate::sweep::tables::table::parse_row_of(path, k + 1, &line, layout, layout) {
             Err(e) => return Some(e.to_string()),
             Ok(rec) if rec.index != i => {
                 return Some(format!(
@@ -1090,7 +1092,7 @@ fn part_problem(path: &Path, idx: &[u64], layout: &std::sync::Arc<Layout>) -> Op
 /// has no footer), hold this run's columns and one row per instance of its batch, in
 /// order.
 fn parquet_part_problem(path: &Path, idx: &[u64], parts: &Parts) -> Option<String> {
-    match super::parquet_table::parquet_layout(path) {
+    match crate::sweep::tables::parquet_table::parquet_layout(path) {
         Err(e) => return Some(e.to_string()),
         Ok(l) if l != **parts.layout => {
             return Some("keeps other metric columns than this run".into())
@@ -1099,17 +1101,17 @@ fn parquet_part_problem(path: &Path, idx: &[u64], parts: &Parts) -> Option<Strin
     }
     // A part of another run (copied in by hand) or of other column types is not this
     // run's, whatever its rows' indices.
-    let exp = super::table_check::Expected {
+    let exp = crate::sweep::tables::table_check::Expected {
         id: parts.id,
         shards: &[parts.id.shard],
         precision: parts.precision,
     };
-    if let Err(e) = super::table_check::check_footer(path, &exp, parts.id.shard) {
+    if let Err(e) = crate::sweep::tables::table_check::check_footer(path, &exp, parts.id.shard) {
         return Some(e.to_string());
     }
     let mut k = 0usize;
     let none = std::sync::Arc::new(Layout::of_indices(Vec::new()));
-    let read = super::parquet_table::for_each_record(path, &none, &mut |r| {
+    let read = crate::sweep::tables::parquet_table::for_each_record(path, &none, &mut |r| {
         if idx.get(k) != Some(&r.index) {
             return Err(Error::Other(format!(
                 "row {} is instance {}, expected instance {}",
