@@ -4,6 +4,10 @@
 //!   ARCHITECTURE.md's layer table ("Layers: which folder may import which") says it may;
 //!   the table is read from ARCHITECTURE.md itself, so the rule a reader sees is the rule
 //!   this test applies, and a folder without a row fails until it has one;
+//!   a folder may have rows for its sub-folders (the sweep's stages, `sweep/run/`): a
+//!   file's unit is the deepest folder with a row, a stage's row may list only its
+//!   sibling stages, its parent's files and what its parent's row allows, and the
+//!   parent's `mod.rs` may re-export its stages;
 //! - **inside a folder**: no import loop between its files.
 //!
 //! Every `crate::…` and `super::…` path in a file (in `use` lines and inline, comments and
@@ -419,20 +423,46 @@ fn folder_cycle(g: &Graph) -> Option<Vec<PathBuf>> {
     None
 }
 
-/// The layer table: for each unit of `src/` (a folder, `sweep`, or a file at the root,
-/// `error`), what its files may import besides their own unit: whole units, or single
-/// files of one (`sweep/fsio.rs`).
+/// The layer table: for each unit of `src/` (a folder, `sweep`, a stage of one,
+/// `sweep/run`, or a file at the root, `error`), what its files may import besides their
+/// own unit: whole units (a folder with its stages), or single files of one
+/// (`sweep/fsio.rs`).
 type Layers = BTreeMap<String, Vec<String>>;
 
-/// The unit of a file, by its path relative to `src/`: its first folder, or for a file at
-/// the root its name without `.rs`. `lib.rs` (which declares every module) has none.
-fn unit_of(rel: &Path) -> Option<String> {
+/// The unit of a file, by its path relative to `src/`: the deepest of its folders that
+/// has a row (`sweep/run` for `sweep/run/merge.rs`, `sweep` for `sweep/fsio.rs`), else its
+/// first folder, or for a file at the root its name without `.rs`. `lib.rs` (which
+/// declares every module) has none.
+fn unit_of(rel: &Path, layers: &Layers) -> Option<String> {
     let first = rel.iter().next()?.to_string_lossy().into_owned();
     match first.strip_suffix(".rs") {
         Some("lib") | Some("main") => None,
         Some(stem) => Some(stem.to_string()),
-        None => Some(first),
+        None => {
+            let dirs = folder_of(rel);
+            (1..=dirs.len())
+                .rev()
+                .map(|n| dirs[..n].join("/"))
+                .find(|u| layers.contains_key(u))
+                .or(Some(first))
+        }
     }
+}
+
+/// The folders of a file's path relative to `src/` (`["sweep", "run"]`).
+fn folder_of(rel: &Path) -> Vec<String> {
+    rel.parent()
+        .into_iter()
+        .flat_map(|p| p.iter())
+        .map(|s| s.to_string_lossy().into_owned())
+        .collect()
+}
+
+/// Whether an entry of a row (`sweep`, `sweep/run`, `sweep/fsio.rs`) covers a file of
+/// unit `to` (`file` its path relative to `src/`): the file itself, its unit, or a folder
+/// around it (`sweep` covers its stages).
+fn covers(entry: &str, to: &str, file: &str) -> bool {
+    entry == file || entry == to || to.starts_with(&format!("{entry}/"))
 }
 
 /// Reads the layer table from a Markdown text: the table under the heading that starts
@@ -482,17 +512,29 @@ fn layer_violations(src: &Path, g: &Graph, layers: &Layers) -> Vec<String> {
     let mut bad = Vec::new();
     let mut missing = BTreeSet::new();
     for (f, targets) in g {
-        let Some(from) = unit_of(&rel(f)) else {
+        let Some(from) = unit_of(&rel(f), layers) else {
             continue;
         };
         let Some(may) = layers.get(&from) else {
             missing.insert(from);
             continue;
         };
+        // A folder of a unit with stages is a stage of its own, and needs its row.
+        let folder = folder_of(&rel(f)).join("/");
+        if folder != from && layers.keys().any(|k| k.starts_with(&format!("{from}/"))) {
+            missing.insert(folder);
+        }
+        // A folder's `mod.rs` declares and re-exports its stages.
+        let parent_mod = rel(f) == Path::new(&from).join("mod.rs");
         for (t, line) in targets {
-            let Some(to) = unit_of(&rel(t)) else { continue };
+            let Some(to) = unit_of(&rel(t), layers) else {
+                continue;
+            };
             let file = rel(t).to_string_lossy().into_owned();
-            if to == from || may.iter().any(|m| *m == to || *m == file) {
+            if to == from
+                || (parent_mod && to.starts_with(&format!("{from}/")))
+                || may.iter().any(|m| covers(m, &to, &file))
+            {
                 continue;
             }
             bad.push(format!(
@@ -515,8 +557,27 @@ fn layer_violations(src: &Path, g: &Graph, layers: &Layers) -> Vec<String> {
 /// A loop among the units of the table (a unit reaching itself through what the units may
 /// import), if any: an arrow that runs back up.
 fn layer_cycle(layers: &Layers) -> Option<Vec<String>> {
-    fn unit(target: &str) -> String {
-        target.split('/').next().unwrap_or(target).to_string()
+    // The units an entry reaches: a file's unit (the deepest folder around it with a row),
+    // or a unit with its stages.
+    fn units(target: &str, layers: &Layers) -> Vec<String> {
+        if target.ends_with(".rs") {
+            let dirs: Vec<&str> = target.split('/').collect();
+            let dirs = &dirs[..dirs.len() - 1];
+            let u = (1..=dirs.len())
+                .rev()
+                .map(|n| dirs[..n].join("/"))
+                .find(|u| layers.contains_key(u))
+                .unwrap_or_else(|| dirs[0].to_string());
+            return vec![u];
+        }
+        let mut out = vec![target.to_string()];
+        out.extend(
+            layers
+                .keys()
+                .filter(|k| k.starts_with(&format!("{target}/")))
+                .cloned(),
+        );
+        out
     }
     fn dfs(
         n: &str,
@@ -526,7 +587,12 @@ fn layer_cycle(layers: &Layers) -> Option<Vec<String>> {
     ) -> Option<Vec<String>> {
         colour.insert(n.to_string(), 1);
         stack.push(n.to_string());
-        for t in layers.get(n).into_iter().flatten().map(|t| unit(t)) {
+        for t in layers
+            .get(n)
+            .into_iter()
+            .flatten()
+            .flat_map(|t| units(t, layers))
+        {
             match colour.get(&t).copied().unwrap_or(0) {
                 1 => {
                     let k = stack.iter().position(|x| *x == t).unwrap();
@@ -641,6 +707,25 @@ fn the_layer_table_runs_one_way() {
     assert!(l["road"].contains(&"config".to_string()), "{:?}", l["road"]);
     if let Some(c) = layer_cycle(&l) {
         panic!("the layer table has a loop: {}", c.join(" → "));
+    }
+    // The sweep is in stages, and a stage imports only what the sweep may, its files and
+    // the stages before it.
+    for stage in [
+        "sweep/planning",
+        "sweep/tables",
+        "sweep/results",
+        "sweep/run",
+    ] {
+        assert!(l.contains_key(stage), "no row for {stage}: {l:?}");
+    }
+    for (unit, may) in l.iter().filter(|(u, _)| u.contains('/')) {
+        let parent = &unit[..unit.rfind('/').unwrap()];
+        for m in may {
+            assert!(
+                m.starts_with(&format!("{parent}/")) || l[parent].contains(m),
+                "{unit} may import {m}, which {parent} may not"
+            );
+        }
     }
     // Nothing imports the CLI, and only the CLI imports the optimiser.
     for (unit, may) in &l {
@@ -801,4 +886,51 @@ fn a_forbidden_import_is_named_with_its_file_line_and_arrow() {
         "{c:?}"
     );
     assert!(layer_cycle(&layers).is_none());
+}
+
+/// A synthetic library with a folder in stages: `sweep/a` below `sweep/b`, both on the
+/// sweep's own `fsio.rs`; `a` reaching back up into `b` is named, the parent's `mod.rs`
+/// re-exporting both is not, and a stage folder without a row is.
+#[test]
+fn a_stage_that_imports_a_later_stage_is_named() {
+    let t = tempfile::tempdir().unwrap();
+    let s = t.path();
+    for d in ["sweep/a", "sweep/b", "sweep/c"] {
+        std::fs::create_dir_all(s.join(d)).unwrap();
+    }
+    let w = |p: &str, text: &str| std::fs::write(s.join(p), text).unwrap();
+    w("lib.rs", "pub mod sweep;\n");
+    w(
+        "sweep/mod.rs",
+        "pub mod a;\npub mod b;\npub mod c;\npub mod fsio;\npub use a::x;\npub use b::y::Y;\n",
+    );
+    w("sweep/fsio.rs", "pub fn write() {}\n");
+    w("sweep/a/mod.rs", "pub mod x;\n");
+    w(
+        "sweep/a/x.rs",
+        "fn f() {\n    crate::sweep::fsio::write();\n    let _ = crate::sweep::Y;\n}\n",
+    );
+    w("sweep/b/mod.rs", "pub mod y;\n");
+    w(
+        "sweep/b/y.rs",
+        "pub struct Y;\nfn f() {\n    crate::sweep::x::f();\n    crate::sweep::fsio::write();\n}\n",
+    );
+    w("sweep/c/mod.rs", "fn f() {}\n");
+    let table = "# A\n\n## Layers\n\n| folder | may import |\n|---|---|\n\
+                 | `sweep/` | — |\n\
+                 | `sweep/a/` | `sweep/fsio.rs` |\n\
+                 | `sweep/b/` | `sweep/a/`, `sweep/fsio.rs` |\n";
+    let layers = parse_layers(table);
+    let bad = layer_violations(s, &graph(s), &layers);
+    assert_eq!(bad.len(), 2, "{bad:#?}");
+    assert!(
+        bad[0]
+            .starts_with("src/sweep/a/x.rs:3: sweep/a → sweep/b (src/sweep/b/y.rs) is not allowed"),
+        "{bad:#?}"
+    );
+    assert!(bad[1].starts_with("src/sweep/c: no row"), "{bad:#?}");
+    assert!(layer_cycle(&layers).is_none());
+    let mut looped = layers.clone();
+    looped.get_mut("sweep/a").unwrap().push("sweep/b".into());
+    assert!(layer_cycle(&looped).is_some(), "a ↔ b is a loop");
 }
