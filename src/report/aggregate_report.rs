@@ -15,7 +15,6 @@ macro_rules! w {
 /// The report text of `d` (derived without its rows).
 pub fn report(d: &Derived, info: &FinishInfo, commit: &str) -> String {
     let mut s = String::new();
-    let sw = d.sw;
     super::markdown::head_rows(&mut s, d, info, commit);
     w!(
         s,
@@ -47,6 +46,17 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str) -> String {
     if !d.complete {
         w!(s, "\n**This folder holds one shard.** Statistics below are of this shard only; `ridesweep merge` the shards for the sweep's.");
     }
+    summary_section(&mut s, d);
+    exceedance_section(&mut s, d);
+    if !d.plan.dims.is_empty() {
+        super::markdown::sensitivity_table(&mut s, d);
+    }
+    s
+}
+
+/// The summaries of the report's metrics and the paired differences (from the sketches).
+fn summary_section(s: &mut String, d: &Derived) {
+    let sw = d.sw;
     w!(s, "\n## Summary across instances\n");
     for m in &d.methods {
         w!(s, "**Method.** {m}\n");
@@ -61,7 +71,7 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str) -> String {
             continue;
         }
         for x in d.summaries.iter().filter(|x| !x.paired && &x.name == m) {
-            super::markdown::row_summary(&mut s, m, &x.scenario, x);
+            super::markdown::row_summary(s, m, &x.scenario, x);
         }
     }
     if d.plan.scenarios.len() > 1 {
@@ -69,9 +79,14 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str) -> String {
         w!(s, "Per sample point, the later scenario minus the first, on the same road and parameters (one pass over the report metrics' columns in instance order; quantiles from the sketches).\n");
         w!(s, "| difference | unit | scenario | n | excl. | mean | std | 5 % | 50 % | 95 % |\n|---|---|---|---|---|---|---|---|---|---|");
         for x in d.summaries.iter().filter(|x| x.paired) {
-            super::markdown::row_summary(&mut s, &x.name, &x.scenario, x);
+            super::markdown::row_summary(s, &x.name, &x.scenario, x);
         }
     }
+}
+
+/// The exceedance probabilities, counted exactly in every part.
+fn exceedance_section(s: &mut String, d: &Derived) {
+    let sw = d.sw;
     w!(s, "\n## Exceedance probabilities\n");
     w!(s, "Share of non-diverged instances, with {} % intervals ({}; the rule of three where the count is 0 or all); counted exactly in every part.\n", sw.exceedance.level * 100.0, crate::sweep::units::config_name(&sw.exceedance.method));
     w!(
@@ -94,8 +109,4 @@ pub fn report(d: &Derived, info: &FinishInfo, commit: &str) -> String {
             None => w!(s, "| {} | {} | – | – | 0 trials |", e.name, e.scenario),
         }
     }
-    if !d.plan.dims.is_empty() {
-        super::markdown::sensitivity_table(&mut s, d);
-    }
-    s
 }

@@ -68,20 +68,33 @@ fn hours(x: f64) -> String {
 
 /// Writes the paper section and its two figures.
 pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
+    w!(s, "\n## Comparison with the paper\n");
+    fig4_section(s, d, plots_dir)?;
+    hours_section(s, d, plots_dir)?;
+    if let Some(dir) = super::companion::companion_dir(d) {
+        super::paper_hours::hours_table(s, d, &dir);
+    }
+    Ok(())
+}
+
+/// Metric `k` of a scenario's non-diverged instances, NaN left out.
+fn values_of(d: &Derived, scenario: &str, k: usize) -> Vec<f64> {
+    of_scenario(&d.records, scenario)
+        .iter()
+        .filter_map(|r| r.metrics.as_ref().map(|m| m[k]))
+        .filter(|x| !x.is_nan())
+        .collect()
+}
+
+/// The paper's Fig. 4 redrawn over the roads: band spectra against the FDP boundaries.
+fn fig4_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
     let names = metric_names();
     let col = |m: &str| names.iter().position(|n| n == m).expect("known metric");
     let bands: Vec<f64> = BAND_LABELS
         .iter()
         .map(|l| l.parse().expect("numeric label"))
         .collect();
-    let per = |scenario: &str, k: usize| -> Vec<f64> {
-        of_scenario(&d.records, scenario)
-            .iter()
-            .filter_map(|r| r.metrics.as_ref().map(|m| m[k]))
-            .filter(|x| !x.is_nan())
-            .collect()
-    };
-    w!(s, "\n## Comparison with the paper\n");
+    let per = |scenario: &str, k: usize| values_of(d, scenario, k);
     w!(
         s,
         "### Fig. 4: 1/3-octave spectra against the fatigue-decreased-proficiency boundary\n"
@@ -122,6 +135,15 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
     w!(s, "![Fig. 4](plots/fig4_spectra.svg)\n");
     w!(s, "Lines: median band rms over the roads; dots: 5 % and 95 %. Grey: FDP boundaries for the exposure times given (an instance's allowed hours for a segment are set by the band closest to its boundary).\n");
 
+    Ok(())
+}
+
+/// The allowed hours per segment against the paper's statements, and their chart.
+fn hours_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()> {
+    let names = metric_names();
+    let col = |m: &str| names.iter().position(|n| n == m).expect("known metric");
+    let per = |scenario: &str, k: usize| values_of(d, scenario, k);
+    let segs = segments();
     w!(s, "### Allowed exposure per segment\n");
     // Every scenario, each against the paper's statement for its kind of suspension.
     let scen: Vec<_> = d.plan.scenarios.iter().collect();
@@ -188,8 +210,5 @@ pub fn paper_section(s: &mut String, d: &Derived, plots_dir: &Path) -> Result<()
     })?;
     w!(s, "\n![allowed hours](plots/fdp_hours.svg)\n");
     w!(s, "The paper states one number per segment from one road realisation; the sweep's spread shows how much of that statement is the particular road.");
-    if let Some(dir) = super::companion::companion_dir(d) {
-        super::paper_hours::hours_table(s, d, &dir);
-    }
     Ok(())
 }
