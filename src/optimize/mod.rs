@@ -8,7 +8,7 @@
 //! - [`ask_tell`]: CMA-ES ask/tell by deterministic replay of the `cmaes` crate;
 //!   [`evaluate`]: one generation's stability filter, batch and judgement; [`search`],
 //!   [`history`]: the search loop with common roads, growing road sets and resume.
-//! - [`check`]: the out-of-sample check; [`front`]: ε-constraint fronts; [`resonance`]:
+//! - [`check`]: the out-of-sample check; [`validity`]: which regime each checked design ran in; [`front`]: ε-constraint fronts; [`resonance`]:
 //!   closed-loop modes against the road's harmonic.
 //! - [`validate`]: the config's `[sweep]` and `[optimize]` tables loaded and checked together
 //!   (the `[optimize]` schema is `config/optimize.rs`); [`driver`], [`outputs`], [`report`],
