@@ -55,19 +55,38 @@ fn est(e: Option<super::risk::Estimate>) -> String {
     }
 }
 
-/// Writes report.md and its charts into `out`.
+/// Appends one line (`t` and a newline) to the report text.
+fn w(s: &mut String, t: String) {
+    s.push_str(&t);
+    s.push('\n');
+}
+
+/// Writes report.md and its charts into `out`, one section after another.
 pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Result<()> {
+    let mut s = String::new();
+    header_section(&mut s, loaded, problem, r);
+    constraints_section(&mut s, loaded);
+    result_section(&mut s, loaded, problem, r);
+    convergence_section(&mut s, loaded, out, r)?;
+    curse_section(&mut s, loaded, problem, r);
+    start_best_passive_section(&mut s, loaded, problem, r)?;
+    super::validity::validity_section(&mut s, r);
+    fronts_section(&mut s, loaded, out, problem, r)?;
+    resonances_section(&mut s, loaded, problem, r);
+    cost_section(&mut s, r);
+    write_atomic(&out.join("report.md"), s.as_bytes()).map_err(|e| match e {
+        Error::Io { path, source } => Error::Io { path, source },
+        e => e,
+    })
+}
+
+/// The title and the problem in words: objective, optimiser, roads, design variables, backend.
+fn header_section(s: &mut String, loaded: &Loaded, problem: &Problem, r: &Results) {
     let opt = &loaded.opt;
     let obj = opt.objective.label();
     let u = unit_of(&opt.objective.metric);
-    let level = loaded.sw.exceedance.level;
-    let mut s = String::new();
-    let w = |s: &mut String, t: String| {
-        s.push_str(&t);
-        s.push('\n');
-    };
     w(
-        &mut s,
+        s,
         format!(
             "# Robust design: {}\n",
             loaded
@@ -78,7 +97,7 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         ),
     );
     w(
-        &mut s,
+        s,
         format!(
             "Minimise **{obj}** ({u}) over the road distribution of `[sweep.params]`, by CMA-ES \
          (population {}, {} generations, seed {}); every candidate of a generation drives the \
@@ -112,11 +131,17 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
             r.backend.device
         ),
     );
+}
+
+/// The constraints, one bullet each (nothing without constraints).
+fn constraints_section(s: &mut String, loaded: &Loaded) {
+    let opt = &loaded.opt;
+    let level = loaded.sw.exceedance.level;
     if !opt.constraints.is_empty() {
-        w(&mut s, "Constraints:\n".into());
+        w(s, "Constraints:\n".into());
         for c in &opt.constraints {
             if c.is_chance() {
-                w(&mut s, format!(
+                w(s, format!(
                     "- `{}`: P({} > {} {}) ≤ {} %, judged with the upper bound of the {} % {} interval \
                      (the sweep's); in the search, on the estimate (a 1 % bound needs ≥ 300 roads \
                      to be shown at all)",
@@ -131,7 +156,7 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
                     _ => "—".into(),
                 };
                 w(
-                    &mut s,
+                    s,
                     format!(
                         "- `{}`: {} ≤ {lim} (estimate on common roads)",
                         c.name,
@@ -140,101 +165,136 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
                 );
             }
         }
-        w(&mut s, String::new());
+        w(s, String::new());
     }
+}
 
+/// The Result section: the best design (or why none is feasible), an early stop, the fronts in a sentence each.
+fn result_section(s: &mut String, loaded: &Loaded, problem: &Problem, r: &Results) {
     // The result, plainly.
-    w(&mut s, "## Result\n".into());
+    w(s, "## Result\n".into());
     let get = |n: &str| r.checks.iter().find(|c| c.name == n);
     match (&r.best, get("best")) {
-        (Some(b), Some(c)) => {
-            let holds = c.judgement.feasible();
-            w(
-                &mut s,
-                format!(
-                "Best design: {}. Out of sample ({} fresh roads) {obj} = {} {u} ({} % interval), \
-                 against {} {u} for the start and {} {u} for the passive car. {}\n",
-                values_text(problem, &b.values),
-                r.oos_roads,
-                est(c.objective),
-                100.0 * level,
-                est(get("start").and_then(|c| c.objective)),
-                est(get("passive").and_then(|c| c.objective)),
-                if holds {
-                    "Every constraint holds out of sample.".to_string()
-                } else {
-                    let bad: Vec<String> = opt.constraints.iter().zip(&c.judgement.constraints)
-                        .filter(|(_, v)| !v.holds).map(|(k, _)| format!("`{}`", k.name)).collect();
-                    format!("**Out of sample the best design does not hold {}**: the search's \
-                             estimates on fewer roads were too optimistic.", bad.join(", "))
-                }
-            ),
-            );
-            if let (Some(pb), Some(po)) = (c.objective, get("passive").and_then(|c| c.objective)) {
-                let sep = pb.upper < po.lower;
-                w(
-                    &mut s,
-                    format!(
-                        "Against the passive car: {} on {obj}; the intervals {}.\n",
-                        percent_or_dash(100.0 * (pb.value / po.value - 1.0), " %"),
-                        if sep {
-                            "do not overlap"
-                        } else {
-                            "overlap (the improvement is not shown)"
-                        }
-                    ),
-                );
-            }
-        }
-        _ => {
-            let (name, k, n) = r.binding.clone().unwrap_or(("—".into(), 0, 0));
-            w(
-                &mut s,
-                format!(
-                "**Infeasible: constraint `{name}` binds.** No candidate of the search held every \
-                 constraint on its estimates ({name} was violated by {k} of the {n} simulated \
-                 candidates); no best design is written (no best.toml).\n"
-            ),
-            );
-            let sim: Vec<&super::evaluate::Judgement> =
-                r.rows.iter().filter_map(|e| e.judgement.as_ref()).collect();
-            for (k, c) in opt.constraints.iter().enumerate() {
-                let v = sim
-                    .iter()
-                    .filter(|j| j.diverged == 0 && !j.constraints[k].holds_estimate)
-                    .count();
-                w(
-                    &mut s,
-                    format!(
-                        "- `{}` violated (on its estimate) by {v} of {} simulated candidates",
-                        c.name,
-                        sim.len()
-                    ),
-                );
-            }
-            w(&mut s, String::new());
-        }
+        (Some(b), Some(c)) => best_result(s, loaded, problem, r, b, c),
+        _ => infeasible_result(s, loaded, r),
     }
     if let Some(t) = &r.terminated {
         w(
-            &mut s,
+            s,
             format!("The optimiser stopped before the last generation: {t}.\n"),
         );
     }
     if !r.fronts.is_empty() {
         w(
-            &mut s,
+            s,
             "The fronts (each step's candidate and the passive car on the same fresh roads; a \
              step is feasible when every constraint holds out of sample):\n"
                 .into(),
         );
         for f in &r.fronts {
-            w(&mut s, front_result(problem, f, r));
+            w(s, front_result(problem, f, r));
         }
-        w(&mut s, String::new());
+        w(s, String::new());
     }
+}
 
-    // Convergence.
+/// The best design out of sample against the start and the passive car.
+fn best_result(
+    s: &mut String,
+    loaded: &Loaded,
+    problem: &Problem,
+    r: &Results,
+    b: &super::history::Evaluated,
+    c: &Checked,
+) {
+    let opt = &loaded.opt;
+    let obj = opt.objective.label();
+    let u = unit_of(&opt.objective.metric);
+    let level = loaded.sw.exceedance.level;
+    let get = |n: &str| r.checks.iter().find(|c| c.name == n);
+    let holds = c.judgement.feasible();
+    w(
+        s,
+        format!(
+            "Best design: {}. Out of sample ({} fresh roads) {obj} = {} {u} ({} % interval), \
+                 against {} {u} for the start and {} {u} for the passive car. {}\n",
+            values_text(problem, &b.values),
+            r.oos_roads,
+            est(c.objective),
+            100.0 * level,
+            est(get("start").and_then(|c| c.objective)),
+            est(get("passive").and_then(|c| c.objective)),
+            if holds {
+                "Every constraint holds out of sample.".to_string()
+            } else {
+                let bad: Vec<String> = opt
+                    .constraints
+                    .iter()
+                    .zip(&c.judgement.constraints)
+                    .filter(|(_, v)| !v.holds)
+                    .map(|(k, _)| format!("`{}`", k.name))
+                    .collect();
+                format!(
+                    "**Out of sample the best design does not hold {}**: the search's \
+                             estimates on fewer roads were too optimistic.",
+                    bad.join(", ")
+                )
+            }
+        ),
+    );
+    if let (Some(pb), Some(po)) = (c.objective, get("passive").and_then(|c| c.objective)) {
+        let sep = pb.upper < po.lower;
+        w(
+            s,
+            format!(
+                "Against the passive car: {} on {obj}; the intervals {}.\n",
+                percent_or_dash(100.0 * (pb.value / po.value - 1.0), " %"),
+                if sep {
+                    "do not overlap"
+                } else {
+                    "overlap (the improvement is not shown)"
+                }
+            ),
+        );
+    }
+}
+
+/// No feasible design: the binding constraint and how many candidates violated each.
+fn infeasible_result(s: &mut String, loaded: &Loaded, r: &Results) {
+    let opt = &loaded.opt;
+    let (name, k, n) = r.binding.clone().unwrap_or(("—".into(), 0, 0));
+    w(
+        s,
+        format!(
+            "**Infeasible: constraint `{name}` binds.** No candidate of the search held every \
+                 constraint on its estimates ({name} was violated by {k} of the {n} simulated \
+                 candidates); no best design is written (no best.toml).\n"
+        ),
+    );
+    let sim: Vec<&super::evaluate::Judgement> =
+        r.rows.iter().filter_map(|e| e.judgement.as_ref()).collect();
+    for (k, c) in opt.constraints.iter().enumerate() {
+        let v = sim
+            .iter()
+            .filter(|j| j.diverged == 0 && !j.constraints[k].holds_estimate)
+            .count();
+        w(
+            s,
+            format!(
+                "- `{}` violated (on its estimate) by {v} of {} simulated candidates",
+                c.name,
+                sim.len()
+            ),
+        );
+    }
+    w(s, String::new());
+}
+
+/// The Convergence section: the chart (convergence.svg) and the per-generation table.
+fn convergence_section(s: &mut String, loaded: &Loaded, out: &Path, r: &Results) -> Result<()> {
+    let opt = &loaded.opt;
+    let obj = opt.objective.label();
+    let u = unit_of(&opt.objective.metric);
     let gens = r.rows.iter().map(|e| e.generation + 1).max().unwrap_or(0);
     let mut best_so_far = Vec::new();
     let mut cur = f64::NAN;
@@ -269,24 +329,31 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         &pts,
         &best_so_far,
     )?;
-    w(&mut s, "## Convergence\n".into());
-    w(&mut s, "![convergence](convergence.svg)\n".into());
-    w(&mut s, table);
+    w(s, "## Convergence\n".into());
+    w(s, "![convergence](convergence.svg)\n".into());
+    w(s, table);
+    Ok(())
+}
 
-    // The optimiser's curse.
+/// The optimiser's curse: in-sample against out-of-sample objective, and each design's constraints.
+fn curse_section(s: &mut String, loaded: &Loaded, problem: &Problem, r: &Results) {
+    let opt = &loaded.opt;
+    let obj = opt.objective.label();
+    let u = unit_of(&opt.objective.metric);
+    let level = loaded.sw.exceedance.level;
     w(
-        &mut s,
+        s,
         "## In sample against out of sample (the optimiser's curse)\n".into(),
     );
     w(
-        &mut s,
+        s,
         format!(
             "The best of many noisy estimates looks better than it is; the answer is its value on \
          {} fresh roads (seed stream `OutOfSample`) that no candidate drove.\n",
             r.oos_roads
         ),
     );
-    w(&mut s, format!("| design | values | in sample {obj} ({u}) | out of sample {obj} ({u}, {} % interval) | every constraint holds out of sample |\n|---|---|---|---|---|", 100.0 * level));
+    w(s, format!("| design | values | in sample {obj} ({u}) | out of sample {obj} ({u}, {} % interval) | every constraint holds out of sample |\n|---|---|---|---|---|", 100.0 * level));
     let start_in = r.rows.iter().filter(|e| e.generation == 0).min_by(|a, b| {
         let d = |e: &&super::history::Evaluated| {
             e.values
@@ -306,7 +373,7 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
             _ => "not searched".into(),
         };
         w(
-            &mut s,
+            s,
             format!(
                 "| {} | {} | {ins} | {} | {} |",
                 c.name,
@@ -318,10 +385,10 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
             ),
         );
     }
-    w(&mut s, String::new());
+    w(s, String::new());
     for c in &r.checks {
         w(
-            &mut s,
+            s,
             format!(
                 "- **{}**: {}",
                 c.name,
@@ -332,40 +399,58 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
             ),
         );
     }
-    w(&mut s, String::new());
+    w(s, String::new());
+}
 
-    // Start vs best vs passive table.
+/// The start, best and passive designs on the fresh roads: one row per table criterion.
+fn start_best_passive_section(
+    s: &mut String,
+    loaded: &Loaded,
+    problem: &Problem,
+    r: &Results,
+) -> Result<()> {
+    let level = loaded.sw.exceedance.level;
     w(
-        &mut s,
+        s,
         format!(
             "## Start, best and passive on {} fresh roads\n",
             r.oos_roads
         ),
     );
-    w(&mut s, format!("95 % quantile across roads (5 % for hours, where fewer is worse), with its {} % distribution-free interval.\n", 100.0 * level));
+    w(s, format!("95 % quantile across roads (5 % for hours, where fewer is worse), with its {} % distribution-free interval.\n", 100.0 * level));
     let mut head = String::from("| criterion | unit |");
     let mut rule = String::from("|---|---|");
     for c in &r.checks {
         head.push_str(&format!(" {} |", c.name));
         rule.push_str("---|");
     }
-    w(&mut s, head);
-    w(&mut s, rule);
+    w(s, head);
+    w(s, rule);
     for (m, label) in TABLE {
         let q = table_measure(m).q();
         let mut line = format!("| {label} (P{}) | {} |", (q * 100.0).round(), unit_of(m));
         for c in &r.checks {
             line.push_str(&format!(" {} |", est(table_value(problem, &c.rows, m)?)));
         }
-        w(&mut s, line);
+        w(s, line);
     }
-    w(&mut s, String::new());
+    w(s, String::new());
+    Ok(())
+}
 
-    super::validity::validity_section(&mut s, r);
-
-    // Fronts.
+/// One section per front, each with its chart (front_<name>.svg).
+fn fronts_section(
+    s: &mut String,
+    loaded: &Loaded,
+    out: &Path,
+    problem: &Problem,
+    r: &Results,
+) -> Result<()> {
+    let opt = &loaded.opt;
+    let obj = opt.objective.label();
+    let u = unit_of(&opt.objective.metric);
     for f in &r.fronts {
-        front_section(&mut s, problem, f, r)?;
+        front_section(s, problem, f, r)?;
         let img = format!("front_{}.svg", f.spec.name);
         let pts = front_marks(problem, f)?;
         let passive = f
@@ -381,16 +466,19 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
             &pts,
             passive,
         )?;
-        w(&mut s, format!("![front {}]({img})\n", f.spec.name));
+        w(s, format!("![front {}]({img})\n", f.spec.name));
     }
+    Ok(())
+}
 
-    // Resonances.
+/// Where lightly damped closed-loop modes come from, and each design's least damped modes.
+fn resonances_section(s: &mut String, loaded: &Loaded, problem: &Problem, r: &Results) {
     w(
-        &mut s,
+        s,
         "## Where lightly damped closed-loop modes come from\n".into(),
     );
     let l1 = loaded.cfg.road.l1;
-    w(&mut s, format!(
+    w(s, format!(
         "The road's harmonic undulation H1 = A_d cos(2π l / l1 + φ) with l1 = {l1} m (`road.l1`, \
          `src/road/profile.rs`) reaches a car at speed v as a pure tone of f = v / l1 Hz; a mode of \
          damped frequency f is driven at resonance at v = f · l1. The sliding-mode law feeds the body's \
@@ -415,15 +503,15 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
             designs.push((c.name.clone(), c.control, c.passive));
         }
     }
-    w(&mut s, "Least damped oscillatory modes (0.5–20 Hz) of the linearised closed loop, and the speed at which the harmonic excites each:\n".into());
-    w(&mut s, "| design | frequency (Hz) | ζ (-) | dominant | resonant speed v = f·l1 (m/s) | (km/h) |\n|---|---|---|---|---|---|".into());
+    w(s, "Least damped oscillatory modes (0.5–20 Hz) of the linearised closed loop, and the speed at which the harmonic excites each:\n".into());
+    w(s, "| design | frequency (Hz) | ζ (-) | dominant | resonant speed v = f·l1 (m/s) | (km/h) |\n|---|---|---|---|---|---|".into());
     for (name, ctrl, passive) in &designs {
         // Each design's own car: its passive factors scale the suspension and seat.
         let modes = match resonance::modes(&problem.scn.model_for(passive), ctrl, l1, 4) {
             Ok(modes) => modes,
             Err(e) => {
                 w(
-                    &mut s,
+                    s,
                     format!("| {name} | – | – | eigen-solve failed: {e} | – | – |"),
                 );
                 continue;
@@ -431,7 +519,7 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         };
         for m in modes {
             w(
-                &mut s,
+                s,
                 format!(
                     "| {name} | {:.2} | {:.4} | {} | {:.1} | {:.0} |",
                     m.freq_hz,
@@ -443,15 +531,17 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
             );
         }
     }
-    w(&mut s, String::new());
+    w(s, String::new());
+}
 
-    // Cost.
+/// The Cost section: earlier sessions, this command's work and timings, the files written.
+fn cost_section(s: &mut String, r: &Results) {
     let wk = &r.work;
-    w(&mut s, "## Cost\n".into());
+    w(s, "## Cost\n".into());
     for (k, e) in r.earlier.iter().enumerate() {
         let n = |p: &str| e.pointer(p).and_then(|v| v.as_f64()).unwrap_or(f64::NAN);
         w(
-            &mut s,
+            s,
             format!(
                 "Session {} that wrote this folder (commit {}): {} candidates ({} rejected as \
                  unstable) and {} instances ({:.3e} instance-steps) in {} backend batches: {:.1} \
@@ -471,7 +561,7 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         );
     }
     w(
-        &mut s,
+        s,
         format!(
         "This command evaluated {} candidates ({} rejected as unstable, never simulated) and {} \
          instances ({:.3e} instance-steps) in {} backend batches: {:.1} s in the backend, {:.1} s \
@@ -490,7 +580,7 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
     ),
     );
     w(
-        &mut s,
+        s,
         format!(
         "Files: history.csv (every candidate), {}{}manifest.json (config, seeds, version {} at {}, \
          adapter).",
@@ -500,10 +590,6 @@ pub fn write(loaded: &Loaded, out: &Path, problem: &Problem, r: &Results) -> Res
         crate::sweep::identity::git_commit()
     ),
     );
-    write_atomic(&out.join("report.md"), s.as_bytes()).map_err(|e| match e {
-        Error::Io { path, source } => Error::Io { path, source },
-        e => e,
-    })
 }
 
 /// How much of its limit a constraint's out-of-sample verdict uses: a chance constraint's
