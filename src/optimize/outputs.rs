@@ -13,6 +13,7 @@ use super::check::Checked;
 use super::columns::unit_of;
 use super::driver::Results;
 use super::evaluate::Problem;
+use super::history::Evaluated;
 use super::validate::Loaded;
 use crate::model::PassiveScales;
 
@@ -121,6 +122,24 @@ pub fn best_toml(
     for f in &families {
         ctl.remove(f);
     }
+    let mut s = header_comments(loaded, problem, r, best);
+    base_line(&mut s, loaded, out, base, &text)?;
+    if !top.is_empty() {
+        s.push('\n');
+        s.push_str(&toml::to_string(&top).map_err(|e| Error::Other(format!("best.toml: {e}")))?);
+    }
+    s.push_str("\n[controller]\n");
+    if !ctl.is_empty() {
+        s.push_str(&toml::to_string(&ctl).map_err(|e| Error::Other(format!("best.toml: {e}")))?);
+    }
+    controller_lines(&mut s, loaded, problem, best, &families);
+    model_lines(&mut s, loaded, problem, best, &passive_names, &model)?;
+    Ok(Some(s))
+}
+
+/// The comment lines that open best.toml: source, generations, seed, objective, constraints.
+fn header_comments(loaded: &Loaded, problem: &Problem, r: &Results, best: &Evaluated) -> String {
+    let path = &loaded.path;
     let mut s = String::new();
     s.push_str(&format!(
         "# ridesweep optimize: the best design of {} ({} generations, seed {}).\n",
@@ -151,11 +170,23 @@ pub fn best_toml(
             s.push_str(&format!("# {}\n", constraint_text(problem, c, k)));
         }
     }
+    s
+}
+
+/// The `base = ...` line: the config's own base, relative to the output folder.
+fn base_line(
+    s: &mut String,
+    loaded: &Loaded,
+    out: &Path,
+    base: Option<toml::Value>,
+    text: &str,
+) -> Result<()> {
+    let path = &loaded.path;
     if let Some(b) = base {
         let b = b.as_str().ok_or_else(|| Error::Config {
             file: path.clone(),
             key: "base".into(),
-            line: crate::config::key_line(&text, "base"),
+            line: crate::config::key_line(text, "base"),
             message: "expected a file name".into(),
         })?;
         let target = path.parent().unwrap_or(Path::new(".")).join(b);
@@ -165,16 +196,22 @@ pub fn best_toml(
             toml::Value::String(rel.to_string_lossy().replace('\\', "/"))
         ));
     }
-    if !top.is_empty() {
-        s.push('\n');
-        s.push_str(&toml::to_string(&top).map_err(|e| Error::Other(format!("best.toml: {e}")))?);
-    }
-    s.push_str("\n[controller]\n");
-    if !ctl.is_empty() {
-        s.push_str(&toml::to_string(&ctl).map_err(|e| Error::Other(format!("best.toml: {e}")))?);
-    }
+    Ok(())
+}
+
+/// The `[controller]` lines of the searched families, each with its searched ranges.
+fn controller_lines(
+    s: &mut String,
+    loaded: &Loaded,
+    problem: &Problem,
+    best: &Evaluated,
+    families: &[String],
+) {
+    let obj_label = loaded.opt.objective.label();
+    let u = unit_of(&loaded.opt.objective.metric);
+    let fam = |n: &str| n.split('[').next().unwrap_or(n).to_string();
     let ctrl = problem.control(&best.values);
-    for f in &families {
+    for f in families {
         let (line, unit) = match f.as_str() {
             "gamma" => (
                 format!(
@@ -226,11 +263,24 @@ pub fn best_toml(
             best.objective()
         ));
     }
+}
+
+/// The `[model]` section: the file's own values, then the passive factors as the values they scale.
+fn model_lines(
+    s: &mut String,
+    loaded: &Loaded,
+    problem: &Problem,
+    best: &Evaluated,
+    passive_names: &[&String],
+    model: &toml::Table,
+) -> Result<()> {
+    let obj_label = loaded.opt.objective.label();
+    let u = unit_of(&loaded.opt.objective.metric);
     if !passive_names.is_empty() || !model.is_empty() {
         s.push_str("\n[model]\n");
         if !model.is_empty() {
             s.push_str(
-                &toml::to_string(&model).map_err(|e| Error::Other(format!("best.toml: {e}")))?,
+                &toml::to_string(model).map_err(|e| Error::Other(format!("best.toml: {e}")))?,
             );
         }
         let d = problem.design(&best.values);
@@ -266,7 +316,7 @@ pub fn best_toml(
             ));
         }
     }
-    Ok(Some(s))
+    Ok(())
 }
 
 fn num_toml(x: f64) -> String {
