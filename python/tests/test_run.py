@@ -4,7 +4,6 @@ by resume=True giving the uninterrupted table."""
 
 from __future__ import annotations
 
-import os
 import signal
 from pathlib import Path
 
@@ -90,7 +89,10 @@ def test_ctrl_c_then_resume_gives_the_uninterrupted_table(tmp_path: Path) -> Non
     def interrupt_after_first_batches(done: int, total: int | None) -> None:
         if done >= 6 and not sent:
             sent.append(done)
-            os.kill(os.getpid(), signal.SIGINT)
+            # SIGINT to this thread (the main one, where Python handles signals), through the
+            # real handler: os.kill(getpid()) may land on a worker thread and be handled only
+            # after the run has finished (seen once in CI: "DID NOT RAISE").
+            signal.raise_signal(signal.SIGINT)
 
     with pytest.raises(KeyboardInterrupt):
         rs.run(cfg, out=tmp_path / "cut", backend="cpu", progress=interrupt_after_first_batches)
