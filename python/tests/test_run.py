@@ -90,8 +90,8 @@ def test_ctrl_c_then_resume_gives_the_uninterrupted_table(tmp_path: Path) -> Non
         if done >= 6 and not sent:
             sent.append(done)
             # SIGINT to this thread (the main one, where Python handles signals), through the
-            # real handler: os.kill(getpid()) may land on a worker thread and be handled only
-            # after the run has finished (seen once in CI: "DID NOT RAISE").
+            # real handler, handled before raise_signal returns: os.kill(getpid()) may land on
+            # a worker thread, and once in CI the run then finished without a KeyboardInterrupt.
             signal.raise_signal(signal.SIGINT)
 
     with pytest.raises(KeyboardInterrupt):
