@@ -94,8 +94,14 @@ def test_ctrl_c_then_resume_gives_the_uninterrupted_table(tmp_path: Path) -> Non
             # a worker thread, and once in CI the run then finished without a KeyboardInterrupt.
             signal.raise_signal(signal.SIGINT)
 
-    with pytest.raises(KeyboardInterrupt):
-        rs.run(cfg, out=tmp_path / "cut", backend="cpu", progress=interrupt_after_first_batches)
+    # Python keeps SIGINT ignored when it starts with it ignored (a background job of a
+    # non-interactive shell): Ctrl-C's handler is set here so that the test does not depend on it.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            rs.run(cfg, out=tmp_path / "cut", backend="cpu", progress=interrupt_after_first_batches)
+    finally:
+        signal.signal(signal.SIGINT, previous)
     cut = tmp_path / "cut"
     assert sent
     assert not (cut / "manifest.json").exists()
