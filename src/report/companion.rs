@@ -116,10 +116,16 @@ fn unserialised_defaults() -> serde_json::Value {
 
 /// The config keys whose values differ (`sweep.report` left out), with both values.
 fn differences(a: &crate::config::Config, b: &crate::config::Config) -> Vec<String> {
-    fn walk(path: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
+    fn walk(
+        defaults: &serde_json::Value,
+        path: &str,
+        a: &serde_json::Value,
+        b: &serde_json::Value,
+        out: &mut Vec<String>,
+    ) {
         use serde_json::Value::Object;
         // A key one config leaves out holds its default (`unserialised_defaults`).
-        let default = unserialised_defaults()
+        let default = defaults
             .pointer(&format!("/{}", path.replace('.', "/")))
             .cloned();
         let filled = |v: &serde_json::Value| match (v, &default) {
@@ -150,6 +156,7 @@ fn differences(a: &crate::config::Config, b: &crate::config::Config) -> Vec<Stri
                     format!("{path}.{k}")
                 };
                 walk(
+                    defaults,
                     &p,
                     x.get(k).unwrap_or(&null),
                     y.get(k).unwrap_or(&null),
@@ -169,7 +176,7 @@ fn differences(a: &crate::config::Config, b: &crate::config::Config) -> Vec<Stri
         return vec!["(the configs could not be compared)".into()];
     };
     let mut out = Vec::new();
-    walk("", &a, &b, &mut out);
+    walk(&unserialised_defaults(), "", &a, &b, &mut out);
     out
 }
 
